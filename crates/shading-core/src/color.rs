@@ -1,0 +1,128 @@
+//! Colour encoding: the one place where linear light becomes 8-bit pixel values.
+//!
+//! All lighting in shadelab is computed in linear light. Only when a value is written to a
+//! pixel is it clamped to [0, 1] and encoded, either with the sRGB transfer function (what a
+//! monitor expects) or, for `gamma = "none"`, written as-is (what older course material and
+//! fixed-function OpenGL without an sRGB framebuffer did). `shaders/color.wgsl` holds the
+//! same function with the same constants; a test checks the two agree.
+
+use glam::Vec3;
+use serde::{Deserialize, Serialize};
+
+/// How linear values are encoded when written to a pixel.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Gamma {
+    /// The sRGB transfer function (IEC 61966-2-1).
+    #[default]
+    Srgb,
+    /// Linear values written directly.
+    None,
+}
+
+/// Clamps to [0, 1], mapping NaN to 0 so that no pixel ever carries a NaN.
+#[must_use]
+#[inline]
+pub fn saturate(x: f32) -> f32 {
+    // `f32::clamp` passes NaN through; `x > 0.0` is false for NaN.
+    if x > 0.0 { x.min(1.0) } else { 0.0 }
+}
+
+/// Clamps each channel to [0, 1] (NaN to 0).
+#[must_use]
+#[inline]
+pub fn saturate_rgb(c: Vec3) -> Vec3 {
+    Vec3::new(saturate(c.x), saturate(c.y), saturate(c.z))
+}
+
+/// The sRGB opto-electronic transfer function for one channel in [0, 1].
+#[must_use]
+#[inline]
+pub fn linear_to_srgb(linear: f32) -> f32 {
+    let c = saturate(linear);
+    if c <= 0.003_130_8 {
+        12.92 * c
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+/// The inverse of [`linear_to_srgb`].
+#[must_use]
+#[inline]
+pub fn srgb_to_linear(encoded: f32) -> f32 {
+    let c = saturate(encoded);
+    if c <= 0.040_45 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// Encodes one linear channel to the value written to the pixel, in [0, 1].
+#[must_use]
+#[inline]
+pub fn encode(linear: f32, gamma: Gamma) -> f32 {
+    match gamma {
+        Gamma::Srgb => linear_to_srgb(linear),
+        Gamma::None => saturate(linear),
+    }
+}
+
+/// Quantizes an encoded value in [0, 1] to an 8-bit code (round to nearest).
+#[must_use]
+#[inline]
+pub fn quantize(encoded: f32) -> u8 {
+    (saturate(encoded) * 255.0 + 0.5) as u8
+}
+
+/// Encodes a linear RGB colour to 8-bit codes.
+#[must_use]
+pub fn encode_rgb8(linear: Vec3, gamma: Gamma) -> [u8; 3] {
+    [
+        quantize(encode(linear.x, gamma)),
+        quantize(encode(linear.y, gamma)),
+        quantize(encode(linear.z, gamma)),
+    ]
+}
+
+/// Luminance of a linear colour (Rec. 709 weights), used for scalar profiles.
+#[must_use]
+#[inline]
+pub fn luminance(linear: Vec3) -> f32 {
+    linear.dot(Vec3::new(0.2126, 0.7152, 0.0722))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn srgb_round_trips_every_code() {
+        // Decoding then encoding each 8-bit code gives the same code back: the two
+        // functions are inverses to within quantization.
+        for code in 0..=255u8 {
+            let lin = srgb_to_linear(code as f32 / 255.0);
+            assert_eq!(quantize(linear_to_srgb(lin)), code, "code {code}");
+        }
+    }
+
+    #[test]
+    fn srgb_known_values() {
+        // Code 128 is linear 0.21586; 18% grey encodes to 118; 1.0 to 255.
+        assert_eq!(encode_rgb8(Vec3::splat(0.215_861), Gamma::Srgb), [128; 3]);
+        assert_eq!(encode_rgb8(Vec3::ONE, Gamma::Srgb), [255; 3]);
+        assert_eq!(encode_rgb8(Vec3::splat(0.18), Gamma::Srgb), [118; 3]);
+        assert_eq!(encode_rgb8(Vec3::splat(0.5), Gamma::None), [128; 3]);
+        // The linear segment and the curve meet continuously at the threshold.
+        let below = 12.92 * 0.003_130_8_f32;
+        let above = 1.055 * 0.003_130_8_f32.powf(1.0 / 2.4) - 0.055;
+        assert!((below - above).abs() < 1e-5);
+    }
+
+    #[test]
+    fn clamps_out_of_range_and_nan() {
+        assert_eq!(encode_rgb8(Vec3::new(2.0, -1.0, f32::NAN), Gamma::Srgb), [255, 0, 0]);
+        assert_eq!(encode_rgb8(Vec3::splat(f32::INFINITY), Gamma::None), [255; 3]);
+    }
+}

@@ -1,0 +1,23 @@
+//! shading-core: the tested truth of shadelab.
+//!
+//! Illumination ([`illumination`]), normals ([`normals`]), meshes ([`mesh`]), the camera
+//! ([`camera`]), the CPU reference rasterizer ([`raster`]), the analytic ground truth
+//! ([`reference`]), error metrics ([`metrics`]), the scanline probe ([`profile`]), colour
+//! encoding ([`color`]) and scene files ([`scene`]). Nothing here knows about a GPU or a UI.
+
+pub mod camera;
+pub mod color;
+pub mod illumination;
+pub mod image;
+pub mod mesh;
+pub mod metrics;
+pub mod normals;
+pub mod profile;
+pub mod raster;
+pub mod reference;
+pub mod render;
+pub mod scene;
+pub mod shading;
+pub mod warning;
+
+pub use glam;

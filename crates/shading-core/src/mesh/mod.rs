@@ -1,0 +1,232 @@
+//! Polygon meshes as authored (quads and n-gons kept), their triangulation, and the
+//! analytic surface a procedural mesh approximates, if any.
+//!
+//! - [`procedural`]: the built-in meshes (spheres, torus, the lecture's problem meshes).
+//! - [`obj`]: Wavefront OBJ loading through tobj, wrapped and validated.
+//! - [`render_mesh`]: what the rasterizers draw: split vertices with shading normals.
+
+pub mod obj;
+pub mod procedural;
+pub mod render_mesh;
+
+use glam::{DVec3, Vec3};
+
+pub use render_mesh::RenderMesh;
+
+/// The exact surface a mesh approximates, for the analytic reference and normal errors.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum AnalyticSurface {
+    Sphere { center: Vec3, radius: f32 },
+    /// A torus around the y axis through `center`.
+    Torus { center: Vec3, major_radius: f32, minor_radius: f32 },
+}
+
+impl AnalyticSurface {
+    /// The exact outward unit normal at the surface point nearest to `point`.
+    #[must_use]
+    pub fn normal_at(&self, point: Vec3) -> Vec3 {
+        match *self {
+            Self::Sphere { center, .. } => (point - center).normalize_or(Vec3::Y),
+            Self::Torus { center, major_radius, .. } => {
+                let p = point - center;
+                let ring = Vec3::new(p.x, 0.0, p.z).normalize_or(Vec3::X) * major_radius;
+                (p - ring).normalize_or(Vec3::Y)
+            }
+        }
+    }
+}
+
+/// A polygon mesh: positions, polygons as authored, optional authored normals and a
+/// triangulation of the polygons.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Mesh {
+    pub positions: Vec<Vec3>,
+    /// Polygon `p` has corners `polygon_offsets[p]..polygon_offsets[p + 1]`.
+    pub polygon_offsets: Vec<u32>,
+    /// The position index of each polygon corner.
+    pub corner_positions: Vec<u32>,
+    /// Authored normals, one per polygon corner (parallel to `corner_positions`).
+    pub authored_normals: Option<Vec<Vec3>>,
+    /// Triangles as three corner indices (into `corner_positions`).
+    pub triangle_corners: Vec<[u32; 3]>,
+    /// The polygon each triangle came from.
+    pub triangle_polygon: Vec<u32>,
+    /// The analytic surface this mesh approximates, if any.
+    pub analytic: Option<AnalyticSurface>,
+}
+
+impl Mesh {
+    /// Builds a mesh from polygons (lists of position indices) and triangulates each as a
+    /// fan from its first corner. Indices must be valid (the OBJ loader checks first).
+    #[must_use]
+    pub fn from_polygons(
+        positions: Vec<Vec3>,
+        polygons: &[Vec<u32>],
+        authored_normals: Option<Vec<Vec3>>,
+    ) -> Self {
+        let mut polygon_offsets = Vec::with_capacity(polygons.len() + 1);
+        let mut corner_positions = Vec::new();
+        polygon_offsets.push(0);
+        for polygon in polygons {
+            corner_positions.extend_from_slice(polygon);
+            polygon_offsets.push(corner_positions.len() as u32);
+        }
+        let mut mesh = Self {
+            positions,
+            polygon_offsets,
+            corner_positions,
+            authored_normals,
+            ..Self::default()
+        };
+        mesh.triangulate(0);
+        mesh
+    }
+
+    /// Re-triangulates every polygon as a fan starting at corner `first_corner` (modulo
+    /// the polygon's size). For a quad, 0 and 1 choose the two diagonals.
+    pub fn triangulate(&mut self, first_corner: usize) {
+        self.triangle_corners.clear();
+        self.triangle_polygon.clear();
+        for p in 0..self.polygon_count() {
+            let start = self.polygon_offsets[p] as usize;
+            let count = self.polygon_offsets[p + 1] as usize - start;
+            if count < 3 {
+                continue;
+            }
+            let corner = |i: usize| (start + (first_corner + i) % count) as u32;
+            for i in 1..count - 1 {
+                self.triangle_corners.push([corner(0), corner(i), corner(i + 1)]);
+                self.triangle_polygon.push(p as u32);
+            }
+        }
+    }
+
+    #[must_use]
+    pub fn polygon_count(&self) -> usize {
+        self.polygon_offsets.len().saturating_sub(1)
+    }
+
+    #[must_use]
+    pub fn triangle_count(&self) -> usize {
+        self.triangle_corners.len()
+    }
+
+    /// The corner range of polygon `p`.
+    #[must_use]
+    pub fn polygon_corners(&self, p: usize) -> std::ops::Range<usize> {
+        self.polygon_offsets[p] as usize..self.polygon_offsets[p + 1] as usize
+    }
+
+    /// The three positions of triangle `t`.
+    #[must_use]
+    pub fn triangle_positions(&self, t: usize) -> [Vec3; 3] {
+        self.triangle_corners[t].map(|c| self.positions[self.corner_positions[c as usize] as usize])
+    }
+
+    /// The unit normal of polygon `p` by Newell's method (robust for non-planar
+    /// polygons), or `None` when the polygon has no area.
+    #[must_use]
+    pub fn try_polygon_normal(&self, p: usize) -> Option<Vec3> {
+        let corners = self.polygon_corners(p);
+        let n = corners.len();
+        let mut sum = DVec3::ZERO;
+        let origin = self.positions[self.corner_positions[corners.start] as usize].as_dvec3();
+        for i in 0..n {
+            let a = self.positions[self.corner_positions[corners.start + i] as usize].as_dvec3() - origin;
+            let b = self.positions[self.corner_positions[corners.start + (i + 1) % n] as usize]
+                .as_dvec3()
+                - origin;
+            sum += a.cross(b);
+        }
+        sum.try_normalize().map(|v| v.as_vec3())
+    }
+
+    /// The centroid (vertex average) of polygon `p`: where flat shading evaluates it.
+    #[must_use]
+    pub fn polygon_centroid(&self, p: usize) -> Vec3 {
+        let corners = self.polygon_corners(p);
+        let n = corners.len().max(1) as f64;
+        let sum: DVec3 = corners
+            .map(|c| self.positions[self.corner_positions[c] as usize].as_dvec3())
+            .sum();
+        (sum / n).as_vec3()
+    }
+
+    /// Centre of the bounding box and the radius of the bounding sphere around it.
+    #[must_use]
+    pub fn bounding_sphere(&self) -> (Vec3, f32) {
+        if self.positions.is_empty() {
+            return (Vec3::ZERO, 1.0);
+        }
+        let (min, max) = self
+            .positions
+            .iter()
+            .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+        let center = (min + max) * 0.5;
+        let radius = self.positions.iter().map(|p| p.distance(center)).fold(0.0, f32::max);
+        (center, radius.max(f32::MIN_POSITIVE))
+    }
+
+    /// Moves and scales the mesh so that it sits in the unit sphere at the origin. The
+    /// analytic surface, if any, moves with it.
+    pub fn fit_unit_sphere(&mut self) {
+        let (center, radius) = self.bounding_sphere();
+        let scale = 1.0 / radius;
+        for p in &mut self.positions {
+            *p = (*p - center) * scale;
+        }
+        self.analytic = self.analytic.map(|surface| match surface {
+            AnalyticSurface::Sphere { center: c, radius: r } => {
+                AnalyticSurface::Sphere { center: (c - center) * scale, radius: r * scale }
+            }
+            AnalyticSurface::Torus { center: c, major_radius, minor_radius } => AnalyticSurface::Torus {
+                center: (c - center) * scale,
+                major_radius: major_radius * scale,
+                minor_radius: minor_radius * scale,
+            },
+        });
+    }
+
+    /// The undirected edges of the polygons (not of the triangulation), each once.
+    #[must_use]
+    pub fn polygon_edges(&self) -> Vec<[u32; 2]> {
+        let mut edges = Vec::with_capacity(self.corner_positions.len());
+        for p in 0..self.polygon_count() {
+            let corners = self.polygon_corners(p);
+            let n = corners.len();
+            for i in 0..n {
+                let a = self.corner_positions[corners.start + i];
+                let b = self.corner_positions[corners.start + (i + 1) % n];
+                edges.push([a.min(b), a.max(b)]);
+            }
+        }
+        edges.sort_unstable();
+        edges.dedup();
+        edges
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quad_triangulates_along_either_diagonal() {
+        let positions = vec![Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y];
+        let mut mesh = Mesh::from_polygons(positions, &[vec![0, 1, 2, 3]], None);
+        assert_eq!(mesh.triangle_corners, vec![[0, 1, 2], [0, 2, 3]]);
+        mesh.triangulate(1);
+        assert_eq!(mesh.triangle_corners, vec![[1, 2, 3], [1, 3, 0]]);
+        assert_eq!(mesh.polygon_count(), 1);
+        assert_eq!(mesh.try_polygon_normal(0), Some(Vec3::Z));
+        assert!(mesh.polygon_centroid(0).abs_diff_eq(Vec3::new(0.5, 0.5, 0.0), 1e-6));
+        assert_eq!(mesh.polygon_edges().len(), 4);
+    }
+
+    #[test]
+    fn degenerate_polygon_has_no_normal() {
+        let positions = vec![Vec3::ZERO, Vec3::X, Vec3::X * 2.0];
+        let mesh = Mesh::from_polygons(positions, &[vec![0, 1, 2]], None);
+        assert_eq!(mesh.try_polygon_normal(0), None);
+    }
+}

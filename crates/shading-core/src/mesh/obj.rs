@@ -1,0 +1,250 @@
+//! Wavefront OBJ loading: tobj parses, this module guards and validates.
+//!
+//! Guards around tobj 4.0.5: MTL files are never parsed (tobj panics on short lines such as
+//! `Kd 1 1`); input is size-limited and checked to be text before parsing; invalid UTF-8 is
+//! replaced rather than rejected; the parse runs under `catch_unwind` so an unknown tobj
+//! panic becomes an error rather than a crash. After parsing: NaN or infinite coordinates,
+//! out-of-range indices and empty meshes are errors; short and zero-area faces are dropped
+//! with counted warnings.
+
+use std::io::BufReader;
+use std::path::{Path, PathBuf};
+
+use glam::{DVec3, Vec3};
+use thiserror::Error;
+
+use super::Mesh;
+use crate::warning::MeshWarning;
+
+/// Largest coordinate magnitude accepted: beyond it squared lengths overflow f32.
+pub const MAX_COORDINATE: f32 = 1e18;
+
+/// Options for [`load_obj`].
+#[derive(Clone, Copy, Debug)]
+pub struct ObjOptions {
+    /// Files larger than this are refused (default 256 MiB).
+    pub max_bytes: u64,
+    /// Centre the mesh and scale it into the unit sphere.
+    pub fit_unit_sphere: bool,
+}
+
+impl Default for ObjOptions {
+    fn default() -> Self {
+        Self { max_bytes: 256 << 20, fit_unit_sphere: true }
+    }
+}
+
+/// Why a mesh file could not be loaded. Every variant names the file.
+#[derive(Debug, Error)]
+pub enum MeshError {
+    #[error("{path}: cannot read: {source}")]
+    Io { path: PathBuf, source: std::io::Error },
+    #[error("{path}: is a directory, not an OBJ file")]
+    IsDirectory { path: PathBuf },
+    #[error("{path}: {bytes} bytes is larger than the limit of {limit} bytes")]
+    TooLarge { path: PathBuf, bytes: u64, limit: u64 },
+    #[error("{path}: not a text file (binary data found); expected a Wavefront OBJ")]
+    NotText { path: PathBuf },
+    #[error("{path}: OBJ parse error: {message}")]
+    Parse { path: PathBuf, message: String },
+    #[error("{path}: vertex {vertex}{} has a coordinate that is NaN, infinite or beyond 1e18", line_suffix(*.line))]
+    BadCoordinate { path: PathBuf, vertex: usize, line: Option<usize> },
+    #[error("{path}: face refers to vertex {index} but the file has {count} vertices")]
+    IndexOutOfRange { path: PathBuf, index: usize, count: usize },
+    #[error("{path}: no faces with area: nothing to shade")]
+    Empty { path: PathBuf },
+}
+
+fn line_suffix(line: Option<usize>) -> String {
+    line.map(|l| format!(" (line {l})")).unwrap_or_default()
+}
+
+/// Loads and validates an OBJ file.
+pub fn load_obj(path: &Path, options: &ObjOptions) -> Result<(Mesh, Vec<MeshWarning>), MeshError> {
+    let io = |source| MeshError::Io { path: path.to_path_buf(), source };
+    let metadata = std::fs::metadata(path).map_err(io)?;
+    if metadata.is_dir() {
+        return Err(MeshError::IsDirectory { path: path.to_path_buf() });
+    }
+    if metadata.len() > options.max_bytes {
+        return Err(MeshError::TooLarge { path: path.to_path_buf(), bytes: metadata.len(), limit: options.max_bytes });
+    }
+    let bytes = std::fs::read(path).map_err(io)?;
+    parse_obj(&bytes, path, options)
+}
+
+/// Parses and validates OBJ data; `path` is used only to name the source in messages.
+pub fn parse_obj(bytes: &[u8], path: &Path, options: &ObjOptions) -> Result<(Mesh, Vec<MeshWarning>), MeshError> {
+    let path_buf = path.to_path_buf();
+    if bytes.len() as u64 > options.max_bytes {
+        return Err(MeshError::TooLarge { path: path_buf, bytes: bytes.len() as u64, limit: options.max_bytes });
+    }
+    if looks_binary(bytes) {
+        return Err(MeshError::NotText { path: path_buf });
+    }
+    let mut warnings = Vec::new();
+    let invalid_lines = bytes.split(|&b| b == b'\n').filter(|line| std::str::from_utf8(line).is_err()).count();
+    if invalid_lines > 0 {
+        warnings.push(MeshWarning::InvalidUtf8Lines(invalid_lines));
+    }
+    let text = String::from_utf8_lossy(bytes);
+
+    let load_options = tobj::LoadOptions {
+        single_index: false,
+        triangulate: false,
+        ignore_points: true,
+        ignore_lines: true,
+        ..tobj::LoadOptions::default()
+    };
+    let parsed = std::panic::catch_unwind(|| {
+        let mut reader = BufReader::new(text.as_bytes());
+        // Never parse MTL files: the material loader always declines.
+        tobj::load_obj_buf(&mut reader, &load_options, |_| Err(tobj::LoadError::OpenFileFailed))
+    });
+    let (models, materials) = match parsed {
+        Ok(Ok(result)) => result,
+        Ok(Err(e)) => return Err(MeshError::Parse { path: path_buf, message: e.to_string() }),
+        Err(_) => return Err(MeshError::Parse { path: path_buf, message: "the OBJ parser failed on this file".into() }),
+    };
+    if materials.is_err() || text.lines().any(|l| l.trim_start().starts_with("usemtl")) {
+        warnings.push(MeshWarning::MaterialsIgnored);
+    }
+    if models.len() > 1 {
+        warnings.push(MeshWarning::ObjectsMerged(models.len()));
+    }
+
+    // Merge the models into one indexed polygon list, checking every value.
+    let mut positions: Vec<Vec3> = Vec::new();
+    let mut polygons: Vec<Vec<u32>> = Vec::new();
+    let mut normals: Vec<Vec3> = Vec::new();
+    let mut normals_ok = Ok(());
+    let mut short_faces = 0usize;
+    for model in &models {
+        let m = &model.mesh;
+        let base = positions.len();
+        for (i, xyz) in m.positions.chunks_exact(3).enumerate() {
+            let p = Vec3::new(xyz[0], xyz[1], xyz[2]);
+            if !p.is_finite() || p.abs().max_element() > MAX_COORDINATE {
+                let vertex = base + i + 1;
+                return Err(MeshError::BadCoordinate { path: path_buf, vertex, line: directive_line(&text, "v", vertex) });
+            }
+            positions.push(p);
+        }
+        let has_normals = !m.normals.is_empty() && m.normal_indices.len() == m.indices.len();
+        if !has_normals && normals_ok.is_ok() {
+            normals_ok = Err("some faces have no normals".to_string());
+        }
+        let arities: Vec<u32> = if m.face_arities.is_empty() {
+            vec![3; m.indices.len() / 3]
+        } else {
+            m.face_arities.clone()
+        };
+        let mut start = 0usize;
+        for arity in arities {
+            let end = start + arity as usize;
+            let Some(face) = m.indices.get(start..end) else {
+                return Err(MeshError::Parse { path: path_buf, message: "face list is truncated".into() });
+            };
+            let count = m.positions.len() / 3;
+            if let Some(&bad) = face.iter().find(|&&i| i as usize >= count) {
+                return Err(MeshError::IndexOutOfRange { path: path_buf, index: bad as usize + 1, count });
+            }
+            if arity < 3 {
+                short_faces += 1;
+            } else {
+                polygons.push(face.iter().map(|&i| (base + i as usize) as u32).collect());
+                if has_normals && normals_ok.is_ok() {
+                    for &ni in &m.normal_indices[start..end] {
+                        let n = m.normals.get(3 * ni as usize..3 * ni as usize + 3);
+                        match n {
+                            Some(n) if n.iter().all(|c| c.is_finite()) => normals.push(Vec3::new(n[0], n[1], n[2])),
+                            _ => normals_ok = Err("a normal index is out of range or not finite".to_string()),
+                        }
+                    }
+                }
+            }
+            start = end;
+        }
+    }
+    if short_faces > 0 {
+        warnings.push(MeshWarning::ShortFacesDropped(short_faces));
+    }
+
+    // Drop faces with no area (measured in f64, relative to the face's size).
+    let before = polygons.len();
+    let mut kept_normals = Vec::with_capacity(normals.len());
+    let mut corner = 0usize;
+    polygons.retain(|polygon| {
+        let keep = polygon_has_area(&positions, polygon);
+        if keep && normals_ok.is_ok() && corner + polygon.len() <= normals.len() {
+            kept_normals.extend_from_slice(&normals[corner..corner + polygon.len()]);
+        }
+        corner += polygon.len();
+        keep
+    });
+    if polygons.len() < before {
+        warnings.push(MeshWarning::DegenerateFacesDropped(before - polygons.len()));
+    }
+    if polygons.is_empty() {
+        return Err(MeshError::Empty { path: path_buf });
+    }
+    let authored = match normals_ok {
+        Ok(()) => Some(kept_normals),
+        Err(why) => {
+            // Files without any normals are common; only report partial or broken ones.
+            if !normals.is_empty() || models.iter().any(|m| !m.mesh.normals.is_empty()) {
+                warnings.push(MeshWarning::AuthoredNormalsDropped(why));
+            }
+            None
+        }
+    };
+    let mut used = vec![false; positions.len()];
+    polygons.iter().flatten().for_each(|&i| used[i as usize] = true);
+    let unused = used.iter().filter(|u| !**u).count();
+    if unused > 0 {
+        warnings.push(MeshWarning::UnusedVertices(unused));
+    }
+    let mut mesh = Mesh::from_polygons(positions, &polygons, authored);
+    if options.fit_unit_sphere {
+        mesh.fit_unit_sphere();
+    }
+    Ok((mesh, warnings))
+}
+
+/// True for data that is clearly not text: a NUL byte, or many control characters.
+fn looks_binary(bytes: &[u8]) -> bool {
+    let head = &bytes[..bytes.len().min(8192)];
+    if head.contains(&0) {
+        return true;
+    }
+    let control = head.iter().filter(|&&b| b < 0x20 && !matches!(b, b'\t' | b'\n' | b'\r' | 0x0c)).count();
+    control * 20 > head.len().max(1)
+}
+
+/// The 1-based line of the `index`-th (1-based) occurrence of `directive`.
+fn directive_line(text: &str, directive: &str, index: usize) -> Option<usize> {
+    let mut seen = 0;
+    for (line_number, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        if words.next() == Some(directive) {
+            seen += 1;
+            if seen == index {
+                return Some(line_number + 1);
+            }
+        }
+    }
+    None
+}
+
+fn polygon_has_area(positions: &[Vec3], polygon: &[u32]) -> bool {
+    let origin = positions[polygon[0] as usize].as_dvec3();
+    let mut sum = DVec3::ZERO;
+    let mut scale = 0.0f64;
+    for i in 0..polygon.len() {
+        let a = positions[polygon[i] as usize].as_dvec3() - origin;
+        let b = positions[polygon[(i + 1) % polygon.len()] as usize].as_dvec3() - origin;
+        sum += a.cross(b);
+        scale = scale.max(a.length_squared()).max(b.length_squared());
+    }
+    sum.length() > 1e-12 * scale
+}

@@ -1,0 +1,426 @@
+//! Face normals and vertex normals with a selectable weighting, and the crease angle that
+//! decides which faces share a vertex normal.
+//!
+//! The weightings, for a vertex with incident triangles whose edges from the vertex are
+//! `e1`, `e2` and whose unit face normal is `n_f`:
+//! - `Mean`: the unweighted mean of the incident polygons' normals (Gouraud 1971). Each
+//!   polygon counts once, however it is triangulated.
+//! - `Area`: `e1 x e2`, the face normal weighted by twice the triangle's area.
+//! - `Angle`: `n_f` weighted by the corner angle (Thurmer and Wuthrich 1998); independent
+//!   of how the one-ring is triangulated. Needle triangles (sine of the corner below 1e-6)
+//!   are skipped, since their face normal is noise.
+//! - `Max`: `(e1 x e2) / (|e1|^2 |e2|^2)`, the sine of the corner over the product of the
+//!   edge lengths (Max 1999). Exact when the vertex and its neighbours lie on a sphere.
+//!
+//! Sums are accumulated in f64, so that very small (1e-5) or very large (1e5) meshes do
+//! not underflow or overflow the squared lengths in Max's weights.
+
+use std::collections::HashMap;
+
+use glam::{DVec3, Vec3};
+use serde::{Deserialize, Serialize};
+
+use crate::mesh::{Mesh, RenderMesh};
+use crate::warning::MeshWarning;
+
+/// Where the shading normals come from.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum NormalWeighting {
+    /// The normals in the file (or built into the procedural mesh).
+    Authored,
+    /// Each polygon's own normal: no sharing at all.
+    Face,
+    /// Unweighted mean of incident polygon normals (Gouraud).
+    Mean,
+    /// Area-weighted.
+    #[default]
+    Area,
+    /// Angle-weighted (Thurmer and Wuthrich 1998).
+    Angle,
+    /// Sine over the product of edge lengths (Max 1999).
+    Max,
+}
+
+impl NormalWeighting {
+    pub const ALL: [Self; 6] = [Self::Authored, Self::Face, Self::Mean, Self::Area, Self::Angle, Self::Max];
+
+    #[must_use]
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Authored => "authored",
+            Self::Face => "face",
+            Self::Mean => "mean (Gouraud)",
+            Self::Area => "area",
+            Self::Angle => "angle (Thurmer-Wuthrich)",
+            Self::Max => "Max 1999",
+        }
+    }
+}
+
+/// The unit normal of triangle `a b c` (counter-clockwise), or `None` when it has no area.
+#[must_use]
+pub fn try_face_normal(a: Vec3, b: Vec3, c: Vec3) -> Option<Vec3> {
+    try_face_normal_f64(a.as_dvec3(), b.as_dvec3(), c.as_dvec3()).map(|n| n.as_vec3())
+}
+
+fn try_face_normal_f64(a: DVec3, b: DVec3, c: DVec3) -> Option<DVec3> {
+    let e1 = b - a;
+    let e2 = c - a;
+    let cross = e1.cross(e2);
+    // Relative test: scale-free, so a tiny but well-shaped triangle still has a normal.
+    let scale = e1.length() * e2.length();
+    if !(cross.length() > 1e-12 * scale) {
+        return None;
+    }
+    cross.try_normalize()
+}
+
+/// The weighted contribution of one triangle to the normal at its corner `a` (with the
+/// other corners `b`, `c` in counter-clockwise order). `Mean`, `Face` and `Authored` are
+/// not corner weightings and fall back to `Area` here.
+#[must_use]
+pub fn corner_weighted_normal(weighting: NormalWeighting, a: DVec3, b: DVec3, c: DVec3) -> DVec3 {
+    let e1 = b - a;
+    let e2 = c - a;
+    let cross = e1.cross(e2);
+    let l1 = e1.length_squared();
+    let l2 = e2.length_squared();
+    if !(l1 > 0.0 && l2 > 0.0) {
+        return DVec3::ZERO;
+    }
+    match weighting {
+        NormalWeighting::Angle => {
+            let sin = cross.length() / (l1 * l2).sqrt();
+            if !(sin > 1e-6) {
+                return DVec3::ZERO;
+            }
+            let angle = cross.length().atan2(e1.dot(e2));
+            cross.normalize_or_zero() * angle
+        }
+        NormalWeighting::Max => cross / (l1 * l2),
+        _ => cross,
+    }
+}
+
+/// Per-position vertex normals of `mesh`, all faces shared (no crease), for measuring
+/// weightings against an analytic surface. Positions used by no usable face get `None`.
+#[must_use]
+pub fn vertex_normals(mesh: &Mesh, weighting: NormalWeighting) -> Vec<Option<Vec3>> {
+    let sums = corner_sums(mesh, weighting);
+    let mut per_vertex = vec![DVec3::ZERO; mesh.positions.len()];
+    for (c, sum) in sums.iter().enumerate() {
+        per_vertex[mesh.corner_positions[c] as usize] += *sum;
+    }
+    per_vertex.iter().map(|n| n.try_normalize().map(|n| n.as_vec3())).collect()
+}
+
+/// The contribution of each polygon corner under `weighting`, from the polygon's own edges
+/// at that corner (so a planar quad counts the same however it is triangulated). For a
+/// triangle these are exactly the per-triangle weights of the papers; for Max's weights the
+/// polygon form is still exact on a sphere, since the inversion argument only needs the
+/// ring of edge neighbours.
+fn corner_sums(mesh: &Mesh, weighting: NormalWeighting) -> Vec<DVec3> {
+    let pos = |c: usize| mesh.positions[mesh.corner_positions[c] as usize].as_dvec3();
+    let mut sums = vec![DVec3::ZERO; mesh.corner_positions.len()];
+    for p in 0..mesh.polygon_count() {
+        let corners = mesh.polygon_corners(p);
+        let n = corners.len();
+        // Newell's vector area: twice the area times the unit normal.
+        let mut vector_area = DVec3::ZERO;
+        for i in 0..n {
+            vector_area += (pos(corners.start + i) - pos(corners.start)).cross(pos(corners.start + (i + 1) % n) - pos(corners.start));
+        }
+        let Some(unit) = vector_area.try_normalize() else { continue };
+        for i in 0..n {
+            let c = corners.start + i;
+            let next = corners.start + (i + 1) % n;
+            let prev = corners.start + (i + n - 1) % n;
+            sums[c] = match weighting {
+                NormalWeighting::Mean => unit,
+                NormalWeighting::Angle | NormalWeighting::Max => {
+                    corner_weighted_normal(weighting, pos(c), pos(next), pos(prev))
+                }
+                _ => vector_area,
+            };
+        }
+    }
+    sums
+}
+
+/// Builds what the rasterizers draw: shading normals under `weighting`, with vertices split
+/// wherever two polygons meet at more than `crease_angle_deg` (180 shares every normal;
+/// 0 splits at every edge between non-coplanar polygons).
+///
+/// Degenerate faces contribute nothing. A vertex left with no usable face gets the face
+/// normal of its triangle if there is one, else the direction from the mesh centre, else
+/// +z, and a warning counts such vertices: never NaN.
+#[must_use]
+pub fn build_render_mesh(
+    mesh: &Mesh,
+    weighting: NormalWeighting,
+    crease_angle_deg: f32,
+) -> (RenderMesh, Vec<MeshWarning>) {
+    let mut warnings = Vec::new();
+    let polygon_count = mesh.polygon_count();
+    let polygon_normals: Vec<Vec3> =
+        (0..polygon_count).map(|p| mesh.try_polygon_normal(p).unwrap_or(Vec3::ZERO)).collect();
+    let polygon_centroids: Vec<Vec3> = (0..polygon_count).map(|p| mesh.polygon_centroid(p)).collect();
+    let (mesh_center, _) = mesh.bounding_sphere();
+
+    // The candidate normal of every polygon corner, before splitting into vertices.
+    let corner_normals: Vec<DVec3> = match weighting {
+        NormalWeighting::Face => (0..polygon_count)
+            .flat_map(|p| mesh.polygon_corners(p).map(move |_| p))
+            .map(|p| polygon_normals[p].as_dvec3())
+            .collect(),
+        NormalWeighting::Authored if mesh.authored_normals.is_some() => {
+            let authored = mesh.authored_normals.as_deref().unwrap_or_default();
+            (0..mesh.corner_positions.len())
+                .map(|c| authored.get(c).map_or(DVec3::ZERO, |n| n.as_dvec3().normalize_or_zero()))
+                .collect()
+        }
+        _ => {
+            let weighting = if weighting == NormalWeighting::Authored {
+                warnings.push(MeshWarning::NormalsMissing { computed_with: NormalWeighting::Area });
+                NormalWeighting::Area
+            } else {
+                weighting
+            };
+            shared_corner_normals(mesh, weighting, crease_angle_deg, &polygon_normals)
+        }
+    };
+
+    // Split: one vertex per (position, normal) pair.
+    let mut render = RenderMesh {
+        triangle_polygon: mesh.triangle_polygon.clone(),
+        polygon_normals,
+        polygon_centroids,
+        analytic: mesh.analytic,
+        ..RenderMesh::default()
+    };
+    render.polygon_edges = mesh
+        .polygon_edges()
+        .iter()
+        .map(|e| [mesh.positions[e[0] as usize], mesh.positions[e[1] as usize]])
+        .collect();
+    let mut vertex_of: HashMap<(u32, [u32; 3]), u32> = HashMap::new();
+    let mut fallbacks = 0usize;
+    render.triangles.reserve(mesh.triangle_count());
+    for (t, corners) in mesh.triangle_corners.iter().enumerate() {
+        let [pa, pb, pc] = mesh.triangle_positions(t);
+        let face = try_face_normal(pa, pb, pc);
+        let mut triangle = [0u32; 3];
+        for k in 0..3 {
+            let corner = corners[k] as usize;
+            let position_index = mesh.corner_positions[corner];
+            let n = match corner_normals[corner].try_normalize() {
+                Some(n) => n,
+                None => {
+                    fallbacks += 1;
+                    let p = mesh.positions[position_index as usize];
+                    face.or_else(|| (p - mesh_center).try_normalize()).unwrap_or(Vec3::Z).as_dvec3()
+                }
+            };
+            let n = n.as_vec3();
+            let key = (position_index, [n.x.to_bits(), n.y.to_bits(), n.z.to_bits()]);
+            triangle[k] = *vertex_of.entry(key).or_insert_with(|| {
+                render.positions.push(mesh.positions[position_index as usize]);
+                render.normals.push(n);
+                render.source_vertex.push(position_index);
+                render.positions.len() as u32 - 1
+            });
+        }
+        render.triangles.push(triangle);
+    }
+    if fallbacks > 0 {
+        warnings.push(MeshWarning::VerticesWithoutNormal(fallbacks));
+    }
+    (render, warnings)
+}
+
+/// Corner normals under a sharing weighting: each corner sums the contributions of the
+/// corners at the same position whose polygon normal is within the crease angle of its own.
+fn shared_corner_normals(
+    mesh: &Mesh,
+    weighting: NormalWeighting,
+    crease_angle_deg: f32,
+    polygon_normals: &[Vec3],
+) -> Vec<DVec3> {
+    let sums = corner_sums(mesh, weighting);
+    let vertex_count = mesh.positions.len();
+    if crease_angle_deg >= 180.0 {
+        let mut per_vertex = vec![DVec3::ZERO; vertex_count];
+        for (c, sum) in sums.iter().enumerate() {
+            per_vertex[mesh.corner_positions[c] as usize] += *sum;
+        }
+        return mesh.corner_positions.iter().map(|&v| per_vertex[v as usize]).collect();
+    }
+    // The polygon of each corner, and vertex -> incident corners as compressed rows.
+    let mut corner_polygon = vec![0u32; mesh.corner_positions.len()];
+    for p in 0..mesh.polygon_count() {
+        for c in mesh.polygon_corners(p) {
+            corner_polygon[c] = p as u32;
+        }
+    }
+    let mut starts = vec![0u32; vertex_count + 1];
+    for &v in &mesh.corner_positions {
+        starts[v as usize + 1] += 1;
+    }
+    for v in 0..vertex_count {
+        starts[v + 1] += starts[v];
+    }
+    let mut fill = starts.clone();
+    let mut incident = vec![0u32; mesh.corner_positions.len()];
+    for (c, &v) in mesh.corner_positions.iter().enumerate() {
+        incident[fill[v as usize] as usize] = c as u32;
+        fill[v as usize] += 1;
+    }
+    let cos_crease = f64::from(crease_angle_deg.max(0.0).to_radians().cos());
+    (0..mesh.corner_positions.len())
+        .map(|c| {
+            let own = polygon_normals[corner_polygon[c] as usize].as_dvec3();
+            let v = mesh.corner_positions[c] as usize;
+            let mut sum = DVec3::ZERO;
+            for &other in &incident[starts[v] as usize..starts[v + 1] as usize] {
+                let other_normal = polygon_normals[corner_polygon[other as usize] as usize].as_dvec3();
+                // 1e-9 slack: coplanar faces must always share despite rounding.
+                if other as usize == c || own.dot(other_normal) >= cos_crease - 1e-9 {
+                    sum += sums[other as usize];
+                }
+            }
+            sum
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::procedural;
+
+    fn angle_error_deg(mesh: &Mesh, weighting: NormalWeighting) -> (f64, f64) {
+        let surface = mesh.analytic.expect("analytic mesh");
+        let normals = vertex_normals(mesh, weighting);
+        let (mut sum, mut max) = (0.0f64, 0.0f64);
+        for (p, n) in mesh.positions.iter().zip(&normals) {
+            let n = n.expect("every vertex has a normal").as_dvec3();
+            let exact = surface.normal_at(*p).as_dvec3();
+            // atan2 of |cross| and dot: acos near 1 would floor at ~3e-4 rad in f32.
+            let angle = n.cross(exact).length().atan2(n.dot(exact)).to_degrees();
+            sum += angle;
+            max = max.max(angle);
+        }
+        (sum / normals.len() as f64, max)
+    }
+
+    #[test]
+    fn face_normal_of_degenerate_triangle_is_none() {
+        assert_eq!(try_face_normal(Vec3::ZERO, Vec3::X, Vec3::Y), Some(Vec3::Z));
+        assert_eq!(try_face_normal(Vec3::ZERO, Vec3::X, Vec3::X * 3.0), None);
+        assert_eq!(try_face_normal(Vec3::ONE, Vec3::ONE, Vec3::ONE), None);
+        // Tiny but well-shaped triangles still have a normal (relative test).
+        assert_eq!(try_face_normal(Vec3::ZERO, Vec3::X * 1e-6, Vec3::Y * 1e-6), Some(Vec3::Z));
+    }
+
+    #[test]
+    fn max_weights_are_exact_on_irregular_spheres() {
+        // Every vertex of these meshes lies on the sphere, so Max's normal is exact; the
+        // irregular one breaks the symmetry that makes the other weightings look good.
+        // 1e-5 rad is 5.7e-4 degrees.
+        for seed in 1..4 {
+            let mesh = procedural::irregular_sphere(3, 0.35, seed, 1.0);
+            let (mean, max) = angle_error_deg(&mesh, NormalWeighting::Max);
+            assert!(max.to_radians() < 1e-5, "seed {seed}: Max mean {mean} max {max} degrees");
+            for other in [NormalWeighting::Mean, NormalWeighting::Area, NormalWeighting::Angle] {
+                let (other_mean, _) = angle_error_deg(&mesh, other);
+                assert!(other_mean > 0.05, "{other:?} is unexpectedly exact: {other_mean} degrees");
+            }
+        }
+        let (_, max) = angle_error_deg(&procedural::uv_sphere(9, 13, 2.0, Vec3::ONE), NormalWeighting::Max);
+        assert!(max.to_radians() < 1e-5, "uv sphere: {max} degrees");
+    }
+
+    #[test]
+    fn every_weighting_converges_on_the_sphere() {
+        for weighting in [NormalWeighting::Mean, NormalWeighting::Area, NormalWeighting::Angle, NormalWeighting::Max] {
+            // Mean angular error at levels 1 to 4 (80 to 5120 triangles) falls at every level.
+            let errors: Vec<f64> = (1..5)
+                .map(|level| angle_error_deg(&procedural::irregular_sphere(level, 0.3, 5, 1.0), weighting).0)
+                .collect();
+            // Each level halves the edge length; the error must fall by at least 1.5x (or be
+            // at float precision already, as Max's is).
+            for w in errors.windows(2) {
+                assert!(w[1] * 1.5 < w[0] || w[1] < 1e-3, "{weighting:?}: {errors:?}");
+            }
+            assert!(errors[3] < 1.0, "{weighting:?}: {errors:?}");
+        }
+    }
+
+    #[test]
+    fn crease_angle_makes_a_cube_hard_or_smooth() {
+        let cube = procedural::cube(2.0);
+        let (hard, warnings) = build_render_mesh(&cube, NormalWeighting::Area, 60.0);
+        assert!(warnings.is_empty());
+        assert_eq!(hard.vertex_count(), 24, "3 normals at each of 8 corners");
+        for (p, n) in hard.positions.iter().zip(&hard.normals) {
+            // Each hard normal is an axis, on the side of the corner.
+            assert!((n.abs().max_element() - 1.0).abs() < 1e-6);
+            assert!(n.dot(*p) > 0.0);
+        }
+        let (smooth, _) = build_render_mesh(&cube, NormalWeighting::Area, 180.0);
+        assert_eq!(smooth.vertex_count(), 8);
+        for (p, n) in smooth.positions.iter().zip(&smooth.normals) {
+            assert!(n.abs_diff_eq(p.normalize(), 1e-6), "corner normal along the diagonal");
+        }
+        let (faceted, _) = build_render_mesh(&cube, NormalWeighting::Face, 180.0);
+        assert_eq!(faceted.vertex_count(), 24);
+    }
+
+    #[test]
+    fn mean_counts_each_polygon_once() {
+        // At a cube corner, three quads meet; one corner is a triangulation diagonal end
+        // for some quads. Mean over polygons gives exactly the diagonal direction.
+        let (smooth, _) = build_render_mesh(&procedural::cube(2.0), NormalWeighting::Mean, 180.0);
+        for (p, n) in smooth.positions.iter().zip(&smooth.normals) {
+            assert!(n.abs_diff_eq(p.normalize(), 1e-6), "{p} {n}");
+        }
+    }
+
+    #[test]
+    fn corrugated_strip_averages_to_straight_up() {
+        let strip = procedural::corrugated(6, 0.5, 0.4, 2.0);
+        let (render, _) = build_render_mesh(&strip, NormalWeighting::Area, 180.0);
+        let interior = render
+            .positions
+            .iter()
+            .zip(&render.normals)
+            .filter(|(p, _)| p.x.abs() < 1.4)
+            .collect::<Vec<_>>();
+        assert!(!interior.is_empty());
+        for (_, n) in interior {
+            assert!(n.abs_diff_eq(Vec3::Y, 1e-6), "{n}");
+        }
+    }
+
+    #[test]
+    fn degenerate_faces_give_fallback_not_nan() {
+        // A mesh whose only face is degenerate: each corner falls back, with a warning.
+        let mesh = Mesh::from_polygons(vec![Vec3::ZERO, Vec3::X, Vec3::X * 2.0], &[vec![0, 1, 2]], None);
+        for weighting in NormalWeighting::ALL {
+            let (render, warnings) = build_render_mesh(&mesh, weighting, 30.0);
+            assert!(render.normals.iter().all(|n| n.is_finite() && (n.length() - 1.0).abs() < 1e-5));
+            assert!(warnings.iter().any(|w| matches!(w, MeshWarning::VerticesWithoutNormal(3))), "{weighting:?} {warnings:?}");
+        }
+    }
+
+    #[test]
+    fn authored_normals_are_kept_and_missing_ones_are_reported() {
+        let (render, warnings) = build_render_mesh(&procedural::quad(0), NormalWeighting::Authored, 180.0);
+        assert!(warnings.is_empty());
+        assert_eq!(render.vertex_count(), 4);
+        assert!(render.normals[1].x > 0.8);
+        let (_, warnings) = build_render_mesh(&procedural::cube(1.0), NormalWeighting::Authored, 180.0);
+        assert_eq!(warnings, vec![MeshWarning::NormalsMissing { computed_with: NormalWeighting::Area }]);
+    }
+}

@@ -1,0 +1,53 @@
+//! The render target of the CPU rasterizer: linear colour, depth, and the triangle that
+//! covers each pixel (which the metrics use to tell interior pixels from edges).
+
+use glam::Vec3;
+
+use crate::color::{Gamma, encode_rgb8};
+use crate::image::Rgb8Image;
+
+/// Marks a pixel no triangle covers.
+pub const NO_TRIANGLE: u32 = u32::MAX;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Framebuffer {
+    pub width: u32,
+    pub height: u32,
+    /// Linear colour, already clamped to [0, 1] (the clamp happens when a pixel is written).
+    pub color: Vec<Vec3>,
+    /// NDC depth, 0 at the near plane, 1 at the far plane (cleared to 1).
+    pub depth: Vec<f32>,
+    /// The render-mesh triangle that wrote each pixel, or [`NO_TRIANGLE`].
+    pub triangle: Vec<u32>,
+}
+
+impl Framebuffer {
+    #[must_use]
+    pub fn new(width: u32, height: u32) -> Self {
+        let n = width as usize * height as usize;
+        Self { width, height, color: vec![Vec3::ZERO; n], depth: vec![1.0; n], triangle: vec![NO_TRIANGLE; n] }
+    }
+
+    pub fn clear(&mut self) {
+        self.color.fill(Vec3::ZERO);
+        self.depth.fill(1.0);
+        self.triangle.fill(NO_TRIANGLE);
+    }
+
+    #[must_use]
+    pub fn covered(&self, x: u32, y: u32) -> bool {
+        self.triangle[(y * self.width + x) as usize] != NO_TRIANGLE
+    }
+
+    /// Encodes to 8-bit RGB, with `background` (linear) where nothing was drawn.
+    #[must_use]
+    pub fn to_rgb8(&self, gamma: Gamma, background: Vec3) -> Rgb8Image {
+        let background = encode_rgb8(background, gamma);
+        let mut pixels = Vec::with_capacity(self.color.len() * 3);
+        for (c, t) in self.color.iter().zip(&self.triangle) {
+            let rgb = if *t == NO_TRIANGLE { background } else { encode_rgb8(*c, gamma) };
+            pixels.extend_from_slice(&rgb);
+        }
+        Rgb8Image { width: self.width, height: self.height, pixels }
+    }
+}
