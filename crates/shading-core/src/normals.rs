@@ -344,8 +344,8 @@ mod tests {
     #[test]
     fn every_weighting_converges_on_the_sphere() {
         for weighting in [NormalWeighting::Mean, NormalWeighting::Area, NormalWeighting::Angle, NormalWeighting::Max] {
-            // Mean angular error at levels 1 to 4 (80 to 5120 triangles) falls at every level.
-            let errors: Vec<f64> = (1..5)
+            // Mean angular error at levels 1 to 5 (80 to 20480 triangles) falls at every level.
+            let errors: Vec<f64> = (1..6)
                 .map(|level| angle_error_deg(&procedural::irregular_sphere(level, 0.3, 5, 1.0), weighting).0)
                 .collect();
             // Each level halves the edge length; the error must fall by at least 1.5x (or be
@@ -353,7 +353,7 @@ mod tests {
             for w in errors.windows(2) {
                 assert!(w[1] * 1.5 < w[0] || w[1] < 1e-3, "{weighting:?}: {errors:?}");
             }
-            assert!(errors[3] < 1.0, "{weighting:?}: {errors:?}");
+            assert!(errors[4] < 1.0, "{weighting:?}: {errors:?}");
         }
     }
 

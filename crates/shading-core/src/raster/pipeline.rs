@@ -5,7 +5,7 @@
 //! with y up; pixel (x, y) has its centre at (x + 0.5, y + 0.5) with row 0 at the top; a
 //! triangle is front-facing when counter-clockwise in NDC; depth test is `less`.
 
-use glam::{Vec3, Vec4};
+use glam::{Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
 use super::framebuffer::Framebuffer;
@@ -51,9 +51,10 @@ pub trait Pipeline: Sync {
     /// The vertex stage: clip-space position and varyings of render-mesh vertex `index`.
     fn vertex(&self, index: u32) -> (Vec4, Self::Varying);
 
-    /// The fragment stage: linear colour of a pixel of `triangle` with interpolated
-    /// varyings. The caller clamps it to [0, 1] when writing the pixel.
-    fn fragment(&self, varying: &Self::Varying, triangle: u32) -> Vec3;
+    /// The fragment stage: linear colour of the pixel centred at `frag_coord` (pixels, as
+    /// WGSL's `@builtin(position)`) of `triangle`, from interpolated varyings. The caller
+    /// clamps it to [0, 1] when writing the pixel.
+    fn fragment(&self, varying: &Self::Varying, triangle: u32, frag_coord: Vec2) -> Vec3;
 }
 
 #[derive(Clone, Copy)]
@@ -324,7 +325,8 @@ fn raster_triangle<P: Pipeline>(
                     };
                     let varying = P::Varying::weighted(&s.varying[0], &s.varying[1], &s.varying[2], w);
                     depth[i] = z;
-                    color[i] = saturate_rgb(pipeline.fragment(&varying, s.triangle));
+                    let frag_coord = Vec2::new(px_index as f32 + 0.5, py_index as f32 + 0.5);
+                    color[i] = saturate_rgb(pipeline.fragment(&varying, s.triangle, frag_coord));
                     ids[i] = s.triangle;
                 }
             }

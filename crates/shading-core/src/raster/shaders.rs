@@ -2,7 +2,7 @@
 //! `shaders/gouraud.wgsl` and `shaders/phong.wgsl`: same names (`vs_main`, `fs_main`,
 //! `clip_from_world`, `n_in_world`), same steps, same order.
 
-use glam::{Mat4, Vec3, Vec4};
+use glam::{Mat4, Vec2, Vec3, Vec4};
 
 use super::pipeline::{Pipeline, Varying};
 use crate::camera::Camera;
@@ -58,7 +58,7 @@ impl Pipeline for FlatShader<'_> {
         (self.clip_from_world * position_in_world.extend(1.0), ())
     }
 
-    fn fragment(&self, _: &(), triangle: u32) -> Vec3 {
+    fn fragment(&self, _: &(), triangle: u32, _: Vec2) -> Vec3 {
         self.face_color[self.mesh.triangle_polygon[triangle as usize] as usize]
     }
 }
@@ -91,7 +91,7 @@ impl Pipeline for GouraudShader<'_> {
         (self.u.clip_from_world * position_in_world.extend(1.0), saturate_rgb(color))
     }
 
-    fn fragment(&self, color: &Vec3, _: u32) -> Vec3 {
+    fn fragment(&self, color: &Vec3, _: u32, _: Vec2) -> Vec3 {
         *color
     }
 }
@@ -137,7 +137,7 @@ impl Pipeline for PhongShader<'_> {
         (self.u.clip_from_world * position_in_world.extend(1.0), PhongVarying { position_in_world, n_in_world })
     }
 
-    fn fragment(&self, v: &PhongVarying, _: u32) -> Vec3 {
+    fn fragment(&self, v: &PhongVarying, _: u32, _: Vec2) -> Vec3 {
         let n_in_world = if self.renormalize { v.n_in_world.normalize_or_zero() } else { v.n_in_world };
         illuminate(v.position_in_world, n_in_world, self.u.eye_in_world, self.u.material, self.u.lighting)
     }
