@@ -152,29 +152,34 @@ impl Mesh {
         (sum / n).as_vec3()
     }
 
-    /// Centre of the bounding box and the radius of the bounding sphere around it.
+    /// Centre of the bounding box and the radius of the bounding sphere around it
+    /// (computed in f64, so that meshes of 1e-30 units still have a radius).
     #[must_use]
     pub fn bounding_sphere(&self) -> (Vec3, f32) {
+        let (center, radius) = self.bounding_sphere_f64();
+        (center.as_vec3(), radius as f32)
+    }
+
+    fn bounding_sphere_f64(&self) -> (DVec3, f64) {
         if self.positions.is_empty() {
-            return (Vec3::ZERO, 1.0);
+            return (DVec3::ZERO, 1.0);
         }
-        let (min, max) = self
-            .positions
-            .iter()
-            .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+        let (min, max) = self.positions.iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p.as_dvec3()), hi.max(p.as_dvec3()))
+        });
         let center = (min + max) * 0.5;
-        let radius = self.positions.iter().map(|p| p.distance(center)).fold(0.0, f32::max);
-        (center, radius.max(f32::MIN_POSITIVE))
+        let radius = self.positions.iter().map(|p| p.as_dvec3().distance(center)).fold(0.0, f64::max);
+        (center, if radius > 0.0 { radius } else { 1.0 })
     }
 
     /// Moves and scales the mesh so that it sits in the unit sphere at the origin. The
     /// analytic surface, if any, moves with it.
     pub fn fit_unit_sphere(&mut self) {
-        let (center, radius) = self.bounding_sphere();
-        let scale = 1.0 / radius;
+        let (center_f64, radius_f64) = self.bounding_sphere_f64();
         for p in &mut self.positions {
-            *p = (*p - center) * scale;
+            *p = ((p.as_dvec3() - center_f64) / radius_f64).as_vec3();
         }
+        let (center, scale) = (center_f64.as_vec3(), (1.0 / radius_f64) as f32);
         self.analytic = self.analytic.map(|surface| match surface {
             AnalyticSurface::Sphere { center: c, radius: r } => {
                 AnalyticSurface::Sphere { center: (c - center) * scale, radius: r * scale }

@@ -125,8 +125,9 @@ pub fn parse_obj(bytes: &[u8], path: &Path, options: &ObjOptions) -> Result<(Mes
         for (i, xyz) in m.positions.chunks_exact(3).enumerate() {
             let p = Vec3::new(xyz[0], xyz[1], xyz[2]);
             if !p.is_finite() || p.abs().max_element() > MAX_COORDINATE {
-                let vertex = base + i + 1;
-                return Err(MeshError::BadCoordinate { path: path_buf, vertex, line: directive_line(&text, "v", vertex) });
+                // tobj renumbers vertices; find the bad one in the text itself.
+                let (vertex, line) = first_bad_vertex_line(&text).unwrap_or((base + i + 1, 0));
+                return Err(MeshError::BadCoordinate { path: path_buf, vertex, line: (line > 0).then_some(line) });
             }
             positions.push(p);
         }
@@ -166,6 +167,15 @@ pub fn parse_obj(bytes: &[u8], path: &Path, options: &ObjOptions) -> Result<(Mes
             start = end;
         }
     }
+    // tobj drops some short faces silently; count them in the text as well.
+    let short_in_text = text
+        .lines()
+        .filter(|l| {
+            let mut words = l.split_whitespace();
+            words.next() == Some("f") && words.count() < 3
+        })
+        .count();
+    let short_faces = short_faces.max(short_in_text);
     if short_faces > 0 {
         warnings.push(MeshWarning::ShortFacesDropped(short_faces));
     }
@@ -221,15 +231,17 @@ fn looks_binary(bytes: &[u8]) -> bool {
     control * 20 > head.len().max(1)
 }
 
-/// The 1-based line of the `index`-th (1-based) occurrence of `directive`.
-fn directive_line(text: &str, directive: &str, index: usize) -> Option<usize> {
-    let mut seen = 0;
+/// The first `v` line with a coordinate that is not finite or beyond [`MAX_COORDINATE`]:
+/// its 1-based vertex number and line.
+fn first_bad_vertex_line(text: &str) -> Option<(usize, usize)> {
+    let mut vertex = 0;
     for (line_number, line) in text.lines().enumerate() {
         let mut words = line.split_whitespace();
-        if words.next() == Some(directive) {
-            seen += 1;
-            if seen == index {
-                return Some(line_number + 1);
+        if words.next() == Some("v") {
+            vertex += 1;
+            let bad = words.take(3).any(|w| w.parse::<f32>().map_or(false, |v| !v.is_finite() || v.abs() > MAX_COORDINATE));
+            if bad {
+                return Some((vertex, line_number + 1));
             }
         }
     }
