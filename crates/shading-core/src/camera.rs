@@ -20,7 +20,14 @@ pub struct Camera {
 
 impl Default for Camera {
     fn default() -> Self {
-        Self { eye: Vec3::new(0.0, 0.0, 3.0), target: Vec3::ZERO, up: Vec3::Y, fov_y_deg: 45.0, near: 0.1, far: 100.0 }
+        Self {
+            eye: Vec3::new(0.0, 0.0, 3.0),
+            target: Vec3::ZERO,
+            up: Vec3::Y,
+            fov_y_deg: 45.0,
+            near: 0.1,
+            far: 100.0,
+        }
     }
 }
 
@@ -114,7 +121,11 @@ impl OrbitCamera {
         Self {
             target: camera.target,
             azimuth_rad: dir.x.atan2(dir.z),
-            elevation_rad: dir.y.clamp(-1.0, 1.0).asin().clamp(-Self::MAX_ELEVATION, Self::MAX_ELEVATION),
+            elevation_rad: dir
+                .y
+                .clamp(-1.0, 1.0)
+                .asin()
+                .clamp(-Self::MAX_ELEVATION, Self::MAX_ELEVATION),
             distance,
             fov_y_deg: camera.fov_y_deg,
             near: camera.near,
@@ -131,7 +142,14 @@ impl OrbitCamera {
 
     #[must_use]
     pub fn to_camera(&self) -> Camera {
-        Camera { eye: self.eye(), target: self.target, up: Vec3::Y, fov_y_deg: self.fov_y_deg, near: self.near, far: self.far }
+        Camera {
+            eye: self.eye(),
+            target: self.target,
+            up: Vec3::Y,
+            fov_y_deg: self.fov_y_deg,
+            near: self.near,
+            far: self.far,
+        }
     }
 
     /// Rotates by the given angles; elevation stops short of the poles.
@@ -203,7 +221,11 @@ mod tests {
 
     #[test]
     fn orbit_round_trips_and_stays_off_the_poles() {
-        let camera = Camera { eye: Vec3::new(1.0, 2.0, 3.0), target: Vec3::new(0.0, 0.5, 0.0), ..Camera::default() };
+        let camera = Camera {
+            eye: Vec3::new(1.0, 2.0, 3.0),
+            target: Vec3::new(0.0, 0.5, 0.0),
+            ..Camera::default()
+        };
         let mut orbit = OrbitCamera::from_camera(&camera);
         assert!(orbit.eye().abs_diff_eq(camera.eye, 1e-5));
         orbit.orbit(0.0, 10.0);
@@ -217,7 +239,12 @@ mod tests {
 
     #[test]
     fn degenerate_up_is_replaced() {
-        let camera = Camera { eye: Vec3::new(0.0, 5.0, 0.0), target: Vec3::ZERO, up: Vec3::Y, ..Camera::default() };
+        let camera = Camera {
+            eye: Vec3::new(0.0, 5.0, 0.0),
+            target: Vec3::ZERO,
+            up: Vec3::Y,
+            ..Camera::default()
+        };
         assert!(camera.view_from_world().is_finite());
     }
 }

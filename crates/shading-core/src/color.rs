@@ -122,7 +122,13 @@ mod tests {
 
     #[test]
     fn clamps_out_of_range_and_nan() {
-        assert_eq!(encode_rgb8(Vec3::new(2.0, -1.0, f32::NAN), Gamma::Srgb), [255, 0, 0]);
-        assert_eq!(encode_rgb8(Vec3::splat(f32::INFINITY), Gamma::None), [255; 3]);
+        assert_eq!(
+            encode_rgb8(Vec3::new(2.0, -1.0, f32::NAN), Gamma::Srgb),
+            [255, 0, 0]
+        );
+        assert_eq!(
+            encode_rgb8(Vec3::splat(f32::INFINITY), Gamma::None),
+            [255; 3]
+        );
     }
 }

@@ -131,7 +131,11 @@ pub struct Lighting {
 
 impl Default for Lighting {
     fn default() -> Self {
-        Self { model: IlluminationModel::Phong, ambient: Vec3::ONE, lights: vec![Light::default()] }
+        Self {
+            model: IlluminationModel::Phong,
+            ambient: Vec3::ONE,
+            lights: vec![Light::default()],
+        }
     }
 }
 
@@ -209,7 +213,12 @@ pub fn illuminate_terms(
             specular += material.specular * light.specular * power;
         }
     }
-    Terms { emissive, ambient, diffuse, specular }
+    Terms {
+        emissive,
+        ambient,
+        diffuse,
+        specular,
+    }
 }
 
 /// Evaluates the equation at one point: `I = I_E + k_A I_A + sum [k_D I_D (n.l) + k_S I_S (v.r)^h]`.
@@ -234,7 +243,10 @@ mod tests {
         Lighting {
             model: IlluminationModel::Phong,
             ambient: Vec3::ONE,
-            lights: vec![Light { position, ..Light::default() }],
+            lights: vec![Light {
+                position,
+                ..Light::default()
+            }],
         }
     }
 
@@ -302,7 +314,10 @@ mod tests {
 
     #[test]
     fn no_lights_gives_emissive_plus_ambient() {
-        let lighting = Lighting { lights: vec![], ..Lighting::default() };
+        let lighting = Lighting {
+            lights: vec![],
+            ..Lighting::default()
+        };
         let mut m = grey(1.0, 1.0, 8.0);
         m.emissive = Vec3::new(0.2, 0.0, 0.0);
         let i = illuminate(Vec3::ZERO, Vec3::Z, Vec3::Z, &m, &lighting);
@@ -345,7 +360,10 @@ mod tests {
     }
 
     fn model() -> impl Strategy<Value = IlluminationModel> {
-        prop_oneof![Just(IlluminationModel::Phong), Just(IlluminationModel::BlinnPhong)]
+        prop_oneof![
+            Just(IlluminationModel::Phong),
+            Just(IlluminationModel::BlinnPhong)
+        ]
     }
 
     proptest! {

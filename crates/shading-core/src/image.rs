@@ -16,7 +16,11 @@ impl Rgb8Image {
         for _ in 0..width as usize * height as usize {
             pixels.extend_from_slice(&rgb);
         }
-        Self { width, height, pixels }
+        Self {
+            width,
+            height,
+            pixels,
+        }
     }
 
     #[must_use]

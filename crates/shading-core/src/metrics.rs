@@ -16,9 +16,22 @@ pub struct ErrorStats {
 
 impl ErrorStats {
     fn from_sums(pixels: usize, sum_sq: f64, max_err: u8) -> Self {
-        let rmse = if pixels == 0 { 0.0 } else { (sum_sq / (3 * pixels) as f64).sqrt() };
-        let psnr_db = if rmse == 0.0 { f64::INFINITY } else { 20.0 * (255.0 / rmse).log10() };
-        Self { pixels, rmse, max_err, psnr_db }
+        let rmse = if pixels == 0 {
+            0.0
+        } else {
+            (sum_sq / (3 * pixels) as f64).sqrt()
+        };
+        let psnr_db = if rmse == 0.0 {
+            f64::INFINITY
+        } else {
+            20.0 * (255.0 / rmse).log10()
+        };
+        Self {
+            pixels,
+            rmse,
+            max_err,
+            psnr_db,
+        }
     }
 }
 
@@ -49,9 +62,22 @@ pub fn interior_mask(coverage: &[bool], width: u32, height: u32) -> Vec<bool> {
 
 /// Compares `test` with `reference`; `*_coverage` say which pixels each render covers.
 #[must_use]
-pub fn compare(test: &Rgb8Image, test_coverage: &[bool], reference: &Rgb8Image, reference_coverage: &[bool]) -> Comparison {
-    assert_eq!((test.width, test.height), (reference.width, reference.height), "images differ in size");
-    let both: Vec<bool> = test_coverage.iter().zip(reference_coverage).map(|(a, b)| *a && *b).collect();
+pub fn compare(
+    test: &Rgb8Image,
+    test_coverage: &[bool],
+    reference: &Rgb8Image,
+    reference_coverage: &[bool],
+) -> Comparison {
+    assert_eq!(
+        (test.width, test.height),
+        (reference.width, reference.height),
+        "images differ in size"
+    );
+    let both: Vec<bool> = test_coverage
+        .iter()
+        .zip(reference_coverage)
+        .map(|(a, b)| *a && *b)
+        .collect();
     let interior = interior_mask(&both, test.width, test.height);
     let (mut interior_sq, mut interior_max, mut interior_n) = (0.0f64, 0u8, 0usize);
     let (mut edge_sq, mut edge_max, mut edge_n) = (0.0f64, 0u8, 0usize);
@@ -64,7 +90,10 @@ pub fn compare(test: &Rgb8Image, test_coverage: &[bool], reference: &Rgb8Image, 
         if !both[i] {
             continue;
         }
-        let (sq, max) = pixel_error(&test.pixels[3 * i..3 * i + 3], &reference.pixels[3 * i..3 * i + 3]);
+        let (sq, max) = pixel_error(
+            &test.pixels[3 * i..3 * i + 3],
+            &reference.pixels[3 * i..3 * i + 3],
+        );
         if interior[i] {
             interior_sq += sq;
             interior_max = interior_max.max(max);
@@ -125,9 +154,14 @@ pub fn flip_mean(test: &Rgb8Image, reference: &Rgb8Image) -> f32 {
     if test.width == 0 || test.height == 0 {
         return 0.0;
     }
-    let reference_image = nv_flip::FlipImageRgb8::with_data(reference.width, reference.height, &reference.pixels);
+    let reference_image =
+        nv_flip::FlipImageRgb8::with_data(reference.width, reference.height, &reference.pixels);
     let test_image = nv_flip::FlipImageRgb8::with_data(test.width, test.height, &test.pixels);
-    let error = nv_flip::flip(reference_image, test_image, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
+    let error = nv_flip::flip(
+        reference_image,
+        test_image,
+        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
+    );
     nv_flip::FlipPool::from_image(&error).mean()
 }
 

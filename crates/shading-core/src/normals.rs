@@ -43,7 +43,14 @@ pub enum NormalWeighting {
 }
 
 impl NormalWeighting {
-    pub const ALL: [Self; 6] = [Self::Authored, Self::Face, Self::Mean, Self::Area, Self::Angle, Self::Max];
+    pub const ALL: [Self; 6] = [
+        Self::Authored,
+        Self::Face,
+        Self::Mean,
+        Self::Area,
+        Self::Angle,
+        Self::Max,
+    ];
 
     #[must_use]
     pub fn label(self) -> &'static str {
@@ -112,7 +119,10 @@ pub fn vertex_normals(mesh: &Mesh, weighting: NormalWeighting) -> Vec<Option<Vec
     for (c, sum) in sums.iter().enumerate() {
         per_vertex[mesh.corner_positions[c] as usize] += *sum;
     }
-    per_vertex.iter().map(|n| n.try_normalize().map(|n| n.as_vec3())).collect()
+    per_vertex
+        .iter()
+        .map(|n| n.try_normalize().map(|n| n.as_vec3()))
+        .collect()
 }
 
 /// The contribution of each polygon corner under `weighting`, from the polygon's own edges
@@ -129,9 +139,12 @@ fn corner_sums(mesh: &Mesh, weighting: NormalWeighting) -> Vec<DVec3> {
         // Newell's vector area: twice the area times the unit normal.
         let mut vector_area = DVec3::ZERO;
         for i in 0..n {
-            vector_area += (pos(corners.start + i) - pos(corners.start)).cross(pos(corners.start + (i + 1) % n) - pos(corners.start));
+            vector_area += (pos(corners.start + i) - pos(corners.start))
+                .cross(pos(corners.start + (i + 1) % n) - pos(corners.start));
         }
-        let Some(unit) = vector_area.try_normalize() else { continue };
+        let Some(unit) = vector_area.try_normalize() else {
+            continue;
+        };
         for i in 0..n {
             let c = corners.start + i;
             let next = corners.start + (i + 1) % n;
@@ -163,9 +176,12 @@ pub fn build_render_mesh(
 ) -> (RenderMesh, Vec<MeshWarning>) {
     let mut warnings = Vec::new();
     let polygon_count = mesh.polygon_count();
-    let polygon_normals: Vec<Vec3> =
-        (0..polygon_count).map(|p| mesh.try_polygon_normal(p).unwrap_or(Vec3::ZERO)).collect();
-    let polygon_centroids: Vec<Vec3> = (0..polygon_count).map(|p| mesh.polygon_centroid(p)).collect();
+    let polygon_normals: Vec<Vec3> = (0..polygon_count)
+        .map(|p| mesh.try_polygon_normal(p).unwrap_or(Vec3::ZERO))
+        .collect();
+    let polygon_centroids: Vec<Vec3> = (0..polygon_count)
+        .map(|p| mesh.polygon_centroid(p))
+        .collect();
     let (mesh_center, _) = mesh.bounding_sphere();
 
     // The candidate normal of every polygon corner, before splitting into vertices.
@@ -177,12 +193,18 @@ pub fn build_render_mesh(
         NormalWeighting::Authored if mesh.authored_normals.is_some() => {
             let authored = mesh.authored_normals.as_deref().unwrap_or_default();
             (0..mesh.corner_positions.len())
-                .map(|c| authored.get(c).map_or(DVec3::ZERO, |n| n.as_dvec3().normalize_or_zero()))
+                .map(|c| {
+                    authored
+                        .get(c)
+                        .map_or(DVec3::ZERO, |n| n.as_dvec3().normalize_or_zero())
+                })
                 .collect()
         }
         _ => {
             let weighting = if weighting == NormalWeighting::Authored {
-                warnings.push(MeshWarning::NormalsMissing { computed_with: NormalWeighting::Area });
+                warnings.push(MeshWarning::NormalsMissing {
+                    computed_with: NormalWeighting::Area,
+                });
                 NormalWeighting::Area
             } else {
                 weighting
@@ -219,13 +241,20 @@ pub fn build_render_mesh(
                 None => {
                     fallbacks += 1;
                     let p = mesh.positions[position_index as usize];
-                    face.or_else(|| (p - mesh_center).try_normalize()).unwrap_or(Vec3::Z).as_dvec3()
+                    face.or_else(|| (p - mesh_center).try_normalize())
+                        .unwrap_or(Vec3::Z)
+                        .as_dvec3()
                 }
             };
             let n = n.as_vec3();
-            let key = (position_index, [n.x.to_bits(), n.y.to_bits(), n.z.to_bits()]);
+            let key = (
+                position_index,
+                [n.x.to_bits(), n.y.to_bits(), n.z.to_bits()],
+            );
             triangle[k] = *vertex_of.entry(key).or_insert_with(|| {
-                render.positions.push(mesh.positions[position_index as usize]);
+                render
+                    .positions
+                    .push(mesh.positions[position_index as usize]);
                 render.normals.push(n);
                 render.source_vertex.push(position_index);
                 render.positions.len() as u32 - 1
@@ -254,7 +283,11 @@ fn shared_corner_normals(
         for (c, sum) in sums.iter().enumerate() {
             per_vertex[mesh.corner_positions[c] as usize] += *sum;
         }
-        return mesh.corner_positions.iter().map(|&v| per_vertex[v as usize]).collect();
+        return mesh
+            .corner_positions
+            .iter()
+            .map(|&v| per_vertex[v as usize])
+            .collect();
     }
     // The polygon of each corner, and vertex -> incident corners as compressed rows.
     let mut corner_polygon = vec![0u32; mesh.corner_positions.len()];
@@ -283,7 +316,8 @@ fn shared_corner_normals(
             let v = mesh.corner_positions[c] as usize;
             let mut sum = DVec3::ZERO;
             for &other in &incident[starts[v] as usize..starts[v + 1] as usize] {
-                let other_normal = polygon_normals[corner_polygon[other as usize] as usize].as_dvec3();
+                let other_normal =
+                    polygon_normals[corner_polygon[other as usize] as usize].as_dvec3();
                 // 1e-9 slack: coplanar faces must always share despite rounding.
                 if other as usize == c || own.dot(other_normal) >= cos_crease - 1e-9 {
                     sum += sums[other as usize];
@@ -320,7 +354,10 @@ mod tests {
         assert_eq!(try_face_normal(Vec3::ZERO, Vec3::X, Vec3::X * 3.0), None);
         assert_eq!(try_face_normal(Vec3::ONE, Vec3::ONE, Vec3::ONE), None);
         // Tiny but well-shaped triangles still have a normal (relative test).
-        assert_eq!(try_face_normal(Vec3::ZERO, Vec3::X * 1e-6, Vec3::Y * 1e-6), Some(Vec3::Z));
+        assert_eq!(
+            try_face_normal(Vec3::ZERO, Vec3::X * 1e-6, Vec3::Y * 1e-6),
+            Some(Vec3::Z)
+        );
     }
 
     #[test]
@@ -331,27 +368,50 @@ mod tests {
         for seed in 1..4 {
             let mesh = procedural::irregular_sphere(3, 0.35, seed, 1.0);
             let (mean, max) = angle_error_deg(&mesh, NormalWeighting::Max);
-            assert!(max.to_radians() < 1e-5, "seed {seed}: Max mean {mean} max {max} degrees");
-            for other in [NormalWeighting::Mean, NormalWeighting::Area, NormalWeighting::Angle] {
+            assert!(
+                max.to_radians() < 1e-5,
+                "seed {seed}: Max mean {mean} max {max} degrees"
+            );
+            for other in [
+                NormalWeighting::Mean,
+                NormalWeighting::Area,
+                NormalWeighting::Angle,
+            ] {
                 let (other_mean, _) = angle_error_deg(&mesh, other);
-                assert!(other_mean > 0.05, "{other:?} is unexpectedly exact: {other_mean} degrees");
+                assert!(
+                    other_mean > 0.05,
+                    "{other:?} is unexpectedly exact: {other_mean} degrees"
+                );
             }
         }
-        let (_, max) = angle_error_deg(&procedural::uv_sphere(9, 13, 2.0, Vec3::ONE), NormalWeighting::Max);
+        let (_, max) = angle_error_deg(
+            &procedural::uv_sphere(9, 13, 2.0, Vec3::ONE),
+            NormalWeighting::Max,
+        );
         assert!(max.to_radians() < 1e-5, "uv sphere: {max} degrees");
     }
 
     #[test]
     fn every_weighting_converges_on_the_sphere() {
-        for weighting in [NormalWeighting::Mean, NormalWeighting::Area, NormalWeighting::Angle, NormalWeighting::Max] {
+        for weighting in [
+            NormalWeighting::Mean,
+            NormalWeighting::Area,
+            NormalWeighting::Angle,
+            NormalWeighting::Max,
+        ] {
             // Mean angular error at levels 1 to 5 (80 to 20480 triangles) falls at every level.
             let errors: Vec<f64> = (1..6)
-                .map(|level| angle_error_deg(&procedural::irregular_sphere(level, 0.3, 5, 1.0), weighting).0)
+                .map(|level| {
+                    angle_error_deg(&procedural::irregular_sphere(level, 0.3, 5, 1.0), weighting).0
+                })
                 .collect();
             // Each level halves the edge length; the error must fall by at least 1.5x (or be
             // at float precision already, as Max's is).
             for w in errors.windows(2) {
-                assert!(w[1] * 1.5 < w[0] || w[1] < 1e-3, "{weighting:?}: {errors:?}");
+                assert!(
+                    w[1] * 1.5 < w[0] || w[1] < 1e-3,
+                    "{weighting:?}: {errors:?}"
+                );
             }
             assert!(errors[4] < 1.0, "{weighting:?}: {errors:?}");
         }
@@ -371,7 +431,10 @@ mod tests {
         let (smooth, _) = build_render_mesh(&cube, NormalWeighting::Area, 180.0);
         assert_eq!(smooth.vertex_count(), 8);
         for (p, n) in smooth.positions.iter().zip(&smooth.normals) {
-            assert!(n.abs_diff_eq(p.normalize(), 1e-6), "corner normal along the diagonal");
+            assert!(
+                n.abs_diff_eq(p.normalize(), 1e-6),
+                "corner normal along the diagonal"
+            );
         }
         let (faceted, _) = build_render_mesh(&cube, NormalWeighting::Face, 180.0);
         assert_eq!(faceted.vertex_count(), 24);
@@ -406,21 +469,42 @@ mod tests {
     #[test]
     fn degenerate_faces_give_fallback_not_nan() {
         // A mesh whose only face is degenerate: each corner falls back, with a warning.
-        let mesh = Mesh::from_polygons(vec![Vec3::ZERO, Vec3::X, Vec3::X * 2.0], &[vec![0, 1, 2]], None);
+        let mesh = Mesh::from_polygons(
+            vec![Vec3::ZERO, Vec3::X, Vec3::X * 2.0],
+            &[vec![0, 1, 2]],
+            None,
+        );
         for weighting in NormalWeighting::ALL {
             let (render, warnings) = build_render_mesh(&mesh, weighting, 30.0);
-            assert!(render.normals.iter().all(|n| n.is_finite() && (n.length() - 1.0).abs() < 1e-5));
-            assert!(warnings.iter().any(|w| matches!(w, MeshWarning::VerticesWithoutNormal(3))), "{weighting:?} {warnings:?}");
+            assert!(
+                render
+                    .normals
+                    .iter()
+                    .all(|n| n.is_finite() && (n.length() - 1.0).abs() < 1e-5)
+            );
+            assert!(
+                warnings
+                    .iter()
+                    .any(|w| matches!(w, MeshWarning::VerticesWithoutNormal(3))),
+                "{weighting:?} {warnings:?}"
+            );
         }
     }
 
     #[test]
     fn authored_normals_are_kept_and_missing_ones_are_reported() {
-        let (render, warnings) = build_render_mesh(&procedural::quad(0), NormalWeighting::Authored, 180.0);
+        let (render, warnings) =
+            build_render_mesh(&procedural::quad(0), NormalWeighting::Authored, 180.0);
         assert!(warnings.is_empty());
         assert_eq!(render.vertex_count(), 4);
         assert!(render.normals[1].x > 0.8);
-        let (_, warnings) = build_render_mesh(&procedural::cube(1.0), NormalWeighting::Authored, 180.0);
-        assert_eq!(warnings, vec![MeshWarning::NormalsMissing { computed_with: NormalWeighting::Area }]);
+        let (_, warnings) =
+            build_render_mesh(&procedural::cube(1.0), NormalWeighting::Authored, 180.0);
+        assert_eq!(
+            warnings,
+            vec![MeshWarning::NormalsMissing {
+                computed_with: NormalWeighting::Area
+            }]
+        );
     }
 }

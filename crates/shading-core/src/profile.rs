@@ -35,22 +35,39 @@ pub fn profile(image: &Rgb8Image, start: Vec2, end: Vec2) -> Profile {
         let y = (p.y.floor() as i64).clamp(0, image.height as i64 - 1) as u32;
         let [r, g, b] = image.get(x, y);
         out.points.push(p);
-        out.intensity.push(0.2126 * f32::from(r) + 0.7152 * f32::from(g) + 0.0722 * f32::from(b));
+        out.intensity
+            .push(0.2126 * f32::from(r) + 0.7152 * f32::from(g) + 0.0722 * f32::from(b));
     }
     out.first_difference = out.intensity.windows(2).map(|w| w[1] - w[0]).collect();
-    out.second_difference = out.intensity.windows(3).map(|w| w[2] - 2.0 * w[1] + w[0]).collect();
+    out.second_difference = out
+        .intensity
+        .windows(3)
+        .map(|w| w[2] - 2.0 * w[1] + w[0])
+        .collect();
     out
 }
 
 /// Adds the crossings of the profile's segment with `mesh`'s polygon edges as projected by
 /// `clip_from_world` into a `width` x `height` image. An edge counts when the polygons on
 /// its two sides differ in `framebuffer` (so hidden edges behind the surface are skipped).
-pub fn add_edge_crossings(profile: &mut Profile, mesh: &RenderMesh, clip_from_world: Mat4, framebuffer: &Framebuffer) {
-    let (Some(&start), Some(&end)) = (profile.points.first(), profile.points.last()) else { return };
+pub fn add_edge_crossings(
+    profile: &mut Profile,
+    mesh: &RenderMesh,
+    clip_from_world: Mat4,
+    framebuffer: &Framebuffer,
+) {
+    let (Some(&start), Some(&end)) = (profile.points.first(), profile.points.last()) else {
+        return;
+    };
     let (width, height) = (framebuffer.width, framebuffer.height);
     let to_screen = |p: Vec3| {
         let c = clip_from_world * p.extend(1.0);
-        (c.w > 1e-6).then(|| Vec2::new((c.x / c.w + 1.0) * 0.5 * width as f32, (1.0 - c.y / c.w) * 0.5 * height as f32))
+        (c.w > 1e-6).then(|| {
+            Vec2::new(
+                (c.x / c.w + 1.0) * 0.5 * width as f32,
+                (1.0 - c.y / c.w) * 0.5 * height as f32,
+            )
+        })
     };
     let polygon_at = |p: Vec2| {
         let (x, y) = (p.x.floor(), p.y.floor());
@@ -63,7 +80,9 @@ pub fn add_edge_crossings(profile: &mut Profile, mesh: &RenderMesh, clip_from_wo
     let direction = end - start;
     let samples = (profile.points.len() - 1) as f32;
     for [a, b] in &mesh.polygon_edges {
-        let (Some(a), Some(b)) = (to_screen(*a), to_screen(*b)) else { continue };
+        let (Some(a), Some(b)) = (to_screen(*a), to_screen(*b)) else {
+            continue;
+        };
         // Solve start + s (end - start) = a + u (b - a).
         let edge = b - a;
         let denom = direction.perp_dot(edge);
@@ -83,7 +102,9 @@ pub fn add_edge_crossings(profile: &mut Profile, mesh: &RenderMesh, clip_from_wo
         }
     }
     profile.edge_crossings.sort_by(f32::total_cmp);
-    profile.edge_crossings.dedup_by(|a, b| (*a - *b).abs() < 0.5);
+    profile
+        .edge_crossings
+        .dedup_by(|a, b| (*a - *b).abs() < 0.5);
 }
 
 #[cfg(test)]

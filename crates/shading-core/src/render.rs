@@ -31,7 +31,11 @@ impl PreparedMesh {
         let (render_mesh, normal_warnings) =
             build_render_mesh(&mesh, scene.mesh.weighting(), scene.mesh.crease_angle_deg);
         warnings.extend(normal_warnings);
-        Self { mesh, render_mesh, warnings: std::mem::take(warnings) }
+        Self {
+            mesh,
+            render_mesh,
+            warnings: std::mem::take(warnings),
+        }
     }
 }
 
@@ -47,15 +51,27 @@ pub fn render_cpu(
     let aspect = width as f32 / height.max(1) as f32;
     match options.mode {
         ShadingMode::Reference => {
-            let surface = prepared
-                .render_mesh
-                .analytic
-                .ok_or_else(|| ReferenceError::NoAnalyticSurface(scene.mesh.kind.name().to_string()))?;
-            Ok(render_reference(&surface, &scene.camera, &scene.material, &lighting, width, height))
+            let surface = prepared.render_mesh.analytic.ok_or_else(|| {
+                ReferenceError::NoAnalyticSurface(scene.mesh.kind.name().to_string())
+            })?;
+            Ok(render_reference(
+                &surface,
+                &scene.camera,
+                &scene.material,
+                &lighting,
+                width,
+                height,
+            ))
         }
         _ => {
             let uniforms = FrameUniforms::new(&scene.camera, aspect, &scene.material, &lighting);
-            Ok(raster::render(&prepared.render_mesh, &uniforms, options, width, height))
+            Ok(raster::render(
+                &prepared.render_mesh,
+                &uniforms,
+                options,
+                width,
+                height,
+            ))
         }
     }
 }
@@ -68,5 +84,6 @@ pub fn render_cpu_rgb8(
     width: u32,
     height: u32,
 ) -> Result<Rgb8Image, ReferenceError> {
-    Ok(render_cpu(scene, prepared, options, width, height)?.to_rgb8(scene.lighting.gamma, scene.image.background))
+    Ok(render_cpu(scene, prepared, options, width, height)?
+        .to_rgb8(scene.lighting.gamma, scene.image.background))
 }

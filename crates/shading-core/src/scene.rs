@@ -32,11 +32,19 @@ pub const MAX_IMAGE_SIDE: u32 = 16_384;
 #[derive(Debug, Error)]
 pub enum SceneError {
     #[error("{path}: cannot read: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
     #[error("{path}: {message}")]
     Parse { path: PathBuf, message: String },
     #[error("{path}: {field} = {value} is invalid: {expected}")]
-    Invalid { path: PathBuf, field: &'static str, value: String, expected: &'static str },
+    Invalid {
+        path: PathBuf,
+        field: &'static str,
+        value: String,
+        expected: &'static str,
+    },
     #[error(transparent)]
     Mesh(#[from] MeshError),
 }
@@ -52,7 +60,11 @@ pub struct ImageSettings {
 
 impl Default for ImageSettings {
     fn default() -> Self {
-        Self { width: 512, height: 512, background: Vec3::ZERO }
+        Self {
+            width: 512,
+            height: 512,
+            background: Vec3::ZERO,
+        }
     }
 }
 
@@ -208,14 +220,26 @@ impl MeshSpec {
     /// Builds the mesh; `base_dir` resolves a relative OBJ path.
     pub fn build(&self, base_dir: &Path) -> Result<(Mesh, Vec<MeshWarning>), SceneError> {
         let mesh = match self.kind {
-            MeshKind::UvSphere => procedural::uv_sphere(self.stacks, self.slices, self.radius, self.center),
-            MeshKind::Icosphere => procedural::icosphere(self.subdivisions, self.radius, self.center),
+            MeshKind::UvSphere => {
+                procedural::uv_sphere(self.stacks, self.slices, self.radius, self.center)
+            }
+            MeshKind::Icosphere => {
+                procedural::icosphere(self.subdivisions, self.radius, self.center)
+            }
             MeshKind::IrregularSphere => {
-                let mut mesh = procedural::irregular_sphere(self.subdivisions, self.jitter, self.seed, self.radius);
+                let mut mesh = procedural::irregular_sphere(
+                    self.subdivisions,
+                    self.jitter,
+                    self.seed,
+                    self.radius,
+                );
                 for p in &mut mesh.positions {
                     *p += self.center;
                 }
-                mesh.analytic = Some(crate::mesh::AnalyticSurface::Sphere { center: self.center, radius: self.radius });
+                mesh.analytic = Some(crate::mesh::AnalyticSurface::Sphere {
+                    center: self.center,
+                    radius: self.radius,
+                });
                 mesh
             }
             MeshKind::Torus => procedural::torus(
@@ -225,15 +249,28 @@ impl MeshSpec {
                 self.minor_segments,
                 self.center,
             ),
-            MeshKind::Cylinder => procedural::cylinder(self.segments, self.radius, self.height, self.caps),
+            MeshKind::Cylinder => {
+                procedural::cylinder(self.segments, self.radius, self.height, self.caps)
+            }
             MeshKind::Cube => procedural::cube(self.size.unwrap_or(1.5)),
-            MeshKind::Plane => procedural::plane(self.size.unwrap_or(10.0), self.subdivisions_per_side),
-            MeshKind::Corrugated => procedural::corrugated(self.folds, self.fold_width, self.fold_height, self.depth),
+            MeshKind::Plane => {
+                procedural::plane(self.size.unwrap_or(10.0), self.subdivisions_per_side)
+            }
+            MeshKind::Corrugated => {
+                procedural::corrugated(self.folds, self.fold_width, self.fold_height, self.depth)
+            }
             MeshKind::TJunction => procedural::t_junction(self.weld),
             MeshKind::Quad => procedural::quad(self.diagonal),
             MeshKind::Teapot => {
-                let options = ObjOptions { fit_unit_sphere: self.fit_unit_sphere, ..ObjOptions::default() };
-                return Ok(parse_obj(TEAPOT_OBJ.as_bytes(), Path::new("<built-in teapot>"), &options)?);
+                let options = ObjOptions {
+                    fit_unit_sphere: self.fit_unit_sphere,
+                    ..ObjOptions::default()
+                };
+                return Ok(parse_obj(
+                    TEAPOT_OBJ.as_bytes(),
+                    Path::new("<built-in teapot>"),
+                    &options,
+                )?);
             }
             MeshKind::Obj => {
                 let Some(path) = &self.path else {
@@ -244,7 +281,10 @@ impl MeshSpec {
                         expected: "kind = \"obj\" needs path = \"FILE.obj\"",
                     });
                 };
-                let options = ObjOptions { fit_unit_sphere: self.fit_unit_sphere, ..ObjOptions::default() };
+                let options = ObjOptions {
+                    fit_unit_sphere: self.fit_unit_sphere,
+                    ..ObjOptions::default()
+                };
                 return Ok(load_obj(&base_dir.join(path), &options)?);
             }
         };
@@ -268,7 +308,11 @@ pub struct LightingSettings {
 
 impl Default for LightingSettings {
     fn default() -> Self {
-        Self { model: IlluminationModel::Phong, ambient: Vec3::ONE, gamma: Gamma::Srgb }
+        Self {
+            model: IlluminationModel::Phong,
+            ambient: Vec3::ONE,
+            gamma: Gamma::Srgb,
+        }
     }
 }
 
@@ -306,13 +350,21 @@ impl Default for Scene {
 impl Scene {
     /// Reads and validates a scene file.
     pub fn load(path: &Path) -> Result<Self, SceneError> {
-        let io = |source| SceneError::Io { path: path.to_path_buf(), source };
+        let io = |source| SceneError::Io {
+            path: path.to_path_buf(),
+            source,
+        };
         if std::fs::metadata(path).map_err(io)?.len() > 16 << 20 {
-            return Err(SceneError::Parse { path: path.to_path_buf(), message: "larger than 16 MiB: not a scene file".into() });
+            return Err(SceneError::Parse {
+                path: path.to_path_buf(),
+                message: "larger than 16 MiB: not a scene file".into(),
+            });
         }
         let bytes = std::fs::read(path).map_err(io)?;
-        let text = String::from_utf8(bytes)
-            .map_err(|_| SceneError::Parse { path: path.to_path_buf(), message: "not UTF-8 text".into() })?;
+        let text = String::from_utf8(bytes).map_err(|_| SceneError::Parse {
+            path: path.to_path_buf(),
+            message: "not UTF-8 text".into(),
+        })?;
         let mut scene = Self::from_toml_str(&text, path)?;
         scene.source = Some(path.to_path_buf());
         Ok(scene)
@@ -322,7 +374,11 @@ impl Scene {
     pub fn from_toml_str(text: &str, path: &Path) -> Result<Self, SceneError> {
         let scene: Self = toml::from_str(text).map_err(|e| SceneError::Parse {
             path: path.to_path_buf(),
-            message: e.to_string().trim_end().replace('\n', " ").replace("  ", " "),
+            message: e
+                .to_string()
+                .trim_end()
+                .replace('\n', " ")
+                .replace("  ", " "),
         })?;
         scene.validate(path)?;
         Ok(scene)
@@ -347,13 +403,22 @@ impl Scene {
     /// The lights and model as the illumination code takes them.
     #[must_use]
     pub fn lighting(&self) -> Lighting {
-        Lighting { model: self.lighting.model, ambient: self.lighting.ambient, lights: self.lights.clone() }
+        Lighting {
+            model: self.lighting.model,
+            ambient: self.lighting.ambient,
+            lights: self.lights.clone(),
+        }
     }
 
     /// Checks every value's range; the error names the field and the file.
     pub fn validate(&self, path: &Path) -> Result<(), SceneError> {
         let invalid = |field: &'static str, value: String, expected: &'static str| {
-            Err(SceneError::Invalid { path: path.to_path_buf(), field, value, expected })
+            Err(SceneError::Invalid {
+                path: path.to_path_buf(),
+                field,
+                value,
+                expected,
+            })
         };
         let finite = |v: Vec3| v.is_finite();
         let colour = |v: Vec3| v.is_finite() && v.min_element() >= 0.0;
@@ -365,17 +430,39 @@ impl Scene {
             return invalid("image.height", i.height.to_string(), "1 to 16384");
         }
         if !colour(i.background) {
-            return invalid("image.background", format!("{}", i.background), "non-negative finite RGB");
+            return invalid(
+                "image.background",
+                format!("{}", i.background),
+                "non-negative finite RGB",
+            );
         }
         let m = &self.mesh;
         let ranges: [(&'static str, u32, u32, u32, &'static str); 9] = [
             ("mesh.subdivisions", m.subdivisions, 0, 8, "0 to 8"),
             ("mesh.stacks", m.stacks, 2, 1024, "2 to 1024"),
             ("mesh.slices", m.slices, 3, 2048, "3 to 2048"),
-            ("mesh.major_segments", m.major_segments, 3, 2048, "3 to 2048"),
-            ("mesh.minor_segments", m.minor_segments, 3, 2048, "3 to 2048"),
+            (
+                "mesh.major_segments",
+                m.major_segments,
+                3,
+                2048,
+                "3 to 2048",
+            ),
+            (
+                "mesh.minor_segments",
+                m.minor_segments,
+                3,
+                2048,
+                "3 to 2048",
+            ),
             ("mesh.segments", m.segments, 3, 4096, "3 to 4096"),
-            ("mesh.subdivisions_per_side", m.subdivisions_per_side, 1, 1024, "1 to 1024"),
+            (
+                "mesh.subdivisions_per_side",
+                m.subdivisions_per_side,
+                1,
+                1024,
+                "1 to 1024",
+            ),
             ("mesh.folds", m.folds, 2, 1024, "2 to 1024"),
             ("mesh.diagonal", m.diagonal, 0, 1, "0 or 1"),
         ];
@@ -403,29 +490,53 @@ impl Scene {
             return invalid("mesh.jitter", m.jitter.to_string(), "0 to 0.45");
         }
         if !finite(m.center) || m.center.abs().max_element() > 1e6 {
-            return invalid("mesh.center", format!("{}", m.center), "finite, within 1e6 of the origin");
+            return invalid(
+                "mesh.center",
+                format!("{}", m.center),
+                "finite, within 1e6 of the origin",
+            );
         }
         if !(0.0..=180.0).contains(&m.crease_angle_deg) {
-            return invalid("mesh.crease_angle_deg", m.crease_angle_deg.to_string(), "0 to 180");
+            return invalid(
+                "mesh.crease_angle_deg",
+                m.crease_angle_deg.to_string(),
+                "0 to 180",
+            );
         }
         let c = &self.camera;
         if !finite(c.eye) || !finite(c.target) || !finite(c.up) {
-            return invalid("camera", format!("eye {} target {} up {}", c.eye, c.target, c.up), "finite vectors");
+            return invalid(
+                "camera",
+                format!("eye {} target {} up {}", c.eye, c.target, c.up),
+                "finite vectors",
+            );
         }
         if c.eye.distance(c.target) <= 1e-6 * c.eye.length().max(1.0) {
-            return invalid("camera.target", format!("{}", c.target), "a point different from camera.eye");
+            return invalid(
+                "camera.target",
+                format!("{}", c.target),
+                "a point different from camera.eye",
+            );
         }
         if c.up.length() == 0.0 {
             return invalid("camera.up", format!("{}", c.up), "a non-zero vector");
         }
         if !(1.0..=179.0).contains(&c.fov_y_deg) {
-            return invalid("camera.fov_y_deg", c.fov_y_deg.to_string(), "1 to 179 degrees");
+            return invalid(
+                "camera.fov_y_deg",
+                c.fov_y_deg.to_string(),
+                "1 to 179 degrees",
+            );
         }
         if !(c.near.is_finite() && c.near > 0.0) {
             return invalid("camera.near", c.near.to_string(), "a positive number");
         }
         if !(c.far.is_finite() && c.far > c.near && c.far / c.near <= 1e7) {
-            return invalid("camera.far", c.far.to_string(), "greater than near, with far/near at most 1e7");
+            return invalid(
+                "camera.far",
+                c.far.to_string(),
+                "greater than near, with far/near at most 1e7",
+            );
         }
         let mat = &self.material;
         for (field, value) in [
@@ -439,20 +550,42 @@ impl Scene {
             }
         }
         if !(0.0..=10_000.0).contains(&mat.shininess) {
-            return invalid("material.shininess", mat.shininess.to_string(), "0 to 10000");
+            return invalid(
+                "material.shininess",
+                mat.shininess.to_string(),
+                "0 to 10000",
+            );
         }
         if !colour(self.lighting.ambient) {
-            return invalid("lighting.ambient", format!("{}", self.lighting.ambient), "non-negative finite RGB");
+            return invalid(
+                "lighting.ambient",
+                format!("{}", self.lighting.ambient),
+                "non-negative finite RGB",
+            );
         }
         for light in &self.lights {
             if !colour(light.diffuse) || !colour(light.specular) {
-                return invalid("lights.diffuse/specular", format!("{} {}", light.diffuse, light.specular), "non-negative finite RGB");
+                return invalid(
+                    "lights.diffuse/specular",
+                    format!("{} {}", light.diffuse, light.specular),
+                    "non-negative finite RGB",
+                );
             }
             if !finite(light.position) || !finite(light.direction) {
-                return invalid("lights.position/direction", format!("{} {}", light.position, light.direction), "finite vectors");
+                return invalid(
+                    "lights.position/direction",
+                    format!("{} {}", light.position, light.direction),
+                    "finite vectors",
+                );
             }
-            if light.kind == crate::illumination::LightKind::Directional && light.direction.length() == 0.0 {
-                return invalid("lights.direction", format!("{}", light.direction), "a non-zero vector");
+            if light.kind == crate::illumination::LightKind::Directional
+                && light.direction.length() == 0.0
+            {
+                return invalid(
+                    "lights.direction",
+                    format!("{}", light.direction),
+                    "a non-zero vector",
+                );
             }
         }
         Ok(())
@@ -517,24 +650,51 @@ cull_back_faces = true
 
     #[test]
     fn misspelled_and_bad_fields_are_named() {
-        let err = Scene::from_toml_str("[mesh]\nradus = 2.0\n", Path::new("lesson.toml")).unwrap_err().to_string();
-        assert!(err.contains("lesson.toml") && err.contains("radus"), "{err}");
-        let err = Scene::from_toml_str("[camera]\nfov_y_deg = 0.0\n", Path::new("a.toml")).unwrap_err().to_string();
-        assert!(err.contains("camera.fov_y_deg") && err.contains("a.toml"), "{err}");
-        let err = Scene::from_toml_str("[shading]\nmode = \"toon\"\n", Path::new("b.toml")).unwrap_err().to_string();
+        let err = Scene::from_toml_str("[mesh]\nradus = 2.0\n", Path::new("lesson.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("lesson.toml") && err.contains("radus"),
+            "{err}"
+        );
+        let err = Scene::from_toml_str("[camera]\nfov_y_deg = 0.0\n", Path::new("a.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("camera.fov_y_deg") && err.contains("a.toml"),
+            "{err}"
+        );
+        let err = Scene::from_toml_str("[shading]\nmode = \"toon\"\n", Path::new("b.toml"))
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("toon") && err.contains("b.toml"), "{err}");
-        let err = Scene::from_toml_str("[mesh]\nsubdivisions = 12\n", Path::new("c.toml")).unwrap_err().to_string();
+        let err = Scene::from_toml_str("[mesh]\nsubdivisions = 12\n", Path::new("c.toml"))
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("mesh.subdivisions"), "{err}");
-        let err = Scene::from_toml_str("[camera]\neye = [0.0, 0.0, 0.0]\n", Path::new("d.toml")).unwrap_err().to_string();
+        let err = Scene::from_toml_str("[camera]\neye = [0.0, 0.0, 0.0]\n", Path::new("d.toml"))
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("camera.target"), "{err}");
-        assert!(Scene::from_toml_str("lights = []\n", Path::new("e.toml")).unwrap().lights.is_empty());
+        assert!(
+            Scene::from_toml_str("lights = []\n", Path::new("e.toml"))
+                .unwrap()
+                .lights
+                .is_empty()
+        );
     }
 
     #[test]
     fn every_kind_builds() {
         for kind in MeshKind::ALL {
-            let spec = MeshSpec { kind, path: Some(PathBuf::from("../../assets/bunny.obj")), ..MeshSpec::default() };
-            let (mesh, _) = spec.build(Path::new(env!("CARGO_MANIFEST_DIR"))).unwrap_or_else(|e| panic!("{kind:?}: {e}"));
+            let spec = MeshSpec {
+                kind,
+                path: Some(PathBuf::from("../../assets/bunny.obj")),
+                ..MeshSpec::default()
+            };
+            let (mesh, _) = spec
+                .build(Path::new(env!("CARGO_MANIFEST_DIR")))
+                .unwrap_or_else(|e| panic!("{kind:?}: {e}"));
             assert!(mesh.triangle_count() > 0, "{kind:?}");
         }
     }

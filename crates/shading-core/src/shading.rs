@@ -58,6 +58,11 @@ pub struct ShadingOptions {
 
 impl Default for ShadingOptions {
     fn default() -> Self {
-        Self { mode: ShadingMode::Phong, interpolation: Interpolation::Perspective, renormalize: true, cull_back_faces: true }
+        Self {
+            mode: ShadingMode::Phong,
+            interpolation: Interpolation::Perspective,
+            renormalize: true,
+            cull_back_faces: true,
+        }
     }
 }

@@ -35,12 +35,20 @@ impl fmt::Display for MeshWarning {
                 write!(f, "normals missing: computed ({})", computed_with.label())
             }
             Self::VerticesWithoutNormal(n) => {
-                write!(f, "{n} vertex corners had no usable face: fallback normal used")
+                write!(
+                    f,
+                    "{n} vertex corners had no usable face: fallback normal used"
+                )
             }
             Self::DegenerateFacesDropped(n) => write!(f, "{n} degenerate faces dropped"),
             Self::ShortFacesDropped(n) => write!(f, "{n} faces with fewer than 3 vertices dropped"),
-            Self::InvalidUtf8Lines(n) => write!(f, "{n} lines were not valid UTF-8 (read with replacements)"),
-            Self::MaterialsIgnored => write!(f, "materials (mtllib/usemtl) ignored: the scene's material is used"),
+            Self::InvalidUtf8Lines(n) => {
+                write!(f, "{n} lines were not valid UTF-8 (read with replacements)")
+            }
+            Self::MaterialsIgnored => write!(
+                f,
+                "materials (mtllib/usemtl) ignored: the scene's material is used"
+            ),
             Self::AuthoredNormalsDropped(why) => write!(f, "authored normals dropped: {why}"),
             Self::UnusedVertices(n) => write!(f, "{n} vertices are not used by any face"),
             Self::ObjectsMerged(n) => write!(f, "{n} objects merged into one mesh"),

@@ -8,7 +8,9 @@ use shading_core::mesh::obj::{MeshError, ObjOptions, load_obj, parse_obj};
 use shading_core::warning::MeshWarning;
 
 fn fixture(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/hostile").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/hostile")
+        .join(name)
 }
 
 fn load(name: &str) -> Result<(shading_core::mesh::Mesh, Vec<MeshWarning>), MeshError> {
@@ -17,9 +19,15 @@ fn load(name: &str) -> Result<(shading_core::mesh::Mesh, Vec<MeshWarning>), Mesh
 
 fn error(name: &str) -> MeshError {
     match load(name) {
-        Ok((mesh, warnings)) => panic!("{name} loaded: {} triangles, {warnings:?}", mesh.triangle_count()),
+        Ok((mesh, warnings)) => panic!(
+            "{name} loaded: {} triangles, {warnings:?}",
+            mesh.triangle_count()
+        ),
         Err(e) => {
-            assert!(e.to_string().contains(name), "the message names the file: {e}");
+            assert!(
+                e.to_string().contains(name),
+                "the message names the file: {e}"
+            );
             e
         }
     }
@@ -35,24 +43,59 @@ fn warnings(name: &str) -> Vec<MeshWarning> {
 #[test]
 fn non_finite_coordinates_are_errors_with_the_line() {
     let e = error("nan.obj");
-    assert!(matches!(e, MeshError::BadCoordinate { vertex: 4, line: Some(4), .. }), "{e}");
-    assert!(matches!(error("inf.obj"), MeshError::BadCoordinate { vertex: 4, .. }));
-    assert!(matches!(error("huge.obj"), MeshError::BadCoordinate { vertex: 2, .. }));
+    assert!(
+        matches!(
+            e,
+            MeshError::BadCoordinate {
+                vertex: 4,
+                line: Some(4),
+                ..
+            }
+        ),
+        "{e}"
+    );
+    assert!(matches!(
+        error("inf.obj"),
+        MeshError::BadCoordinate { vertex: 4, .. }
+    ));
+    assert!(matches!(
+        error("huge.obj"),
+        MeshError::BadCoordinate { vertex: 2, .. }
+    ));
 }
 
 #[test]
 fn bad_indices_are_errors() {
-    for name in ["bad_index.obj", "negative_index.obj", "zero_index.obj", "bad_normal_index.obj"] {
+    for name in [
+        "bad_index.obj",
+        "negative_index.obj",
+        "zero_index.obj",
+        "bad_normal_index.obj",
+    ] {
         let e = error(name);
-        assert!(matches!(e, MeshError::IndexOutOfRange { .. } | MeshError::Parse { .. }), "{name}: {e}");
+        assert!(
+            matches!(
+                e,
+                MeshError::IndexOutOfRange { .. } | MeshError::Parse { .. }
+            ),
+            "{name}: {e}"
+        );
     }
 }
 
 #[test]
 fn files_without_faces_are_errors() {
-    for name in ["empty.obj", "lines_only.obj", "not_obj_text.obj", "zero_area.obj"] {
+    for name in [
+        "empty.obj",
+        "lines_only.obj",
+        "not_obj_text.obj",
+        "zero_area.obj",
+    ] {
         let e = error(name);
-        assert!(matches!(e, MeshError::Empty { .. } | MeshError::Parse { .. }), "{name}: {e}");
+        assert!(
+            matches!(e, MeshError::Empty { .. } | MeshError::Parse { .. }),
+            "{name}: {e}"
+        );
     }
     assert!(matches!(error("zero_area.obj"), MeshError::Empty { .. }));
     assert!(matches!(error("empty.obj"), MeshError::Empty { .. }));
@@ -60,14 +103,20 @@ fn files_without_faces_are_errors() {
 
 #[test]
 fn binary_data_and_directories_are_refused() {
-    assert!(matches!(error("random_bytes.obj"), MeshError::NotText { .. }));
+    assert!(matches!(
+        error("random_bytes.obj"),
+        MeshError::NotText { .. }
+    ));
     assert!(matches!(error("dir.obj"), MeshError::IsDirectory { .. }));
     assert!(matches!(error("missing.obj"), MeshError::Io { .. }));
 }
 
 #[test]
 fn oversized_input_is_refused_before_parsing() {
-    let options = ObjOptions { max_bytes: 16, ..ObjOptions::default() };
+    let options = ObjOptions {
+        max_bytes: 16,
+        ..ObjOptions::default()
+    };
     let e = load_obj(&fixture("some_zero_area.obj"), &options).unwrap_err();
     assert!(matches!(e, MeshError::TooLarge { limit: 16, .. }), "{e}");
 }
@@ -86,8 +135,14 @@ fn tiny_and_far_away_meshes_load_and_are_fitted() {
     for name in ["tiny.obj", "far_away.obj"] {
         let (mesh, _) = load(name).unwrap_or_else(|e| panic!("{name}: {e}"));
         let (center, radius) = mesh.bounding_sphere();
-        assert!(center.length() < 1e-3 && (radius - 1.0).abs() < 1e-3, "{name}: fitted to {center} {radius}");
-        assert!(mesh.try_polygon_normal(0).is_some(), "{name}: the face keeps its normal");
+        assert!(
+            center.length() < 1e-3 && (radius - 1.0).abs() < 1e-3,
+            "{name}: fitted to {center} {radius}"
+        );
+        assert!(
+            mesh.try_polygon_normal(0).is_some(),
+            "{name}: the face keeps its normal"
+        );
     }
 }
 

@@ -42,7 +42,10 @@ impl Pipeline for Counting {
     type Varying = Vec3;
 
     fn vertex(&self, index: u32) -> (Vec4, Vec3) {
-        (self.clip[index as usize], Vec3::splat(self.attribute[index as usize]))
+        (
+            self.clip[index as usize],
+            Vec3::splat(self.attribute[index as usize]),
+        )
     }
 
     fn fragment(&self, v: &Vec3, _: u32, frag_coord: Vec2) -> Vec3 {
@@ -68,11 +71,20 @@ fn mesh_of(triangles: Vec<[u32; 3]>, vertex_count: usize) -> RenderMesh {
 
 fn ndc(x: f32, y: f32, width: u32, height: u32) -> Vec4 {
     // Pixel coordinates (y down) to clip space with w = 1.
-    Vec4::new(2.0 * x / width as f32 - 1.0, 1.0 - 2.0 * y / height as f32, 0.5, 1.0)
+    Vec4::new(
+        2.0 * x / width as f32 - 1.0,
+        1.0 - 2.0 * y / height as f32,
+        0.5,
+        1.0,
+    )
 }
 
 fn no_cull(interpolation: Interpolation) -> ShadingOptions {
-    ShadingOptions { cull_back_faces: false, interpolation, ..ShadingOptions::default() }
+    ShadingOptions {
+        cull_back_faces: false,
+        interpolation,
+        ..ShadingOptions::default()
+    }
 }
 
 #[test]
@@ -89,7 +101,13 @@ fn a_square_split_into_triangles_covers_each_pixel_exactly_once() {
         for j in 0..4 {
             let (x0, y0) = (4.5 + i as f32 * cell, 4.5 + j as f32 * cell);
             let base = clip.len() as u32;
-            for (x, y) in [(x0, y0), (x0 + cell, y0), (x0 + cell, y0 + cell), (x0, y0 + cell), (x0 + 0.5 * cell, y0 + 0.5 * cell)] {
+            for (x, y) in [
+                (x0, y0),
+                (x0 + cell, y0),
+                (x0 + cell, y0 + cell),
+                (x0, y0 + cell),
+                (x0 + 0.5 * cell, y0 + 0.5 * cell),
+            ] {
                 clip.push(ndc(x, y, w, h));
             }
             for k in 0..4 {
@@ -100,14 +118,24 @@ fn a_square_split_into_triangles_covers_each_pixel_exactly_once() {
     let n = clip.len();
     let pipeline = Counting::new(clip, vec![0.0; n], w, h);
     let mut fb = Framebuffer::new(w, h);
-    rasterize(&mut fb, &mesh_of(triangles, n), &pipeline, &no_cull(Interpolation::Perspective));
+    rasterize(
+        &mut fb,
+        &mesh_of(triangles, n),
+        &pipeline,
+        &no_cull(Interpolation::Perspective),
+    );
     for y in 0..h {
         for x in 0..w {
             let (cx, cy) = (x as f32 + 0.5, y as f32 + 0.5);
             let strictly_inside = cx > 4.5 && cx < 28.5 && cy > 4.5 && cy < 28.5;
             let outside = cx < 4.5 || cx > 28.5 || cy < 4.5 || cy > 28.5;
             if strictly_inside {
-                assert_eq!(pipeline.hits(x, y), 1, "pixel ({x}, {y}) inside hit {} times", pipeline.hits(x, y));
+                assert_eq!(
+                    pipeline.hits(x, y),
+                    1,
+                    "pixel ({x}, {y}) inside hit {} times",
+                    pipeline.hits(x, y)
+                );
             } else if outside {
                 assert_eq!(pipeline.hits(x, y), 0, "pixel ({x}, {y}) outside was hit");
             } else {
@@ -134,13 +162,23 @@ fn a_fan_of_thin_triangles_has_no_cracks_or_double_hits() {
     let n = 360;
     for k in 0..n {
         let a = std::f32::consts::TAU * k as f32 / n as f32;
-        clip.push(ndc(center.x + 28.0 * a.cos(), center.y + 28.0 * a.sin(), w, h));
+        clip.push(ndc(
+            center.x + 28.0 * a.cos(),
+            center.y + 28.0 * a.sin(),
+            w,
+            h,
+        ));
     }
     let triangles: Vec<[u32; 3]> = (0..n).map(|k| [0, 1 + k, 1 + (k + 1) % n]).collect();
     let count = clip.len();
     let pipeline = Counting::new(clip, vec![0.0; count], w, h);
     let mut fb = Framebuffer::new(w, h);
-    rasterize(&mut fb, &mesh_of(triangles, count), &pipeline, &no_cull(Interpolation::Perspective));
+    rasterize(
+        &mut fb,
+        &mesh_of(triangles, count),
+        &pipeline,
+        &no_cull(Interpolation::Perspective),
+    );
     let mut inside = 0;
     for y in 0..h {
         for x in 0..w {
@@ -170,17 +208,42 @@ fn triangles_crossing_the_near_plane_are_clipped_not_mirrored() {
     ];
     let pipeline = Counting::new(clip, vec![0.0; 3], w, h);
     let mut fb = Framebuffer::new(w, h);
-    rasterize(&mut fb, &mesh_of(vec![[0, 1, 2]], 3), &pipeline, &no_cull(Interpolation::Perspective));
-    let covered: Vec<(u32, u32)> = (0..h).flat_map(|y| (0..w).map(move |x| (x, y))).filter(|&(x, y)| pipeline.hits(x, y) > 0).collect();
+    rasterize(
+        &mut fb,
+        &mesh_of(vec![[0, 1, 2]], 3),
+        &pipeline,
+        &no_cull(Interpolation::Perspective),
+    );
+    let covered: Vec<(u32, u32)> = (0..h)
+        .flat_map(|y| (0..w).map(move |x| (x, y)))
+        .filter(|&(x, y)| pipeline.hits(x, y) > 0)
+        .collect();
     assert!(!covered.is_empty(), "the visible part is drawn");
     // The visible part extends upwards from the two front vertices (towards the vertex
     // behind the eye, which projects to +infinity in y); nothing lands below them.
     let bottom_row = ((1.0 - (-0.25)) * 0.5 * h as f32) as u32;
-    assert!(covered.iter().all(|&(_, y)| y <= bottom_row), "a mirrored triangle would cover the bottom");
+    assert!(
+        covered.iter().all(|&(_, y)| y <= bottom_row),
+        "a mirrored triangle would cover the bottom"
+    );
     // Entirely behind the eye: nothing drawn.
-    let behind = Counting::new(vec![Vec4::new(0.0, 0.0, -1.0, -0.5); 3].into_iter().enumerate().map(|(i, v)| v + Vec4::new(i as f32 * 0.1, (i % 2) as f32 * 0.1, 0.0, 0.0)).collect(), vec![0.0; 3], w, h);
+    let behind = Counting::new(
+        vec![Vec4::new(0.0, 0.0, -1.0, -0.5); 3]
+            .into_iter()
+            .enumerate()
+            .map(|(i, v)| v + Vec4::new(i as f32 * 0.1, (i % 2) as f32 * 0.1, 0.0, 0.0))
+            .collect(),
+        vec![0.0; 3],
+        w,
+        h,
+    );
     let mut fb = Framebuffer::new(w, h);
-    rasterize(&mut fb, &mesh_of(vec![[0, 1, 2]], 3), &behind, &no_cull(Interpolation::Perspective));
+    rasterize(
+        &mut fb,
+        &mesh_of(vec![[0, 1, 2]], 3),
+        &behind,
+        &no_cull(Interpolation::Perspective),
+    );
     assert!(fb.triangle.iter().all(|t| *t == u32::MAX));
 }
 
@@ -189,12 +252,24 @@ fn depth_ramp(interpolation: Interpolation) -> (Counting, Vec<(Vec2, f32)>) {
     let (w, h) = (128u32, 128u32);
     // Three view-space points at depths 1, 4 and 4, projected with a 90-degree frustum
     // (clip = (x, y, z', w) with w = depth).
-    let view = [Vec3::new(-0.8, -0.8, 1.0), Vec3::new(3.2, -3.2, 4.0), Vec3::new(0.0, 3.2, 4.0)];
-    let clip: Vec<Vec4> = view.iter().map(|p| Vec4::new(p.x, p.y, 0.5 * p.z, p.z)).collect();
+    let view = [
+        Vec3::new(-0.8, -0.8, 1.0),
+        Vec3::new(3.2, -3.2, 4.0),
+        Vec3::new(0.0, 3.2, 4.0),
+    ];
+    let clip: Vec<Vec4> = view
+        .iter()
+        .map(|p| Vec4::new(p.x, p.y, 0.5 * p.z, p.z))
+        .collect();
     let attribute: Vec<f32> = view.iter().map(|p| p.z).collect();
     let pipeline = Counting::new(clip.clone(), attribute, w, h);
     let mut fb = Framebuffer::new(w, h);
-    rasterize(&mut fb, &mesh_of(vec![[0, 1, 2]], 3), &pipeline, &no_cull(interpolation));
+    rasterize(
+        &mut fb,
+        &mesh_of(vec![[0, 1, 2]], 3),
+        &pipeline,
+        &no_cull(interpolation),
+    );
     // The exact eye-space depth at each covered pixel: intersect the pixel's ray with the
     // triangle's plane.
     let normal = (view[1] - view[0]).cross(view[2] - view[0]);
@@ -204,7 +279,10 @@ fn depth_ramp(interpolation: Interpolation) -> (Counting, Vec<(Vec2, f32)>) {
             if pipeline.hits(x, y) == 0 {
                 continue;
             }
-            let ndc = Vec2::new(2.0 * (x as f32 + 0.5) / w as f32 - 1.0, 1.0 - 2.0 * (y as f32 + 0.5) / h as f32);
+            let ndc = Vec2::new(
+                2.0 * (x as f32 + 0.5) / w as f32 - 1.0,
+                1.0 - 2.0 * (y as f32 + 0.5) / h as f32,
+            );
             let ray = Vec3::new(ndc.x, ndc.y, 1.0);
             let t = normal.dot(view[0]) / normal.dot(ray);
             exact.push((Vec2::new(x as f32, y as f32), t));
@@ -235,6 +313,12 @@ fn affine_interpolation_errs_by_the_known_bound() {
         let got = pipeline.value(p.x as u32, p.y as u32);
         worst = worst.max((got - depth).abs() / 3.0);
     }
-    assert!(worst <= bound + 0.01, "worst {worst} exceeds the bound {bound}");
-    assert!(worst > 0.8 * bound, "worst {worst}: affine should come close to the bound {bound}");
+    assert!(
+        worst <= bound + 0.01,
+        "worst {worst} exceeds the bound {bound}"
+    );
+    assert!(
+        worst > 0.8 * bound,
+        "worst {worst}: affine should come close to the bound {bound}"
+    );
 }

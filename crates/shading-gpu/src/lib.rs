@@ -1,1 +1,15 @@
+//! shading-gpu: shadelab's flat, Gouraud and Phong modes on the GPU with wgpu and the WGSL
+//! in `shaders/`. Given a render mesh and per-panel settings it draws into a render pass it
+//! is handed or into its own textures with read-back. It knows nothing of the app.
 
+pub mod context;
+pub mod offscreen;
+pub mod renderer;
+pub mod shaders;
+pub mod uniforms;
+
+pub use context::{AdapterDescription, GpuContext, GpuError};
+pub use offscreen::{FrameDescription, OffscreenRenderer};
+pub use renderer::{MeshRenderer, PipelineKey};
+pub use uniforms::FrameUniforms;
+pub use wgpu;

@@ -16,9 +16,16 @@ pub use render_mesh::RenderMesh;
 /// The exact surface a mesh approximates, for the analytic reference and normal errors.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum AnalyticSurface {
-    Sphere { center: Vec3, radius: f32 },
+    Sphere {
+        center: Vec3,
+        radius: f32,
+    },
     /// A torus around the y axis through `center`.
-    Torus { center: Vec3, major_radius: f32, minor_radius: f32 },
+    Torus {
+        center: Vec3,
+        major_radius: f32,
+        minor_radius: f32,
+    },
 }
 
 impl AnalyticSurface {
@@ -27,7 +34,11 @@ impl AnalyticSurface {
     pub fn normal_at(&self, point: Vec3) -> Vec3 {
         match *self {
             Self::Sphere { center, .. } => (point - center).normalize_or(Vec3::Y),
-            Self::Torus { center, major_radius, .. } => {
+            Self::Torus {
+                center,
+                major_radius,
+                ..
+            } => {
                 let p = point - center;
                 let ring = Vec3::new(p.x, 0.0, p.z).normalize_or(Vec3::X) * major_radius;
                 (p - ring).normalize_or(Vec3::Y)
@@ -95,7 +106,8 @@ impl Mesh {
             }
             let corner = |i: usize| (start + (first_corner + i) % count) as u32;
             for i in 1..count - 1 {
-                self.triangle_corners.push([corner(0), corner(i), corner(i + 1)]);
+                self.triangle_corners
+                    .push([corner(0), corner(i), corner(i + 1)]);
                 self.triangle_polygon.push(p as u32);
             }
         }
@@ -132,7 +144,8 @@ impl Mesh {
         let mut sum = DVec3::ZERO;
         let origin = self.positions[self.corner_positions[corners.start] as usize].as_dvec3();
         for i in 0..n {
-            let a = self.positions[self.corner_positions[corners.start + i] as usize].as_dvec3() - origin;
+            let a = self.positions[self.corner_positions[corners.start + i] as usize].as_dvec3()
+                - origin;
             let b = self.positions[self.corner_positions[corners.start + (i + 1) % n] as usize]
                 .as_dvec3()
                 - origin;
@@ -164,11 +177,18 @@ impl Mesh {
         if self.positions.is_empty() {
             return (DVec3::ZERO, 1.0);
         }
-        let (min, max) = self.positions.iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| {
-            (lo.min(p.as_dvec3()), hi.max(p.as_dvec3()))
-        });
+        let (min, max) = self
+            .positions
+            .iter()
+            .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p.as_dvec3()), hi.max(p.as_dvec3()))
+            });
         let center = (min + max) * 0.5;
-        let radius = self.positions.iter().map(|p| p.as_dvec3().distance(center)).fold(0.0, f64::max);
+        let radius = self
+            .positions
+            .iter()
+            .map(|p| p.as_dvec3().distance(center))
+            .fold(0.0, f64::max);
         (center, if radius > 0.0 { radius } else { 1.0 })
     }
 
@@ -181,10 +201,18 @@ impl Mesh {
         }
         let (center, scale) = (center_f64.as_vec3(), (1.0 / radius_f64) as f32);
         self.analytic = self.analytic.map(|surface| match surface {
-            AnalyticSurface::Sphere { center: c, radius: r } => {
-                AnalyticSurface::Sphere { center: (c - center) * scale, radius: r * scale }
-            }
-            AnalyticSurface::Torus { center: c, major_radius, minor_radius } => AnalyticSurface::Torus {
+            AnalyticSurface::Sphere {
+                center: c,
+                radius: r,
+            } => AnalyticSurface::Sphere {
+                center: (c - center) * scale,
+                radius: r * scale,
+            },
+            AnalyticSurface::Torus {
+                center: c,
+                major_radius,
+                minor_radius,
+            } => AnalyticSurface::Torus {
                 center: (c - center) * scale,
                 major_radius: major_radius * scale,
                 minor_radius: minor_radius * scale,
@@ -224,7 +252,10 @@ mod tests {
         assert_eq!(mesh.triangle_corners, vec![[1, 2, 3], [1, 3, 0]]);
         assert_eq!(mesh.polygon_count(), 1);
         assert_eq!(mesh.try_polygon_normal(0), Some(Vec3::Z));
-        assert!(mesh.polygon_centroid(0).abs_diff_eq(Vec3::new(0.5, 0.5, 0.0), 1e-6));
+        assert!(
+            mesh.polygon_centroid(0)
+                .abs_diff_eq(Vec3::new(0.5, 0.5, 0.0), 1e-6)
+        );
         assert_eq!(mesh.polygon_edges().len(), 4);
     }
 

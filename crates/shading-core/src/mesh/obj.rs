@@ -30,7 +30,10 @@ pub struct ObjOptions {
 
 impl Default for ObjOptions {
     fn default() -> Self {
-        Self { max_bytes: 256 << 20, fit_unit_sphere: true }
+        Self {
+            max_bytes: 256 << 20,
+            fit_unit_sphere: true,
+        }
     }
 }
 
@@ -38,19 +41,34 @@ impl Default for ObjOptions {
 #[derive(Debug, Error)]
 pub enum MeshError {
     #[error("{path}: cannot read: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
     #[error("{path}: is a directory, not an OBJ file")]
     IsDirectory { path: PathBuf },
     #[error("{path}: {bytes} bytes is larger than the limit of {limit} bytes")]
-    TooLarge { path: PathBuf, bytes: u64, limit: u64 },
+    TooLarge {
+        path: PathBuf,
+        bytes: u64,
+        limit: u64,
+    },
     #[error("{path}: not a text file (binary data found); expected a Wavefront OBJ")]
     NotText { path: PathBuf },
     #[error("{path}: OBJ parse error: {message}")]
     Parse { path: PathBuf, message: String },
     #[error("{path}: vertex {vertex}{} has a coordinate that is NaN, infinite or beyond 1e18", line_suffix(*.line))]
-    BadCoordinate { path: PathBuf, vertex: usize, line: Option<usize> },
+    BadCoordinate {
+        path: PathBuf,
+        vertex: usize,
+        line: Option<usize>,
+    },
     #[error("{path}: face refers to vertex {index} but the file has {count} vertices")]
-    IndexOutOfRange { path: PathBuf, index: usize, count: usize },
+    IndexOutOfRange {
+        path: PathBuf,
+        index: usize,
+        count: usize,
+    },
     #[error("{path}: no faces with area: nothing to shade")]
     Empty { path: PathBuf },
 }
@@ -61,29 +79,49 @@ fn line_suffix(line: Option<usize>) -> String {
 
 /// Loads and validates an OBJ file.
 pub fn load_obj(path: &Path, options: &ObjOptions) -> Result<(Mesh, Vec<MeshWarning>), MeshError> {
-    let io = |source| MeshError::Io { path: path.to_path_buf(), source };
+    let io = |source| MeshError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
     let metadata = std::fs::metadata(path).map_err(io)?;
     if metadata.is_dir() {
-        return Err(MeshError::IsDirectory { path: path.to_path_buf() });
+        return Err(MeshError::IsDirectory {
+            path: path.to_path_buf(),
+        });
     }
     if metadata.len() > options.max_bytes {
-        return Err(MeshError::TooLarge { path: path.to_path_buf(), bytes: metadata.len(), limit: options.max_bytes });
+        return Err(MeshError::TooLarge {
+            path: path.to_path_buf(),
+            bytes: metadata.len(),
+            limit: options.max_bytes,
+        });
     }
     let bytes = std::fs::read(path).map_err(io)?;
     parse_obj(&bytes, path, options)
 }
 
 /// Parses and validates OBJ data; `path` is used only to name the source in messages.
-pub fn parse_obj(bytes: &[u8], path: &Path, options: &ObjOptions) -> Result<(Mesh, Vec<MeshWarning>), MeshError> {
+pub fn parse_obj(
+    bytes: &[u8],
+    path: &Path,
+    options: &ObjOptions,
+) -> Result<(Mesh, Vec<MeshWarning>), MeshError> {
     let path_buf = path.to_path_buf();
     if bytes.len() as u64 > options.max_bytes {
-        return Err(MeshError::TooLarge { path: path_buf, bytes: bytes.len() as u64, limit: options.max_bytes });
+        return Err(MeshError::TooLarge {
+            path: path_buf,
+            bytes: bytes.len() as u64,
+            limit: options.max_bytes,
+        });
     }
     if looks_binary(bytes) {
         return Err(MeshError::NotText { path: path_buf });
     }
     let mut warnings = Vec::new();
-    let invalid_lines = bytes.split(|&b| b == b'\n').filter(|line| std::str::from_utf8(line).is_err()).count();
+    let invalid_lines = bytes
+        .split(|&b| b == b'\n')
+        .filter(|line| std::str::from_utf8(line).is_err())
+        .count();
     if invalid_lines > 0 {
         warnings.push(MeshWarning::InvalidUtf8Lines(invalid_lines));
     }
@@ -99,12 +137,24 @@ pub fn parse_obj(bytes: &[u8], path: &Path, options: &ObjOptions) -> Result<(Mes
     let parsed = std::panic::catch_unwind(|| {
         let mut reader = BufReader::new(text.as_bytes());
         // Never parse MTL files: the material loader always declines.
-        tobj::load_obj_buf(&mut reader, &load_options, |_| Err(tobj::LoadError::OpenFileFailed))
+        tobj::load_obj_buf(&mut reader, &load_options, |_| {
+            Err(tobj::LoadError::OpenFileFailed)
+        })
     });
     let (models, materials) = match parsed {
         Ok(Ok(result)) => result,
-        Ok(Err(e)) => return Err(MeshError::Parse { path: path_buf, message: e.to_string() }),
-        Err(_) => return Err(MeshError::Parse { path: path_buf, message: "the OBJ parser failed on this file".into() }),
+        Ok(Err(e)) => {
+            return Err(MeshError::Parse {
+                path: path_buf,
+                message: e.to_string(),
+            });
+        }
+        Err(_) => {
+            return Err(MeshError::Parse {
+                path: path_buf,
+                message: "the OBJ parser failed on this file".into(),
+            });
+        }
     };
     if materials.is_err() || text.lines().any(|l| l.trim_start().starts_with("usemtl")) {
         warnings.push(MeshWarning::MaterialsIgnored);
@@ -127,7 +177,11 @@ pub fn parse_obj(bytes: &[u8], path: &Path, options: &ObjOptions) -> Result<(Mes
             if !p.is_finite() || p.abs().max_element() > MAX_COORDINATE {
                 // tobj renumbers vertices; find the bad one in the text itself.
                 let (vertex, line) = first_bad_vertex_line(&text).unwrap_or((base + i + 1, 0));
-                return Err(MeshError::BadCoordinate { path: path_buf, vertex, line: (line > 0).then_some(line) });
+                return Err(MeshError::BadCoordinate {
+                    path: path_buf,
+                    vertex,
+                    line: (line > 0).then_some(line),
+                });
             }
             positions.push(p);
         }
@@ -144,11 +198,18 @@ pub fn parse_obj(bytes: &[u8], path: &Path, options: &ObjOptions) -> Result<(Mes
         for arity in arities {
             let end = start + arity as usize;
             let Some(face) = m.indices.get(start..end) else {
-                return Err(MeshError::Parse { path: path_buf, message: "face list is truncated".into() });
+                return Err(MeshError::Parse {
+                    path: path_buf,
+                    message: "face list is truncated".into(),
+                });
             };
             let count = m.positions.len() / 3;
             if let Some(&bad) = face.iter().find(|&&i| i as usize >= count) {
-                return Err(MeshError::IndexOutOfRange { path: path_buf, index: bad as usize + 1, count });
+                return Err(MeshError::IndexOutOfRange {
+                    path: path_buf,
+                    index: bad as usize + 1,
+                    count,
+                });
             }
             if arity < 3 {
                 short_faces += 1;
@@ -158,8 +219,13 @@ pub fn parse_obj(bytes: &[u8], path: &Path, options: &ObjOptions) -> Result<(Mes
                     for &ni in &m.normal_indices[start..end] {
                         let n = m.normals.get(3 * ni as usize..3 * ni as usize + 3);
                         match n {
-                            Some(n) if n.iter().all(|c| c.is_finite()) => normals.push(Vec3::new(n[0], n[1], n[2])),
-                            _ => normals_ok = Err("a normal index is out of range or not finite".to_string()),
+                            Some(n) if n.iter().all(|c| c.is_finite()) => {
+                                normals.push(Vec3::new(n[0], n[1], n[2]))
+                            }
+                            _ => {
+                                normals_ok =
+                                    Err("a normal index is out of range or not finite".to_string())
+                            }
                         }
                     }
                 }
@@ -209,7 +275,10 @@ pub fn parse_obj(bytes: &[u8], path: &Path, options: &ObjOptions) -> Result<(Mes
         }
     };
     let mut used = vec![false; positions.len()];
-    polygons.iter().flatten().for_each(|&i| used[i as usize] = true);
+    polygons
+        .iter()
+        .flatten()
+        .for_each(|&i| used[i as usize] = true);
     let unused = used.iter().filter(|u| !**u).count();
     if unused > 0 {
         warnings.push(MeshWarning::UnusedVertices(unused));
@@ -227,7 +296,10 @@ fn looks_binary(bytes: &[u8]) -> bool {
     if head.contains(&0) {
         return true;
     }
-    let control = head.iter().filter(|&&b| b < 0x20 && !matches!(b, b'\t' | b'\n' | b'\r' | 0x0c)).count();
+    let control = head
+        .iter()
+        .filter(|&&b| b < 0x20 && !matches!(b, b'\t' | b'\n' | b'\r' | 0x0c))
+        .count();
     control * 20 > head.len().max(1)
 }
 
@@ -239,7 +311,10 @@ fn first_bad_vertex_line(text: &str) -> Option<(usize, usize)> {
         let mut words = line.split_whitespace();
         if words.next() == Some("v") {
             vertex += 1;
-            let bad = words.take(3).any(|w| w.parse::<f32>().map_or(false, |v| !v.is_finite() || v.abs() > MAX_COORDINATE));
+            let bad = words.take(3).any(|w| {
+                w.parse::<f32>()
+                    .map_or(false, |v| !v.is_finite() || v.abs() > MAX_COORDINATE)
+            });
             if bad {
                 return Some((vertex, line_number + 1));
             }

@@ -19,7 +19,13 @@ pub fn uv_sphere(stacks: u32, slices: u32, radius: f32, center: Vec3) -> Mesh {
     let stacks = stacks.max(2);
     let slices = slices.max(3);
     let point = |theta: f32, phi: f32| {
-        center + radius * Vec3::new(theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin())
+        center
+            + radius
+                * Vec3::new(
+                    theta.sin() * phi.cos(),
+                    theta.cos(),
+                    theta.sin() * phi.sin(),
+                )
     };
     let mut positions = vec![point(0.0, 0.0)];
     for i in 1..stacks {
@@ -37,7 +43,12 @@ pub fn uv_sphere(stacks: u32, slices: u32, radius: f32, center: Vec3) -> Mesh {
     }
     for i in 1..stacks - 1 {
         for j in 0..slices {
-            polygons.push(vec![ring(i, j), ring(i, j + 1), ring(i + 1, j + 1), ring(i + 1, j)]);
+            polygons.push(vec![
+                ring(i, j),
+                ring(i, j + 1),
+                ring(i + 1, j + 1),
+                ring(i + 1, j),
+            ]);
         }
     }
     for j in 0..slices {
@@ -137,7 +148,10 @@ pub fn irregular_sphere(subdivisions: u32, jitter: f32, seed: u64, radius: f32) 
         let tangent = offset - p.dot(offset) * *p;
         *p = ((*p + tangent).normalize()) * radius;
     }
-    mesh.analytic = Some(AnalyticSurface::Sphere { center: Vec3::ZERO, radius });
+    mesh.analytic = Some(AnalyticSurface::Sphere {
+        center: Vec3::ZERO,
+        radius,
+    });
     mesh
 }
 
@@ -159,18 +173,28 @@ pub fn torus(
         for j in 0..nv {
             let v = TAU * j as f32 / nv as f32;
             let ring = major_radius + minor_radius * v.cos();
-            positions.push(center + Vec3::new(ring * u.cos(), minor_radius * v.sin(), ring * u.sin()));
+            positions
+                .push(center + Vec3::new(ring * u.cos(), minor_radius * v.sin(), ring * u.sin()));
         }
     }
     let index = |i: u32, j: u32| (i % nu) * nv + j % nv;
     let mut polygons = Vec::with_capacity((nu * nv) as usize);
     for i in 0..nu {
         for j in 0..nv {
-            polygons.push(vec![index(i, j), index(i, j + 1), index(i + 1, j + 1), index(i + 1, j)]);
+            polygons.push(vec![
+                index(i, j),
+                index(i, j + 1),
+                index(i + 1, j + 1),
+                index(i + 1, j),
+            ]);
         }
     }
     let mut mesh = Mesh::from_polygons(positions, &polygons, None);
-    mesh.analytic = Some(AnalyticSurface::Torus { center, major_radius, minor_radius });
+    mesh.analytic = Some(AnalyticSurface::Torus {
+        center,
+        major_radius,
+        minor_radius,
+    });
     mesh
 }
 
@@ -188,8 +212,9 @@ pub fn cylinder(segments: u32, radius: f32, height: f32, caps: bool) -> Mesh {
     }
     let bottom = |j: u32| j % n;
     let top = |j: u32| n + j % n;
-    let mut polygons: Vec<Vec<u32>> =
-        (0..n).map(|j| vec![bottom(j), top(j), top(j + 1), bottom(j + 1)]).collect();
+    let mut polygons: Vec<Vec<u32>> = (0..n)
+        .map(|j| vec![bottom(j), top(j), top(j + 1), bottom(j + 1)])
+        .collect();
     if caps {
         polygons.push((0..n).rev().map(top).collect());
         polygons.push((0..n).map(bottom).collect());
@@ -227,14 +252,23 @@ pub fn plane(size: f32, subdivisions: u32) -> Mesh {
     let mut positions = Vec::with_capacity(((n + 1) * (n + 1)) as usize);
     for i in 0..=n {
         for j in 0..=n {
-            positions.push(Vec3::new(-0.5 * size + i as f32 * step, 0.0, -0.5 * size + j as f32 * step));
+            positions.push(Vec3::new(
+                -0.5 * size + i as f32 * step,
+                0.0,
+                -0.5 * size + j as f32 * step,
+            ));
         }
     }
     let index = |i: u32, j: u32| i * (n + 1) + j;
     let mut polygons = Vec::with_capacity((n * n) as usize);
     for i in 0..n {
         for j in 0..n {
-            polygons.push(vec![index(i, j), index(i, j + 1), index(i + 1, j + 1), index(i + 1, j)]);
+            polygons.push(vec![
+                index(i, j),
+                index(i, j + 1),
+                index(i + 1, j + 1),
+                index(i + 1, j),
+            ]);
         }
     }
     Mesh::from_polygons(positions, &polygons, None)
@@ -255,8 +289,9 @@ pub fn corrugated(folds: u32, fold_width: f32, fold_height: f32, depth: f32) -> 
         positions.push(Vec3::new(x, y, -0.5 * depth));
         positions.push(Vec3::new(x, y, 0.5 * depth));
     }
-    let polygons: Vec<Vec<u32>> =
-        (0..n).map(|i| vec![2 * i, 2 * i + 1, 2 * i + 3, 2 * i + 2]).collect();
+    let polygons: Vec<Vec<u32>> = (0..n)
+        .map(|i| vec![2 * i, 2 * i + 1, 2 * i + 3, 2 * i + 2])
+        .collect();
     Mesh::from_polygons(positions, &polygons, None)
 }
 
@@ -270,13 +305,32 @@ pub fn corrugated(folds: u32, fold_width: f32, fold_height: f32, depth: f32) -> 
 /// removes the step.
 #[must_use]
 pub fn t_junction(weld: bool) -> Mesh {
-    let grid = [(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (1.0, 1.0), (2.0, 1.0), (0.0, 2.0), (1.0, 2.0), (2.0, 2.0)];
-    let positions: Vec<Vec3> = grid.iter().map(|&(x, y)| Vec3::new(x - 1.0, y - 1.0, 0.0)).collect();
+    let grid = [
+        (0.0, 0.0),
+        (1.0, 0.0),
+        (2.0, 0.0),
+        (1.0, 1.0),
+        (2.0, 1.0),
+        (0.0, 2.0),
+        (1.0, 2.0),
+        (2.0, 2.0),
+    ];
+    let positions: Vec<Vec3> = grid
+        .iter()
+        .map(|&(x, y)| Vec3::new(x - 1.0, y - 1.0, 0.0))
+        .collect();
     let normal_at = |y: f32| Vec3::new(1.2 * (1.0 - (y - 1.0).abs()), 0.0, 1.0).normalize();
-    let left = if weld { vec![0, 1, 3, 6, 5] } else { vec![0, 1, 6, 5] };
+    let left = if weld {
+        vec![0, 1, 3, 6, 5]
+    } else {
+        vec![0, 1, 6, 5]
+    };
     let polygons = [left, vec![1, 2, 4, 3], vec![3, 4, 7, 6]];
-    let normals =
-        polygons.iter().flatten().map(|&i| normal_at(grid[i as usize].1)).collect::<Vec<_>>();
+    let normals = polygons
+        .iter()
+        .flatten()
+        .map(|&i| normal_at(grid[i as usize].1))
+        .collect::<Vec<_>>();
     Mesh::from_polygons(positions, &polygons, Some(normals))
 }
 
@@ -310,7 +364,9 @@ mod tests {
     fn assert_outward(mesh: &Mesh, name: &str) {
         let (center, _) = mesh.bounding_sphere();
         for p in 0..mesh.polygon_count() {
-            let n = mesh.try_polygon_normal(p).unwrap_or_else(|| panic!("{name}: polygon {p} degenerate"));
+            let n = mesh
+                .try_polygon_normal(p)
+                .unwrap_or_else(|| panic!("{name}: polygon {p} degenerate"));
             let c = mesh.polygon_centroid(p);
             assert!(n.dot(c - center) > 0.0, "{name}: polygon {p} points inward");
         }
@@ -369,7 +425,11 @@ mod tests {
         }
         for mesh in [t_junction(false), t_junction(true), quad(0), quad(1)] {
             for p in 0..mesh.polygon_count() {
-                assert!(mesh.try_polygon_normal(p).unwrap().abs_diff_eq(Vec3::Z, 1e-6));
+                assert!(
+                    mesh.try_polygon_normal(p)
+                        .unwrap()
+                        .abs_diff_eq(Vec3::Z, 1e-6)
+                );
             }
         }
     }

@@ -50,9 +50,15 @@ impl RenderMesh {
         let (min, max) = self
             .positions
             .iter()
-            .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+            .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(*p), hi.max(*p))
+            });
         let center = (min + max) * 0.5;
-        let radius = self.positions.iter().map(|p| p.distance(center)).fold(0.0, f32::max);
+        let radius = self
+            .positions
+            .iter()
+            .map(|p| p.distance(center))
+            .fold(0.0, f32::max);
         (center, radius.max(1e-6))
     }
 }

@@ -25,7 +25,13 @@ impl Framebuffer {
     #[must_use]
     pub fn new(width: u32, height: u32) -> Self {
         let n = width as usize * height as usize;
-        Self { width, height, color: vec![Vec3::ZERO; n], depth: vec![1.0; n], triangle: vec![NO_TRIANGLE; n] }
+        Self {
+            width,
+            height,
+            color: vec![Vec3::ZERO; n],
+            depth: vec![1.0; n],
+            triangle: vec![NO_TRIANGLE; n],
+        }
     }
 
     pub fn clear(&mut self) {
@@ -45,9 +51,17 @@ impl Framebuffer {
         let background = encode_rgb8(background, gamma);
         let mut pixels = Vec::with_capacity(self.color.len() * 3);
         for (c, t) in self.color.iter().zip(&self.triangle) {
-            let rgb = if *t == NO_TRIANGLE { background } else { encode_rgb8(*c, gamma) };
+            let rgb = if *t == NO_TRIANGLE {
+                background
+            } else {
+                encode_rgb8(*c, gamma)
+            };
             pixels.extend_from_slice(&rgb);
         }
-        Rgb8Image { width: self.width, height: self.height, pixels }
+        Rgb8Image {
+            width: self.width,
+            height: self.height,
+            pixels,
+        }
     }
 }

@@ -43,10 +43,22 @@ pub fn render_into(
     options: &ShadingOptions,
 ) {
     match options.mode {
-        ShadingMode::Flat => rasterize(framebuffer, mesh, &FlatShader::new(mesh, uniforms), options),
-        ShadingMode::Gouraud => rasterize(framebuffer, mesh, &GouraudShader::new(mesh, uniforms), options),
+        ShadingMode::Flat => {
+            rasterize(framebuffer, mesh, &FlatShader::new(mesh, uniforms), options)
+        }
+        ShadingMode::Gouraud => rasterize(
+            framebuffer,
+            mesh,
+            &GouraudShader::new(mesh, uniforms),
+            options,
+        ),
         ShadingMode::Phong => {
-            rasterize(framebuffer, mesh, &PhongShader::new(mesh, uniforms, options.renormalize), options);
+            rasterize(
+                framebuffer,
+                mesh,
+                &PhongShader::new(mesh, uniforms, options.renormalize),
+                options,
+            );
         }
         ShadingMode::Reference => {}
     }

@@ -112,7 +112,7 @@ pub fn rasterize<P: Pipeline>(
         .flat_map_iter(|(t, tri)| {
             let input = tri.map(|i| vertices[i as usize]);
             let mut out = Vec::new();
-            let polygon = clip_polygon(&input);
+            let polygon = clip_polygon(&input, options.interpolation == Interpolation::Affine);
             for k in 1..polygon.len().saturating_sub(1) {
                 let corners = [polygon[0], polygon[k], polygon[k + 1]];
                 if let Some(s) = setup(&corners, t as u32, width, height, options.cull_back_faces) {
@@ -146,7 +146,17 @@ pub fn rasterize<P: Pipeline>(
             let y1 = (y0 + BAND_ROWS).min(height) - 1;
             for &i in &binned[band] {
                 let s = &screen[i as usize];
-                raster_triangle(s, pipeline, options.interpolation, width, y0, y1, color, depth, ids);
+                raster_triangle(
+                    s,
+                    pipeline,
+                    options.interpolation,
+                    width,
+                    y0,
+                    y1,
+                    color,
+                    depth,
+                    ids,
+                );
             }
         });
 }
@@ -154,7 +164,13 @@ pub fn rasterize<P: Pipeline>(
 /// Clips a triangle against the near and far planes (`0 <= z <= w`) and the guard band
 /// (`|x|, |y| <= GUARD_BAND w`) in homogeneous space, before the divide, so that
 /// triangles crossing the eye plane are clipped rather than mirrored.
-fn clip_polygon<V: Varying>(triangle: &[ClipVertex<V>; 3]) -> Vec<ClipVertex<V>> {
+///
+/// A new vertex's position is interpolated with the clip-space parameter `t`. So are its
+/// varyings for perspective-correct interpolation; for affine (screen-linear)
+/// interpolation they use the parameter along the projected edge instead, so that the
+/// clipped triangle interpolates exactly as the unclipped one would on screen (the Vulkan
+/// rule for `NoPerspective` outputs, which lavapipe follows).
+fn clip_polygon<V: Varying>(triangle: &[ClipVertex<V>; 3], affine: bool) -> Vec<ClipVertex<V>> {
     let planes: [fn(Vec4) -> f32; 6] = [
         |c| c.z,
         |c| c.w - c.z,
@@ -164,7 +180,10 @@ fn clip_polygon<V: Varying>(triangle: &[ClipVertex<V>; 3]) -> Vec<ClipVertex<V>>
         |c| GUARD_BAND * c.w + c.y,
     ];
     // Fast path: entirely inside.
-    if triangle.iter().all(|v| planes.iter().all(|d| d(v.clip) >= 0.0)) {
+    if triangle
+        .iter()
+        .all(|v| planes.iter().all(|d| d(v.clip) >= 0.0))
+    {
         return triangle.to_vec();
     }
     let mut polygon = triangle.to_vec();
@@ -182,12 +201,34 @@ fn clip_polygon<V: Varying>(triangle: &[ClipVertex<V>; 3]) -> Vec<ClipVertex<V>>
             }
             if (da >= 0.0) != (db >= 0.0) {
                 let t = da / (da - db);
-                next.push(ClipVertex { clip: a.clip.lerp(b.clip, t), varying: V::lerp(&a.varying, &b.varying, t) });
+                let clip = a.clip.lerp(b.clip, t);
+                let t_varying = if affine {
+                    screen_parameter(a.clip, b.clip, clip).unwrap_or(t)
+                } else {
+                    t
+                };
+                next.push(ClipVertex {
+                    clip,
+                    varying: V::lerp(&a.varying, &b.varying, t_varying),
+                });
             }
         }
         polygon = next;
     }
     polygon
+}
+
+/// Where `p` lies between `a` and `b` after the perspective divide, measured along the
+/// projected edge's longer axis; `None` when the projection is degenerate.
+fn screen_parameter(a: Vec4, b: Vec4, p: Vec4) -> Option<f32> {
+    let (pa, pb, pp) = (a.truncate() / a.w, b.truncate() / b.w, p.truncate() / p.w);
+    let d = pb - pa;
+    let t = if d.x.abs() >= d.y.abs() {
+        (pp.x - pa.x) / d.x
+    } else {
+        (pp.y - pa.y) / d.y
+    };
+    t.is_finite().then_some(t)
 }
 
 /// Perspective divide, viewport transform, snapping, culling and bounds.
@@ -233,7 +274,11 @@ fn setup<V: Varying>(
         varying.swap(1, 2);
         area = -area;
     }
-    let to_pixel_min = |v: i64| ((v - (SUBPIXEL as i64 / 2)) as f32 / SUBPIXEL).ceil().max(0.0) as i64;
+    let to_pixel_min = |v: i64| {
+        ((v - (SUBPIXEL as i64 / 2)) as f32 / SUBPIXEL)
+            .ceil()
+            .max(0.0) as i64
+    };
     let to_pixel_max = |v: i64| ((v - (SUBPIXEL as i64 / 2)) as f32 / SUBPIXEL).floor() as i64;
     let min_x = to_pixel_min(*x.iter().min()?);
     let max_x = to_pixel_max(*x.iter().max()?).min(width as i64 - 1);
@@ -311,7 +356,11 @@ fn raster_triangle<P: Pipeline>(
         let row = ((py_index - band_y0) * width) as usize;
         for px_index in s.min_x..=s.max_x {
             if (e0 + bias0) >= 0 && (e1 + bias1) >= 0 && (e2 + bias2) >= 0 {
-                let b = [e0 as f32 * inv_area, e1 as f32 * inv_area, e2 as f32 * inv_area];
+                let b = [
+                    e0 as f32 * inv_area,
+                    e1 as f32 * inv_area,
+                    e2 as f32 * inv_area,
+                ];
                 let z = b[0] * s.z[0] + b[1] * s.z[1] + b[2] * s.z[2];
                 let i = row + px_index as usize;
                 if z < depth[i] {
@@ -323,7 +372,8 @@ fn raster_triangle<P: Pipeline>(
                             [pw[0] / sum, pw[1] / sum, pw[2] / sum]
                         }
                     };
-                    let varying = P::Varying::weighted(&s.varying[0], &s.varying[1], &s.varying[2], w);
+                    let varying =
+                        P::Varying::weighted(&s.varying[0], &s.varying[1], &s.varying[2], w);
                     depth[i] = z;
                     let frag_coord = Vec2::new(px_index as f32 + 0.5, py_index as f32 + 0.5);
                     color[i] = saturate_rgb(pipeline.fragment(&varying, s.triangle, frag_coord));

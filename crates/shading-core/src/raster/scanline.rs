@@ -28,7 +28,14 @@ impl ScreenPolygon {
     #[must_use]
     pub fn rotated(&self, center: Vec2, angle_deg: f32) -> Self {
         let rotation = Vec2::from_angle(angle_deg.to_radians());
-        Self { points: self.points.iter().map(|p| center + rotation.rotate(*p - center)).collect(), shades: self.shades.clone() }
+        Self {
+            points: self
+                .points
+                .iter()
+                .map(|p| center + rotation.rotate(*p - center))
+                .collect(),
+            shades: self.shades.clone(),
+        }
     }
 
     /// The shade at screen point `p` by scanline interpolation, or `None` outside.
@@ -99,7 +106,12 @@ mod tests {
     fn saddle() -> ScreenPolygon {
         // The lecture's quad A B C D with bright A and C, dark B and D.
         ScreenPolygon {
-            points: vec![Vec2::new(10.0, 10.0), Vec2::new(90.0, 20.0), Vec2::new(80.0, 90.0), Vec2::new(20.0, 70.0)],
+            points: vec![
+                Vec2::new(10.0, 10.0),
+                Vec2::new(90.0, 20.0),
+                Vec2::new(80.0, 90.0),
+                Vec2::new(20.0, 70.0),
+            ],
             shades: vec![Vec3::ONE, Vec3::ZERO, Vec3::ONE, Vec3::ZERO],
         }
     }
@@ -107,7 +119,12 @@ mod tests {
     #[test]
     fn reproduces_vertex_shades_and_edge_lerps() {
         let q = ScreenPolygon {
-            points: vec![Vec2::new(0.0, 0.0), Vec2::new(10.0, 0.0), Vec2::new(10.0, 10.0), Vec2::new(0.0, 10.0)],
+            points: vec![
+                Vec2::new(0.0, 0.0),
+                Vec2::new(10.0, 0.0),
+                Vec2::new(10.0, 10.0),
+                Vec2::new(0.0, 10.0),
+            ],
             shades: vec![Vec3::ZERO, Vec3::X, Vec3::X, Vec3::ZERO],
         };
         // Shade varies only with x here: S_P = x / 10 on every scanline.
@@ -126,10 +143,16 @@ mod tests {
         let rotated = quad.rotated(center, 90.0);
         let same_point = center + Vec2::from_angle(90f32.to_radians()).rotate(point - center);
         let after = rotated.scanline_shade_at(same_point).unwrap().x;
-        assert!((before - after).abs() > 0.05, "scanline: {before} vs {after}");
+        assert!(
+            (before - after).abs() > 0.05,
+            "scanline: {before} vs {after}"
+        );
         // Triangles are interpolated the same way whatever the orientation.
         let tri_before = barycentric_shade_at(&quad, 0, point).unwrap().x;
         let tri_after = barycentric_shade_at(&rotated, 0, same_point).unwrap().x;
-        assert!((tri_before - tri_after).abs() < 1e-4, "{tri_before} vs {tri_after}");
+        assert!(
+            (tri_before - tri_after).abs() < 1e-4,
+            "{tri_before} vs {tri_after}"
+        );
     }
 }

@@ -21,8 +21,18 @@ pub struct FrameUniforms<'a> {
 
 impl<'a> FrameUniforms<'a> {
     #[must_use]
-    pub fn new(camera: &Camera, aspect: f32, material: &'a Material, lighting: &'a Lighting) -> Self {
-        Self { clip_from_world: camera.clip_from_world(aspect), eye_in_world: camera.eye, material, lighting }
+    pub fn new(
+        camera: &Camera,
+        aspect: f32,
+        material: &'a Material,
+        lighting: &'a Lighting,
+    ) -> Self {
+        Self {
+            clip_from_world: camera.clip_from_world(aspect),
+            eye_in_world: camera.eye,
+            material,
+            lighting,
+        }
     }
 }
 
@@ -43,10 +53,20 @@ impl<'a> FlatShader<'a> {
             .iter()
             .zip(&mesh.polygon_normals)
             .map(|(&centroid_in_world, &n_in_world)| {
-                illuminate(centroid_in_world, n_in_world, u.eye_in_world, u.material, u.lighting)
+                illuminate(
+                    centroid_in_world,
+                    n_in_world,
+                    u.eye_in_world,
+                    u.material,
+                    u.lighting,
+                )
             })
             .collect();
-        Self { mesh, clip_from_world: u.clip_from_world, face_color }
+        Self {
+            mesh,
+            clip_from_world: u.clip_from_world,
+            face_color,
+        }
     }
 }
 
@@ -87,8 +107,17 @@ impl Pipeline for GouraudShader<'_> {
     fn vertex(&self, index: u32) -> (Vec4, Vec3) {
         let position_in_world = self.mesh.positions[index as usize];
         let n_in_world = self.mesh.normals[index as usize];
-        let color = illuminate(position_in_world, n_in_world, self.u.eye_in_world, self.u.material, self.u.lighting);
-        (self.u.clip_from_world * position_in_world.extend(1.0), saturate_rgb(color))
+        let color = illuminate(
+            position_in_world,
+            n_in_world,
+            self.u.eye_in_world,
+            self.u.material,
+            self.u.lighting,
+        );
+        (
+            self.u.clip_from_world * position_in_world.extend(1.0),
+            saturate_rgb(color),
+        )
     }
 
     fn fragment(&self, color: &Vec3, _: u32, _: Vec2) -> Vec3 {
@@ -107,7 +136,12 @@ impl Varying for PhongVarying {
     #[inline]
     fn weighted(a: &Self, b: &Self, c: &Self, w: [f32; 3]) -> Self {
         Self {
-            position_in_world: Vec3::weighted(&a.position_in_world, &b.position_in_world, &c.position_in_world, w),
+            position_in_world: Vec3::weighted(
+                &a.position_in_world,
+                &b.position_in_world,
+                &c.position_in_world,
+                w,
+            ),
             n_in_world: Vec3::weighted(&a.n_in_world, &b.n_in_world, &c.n_in_world, w),
         }
     }
@@ -124,7 +158,11 @@ pub struct PhongShader<'a> {
 impl<'a> PhongShader<'a> {
     #[must_use]
     pub fn new(mesh: &'a RenderMesh, u: &FrameUniforms<'a>, renormalize: bool) -> Self {
-        Self { mesh, u: *u, renormalize }
+        Self {
+            mesh,
+            u: *u,
+            renormalize,
+        }
     }
 }
 
@@ -134,11 +172,27 @@ impl Pipeline for PhongShader<'_> {
     fn vertex(&self, index: u32) -> (Vec4, PhongVarying) {
         let position_in_world = self.mesh.positions[index as usize];
         let n_in_world = self.mesh.normals[index as usize];
-        (self.u.clip_from_world * position_in_world.extend(1.0), PhongVarying { position_in_world, n_in_world })
+        (
+            self.u.clip_from_world * position_in_world.extend(1.0),
+            PhongVarying {
+                position_in_world,
+                n_in_world,
+            },
+        )
     }
 
     fn fragment(&self, v: &PhongVarying, _: u32, _: Vec2) -> Vec3 {
-        let n_in_world = if self.renormalize { v.n_in_world.normalize_or_zero() } else { v.n_in_world };
-        illuminate(v.position_in_world, n_in_world, self.u.eye_in_world, self.u.material, self.u.lighting)
+        let n_in_world = if self.renormalize {
+            v.n_in_world.normalize_or_zero()
+        } else {
+            v.n_in_world
+        };
+        illuminate(
+            v.position_in_world,
+            n_in_world,
+            self.u.eye_in_world,
+            self.u.material,
+            self.u.lighting,
+        )
     }
 }

@@ -1,0 +1,115 @@
+//! Device creation: tries the platform's adapters and reports which one it got, so that a
+//! user can always see when they are on a software rasterizer.
+
+use std::fmt;
+
+/// Why no GPU device is available. The caller falls back to shading-core's CPU rasterizer.
+#[derive(Debug)]
+pub enum GpuError {
+    NoAdapter(String),
+    Device(String),
+}
+
+impl fmt::Display for GpuError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::NoAdapter(why) => {
+                write!(f, "no usable GPU adapter ({why}); using the CPU rasterizer")
+            }
+            Self::Device(why) => write!(
+                f,
+                "the GPU adapter could not create a device ({why}); using the CPU rasterizer"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for GpuError {}
+
+/// What the user is told about the adapter in use.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct AdapterDescription {
+    pub name: String,
+    pub backend: String,
+    pub device_type: String,
+    pub driver: String,
+    /// A CPU implementation (lavapipe, llvmpipe, WARP, SwiftShader).
+    pub is_software: bool,
+}
+
+impl AdapterDescription {
+    #[must_use]
+    pub fn from_info(info: &wgpu::AdapterInfo) -> Self {
+        Self {
+            name: info.name.clone(),
+            backend: format!("{:?}", info.backend),
+            device_type: format!("{:?}", info.device_type),
+            driver: format!("{} {}", info.driver, info.driver_info)
+                .trim()
+                .to_string(),
+            is_software: info.device_type == wgpu::DeviceType::Cpu,
+        }
+    }
+}
+
+impl fmt::Display for AdapterDescription {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} ({}, {})", self.name, self.backend, self.device_type)?;
+        if self.is_software {
+            write!(f, " - software rasterizer")?;
+        }
+        Ok(())
+    }
+}
+
+/// A device and queue for offscreen rendering, with the adapter's description.
+pub struct GpuContext {
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub adapter: AdapterDescription,
+}
+
+impl GpuContext {
+    /// Creates a device with no window. Honours `WGPU_BACKEND` and friends.
+    pub fn new_headless() -> Result<Self, GpuError> {
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            force_fallback_adapter: false,
+            compatible_surface: None,
+            ..Default::default()
+        }))
+        .or_else(|_| {
+            pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+                force_fallback_adapter: true,
+                ..Default::default()
+            }))
+        })
+        .map_err(|e| GpuError::NoAdapter(e.to_string()))?;
+        let info = adapter.get_info();
+        let limits = if info.backend == wgpu::Backend::Gl {
+            wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits())
+        } else {
+            wgpu::Limits::default().using_resolution(adapter.limits())
+        };
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("shadelab"),
+            required_features: wgpu::Features::empty(),
+            required_limits: limits,
+            ..Default::default()
+        }))
+        .map_err(|e| GpuError::Device(e.to_string()))?;
+        Ok(Self {
+            device,
+            queue,
+            adapter: AdapterDescription::from_info(&info),
+        })
+    }
+
+    /// The largest texture side this device can render to.
+    #[must_use]
+    pub fn max_texture_side(&self) -> u32 {
+        self.device.limits().max_texture_dimension_2d
+    }
+}

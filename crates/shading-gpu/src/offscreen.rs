@@ -1,0 +1,190 @@
+//! Offscreen rendering into the renderer's own colour and depth textures, with read-back
+//! to memory (rows padded to 256 bytes on the GPU, unpadded here).
+
+use shading_core::camera::Camera;
+use shading_core::color::{Gamma, encode_rgb8};
+use shading_core::glam::Vec3;
+use shading_core::illumination::{Lighting, Material};
+use shading_core::image::Rgb8Image;
+use shading_core::mesh::RenderMesh;
+use shading_core::shading::{ShadingMode, ShadingOptions};
+
+use crate::context::GpuContext;
+use crate::renderer::{MeshRenderer, PipelineKey};
+use crate::uniforms::FrameUniforms;
+
+/// The colour format of offscreen targets: the shaders write sRGB-encoded values into a
+/// plain UNORM target, exactly as into egui's surface.
+pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// What one offscreen frame needs besides the mesh.
+#[derive(Clone, Copy, Debug)]
+pub struct FrameDescription<'a> {
+    pub camera: &'a Camera,
+    pub material: &'a Material,
+    pub lighting: &'a Lighting,
+    pub gamma: Gamma,
+    /// Linear RGB.
+    pub background: Vec3,
+}
+
+/// A GPU renderer for export and tests: a device, the mesh renderer and its mesh.
+pub struct OffscreenRenderer {
+    pub context: GpuContext,
+    pub renderer: MeshRenderer,
+}
+
+impl OffscreenRenderer {
+    #[must_use]
+    pub fn new(context: GpuContext) -> Self {
+        let renderer = MeshRenderer::new(&context.device, OFFSCREEN_FORMAT, Some(DEPTH_FORMAT), 1);
+        Self { context, renderer }
+    }
+
+    pub fn set_mesh(&mut self, mesh: &RenderMesh) {
+        self.renderer.set_mesh(&self.context.device, mesh);
+    }
+
+    /// Renders one frame of a rasterized mode and reads it back. Sizes are clamped to the
+    /// device's texture limit (callers check first and tell the user).
+    pub fn render(
+        &mut self,
+        frame: &FrameDescription<'_>,
+        options: &ShadingOptions,
+        width: u32,
+        height: u32,
+    ) -> Rgb8Image {
+        let limit = self.context.max_texture_side();
+        let (width, height) = (width.clamp(1, limit), height.clamp(1, limit));
+        let device = &self.context.device;
+        let queue = &self.context.queue;
+        let key = PipelineKey {
+            mode: options.mode,
+            interpolation: options.interpolation,
+            cull_back_faces: options.cull_back_faces,
+        };
+        let aspect = width as f32 / height as f32;
+        let uniforms = FrameUniforms::new(
+            frame.camera.clip_from_world(aspect),
+            frame.camera.eye,
+            frame.material,
+            frame.lighting,
+            options.renormalize,
+            frame.gamma,
+        );
+        self.renderer.ensure_panels(device, 1);
+        self.renderer.write_panel(queue, 0, &uniforms);
+        self.renderer.prepare_pipeline(device, key);
+
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
+        let color = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("shadelab offscreen colour"),
+            size,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: OFFSCREEN_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let depth = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("shadelab offscreen depth"),
+            size,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: DEPTH_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            view_formats: &[],
+        });
+        let color_view = color.create_view(&wgpu::TextureViewDescriptor::default());
+        let depth_view = depth.create_view(&wgpu::TextureViewDescriptor::default());
+        // The clear colour is the background, encoded as the shaders encode.
+        let [r, g, b] = encode_rgb8(frame.background, frame.gamma).map(|c| f64::from(c) / 255.0);
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("shadelab offscreen"),
+        });
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("shadelab offscreen"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &color_view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a: 1.0 }),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &depth_view,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Store,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            if options.mode != ShadingMode::Reference {
+                self.renderer.draw(&mut pass, 0, key);
+            }
+        }
+        let padded_row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("shadelab read-back"),
+            size: u64::from(padded_row) * u64::from(height),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture: &color,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded_row),
+                    rows_per_image: Some(height),
+                },
+            },
+            size,
+        );
+        queue.submit([encoder.finish()]);
+        let slice = readback.slice(..);
+        let (sender, receiver) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |result| {
+            let _ = sender.send(result);
+        });
+        let _ = device.poll(wgpu::PollType::wait_indefinitely());
+        let mut pixels = Vec::with_capacity((width * height * 3) as usize);
+        if let Ok(Ok(())) = receiver.recv() {
+            if let Ok(data) = slice.get_mapped_range() {
+                for row in data.chunks_exact(padded_row as usize).take(height as usize) {
+                    for rgba in row[..(width * 4) as usize].chunks_exact(4) {
+                        pixels.extend_from_slice(&rgba[..3]);
+                    }
+                }
+            }
+            readback.unmap();
+        }
+        pixels.resize((width * height * 3) as usize, 0);
+        Rgb8Image {
+            width,
+            height,
+            pixels,
+        }
+    }
+}

@@ -1,0 +1,308 @@
+//! The mesh renderer: one upload of the mesh shared by all modes, per-panel uniform
+//! buffers, and pipelines per (mode, interpolation, culling) created on first use. It can
+//! draw into any render pass it is handed (the viewer's egui paint callback) and is used
+//! by [`crate::offscreen`] for export and tests.
+
+use std::collections::HashMap;
+
+use bytemuck::{Pod, Zeroable};
+use shading_core::mesh::RenderMesh;
+use shading_core::shading::{Interpolation, ShadingMode};
+use wgpu::util::DeviceExt;
+
+use crate::shaders::shader_source;
+use crate::uniforms::FrameUniforms;
+
+/// What selects a pipeline.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct PipelineKey {
+    /// Flat, Gouraud or Phong (Reference is not rasterized).
+    pub mode: ShadingMode,
+    pub interpolation: Interpolation,
+    pub cull_back_faces: bool,
+}
+
+/// Vertex of the shared (indexed) buffer used by Gouraud and Phong.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+struct SmoothVertex {
+    position_in_world: [f32; 3],
+    n_in_world: [f32; 3],
+}
+
+/// Vertex of the flat buffer: one per triangle corner, carrying its polygon's centroid
+/// and face normal. Built once per mesh change.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+struct FlatVertex {
+    position_in_world: [f32; 3],
+    centroid_in_world: [f32; 3],
+    n_in_world: [f32; 3],
+}
+
+struct MeshBuffers {
+    smooth_vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    index_count: u32,
+    flat_vertices: wgpu::Buffer,
+    flat_vertex_count: u32,
+}
+
+struct Panel {
+    buffer: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+}
+
+pub struct MeshRenderer {
+    bind_group_layout: wgpu::BindGroupLayout,
+    pipeline_layout: wgpu::PipelineLayout,
+    color_format: wgpu::TextureFormat,
+    depth_format: Option<wgpu::TextureFormat>,
+    sample_count: u32,
+    modules: HashMap<(ShadingMode, Interpolation), wgpu::ShaderModule>,
+    pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
+    mesh: Option<MeshBuffers>,
+    panels: Vec<Panel>,
+    /// How many times the mesh was uploaded (for tests of "only on mesh change").
+    pub mesh_uploads: u64,
+}
+
+impl MeshRenderer {
+    #[must_use]
+    pub fn new(
+        device: &wgpu::Device,
+        color_format: wgpu::TextureFormat,
+        depth_format: Option<wgpu::TextureFormat>,
+        sample_count: u32,
+    ) -> Self {
+        let bind_group_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("shadelab frame uniforms"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: wgpu::BufferSize::new(
+                        std::mem::size_of::<FrameUniforms>() as u64
+                    ),
+                },
+                count: None,
+            }],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("shadelab"),
+            bind_group_layouts: &[Some(&bind_group_layout)],
+            immediate_size: 0,
+        });
+        Self {
+            bind_group_layout,
+            pipeline_layout,
+            color_format,
+            depth_format,
+            sample_count,
+            modules: HashMap::new(),
+            pipelines: HashMap::new(),
+            mesh: None,
+            panels: Vec::new(),
+            mesh_uploads: 0,
+        }
+    }
+
+    /// Uploads a mesh: the indexed vertex buffer shared by Gouraud and Phong, and the flat
+    /// buffer of per-corner face data. Call only when the mesh or its normals change.
+    pub fn set_mesh(&mut self, device: &wgpu::Device, mesh: &RenderMesh) {
+        let smooth: Vec<SmoothVertex> = mesh
+            .positions
+            .iter()
+            .zip(&mesh.normals)
+            .map(|(p, n)| SmoothVertex {
+                position_in_world: p.to_array(),
+                n_in_world: n.to_array(),
+            })
+            .collect();
+        let indices: Vec<u32> = mesh.triangles.iter().flatten().copied().collect();
+        let flat: Vec<FlatVertex> = mesh
+            .triangles
+            .iter()
+            .zip(&mesh.triangle_polygon)
+            .flat_map(|(triangle, &polygon)| {
+                let centroid = mesh.polygon_centroids[polygon as usize].to_array();
+                let normal = mesh.polygon_normals[polygon as usize].to_array();
+                triangle.map(|v| FlatVertex {
+                    position_in_world: mesh.positions[v as usize].to_array(),
+                    centroid_in_world: centroid,
+                    n_in_world: normal,
+                })
+            })
+            .collect();
+        // wgpu refuses zero-sized vertex buffers: keep one dummy element.
+        let smooth_bytes: &[u8] = if smooth.is_empty() {
+            &[0; 24]
+        } else {
+            bytemuck::cast_slice(&smooth)
+        };
+        let index_bytes: &[u8] = if indices.is_empty() {
+            &[0; 4]
+        } else {
+            bytemuck::cast_slice(&indices)
+        };
+        let flat_bytes: &[u8] = if flat.is_empty() {
+            &[0; 36]
+        } else {
+            bytemuck::cast_slice(&flat)
+        };
+        let buffer = |label, contents, usage| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents,
+                usage,
+            })
+        };
+        self.mesh = Some(MeshBuffers {
+            smooth_vertices: buffer(
+                "shadelab smooth vertices",
+                smooth_bytes,
+                wgpu::BufferUsages::VERTEX,
+            ),
+            indices: buffer("shadelab indices", index_bytes, wgpu::BufferUsages::INDEX),
+            index_count: indices.len() as u32,
+            flat_vertices: buffer(
+                "shadelab flat vertices",
+                flat_bytes,
+                wgpu::BufferUsages::VERTEX,
+            ),
+            flat_vertex_count: flat.len() as u32,
+        });
+        self.mesh_uploads += 1;
+    }
+
+    #[must_use]
+    pub fn has_mesh(&self) -> bool {
+        self.mesh.is_some()
+    }
+
+    /// Makes sure `count` panels have their own uniform buffer (one shared buffer would
+    /// hold only the last write when several panels are drawn in one pass).
+    pub fn ensure_panels(&mut self, device: &wgpu::Device, count: usize) {
+        while self.panels.len() < count {
+            let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("shadelab panel uniforms"),
+                size: std::mem::size_of::<FrameUniforms>() as u64,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("shadelab panel"),
+                layout: &self.bind_group_layout,
+                entries: &[wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: buffer.as_entire_binding(),
+                }],
+            });
+            self.panels.push(Panel { buffer, bind_group });
+        }
+    }
+
+    /// Rewrites one panel's small uniform buffer: all a slider change costs.
+    pub fn write_panel(&self, queue: &wgpu::Queue, panel: usize, uniforms: &FrameUniforms) {
+        if let Some(p) = self.panels.get(panel) {
+            queue.write_buffer(&p.buffer, 0, bytemuck::bytes_of(uniforms));
+        }
+    }
+
+    /// Creates the pipeline for `key` if it does not exist yet.
+    pub fn prepare_pipeline(&mut self, device: &wgpu::Device, key: PipelineKey) {
+        if key.mode == ShadingMode::Reference || self.pipelines.contains_key(&key) {
+            return;
+        }
+        let module_key = (key.mode, key.interpolation);
+        if !self.modules.contains_key(&module_key) {
+            let Some(source) = shader_source(key.mode, key.interpolation) else {
+                return;
+            };
+            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(key.mode.label()),
+                source: wgpu::ShaderSource::Wgsl(source.into()),
+            });
+            self.modules.insert(module_key, module);
+        }
+        let module = &self.modules[&module_key];
+        let smooth_attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+        let flat_attributes =
+            wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3];
+        let layout = if key.mode == ShadingMode::Flat {
+            wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<FlatVertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &flat_attributes,
+            }
+        } else {
+            wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<SmoothVertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &smooth_attributes,
+            }
+        };
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(key.mode.label()),
+            layout: Some(&self.pipeline_layout),
+            vertex: wgpu::VertexState {
+                module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(layout)],
+            },
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::TriangleList,
+                front_face: wgpu::FrontFace::Ccw,
+                cull_mode: key.cull_back_faces.then_some(wgpu::Face::Back),
+                ..Default::default()
+            },
+            depth_stencil: self.depth_format.map(|format| wgpu::DepthStencilState {
+                format,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: wgpu::StencilState::default(),
+                bias: wgpu::DepthBiasState::default(),
+            }),
+            multisample: wgpu::MultisampleState {
+                count: self.sample_count,
+                ..Default::default()
+            },
+            fragment: Some(wgpu::FragmentState {
+                module,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: self.color_format,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        self.pipelines.insert(key, pipeline);
+    }
+
+    /// Draws the mesh for one panel. The pipeline must have been prepared and the
+    /// panel's uniforms written; otherwise nothing is drawn.
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, panel: usize, key: PipelineKey) {
+        let (Some(mesh), Some(pipeline), Some(panel)) =
+            (&self.mesh, self.pipelines.get(&key), self.panels.get(panel))
+        else {
+            return;
+        };
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, &panel.bind_group, &[]);
+        if key.mode == ShadingMode::Flat {
+            pass.set_vertex_buffer(0, mesh.flat_vertices.slice(..));
+            pass.draw(0..mesh.flat_vertex_count, 0..1);
+        } else {
+            pass.set_vertex_buffer(0, mesh.smooth_vertices.slice(..));
+            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+        }
+    }
+}

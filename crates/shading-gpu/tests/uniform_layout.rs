@@ -1,0 +1,104 @@
+//! Every shader variant parses and validates with naga, and every uniform struct in the
+//! WGSL has exactly the field offsets and size of its `#[repr(C)]` Rust twin. Needs no GPU.
+
+use std::mem::{offset_of, size_of};
+
+use naga::valid::{Capabilities, ValidationFlags, Validator};
+use shading_core::shading::{Interpolation, ShadingMode};
+use shading_gpu::shaders::shader_source;
+use shading_gpu::uniforms::{FrameUniforms, LightUniform, MaterialUniform};
+
+fn module(mode: ShadingMode, interpolation: Interpolation) -> naga::Module {
+    let source = shader_source(mode, interpolation).expect("rasterized mode");
+    let module = naga::front::wgsl::parse_str(&source)
+        .unwrap_or_else(|e| panic!("{mode:?} {interpolation:?}: {}", e.emit_to_string(&source)));
+    Validator::new(ValidationFlags::all(), Capabilities::all())
+        .validate(&module)
+        .unwrap_or_else(|e| panic!("{mode:?} {interpolation:?}: {}", e.emit_to_string(&source)));
+    module
+}
+
+/// (member name, offset) of a named struct, and its size.
+fn layout(module: &naga::Module, name: &str) -> (Vec<(String, u32)>, u32) {
+    for (_, ty) in module.types.iter() {
+        if ty.name.as_deref() == Some(name) {
+            if let naga::TypeInner::Struct { members, span } = &ty.inner {
+                return (
+                    members
+                        .iter()
+                        .map(|m| (m.name.clone().unwrap_or_default(), m.offset))
+                        .collect(),
+                    *span,
+                );
+            }
+        }
+    }
+    panic!("struct {name} not found in the WGSL");
+}
+
+macro_rules! assert_layout {
+    ($module:expr, $wgsl:literal, $rust:ty, [$($field:ident),* $(,)?]) => {{
+        let (members, span) = layout($module, $wgsl);
+        let rust: Vec<(String, u32)> = vec![$((stringify!($field).to_string(), offset_of!($rust, $field) as u32)),*];
+        assert_eq!(members, rust, "{} field names and offsets", $wgsl);
+        assert_eq!(span as usize, size_of::<$rust>(), "{} size", $wgsl);
+    }};
+}
+
+#[test]
+fn every_variant_validates_and_uniforms_match_the_rust_structs() {
+    for mode in ShadingMode::RASTERIZED {
+        for interpolation in [Interpolation::Perspective, Interpolation::Affine] {
+            let module = module(mode, interpolation);
+            assert_layout!(
+                &module,
+                "Light",
+                LightUniform,
+                [
+                    position, kind, direction, _pad0, diffuse, _pad1, specular, _pad2
+                ]
+            );
+            assert_layout!(
+                &module,
+                "Material",
+                MaterialUniform,
+                [
+                    emissive, shininess, ambient, _pad0, diffuse, _pad1, specular, _pad2
+                ]
+            );
+            assert_layout!(
+                &module,
+                "FrameUniforms",
+                FrameUniforms,
+                [
+                    clip_from_world,
+                    eye_in_world,
+                    light_count,
+                    ambient_light,
+                    model,
+                    material,
+                    lights,
+                    renormalize,
+                    gamma_srgb,
+                    _pad0,
+                    _pad1
+                ]
+            );
+        }
+    }
+}
+
+#[test]
+fn interpolation_variants_differ_only_in_the_qualifier() {
+    let perspective = shader_source(ShadingMode::Phong, Interpolation::Perspective).unwrap();
+    let affine = shader_source(ShadingMode::Phong, Interpolation::Affine).unwrap();
+    assert!(
+        perspective.contains("@interpolate(perspective)")
+            && !perspective.contains("@interpolate(linear)")
+    );
+    assert!(affine.contains("@interpolate(linear)") && !affine.contains("INTERPOLATION"));
+    assert_eq!(
+        perspective.replace("perspective", "linear"),
+        affine.replace("perspective", "linear")
+    );
+}
