@@ -5,6 +5,10 @@
 //! ([`reference`]), error metrics ([`metrics`]), the scanline probe ([`profile`]), colour
 //! encoding ([`color`]) and scene files ([`scene`]). Nothing here knows about a GPU or a UI.
 
+// `!(x > y)` is deliberate throughout: unlike `x <= y` it is true when x is NaN, which is
+// exactly the case the guards exist for.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod camera;
 pub mod color;
 pub mod illumination;

@@ -188,13 +188,13 @@ mod tests {
         b.set(0, 0, [0, 0, 0]);
         let mut cover_b = vec![true; 64];
         cover_b[63] = false;
-        let c = compare(&b, &cover_b, &a, &vec![true; 64]);
+        let c = compare(&b, &cover_b, &a, &[true; 64]);
         assert_eq!(c.coverage_mismatch, 1);
         // Interior: every pixel off by (4, 0, 3): rmse = sqrt(25 / 3).
         assert!((c.interior.rmse - (25.0f64 / 3.0).sqrt()).abs() < 1e-9);
         assert_eq!(c.interior.max_err, 4);
         assert_eq!(c.silhouette.max_err, 100);
         assert!(flip_mean(&b, &a) > 0.0);
-        assert_eq!(fraction_within(&a, &b, &vec![true; 64], 4), 63.0 / 64.0);
+        assert_eq!(fraction_within(&a, &b, &[true; 64], 4), 63.0 / 64.0);
     }
 }

@@ -158,8 +158,10 @@ pub struct MeshSpec {
     pub fold_width: f32,
     pub fold_height: f32,
     pub depth: f32,
-    /// t-junction: make the middle vertex a corner of the left polygon too.
-    pub weld: bool,
+    /// t-junction: make the middle vertex a corner of the left polygon too. obj, teapot:
+    /// merge vertices at identical positions (default: true for the teapot, whose patch
+    /// borders are stored twice; false for obj).
+    pub weld: Option<bool>,
     /// quad: which diagonal splits it (0 or 1).
     pub diagonal: u32,
     /// obj: path, relative to the scene file.
@@ -197,7 +199,7 @@ impl Default for MeshSpec {
             fold_width: 0.5,
             fold_height: 0.35,
             depth: 2.0,
-            weld: false,
+            weld: None,
             diagonal: 0,
             path: None,
             fit_unit_sphere: true,
@@ -259,18 +261,22 @@ impl MeshSpec {
             MeshKind::Corrugated => {
                 procedural::corrugated(self.folds, self.fold_width, self.fold_height, self.depth)
             }
-            MeshKind::TJunction => procedural::t_junction(self.weld),
+            MeshKind::TJunction => procedural::t_junction(self.weld.unwrap_or(false)),
             MeshKind::Quad => procedural::quad(self.diagonal),
             MeshKind::Teapot => {
                 let options = ObjOptions {
                     fit_unit_sphere: self.fit_unit_sphere,
                     ..ObjOptions::default()
                 };
-                return Ok(parse_obj(
+                let (mut mesh, warnings) = parse_obj(
                     TEAPOT_OBJ.as_bytes(),
                     Path::new("<built-in teapot>"),
                     &options,
-                )?);
+                )?;
+                if self.weld.unwrap_or(true) {
+                    mesh.weld_identical_positions();
+                }
+                return Ok((mesh, warnings));
             }
             MeshKind::Obj => {
                 let Some(path) = &self.path else {
@@ -285,7 +291,11 @@ impl MeshSpec {
                     fit_unit_sphere: self.fit_unit_sphere,
                     ..ObjOptions::default()
                 };
-                return Ok(load_obj(&base_dir.join(path), &options)?);
+                let (mut mesh, warnings) = load_obj(&base_dir.join(path), &options)?;
+                if self.weld.unwrap_or(false) {
+                    mesh.weld_identical_positions();
+                }
+                return Ok((mesh, warnings));
             }
         };
         Ok((mesh, Vec::new()))

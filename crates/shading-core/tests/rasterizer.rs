@@ -128,7 +128,7 @@ fn a_square_split_into_triangles_covers_each_pixel_exactly_once() {
         for x in 0..w {
             let (cx, cy) = (x as f32 + 0.5, y as f32 + 0.5);
             let strictly_inside = cx > 4.5 && cx < 28.5 && cy > 4.5 && cy < 28.5;
-            let outside = cx < 4.5 || cx > 28.5 || cy < 4.5 || cy > 28.5;
+            let outside = !(4.5..=28.5).contains(&cx) || !(4.5..=28.5).contains(&cy);
             if strictly_inside {
                 assert_eq!(
                     pipeline.hits(x, y),

@@ -29,6 +29,20 @@ pub struct FrameDescription<'a> {
     pub background: Vec3,
 }
 
+impl<'a> FrameDescription<'a> {
+    /// The frame a scene describes; `lighting` is `scene.lighting()`, owned by the caller.
+    #[must_use]
+    pub fn from_scene(scene: &'a shading_core::scene::Scene, lighting: &'a Lighting) -> Self {
+        Self {
+            camera: &scene.camera,
+            material: &scene.material,
+            lighting,
+            gamma: scene.lighting.gamma,
+            background: scene.image.background,
+        }
+    }
+}
+
 /// A GPU renderer for export and tests: a device, the mesh renderer and its mesh.
 pub struct OffscreenRenderer {
     pub context: GpuContext,

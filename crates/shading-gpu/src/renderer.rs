@@ -216,18 +216,18 @@ impl MeshRenderer {
         if key.mode == ShadingMode::Reference || self.pipelines.contains_key(&key) {
             return;
         }
-        let module_key = (key.mode, key.interpolation);
-        if !self.modules.contains_key(&module_key) {
-            let Some(source) = shader_source(key.mode, key.interpolation) else {
-                return;
-            };
-            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some(key.mode.label()),
-                source: wgpu::ShaderSource::Wgsl(source.into()),
+        let Some(source) = shader_source(key.mode, key.interpolation) else {
+            return;
+        };
+        let module = self
+            .modules
+            .entry((key.mode, key.interpolation))
+            .or_insert_with(|| {
+                device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                    label: Some(key.mode.label()),
+                    source: wgpu::ShaderSource::Wgsl(source.into()),
+                })
             });
-            self.modules.insert(module_key, module);
-        }
-        let module = &self.modules[&module_key];
         let smooth_attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
         let flat_attributes =
             wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3];

@@ -53,13 +53,7 @@ fn agreement(
     let prepared = PreparedMesh::new(scene).unwrap();
     renderer.set_mesh(&prepared.render_mesh);
     let lighting = scene.lighting();
-    let frame = FrameDescription {
-        camera: &scene.camera,
-        material: &scene.material,
-        lighting: &lighting,
-        gamma: scene.lighting.gamma,
-        background: scene.image.background,
-    };
+    let frame = FrameDescription::from_scene(scene, &lighting);
     let gpu = renderer.render(&frame, options, SIZE, SIZE);
     let cpu_fb = render_cpu(scene, &prepared, options, SIZE, SIZE).unwrap();
     let cpu = cpu_fb.to_rgb8(scene.lighting.gamma, scene.image.background);

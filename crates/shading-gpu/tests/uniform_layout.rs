@@ -21,16 +21,14 @@ fn module(mode: ShadingMode, interpolation: Interpolation) -> naga::Module {
 /// (member name, offset) of a named struct, and its size.
 fn layout(module: &naga::Module, name: &str) -> (Vec<(String, u32)>, u32) {
     for (_, ty) in module.types.iter() {
-        if ty.name.as_deref() == Some(name) {
-            if let naga::TypeInner::Struct { members, span } = &ty.inner {
-                return (
-                    members
-                        .iter()
-                        .map(|m| (m.name.clone().unwrap_or_default(), m.offset))
-                        .collect(),
-                    *span,
-                );
-            }
+        if let (Some(true), naga::TypeInner::Struct { members, span }) =
+            (ty.name.as_deref().map(|n| n == name), &ty.inner)
+        {
+            let members = members
+                .iter()
+                .map(|m| (m.name.clone().unwrap_or_default(), m.offset))
+                .collect();
+            return (members, *span);
         }
     }
     panic!("struct {name} not found in the WGSL");

@@ -220,6 +220,29 @@ impl Mesh {
         });
     }
 
+    /// Merges vertices with bit-identical positions (patch seams in files that store each
+    /// patch's border twice), so that smooth normals are shared across them. Polygons that
+    /// collapse are kept; the normals code ignores their zero area. Returns how many
+    /// vertices were merged.
+    pub fn weld_identical_positions(&mut self) -> usize {
+        let mut first: std::collections::HashMap<[u32; 3], u32> = std::collections::HashMap::new();
+        let remap: Vec<u32> = self
+            .positions
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                *first
+                    .entry([p.x.to_bits(), p.y.to_bits(), p.z.to_bits()])
+                    .or_insert(i as u32)
+            })
+            .collect();
+        let merged = self.positions.len() - first.len();
+        for c in &mut self.corner_positions {
+            *c = remap[*c as usize];
+        }
+        merged
+    }
+
     /// The undirected edges of the polygons (not of the triangulation), each once.
     #[must_use]
     pub fn polygon_edges(&self) -> Vec<[u32; 2]> {

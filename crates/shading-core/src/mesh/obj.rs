@@ -132,7 +132,6 @@ pub fn parse_obj(
         triangulate: false,
         ignore_points: true,
         ignore_lines: true,
-        ..tobj::LoadOptions::default()
     };
     let parsed = std::panic::catch_unwind(|| {
         let mut reader = BufReader::new(text.as_bytes());
@@ -313,7 +312,7 @@ fn first_bad_vertex_line(text: &str) -> Option<(usize, usize)> {
             vertex += 1;
             let bad = words.take(3).any(|w| {
                 w.parse::<f32>()
-                    .map_or(false, |v| !v.is_finite() || v.abs() > MAX_COORDINATE)
+                    .is_ok_and(|v| !v.is_finite() || v.abs() > MAX_COORDINATE)
             });
             if bad {
                 return Some((vertex, line_number + 1));

@@ -1,0 +1,90 @@
+//! Which renderer draws a panel: the GPU (shading-gpu, on whatever adapter wgpu finds,
+//! lavapipe included) or the CPU rasterizer of shading-core. The analytic reference is
+//! always ray-cast on the CPU.
+
+use anyhow::{Result, bail};
+use clap::ValueEnum;
+use shading_core::image::Rgb8Image;
+use shading_core::render::{PreparedMesh, render_cpu_rgb8};
+use shading_core::scene::Scene;
+use shading_core::shading::{ShadingMode, ShadingOptions};
+use shading_gpu::{FrameDescription, GpuContext, OffscreenRenderer};
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, ValueEnum)]
+pub enum RendererChoice {
+    /// The GPU if an adapter is found, else the CPU rasterizer.
+    #[default]
+    Auto,
+    /// The GPU; an error if there is no usable adapter.
+    Gpu,
+    /// shading-core's CPU rasterizer.
+    Cpu,
+}
+
+pub struct Backend {
+    gpu: Option<OffscreenRenderer>,
+    /// One line for the user: what renders, and why.
+    pub description: String,
+}
+
+impl Backend {
+    pub fn new(choice: RendererChoice) -> Result<Self> {
+        if choice == RendererChoice::Cpu {
+            return Ok(Self {
+                gpu: None,
+                description: "CPU rasterizer (shading-core)".into(),
+            });
+        }
+        match GpuContext::new_headless() {
+            Ok(context) => {
+                let description = format!("GPU: {}", context.adapter);
+                Ok(Self {
+                    gpu: Some(OffscreenRenderer::new(context)),
+                    description,
+                })
+            }
+            Err(e) if choice == RendererChoice::Gpu => bail!("--renderer gpu: {e}"),
+            Err(e) => Ok(Self {
+                gpu: None,
+                description: format!("CPU rasterizer ({e})"),
+            }),
+        }
+    }
+
+    #[must_use]
+    pub fn is_gpu(&self) -> bool {
+        self.gpu.is_some()
+    }
+
+    /// Uploads the mesh to the GPU (once per mesh).
+    pub fn set_mesh(&mut self, prepared: &PreparedMesh) {
+        if let Some(gpu) = &mut self.gpu {
+            gpu.set_mesh(&prepared.render_mesh);
+        }
+    }
+
+    /// Renders one panel. Call [`Backend::set_mesh`] first.
+    pub fn render(
+        &mut self,
+        scene: &Scene,
+        prepared: &PreparedMesh,
+        options: &ShadingOptions,
+        width: u32,
+        height: u32,
+    ) -> Result<Rgb8Image> {
+        match &mut self.gpu {
+            Some(gpu) if options.mode != ShadingMode::Reference => {
+                let limit = gpu.context.max_texture_side();
+                if width > limit || height > limit {
+                    bail!(
+                        "{width}x{height} is larger than this GPU's limit of {limit} pixels a side (try --renderer cpu)"
+                    );
+                }
+                let lighting = scene.lighting();
+                let frame = FrameDescription::from_scene(scene, &lighting);
+                Ok(gpu.render(&frame, options, width, height))
+            }
+            _ => Ok(render_cpu_rgb8(scene, prepared, options, width, height)?),
+        }
+    }
+}

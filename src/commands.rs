@@ -1,0 +1,300 @@
+//! The command line's subcommands: `render` and `compare`.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, anyhow, bail};
+use clap::{Args, ValueEnum};
+use shading_core::render::PreparedMesh;
+use shading_core::scene::{MeshKind, Scene};
+use shading_core::shading::{Interpolation, ShadingMode, ShadingOptions};
+
+use crate::backend::{Backend, RendererChoice};
+use crate::compose::{LabelledPanel, compose};
+use crate::png_file::{Embedded, encode_png, read_embedded, write_atomically};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ModeArg {
+    Flat,
+    Gouraud,
+    Phong,
+    Reference,
+}
+
+impl From<ModeArg> for ShadingMode {
+    fn from(m: ModeArg) -> Self {
+        match m {
+            ModeArg::Flat => Self::Flat,
+            ModeArg::Gouraud => Self::Gouraud,
+            ModeArg::Phong => Self::Phong,
+            ModeArg::Reference => Self::Reference,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum InterpolationArg {
+    Perspective,
+    Affine,
+}
+
+impl From<InterpolationArg> for Interpolation {
+    fn from(i: InterpolationArg) -> Self {
+        match i {
+            InterpolationArg::Perspective => Self::Perspective,
+            InterpolationArg::Affine => Self::Affine,
+        }
+    }
+}
+
+/// Where the scene comes from, and what on the command line overrides it.
+#[derive(Args, Clone, Debug)]
+pub struct SceneArgs {
+    /// Scene file (TOML). See assets/scenes/ for examples.
+    #[arg(required_unless_present = "from_png", conflicts_with = "from_png")]
+    pub scene: Option<PathBuf>,
+    /// Re-render the scene embedded in a PNG that shadelab exported.
+    #[arg(long, value_name = "OLD.png")]
+    pub from_png: Option<PathBuf>,
+    /// Output PNG.
+    #[arg(short, long, value_name = "OUT.png")]
+    pub output: PathBuf,
+    /// Overwrite the output file if it exists.
+    #[arg(long)]
+    pub force: bool,
+    #[arg(long, value_enum, default_value_t = RendererChoice::Auto)]
+    pub renderer: RendererChoice,
+    /// Image width in pixels (per panel for `compare`); overrides [image] width.
+    #[arg(long)]
+    pub width: Option<u32>,
+    /// Image height in pixels (per panel for `compare`); overrides [image] height.
+    #[arg(long)]
+    pub height: Option<u32>,
+    /// Overrides [shading] interpolation.
+    #[arg(long, value_enum)]
+    pub interpolation: Option<InterpolationArg>,
+}
+
+#[derive(Args, Clone, Debug)]
+pub struct RenderArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Overrides [shading] mode.
+    #[arg(long, value_enum)]
+    pub mode: Option<ModeArg>,
+}
+
+#[derive(Args, Clone, Debug)]
+pub struct CompareArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Add a fourth panel with the analytic reference (sphere kinds and torus only).
+    #[arg(long)]
+    pub with_reference: bool,
+}
+
+/// Loads the scene (from its file or a PNG) and applies the overrides.
+fn load_scene(args: &SceneArgs) -> Result<(Scene, String)> {
+    let (mut scene, command) = match (&args.scene, &args.from_png) {
+        (_, Some(png)) => read_embedded(png)?,
+        (Some(path), None) => (
+            Scene::load(path).map_err(|e| anyhow!("{e}"))?,
+            String::new(),
+        ),
+        (None, None) => bail!("give a scene file or --from-png"),
+    };
+    if let Some(w) = args.width {
+        scene.image.width = w;
+    }
+    if let Some(h) = args.height {
+        scene.image.height = h;
+    }
+    if let Some(i) = args.interpolation {
+        scene.shading.interpolation = i.into();
+    }
+    let origin = args
+        .scene
+        .as_deref()
+        .or(args.from_png.as_deref())
+        .unwrap_or(Path::new("scene"));
+    scene
+        .validate(origin)
+        .map_err(|e| anyhow!("{e} (after command-line overrides)"))?;
+    Ok((scene, command))
+}
+
+/// The scene as embedded in a PNG: an OBJ path made absolute, so `--from-png` works from
+/// any folder.
+fn embeddable(scene: &Scene) -> Scene {
+    let mut embedded = scene.clone();
+    if let (MeshKind::Obj, Some(path)) = (embedded.mesh.kind, &scene.mesh.path) {
+        let full = scene.base_dir().join(path);
+        embedded.mesh.path = Some(full.canonicalize().unwrap_or(full));
+    }
+    embedded
+}
+
+fn prepare(scene: &Scene) -> Result<PreparedMesh> {
+    let prepared = PreparedMesh::new(scene).map_err(|e| anyhow!("{e}"))?;
+    let name = scene.mesh.path.as_deref().map_or_else(
+        || scene.mesh.kind.name().to_string(),
+        |p| p.display().to_string(),
+    );
+    for warning in &prepared.warnings {
+        eprintln!("warning: {name}: {warning}");
+    }
+    if scene.lights.len() > shading_gpu::uniforms::MAX_LIGHTS {
+        eprintln!(
+            "warning: the GPU evaluates the first {} of {} lights",
+            shading_gpu::uniforms::MAX_LIGHTS,
+            scene.lights.len()
+        );
+    }
+    Ok(prepared)
+}
+
+fn subtitle(scene: &Scene, options: &ShadingOptions) -> String {
+    let frequency = match options.mode {
+        ShadingMode::Flat => "per polygon",
+        ShadingMode::Gouraud => "per vertex",
+        ShadingMode::Phong => "per pixel",
+        ShadingMode::Reference => "exact surface, ray-cast",
+    };
+    let model = match scene.lighting.model {
+        shading_core::illumination::IlluminationModel::Phong => "Phong lighting",
+        shading_core::illumination::IlluminationModel::BlinnPhong => "Blinn-Phong lighting",
+    };
+    let mut text = format!("{frequency}, {model}");
+    if options.interpolation == Interpolation::Affine
+        && matches!(options.mode, ShadingMode::Gouraud | ShadingMode::Phong)
+    {
+        text.push_str(", affine");
+    }
+    if options.mode == ShadingMode::Phong && !options.renormalize {
+        text.push_str(", not renormalized");
+    }
+    text
+}
+
+fn check_output(args: &SceneArgs) -> Result<()> {
+    if !args.force && args.output.exists() {
+        bail!(
+            "{}: already exists (use --force to overwrite)",
+            args.output.display()
+        );
+    }
+    Ok(())
+}
+
+/// `shadelab render`.
+pub fn render(args: &RenderArgs) -> Result<String> {
+    check_output(&args.scene)?;
+    let (mut scene, _) = load_scene(&args.scene)?;
+    if let Some(mode) = args.mode {
+        scene.shading.mode = mode.into();
+    }
+    let prepared = prepare(&scene)?;
+    if scene.shading.mode == ShadingMode::Reference && prepared.render_mesh.analytic.is_none() {
+        bail!(
+            "{}: the reference mode needs an analytic surface (uv-sphere, icosphere, irregular-sphere or torus), not `{}`",
+            args.scene
+                .scene
+                .as_deref()
+                .unwrap_or(Path::new("scene"))
+                .display(),
+            scene.mesh.kind.name()
+        );
+    }
+    let mut backend = Backend::new(args.scene.renderer)?;
+    backend.set_mesh(&prepared);
+    let image = backend.render(
+        &scene,
+        &prepared,
+        &scene.shading,
+        scene.image.width,
+        scene.image.height,
+    )?;
+    let embedded = Embedded {
+        scene_toml: embeddable(&scene).to_toml_string(),
+        command: "render".into(),
+        description: format!(
+            "{} shading, {}",
+            scene.shading.mode.label(),
+            backend.description
+        ),
+    };
+    write_atomically(
+        &args.scene.output,
+        &encode_png(&image, &embedded)?,
+        args.scene.force,
+    )?;
+    Ok(format!(
+        "wrote {} ({}x{}, {}, {})",
+        args.scene.output.display(),
+        image.width,
+        image.height,
+        scene.shading.mode.label(),
+        backend.description
+    ))
+}
+
+/// `shadelab compare`.
+pub fn compare(args: &CompareArgs) -> Result<String> {
+    check_output(&args.scene)?;
+    let (scene, _) = load_scene(&args.scene)?;
+    let prepared = prepare(&scene)?;
+    let mut backend = Backend::new(args.scene.renderer)?;
+    backend.set_mesh(&prepared);
+    let mut modes = ShadingMode::RASTERIZED.to_vec();
+    if args.with_reference {
+        if prepared.render_mesh.analytic.is_none() {
+            bail!(
+                "--with-reference: mesh kind `{}` has no analytic surface",
+                scene.mesh.kind.name()
+            );
+        }
+        modes.push(ShadingMode::Reference);
+    }
+    let mut panels = Vec::new();
+    for mode in modes {
+        let options = ShadingOptions {
+            mode,
+            ..scene.shading
+        };
+        let image = backend
+            .render(
+                &scene,
+                &prepared,
+                &options,
+                scene.image.width,
+                scene.image.height,
+            )
+            .with_context(|| format!("rendering the {} panel", mode.label()))?;
+        panels.push(LabelledPanel {
+            title: mode.label().into(),
+            subtitle: subtitle(&scene, &options),
+            image,
+        });
+    }
+    let image = compose(&panels);
+    let embedded = Embedded {
+        scene_toml: embeddable(&scene).to_toml_string(),
+        command: "compare".into(),
+        description: format!(
+            "flat, Gouraud and Phong side by side; {}",
+            backend.description
+        ),
+    };
+    write_atomically(
+        &args.scene.output,
+        &encode_png(&image, &embedded)?,
+        args.scene.force,
+    )?;
+    Ok(format!(
+        "wrote {} ({}x{}, {} panels, {})",
+        args.scene.output.display(),
+        image.width,
+        image.height,
+        panels.len(),
+        backend.description
+    ))
+}

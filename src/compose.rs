@@ -1,0 +1,64 @@
+//! The comparison image: panels side by side, each under a label bar with its mode, as a
+//! teacher would paste into slides.
+
+use shading_core::image::Rgb8Image;
+
+use crate::text::{draw_text, text_width};
+
+/// One panel of a comparison.
+pub struct LabelledPanel {
+    pub title: String,
+    pub subtitle: String,
+    pub image: Rgb8Image,
+}
+
+const BAR_COLOR: [u8; 3] = [24, 26, 31];
+const GAP_COLOR: [u8; 3] = [60, 62, 70];
+const TITLE_COLOR: [u8; 3] = [240, 240, 240];
+const SUBTITLE_COLOR: [u8; 3] = [165, 170, 180];
+
+/// The height of the label bar for panels of the given height.
+#[must_use]
+pub fn label_bar_height(panel_height: u32) -> u32 {
+    (panel_height as f32 * 0.12).clamp(28.0, 160.0).round() as u32
+}
+
+/// Lays the panels out left to right with a 2-pixel gap, each under its label bar.
+#[must_use]
+pub fn compose(panels: &[LabelledPanel]) -> Rgb8Image {
+    let panel_height = panels.iter().map(|p| p.image.height).max().unwrap_or(0);
+    let bar = label_bar_height(panel_height);
+    let gap = 2;
+    let width = panels.iter().map(|p| p.image.width).sum::<u32>()
+        + gap * panels.len().saturating_sub(1) as u32;
+    let mut out = Rgb8Image::new(width.max(1), (panel_height + bar).max(1), GAP_COLOR);
+    let mut x = 0;
+    for panel in panels {
+        let w = panel.image.width;
+        let mut label = Rgb8Image::new(w, bar, BAR_COLOR);
+        let title_size = bar as f32 * 0.5;
+        let subtitle_size = bar as f32 * 0.26;
+        let title_width = text_width(&panel.title, title_size);
+        draw_text(
+            &mut label,
+            &panel.title,
+            (w as f32 - title_width) * 0.5,
+            bar as f32 * 0.08,
+            title_size,
+            TITLE_COLOR,
+        );
+        let sub_width = text_width(&panel.subtitle, subtitle_size);
+        draw_text(
+            &mut label,
+            &panel.subtitle,
+            (w as f32 - sub_width) * 0.5,
+            bar as f32 * 0.62,
+            subtitle_size,
+            SUBTITLE_COLOR,
+        );
+        out.blit(&label, x, 0);
+        out.blit(&panel.image, x, bar);
+        x += w + gap;
+    }
+    out
+}

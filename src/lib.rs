@@ -1,0 +1,9 @@
+//! The shadelab application: the command line and (from the viewer issue on) the viewer.
+//! Everything that knows about files, windows and input lives here; shading-core and
+//! shading-gpu know nothing of it.
+
+pub mod backend;
+pub mod commands;
+pub mod compose;
+pub mod png_file;
+pub mod text;

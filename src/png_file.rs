@@ -1,0 +1,165 @@
+//! PNG files: written atomically (a temporary file in the same folder, then a rename or a
+//! no-clobber link), never overwriting unless asked, with the full scene embedded as an
+//! iTXt chunk so that every exported image can be reproduced.
+
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use shading_core::image::Rgb8Image;
+use shading_core::scene::Scene;
+
+/// The iTXt keyword holding the scene's TOML.
+pub const SCENE_KEYWORD: &str = "shadelab:scene";
+/// The iTXt keyword saying which command made the image (`render` or `compare`).
+pub const COMMAND_KEYWORD: &str = "shadelab:command";
+
+/// What is embedded besides the pixels.
+#[derive(Clone, Debug, Default)]
+pub struct Embedded {
+    pub scene_toml: String,
+    pub command: String,
+    pub description: String,
+}
+
+/// Encodes `image` as PNG bytes with the embedded text.
+pub fn encode_png(image: &Rgb8Image, embedded: &Embedded) -> Result<Vec<u8>> {
+    let mut bytes = Vec::new();
+    {
+        let mut encoder = png::Encoder::new(&mut bytes, image.width, image.height);
+        encoder.set_color(png::ColorType::Rgb);
+        encoder.set_depth(png::BitDepth::Eight);
+        encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+        encoder.add_itxt_chunk(SCENE_KEYWORD.into(), embedded.scene_toml.clone())?;
+        encoder.add_itxt_chunk(COMMAND_KEYWORD.into(), embedded.command.clone())?;
+        encoder.add_text_chunk(
+            "Software".into(),
+            format!("shadelab {}", env!("CARGO_PKG_VERSION")),
+        )?;
+        if !embedded.description.is_empty() {
+            encoder.add_itxt_chunk("Description".into(), embedded.description.clone())?;
+        }
+        let mut writer = encoder.write_header()?;
+        writer.write_image_data(&image.pixels)?;
+        writer.finish()?;
+    }
+    Ok(bytes)
+}
+
+/// Writes `bytes` to `path` atomically. Without `force` an existing file is an error and
+/// is left untouched; with it, the file is replaced in one rename.
+pub fn write_atomically(path: &Path, bytes: &[u8], force: bool) -> Result<()> {
+    if path.is_dir() {
+        bail!("{}: is a directory", path.display());
+    }
+    if !force && path.exists() {
+        bail!(
+            "{}: already exists (use --force to overwrite)",
+            path.display()
+        );
+    }
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    if !dir.is_dir() {
+        bail!(
+            "{}: folder {} does not exist",
+            path.display(),
+            dir.display()
+        );
+    }
+    let file_name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let temporary = dir.join(format!(".{file_name}.{}.tmp", std::process::id()));
+    let result = (|| -> Result<()> {
+        let file = std::fs::File::create(&temporary)
+            .with_context(|| format!("{}: cannot write", path.display()))?;
+        let mut writer = BufWriter::new(file);
+        writer
+            .write_all(bytes)
+            .with_context(|| format!("{}: cannot write", path.display()))?;
+        writer
+            .into_inner()
+            .map_err(|e| e.into_error())
+            .and_then(|f| f.sync_all())
+            .with_context(|| format!("{}: cannot write", path.display()))?;
+        if force {
+            std::fs::rename(&temporary, path)
+                .with_context(|| format!("{}: cannot replace", path.display()))?;
+        } else {
+            // A hard link fails if the target appeared meanwhile: no race can clobber it.
+            match std::fs::hard_link(&temporary, path) {
+                Ok(()) => {}
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
+                    bail!(
+                        "{}: already exists (use --force to overwrite)",
+                        path.display()
+                    )
+                }
+                // File systems without hard links: the existence check above must do.
+                Err(_) => std::fs::rename(&temporary, path)
+                    .with_context(|| format!("{}: cannot write", path.display()))?,
+            }
+        }
+        Ok(())
+    })();
+    let _ = std::fs::remove_file(&temporary);
+    result
+}
+
+/// Reads the embedded scene (and the command that made the image) from a PNG.
+pub fn read_embedded(path: &Path) -> Result<(Scene, String)> {
+    let file =
+        std::fs::File::open(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    let decoder = png::Decoder::new(std::io::BufReader::new(file));
+    let reader = decoder
+        .read_info()
+        .with_context(|| format!("{}: not a PNG file", path.display()))?;
+    let info = reader.info();
+    let text = |keyword: &str| {
+        info.utf8_text
+            .iter()
+            .find(|c| c.keyword == keyword)
+            .and_then(|c| c.get_text().ok())
+    };
+    let Some(scene_toml) = text(SCENE_KEYWORD) else {
+        bail!(
+            "{}: no shadelab scene embedded (was it exported by shadelab?)",
+            path.display()
+        );
+    };
+    let command = text(COMMAND_KEYWORD).unwrap_or_else(|| "render".into());
+    let scene = Scene::from_toml_str(&scene_toml, path).map_err(|e| anyhow::anyhow!("{e}"))?;
+    Ok((scene, command))
+}
+
+/// Reads a PNG's pixels as 8-bit RGB (for tests and comparisons).
+pub fn read_rgb8(path: &Path) -> Result<Rgb8Image> {
+    let file =
+        std::fs::File::open(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    let mut decoder = png::Decoder::new(std::io::BufReader::new(file));
+    decoder.set_transformations(png::Transformations::EXPAND | png::Transformations::STRIP_16);
+    let mut reader = decoder
+        .read_info()
+        .with_context(|| format!("{}: not a PNG file", path.display()))?;
+    let mut buffer = vec![0; reader.output_buffer_size().unwrap_or(0)];
+    let frame = reader
+        .next_frame(&mut buffer)
+        .with_context(|| format!("{}: corrupt PNG", path.display()))?;
+    let channels = frame.color_type.samples();
+    let mut pixels = Vec::with_capacity((frame.width * frame.height * 3) as usize);
+    for px in buffer[..frame.buffer_size()].chunks_exact(channels) {
+        match channels {
+            1 | 2 => pixels.extend_from_slice(&[px[0]; 3]),
+            _ => pixels.extend_from_slice(&px[..3]),
+        }
+    }
+    Ok(Rgb8Image {
+        width: frame.width,
+        height: frame.height,
+        pixels,
+    })
+}

@@ -1,0 +1,294 @@
+//! The command line as a user runs it: each subcommand on good and bad input, exit codes,
+//! one-line messages naming the file, no overwrite without --force, no partial output,
+//! and the round trip through --from-png.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use shadelab::png_file::{read_embedded, read_rgb8};
+
+fn shadelab(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_shadelab"))
+        .args(args)
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .expect("run shadelab")
+}
+
+fn scene(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("assets/scenes")
+        .join(name)
+        .display()
+        .to_string()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// The error line (Mesa may add its own noise lines before it).
+fn error_line(o: &Output) -> String {
+    stderr(o)
+        .lines()
+        .filter(|l| l.starts_with("shadelab: error:"))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+fn out(dir: &tempfile::TempDir, name: &str) -> PathBuf {
+    dir.path().join(name)
+}
+
+#[test]
+fn render_writes_a_png_with_the_scene_embedded() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = out(&dir, "sphere.png");
+    let o = shadelab(&[
+        "render",
+        &scene("sphere.toml"),
+        "-o",
+        png.to_str().unwrap(),
+        "--renderer",
+        "cpu",
+        "--width",
+        "96",
+        "--height",
+        "64",
+        "--mode",
+        "gouraud",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let image = read_rgb8(&png).unwrap();
+    assert_eq!((image.width, image.height), (96, 64));
+    let (embedded, command) = read_embedded(&png).unwrap();
+    assert_eq!(command, "render");
+    assert_eq!(
+        (embedded.image.width, embedded.image.height),
+        (96, 64),
+        "the overrides are what is embedded"
+    );
+    assert_eq!(
+        embedded.shading.mode,
+        shading_core::shading::ShadingMode::Gouraud
+    );
+    // The centre of the sphere is lit, the corner is background.
+    assert_ne!(image.get(48, 32), image.get(0, 0));
+}
+
+#[test]
+fn from_png_reproduces_the_image() {
+    let dir = tempfile::tempdir().unwrap();
+    let first = out(&dir, "first.png");
+    let second = out(&dir, "second.png");
+    let o = shadelab(&[
+        "render",
+        &scene("bunny.toml"),
+        "-o",
+        first.to_str().unwrap(),
+        "--renderer",
+        "cpu",
+        "--width",
+        "80",
+        "--height",
+        "80",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // From another working directory: the embedded OBJ path is absolute.
+    let o = Command::new(env!("CARGO_BIN_EXE_shadelab"))
+        .args([
+            "render",
+            "--from-png",
+            first.to_str().unwrap(),
+            "-o",
+            second.to_str().unwrap(),
+            "--renderer",
+            "cpu",
+        ])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(read_rgb8(&first).unwrap(), read_rgb8(&second).unwrap());
+}
+
+#[test]
+fn compare_lays_out_three_labelled_panels() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = out(&dir, "compare.png");
+    let o = shadelab(&[
+        "compare",
+        &scene("default.toml"),
+        "-o",
+        png.to_str().unwrap(),
+        "--renderer",
+        "cpu",
+        "--width",
+        "120",
+        "--height",
+        "100",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let image = read_rgb8(&png).unwrap();
+    assert_eq!(
+        image.width,
+        3 * 120 + 2 * 2,
+        "three panels and two 2-pixel gaps"
+    );
+    assert!(image.height > 100, "a label bar above the panels");
+    // Each label bar has text: bright pixels on the dark bar.
+    for panel in 0..3u32 {
+        let x0 = panel * 122;
+        let bright = (x0..x0 + 120)
+            .flat_map(|x| (0..20).map(move |y| (x, y)))
+            .filter(|&(x, y)| image.get(x, y)[0] > 150)
+            .count();
+        assert!(bright > 5, "panel {panel} has no label text");
+    }
+    assert_eq!(read_embedded(&png).unwrap().1, "compare");
+}
+
+#[test]
+fn bad_input_fails_with_one_line_naming_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = out(&dir, "x.png");
+    let png = png.to_str().unwrap();
+    let bad_toml = dir.path().join("bad.toml");
+    std::fs::write(&bad_toml, "[mesh\nkind = 1").unwrap();
+    let misspelled = dir.path().join("misspelled.toml");
+    std::fs::write(&misspelled, "[material]\nshinyness = 3.0\n").unwrap();
+    let hostile = dir.path().join("hostile.toml");
+    let nan_obj = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("crates/shading-core/tests/fixtures/hostile/nan.obj");
+    std::fs::write(
+        &hostile,
+        format!(
+            "[mesh]\nkind = \"obj\"\npath = {:?}\n",
+            nan_obj.display().to_string()
+        ),
+    )
+    .unwrap();
+    let (floor, sphere) = (scene("floor.toml"), scene("sphere.toml"));
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec!["render", "/no/such/scene.toml", "-o", png],
+            "/no/such/scene.toml",
+        ),
+        (
+            vec!["render", bad_toml.to_str().unwrap(), "-o", png],
+            "bad.toml",
+        ),
+        (
+            vec!["render", misspelled.to_str().unwrap(), "-o", png],
+            "shinyness",
+        ),
+        (
+            vec![
+                "render",
+                hostile.to_str().unwrap(),
+                "-o",
+                png,
+                "--renderer",
+                "cpu",
+            ],
+            "nan.obj",
+        ),
+        (
+            vec![
+                "render",
+                &floor,
+                "-o",
+                png,
+                "--mode",
+                "reference",
+                "--renderer",
+                "cpu",
+            ],
+            "analytic",
+        ),
+        (
+            vec![
+                "render",
+                &sphere,
+                "-o",
+                "/no/such/dir/out.png",
+                "--renderer",
+                "cpu",
+            ],
+            "/no/such/dir",
+        ),
+        (
+            vec!["render", &sphere, "-o", png, "--width", "0"],
+            "image.width",
+        ),
+        (
+            vec![
+                "render",
+                "--from-png",
+                bad_toml.to_str().unwrap(),
+                "-o",
+                png,
+            ],
+            "bad.toml",
+        ),
+    ];
+    for (args, needle) in cases {
+        let o = shadelab(&args);
+        assert!(!o.status.success(), "{args:?} succeeded");
+        let line = error_line(&o);
+        assert_eq!(
+            line.lines().count(),
+            1,
+            "{args:?}: expected one error line, got {:?}",
+            stderr(&o)
+        );
+        assert!(line.contains(needle), "{args:?}: {line}");
+        assert!(!stderr(&o).contains("panicked"), "{args:?} panicked");
+    }
+    assert!(!Path::new(png).exists(), "no partial output is left behind");
+    let leftovers: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .filter(|n| n.to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
+}
+
+#[test]
+fn existing_output_is_kept_unless_forced() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = out(&dir, "keep.png");
+    std::fs::write(&png, b"precious").unwrap();
+    let args = [
+        "render",
+        &scene("sphere.toml"),
+        "-o",
+        png.to_str().unwrap(),
+        "--renderer",
+        "cpu",
+        "--width",
+        "32",
+        "--height",
+        "32",
+    ];
+    let o = shadelab(&args);
+    assert!(!o.status.success());
+    assert!(error_line(&o).contains("--force"), "{}", stderr(&o));
+    assert_eq!(std::fs::read(&png).unwrap(), b"precious");
+    let mut forced = args.to_vec();
+    forced.push("--force");
+    let o = shadelab(&forced);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(read_rgb8(&png).unwrap().width, 32);
+}
+
+#[test]
+fn no_arguments_prints_help() {
+    let o = shadelab(&[]);
+    assert!(o.status.success());
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("render") && text.contains("compare"),
+        "{text}"
+    );
+}
