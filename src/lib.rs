@@ -1,4 +1,4 @@
-//! The shadelab application: the command line and (from the viewer issue on) the viewer.
+//! The shadelab application: the command line and the viewer.
 //! Everything that knows about files, windows and input lives here; shading-core and
 //! shading-gpu know nothing of it.
 
@@ -7,3 +7,4 @@ pub mod commands;
 pub mod compose;
 pub mod png_file;
 pub mod text;
+pub mod viewer;

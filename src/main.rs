@@ -19,23 +19,59 @@ enum Command {
     Render(RenderArgs),
     /// Render flat, Gouraud and Phong side by side, labelled, into one PNG.
     Compare(CompareArgs),
+    /// Open the viewer (the default) on a scene (.toml) or a mesh (.obj).
+    View(ViewCommand),
+}
+
+#[derive(clap::Args)]
+struct ViewCommand {
+    /// A scene (.toml) or a mesh (.obj); without it, the last session's setup.
+    path: Option<std::path::PathBuf>,
+    /// Take an in-app screenshot after --exit-after-frames frames, write it here, and exit.
+    #[arg(long, value_name = "OUT.png")]
+    screenshot: Option<std::path::PathBuf>,
+    /// Exit after this many frames (with --screenshot: take it then).
+    #[arg(long, value_name = "N")]
+    exit_after_frames: Option<u64>,
+    /// Overwrite the screenshot file if it exists.
+    #[arg(long)]
+    force: bool,
+    /// `cpu` draws the panels with shading-core's rasterizer (on an OpenGL window).
+    #[arg(long, value_enum, default_value_t = shadelab::backend::RendererChoice::Auto)]
+    renderer: shadelab::backend::RendererChoice,
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         None => {
-            use clap::CommandFactory;
-            let _ = Cli::command().print_help();
-            println!("\nExample: shadelab compare assets/scenes/default.toml -o compare.png");
-            return ExitCode::SUCCESS;
+            shadelab::viewer::run(shadelab::viewer::ViewArgs::default()).map(|()| String::new())
+        }
+        Some(Command::View(v)) => {
+            if let Some(path) = v.screenshot.as_deref().filter(|p| p.exists() && !v.force) {
+                eprintln!(
+                    "shadelab: error: {}: already exists (use --force to overwrite)",
+                    path.display()
+                );
+                return ExitCode::FAILURE;
+            }
+            let args = shadelab::viewer::ViewArgs {
+                path: v.path,
+                screenshot: v.screenshot,
+                exit_after_frames: v.exit_after_frames,
+                force: v.force,
+                cpu: v.renderer == shadelab::backend::RendererChoice::Cpu,
+            };
+            shadelab::viewer::run(args).map(|()| String::new())
         }
         Some(Command::Render(args)) => commands::render(&args),
         Some(Command::Compare(args)) => commands::compare(&args),
     };
     match result {
         Ok(message) => {
-            println!("{message}");
+            if !message.is_empty() {
+                println!("{message}");
+            }
             ExitCode::SUCCESS
         }
         Err(e) => {

@@ -221,11 +221,12 @@ pub fn build_render_mesh(
         analytic: mesh.analytic,
         ..RenderMesh::default()
     };
-    render.polygon_edges = mesh
-        .polygon_edges()
-        .iter()
-        .map(|e| [mesh.positions[e[0] as usize], mesh.positions[e[1] as usize]])
-        .collect();
+    for (e, faces) in mesh.polygon_edges_with_faces() {
+        render
+            .polygon_edges
+            .push([mesh.positions[e[0] as usize], mesh.positions[e[1] as usize]]);
+        render.edge_polygons.push(faces);
+    }
     let mut vertex_of: HashMap<(u32, [u32; 3]), u32> = HashMap::new();
     let mut fallbacks = 0usize;
     render.triangles.reserve(mesh.triangle_count());
@@ -438,6 +439,11 @@ mod tests {
         }
         let (faceted, _) = build_render_mesh(&cube, NormalWeighting::Face, 180.0);
         assert_eq!(faceted.vertex_count(), 24);
+        // Seen along a body diagonal, the silhouette is the 6 edges of a hexagon.
+        assert_eq!(faceted.edge_polygons.len(), 12);
+        assert_eq!(faceted.silhouette_edges(Vec3::new(5.0, 4.0, 3.0)).len(), 6);
+        // Seen straight down the z axis, the 4 edges around the front face.
+        assert_eq!(faceted.silhouette_edges(Vec3::new(0.0, 0.0, 5.0)).len(), 4);
     }
 
     #[test]

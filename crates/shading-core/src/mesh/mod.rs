@@ -246,19 +246,42 @@ impl Mesh {
     /// The undirected edges of the polygons (not of the triangulation), each once.
     #[must_use]
     pub fn polygon_edges(&self) -> Vec<[u32; 2]> {
-        let mut edges = Vec::with_capacity(self.corner_positions.len());
+        self.polygon_edges_with_faces()
+            .into_iter()
+            .map(|(e, _)| e)
+            .collect()
+    }
+
+    /// Each undirected polygon edge with the polygons on its two sides (`u32::MAX` where
+    /// there is none: a boundary edge). An edge shared by more than two polygons keeps the
+    /// first two.
+    #[must_use]
+    pub fn polygon_edges_with_faces(&self) -> Vec<([u32; 2], [u32; 2])> {
+        let mut edges: Vec<([u32; 2], u32)> = Vec::with_capacity(self.corner_positions.len());
         for p in 0..self.polygon_count() {
             let corners = self.polygon_corners(p);
             let n = corners.len();
             for i in 0..n {
                 let a = self.corner_positions[corners.start + i];
                 let b = self.corner_positions[corners.start + (i + 1) % n];
-                edges.push([a.min(b), a.max(b)]);
+                if a != b {
+                    edges.push(([a.min(b), a.max(b)], p as u32));
+                }
             }
         }
         edges.sort_unstable();
-        edges.dedup();
-        edges
+        let mut out: Vec<([u32; 2], [u32; 2])> = Vec::with_capacity(edges.len() / 2 + 1);
+        for (edge, polygon) in edges {
+            match out.last_mut() {
+                Some((last, faces)) if *last == edge => {
+                    if faces[1] == u32::MAX && faces[0] != polygon {
+                        faces[1] = polygon;
+                    }
+                }
+                _ => out.push((edge, [polygon, u32::MAX])),
+            }
+        }
+        out
     }
 }
 

@@ -26,6 +26,8 @@ pub struct RenderMesh {
     /// Polygon edges (not triangulation diagonals) as pairs of positions, for overlays and
     /// edge-crossing markers.
     pub polygon_edges: Vec<[Vec3; 2]>,
+    /// The polygons on the two sides of each polygon edge (`u32::MAX`: none).
+    pub edge_polygons: Vec<[u32; 2]>,
     /// The analytic surface approximated, if any.
     pub analytic: Option<AnalyticSurface>,
 }
@@ -39,6 +41,28 @@ impl RenderMesh {
     #[must_use]
     pub fn vertex_count(&self) -> usize {
         self.positions.len()
+    }
+
+    /// True when polygon `p` faces the eye (its normal points towards it).
+    #[must_use]
+    pub fn polygon_faces_eye(&self, p: u32, eye_in_world: Vec3) -> bool {
+        let p = p as usize;
+        self.polygon_normals[p].dot(eye_in_world - self.polygon_centroids[p]) > 0.0
+    }
+
+    /// The indices of the silhouette edges seen from `eye_in_world`: edges between a
+    /// polygon facing the eye and one facing away, and boundary edges of visible polygons.
+    #[must_use]
+    pub fn silhouette_edges(&self, eye_in_world: Vec3) -> Vec<usize> {
+        self.edge_polygons
+            .iter()
+            .enumerate()
+            .filter(|(_, [a, b])| {
+                let facing = |p: u32| p != u32::MAX && self.polygon_faces_eye(p, eye_in_world);
+                facing(*a) != facing(*b)
+            })
+            .map(|(i, _)| i)
+            .collect()
     }
 
     /// Centre and radius of a sphere around every vertex.

@@ -1,0 +1,77 @@
+//! Drawing a panel on the GPU: an egui paint callback that draws the mesh with
+//! shading-gpu straight into egui's render pass (faster on lavapipe than showing a
+//! separate texture). The mesh is uploaded once per change, each panel has its own
+//! uniform buffer, and a slider change rewrites only that buffer.
+
+use std::sync::Arc;
+
+use eframe::egui;
+use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, ScreenDescriptor};
+use eframe::wgpu;
+use shading_core::mesh::RenderMesh;
+use shading_gpu::{FrameUniforms, MeshRenderer, PipelineKey};
+
+/// Lives in egui-wgpu's callback resources for the whole run.
+pub struct ViewerGpu {
+    pub renderer: MeshRenderer,
+    /// The mesh generation last uploaded.
+    pub generation: u64,
+}
+
+impl ViewerGpu {
+    #[must_use]
+    pub fn new(render_state: &egui_wgpu::RenderState) -> Self {
+        let renderer = MeshRenderer::new(
+            &render_state.device,
+            render_state.target_format,
+            Some(wgpu::TextureFormat::Depth32Float),
+            1,
+        );
+        Self {
+            renderer,
+            generation: u64::MAX,
+        }
+    }
+}
+
+/// Plain data for one panel's draw.
+pub struct PanelCallback {
+    pub panel: usize,
+    pub key: PipelineKey,
+    pub uniforms: FrameUniforms,
+    pub mesh: Arc<RenderMesh>,
+    pub generation: u64,
+}
+
+impl CallbackTrait for PanelCallback {
+    fn prepare(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        _screen: &ScreenDescriptor,
+        _encoder: &mut wgpu::CommandEncoder,
+        resources: &mut CallbackResources,
+    ) -> Vec<wgpu::CommandBuffer> {
+        if let Some(gpu) = resources.get_mut::<ViewerGpu>() {
+            if gpu.generation != self.generation {
+                gpu.renderer.set_mesh(device, &self.mesh);
+                gpu.generation = self.generation;
+            }
+            gpu.renderer.ensure_panels(device, 4);
+            gpu.renderer.write_panel(queue, self.panel, &self.uniforms);
+            gpu.renderer.prepare_pipeline(device, self.key);
+        }
+        Vec::new()
+    }
+
+    fn paint(
+        &self,
+        _info: egui::PaintCallbackInfo,
+        pass: &mut wgpu::RenderPass<'static>,
+        resources: &CallbackResources,
+    ) {
+        if let Some(gpu) = resources.get::<ViewerGpu>() {
+            gpu.renderer.draw(pass, self.panel, self.key);
+        }
+    }
+}

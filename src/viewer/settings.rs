@@ -1,0 +1,119 @@
+//! What the viewer remembers between runs (eframe persistence). Every struct is
+//! `#[serde(default)]`, so a settings file written by an older version still loads.
+
+use serde::{Deserialize, Serialize};
+use shading_core::camera::OrbitCamera;
+use shading_core::illumination::IlluminationModel;
+use shading_core::scene::Scene;
+use shading_core::shading::ShadingMode;
+
+/// One of the three comparison panels.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct PanelSettings {
+    pub mode: ShadingMode,
+    pub model: IlluminationModel,
+}
+
+impl Default for PanelSettings {
+    fn default() -> Self {
+        Self {
+            mode: ShadingMode::Phong,
+            model: IlluminationModel::Phong,
+        }
+    }
+}
+
+/// The optional fourth panel.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum FourthPanel {
+    #[default]
+    Hidden,
+    /// The analytic surface, ray-cast.
+    Reference,
+    /// Per-pixel error of panel `n` (0..3) against the reference, as a heat map.
+    Error(usize),
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Overlays {
+    pub wireframe: bool,
+    pub vertex_normals: bool,
+    pub face_normals: bool,
+    pub silhouette: bool,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Settings {
+    /// The lesson setup: mesh, material, lights, shading options.
+    pub scene: Scene,
+    /// The shared camera (the scene's camera is set from it when saving or exporting).
+    pub orbit: OrbitCamera,
+    pub panels: [PanelSettings; 3],
+    pub fourth_panel: FourthPanel,
+    pub overlays: Overlays,
+    pub side_panel_open: bool,
+    pub presentation: bool,
+    pub ui_scale: f32,
+    /// Export resolution, as a multiple of the panels' size on screen.
+    pub export_scale: u32,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        let scene = default_scene();
+        Self {
+            orbit: OrbitCamera::from_camera(&scene.camera),
+            scene,
+            panels: [
+                PanelSettings {
+                    mode: ShadingMode::Flat,
+                    ..PanelSettings::default()
+                },
+                PanelSettings {
+                    mode: ShadingMode::Gouraud,
+                    ..PanelSettings::default()
+                },
+                PanelSettings {
+                    mode: ShadingMode::Phong,
+                    ..PanelSettings::default()
+                },
+            ],
+            fourth_panel: FourthPanel::Hidden,
+            overlays: Overlays::default(),
+            side_panel_open: true,
+            presentation: false,
+            ui_scale: 1.0,
+            export_scale: 2,
+        }
+    }
+}
+
+/// The scene opened on first start: `assets/scenes/default.toml`, built in.
+#[must_use]
+pub fn default_scene() -> Scene {
+    const DEFAULT: &str = include_str!("../../assets/scenes/default.toml");
+    Scene::from_toml_str(DEFAULT, std::path::Path::new("default.toml")).unwrap_or_default()
+}
+
+impl Settings {
+    /// Settings for a scene just opened: its camera and its mode in the panel that shows it.
+    pub fn adopt_scene(&mut self, scene: Scene) {
+        self.orbit = OrbitCamera::from_camera(&scene.camera);
+        for panel in &mut self.panels {
+            panel.model = scene.lighting.model;
+        }
+        self.scene = scene;
+    }
+
+    /// The scene as it is on screen now (camera from the orbit).
+    #[must_use]
+    pub fn current_scene(&self) -> Scene {
+        let mut scene = self.scene.clone();
+        scene.camera = self.orbit.to_camera();
+        scene.camera.up = self.scene.camera.up;
+        scene
+    }
+}
