@@ -36,8 +36,17 @@ pub fn compose(panels: &[LabelledPanel]) -> Rgb8Image {
     for panel in panels {
         let w = panel.image.width;
         let mut label = Rgb8Image::new(w, bar, BAR_COLOR);
-        let title_size = bar as f32 * 0.5;
-        let subtitle_size = bar as f32 * 0.26;
+        // Shrink the text to fit narrow panels.
+        let fit = |text: &str, size: f32| {
+            let w_at_size = text_width(text, size);
+            if w_at_size > 0.94 * w as f32 {
+                size * 0.94 * w as f32 / w_at_size
+            } else {
+                size
+            }
+        };
+        let title_size = fit(&panel.title, bar as f32 * 0.5);
+        let subtitle_size = fit(&panel.subtitle, bar as f32 * 0.26);
         let title_width = text_width(&panel.title, title_size);
         draw_text(
             &mut label,

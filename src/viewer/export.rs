@@ -10,6 +10,7 @@ use shading_core::image::Rgb8Image;
 use shading_core::scene::Scene;
 use shading_gpu::{FrameDescription, GpuContext, OffscreenRenderer};
 
+use super::overlays::{self, Projector};
 use super::{PanelRenderer, ViewerApp, cpu_framebuffer};
 use crate::compose::{LabelledPanel, compose};
 use crate::png_file::{Embedded, encode_png, write_atomically};
@@ -78,13 +79,26 @@ impl ViewerApp {
                 side(layout.viewport.height()),
             );
             let scene = self.panel_scene(i);
-            let image = if i < 3 {
+            let mut image = if i < 3 {
                 self.export_panel(&scene, width, height)
             } else {
                 self.cpu_panel_image(i, &scene, width, height).0
             };
+            // The overlays, as on screen, scaled to the exported size.
+            let projector = Projector {
+                clip_from_world: self.clip_from_world(i, layout.viewport),
+                rect: layout.viewport,
+            };
+            let lines = overlays::segments(
+                &projector,
+                &self.render_mesh,
+                scene.camera.eye,
+                &self.settings.overlays,
+            );
+            let scale = width as f32 / layout.viewport.width().max(1.0);
+            overlays::rasterize(&mut image, &lines, layout.viewport.min, scale);
             let subtitle = match self.cpu_panels.get(i).and_then(|p| p.as_ref()) {
-                Some(p) if !p.caption.is_empty() => format!("{} - {}", layout.subtitle, p.caption),
+                Some(p) if !p.caption.is_empty() => p.caption.clone(),
                 _ => layout.subtitle.clone(),
             };
             panels.push(LabelledPanel {

@@ -381,10 +381,7 @@ impl ViewerApp {
                 )
             }
             None => match self.settings.fourth_panel {
-                FourthPanel::Error(k) => (
-                    "Error".to_string(),
-                    format!("panel {} against the exact surface", k + 1),
-                ),
+                FourthPanel::Error(k) => ("Error".to_string(), format!("panel {} vs exact", k + 1)),
                 _ => (
                     "Reference".to_string(),
                     "exact surface, ray-cast".to_string(),
@@ -711,7 +708,7 @@ impl ViewerApp {
             let subtitle = if caption.is_empty() {
                 layout.subtitle.clone()
             } else {
-                format!("{} - {caption}", layout.subtitle)
+                caption
             };
             ui.label(
                 egui::RichText::new(subtitle)
@@ -731,13 +728,13 @@ impl ViewerApp {
             clip_from_world: self.clip_from_world(i, viewport),
             rect: viewport,
         };
-        if response.drag_started_by(egui::PointerButton::Primary) {
-            if let Some(pointer) = response.interact_pointer_pos() {
-                let lights = overlays::light_positions(&projector, &self.settings.scene.lights);
-                self.dragging_light = lights
-                    .iter()
-                    .position(|p| p.is_some_and(|p| p.distance(pointer) < 12.0));
-            }
+        if response.drag_started_by(egui::PointerButton::Primary)
+            && let Some(pointer) = response.interact_pointer_pos()
+        {
+            let lights = overlays::light_positions(&projector, &self.settings.scene.lights);
+            self.dragging_light = lights
+                .iter()
+                .position(|p| p.is_some_and(|p| p.distance(pointer) < 12.0));
         }
         let delta = response.drag_delta();
         let shift = ui.input(|i| i.modifiers.shift);
@@ -908,7 +905,7 @@ impl ViewerApp {
                 &coverage(&reference),
             );
             let caption = format!(
-                "RMSE {:.2}, max {} (8-bit, interior); {} px silhouette mismatch",
+                "RMSE {:.2}, max {}, {} px outline",
                 comparison.interior.rmse, comparison.interior.max_err, comparison.coverage_mismatch
             );
             return (image, caption);
@@ -926,37 +923,34 @@ impl ViewerApp {
         if actions.frame_mesh {
             self.frame_mesh();
         }
-        if actions.open_obj {
-            if let Some(path) = rfd::FileDialog::new()
+        if actions.open_obj
+            && let Some(path) = rfd::FileDialog::new()
                 .add_filter("Wavefront OBJ", &["obj", "OBJ"])
                 .pick_file()
-            {
-                self.open_path(&path);
-            }
+        {
+            self.open_path(&path);
         }
-        if actions.open_scene {
-            if let Some(path) = rfd::FileDialog::new()
+        if actions.open_scene
+            && let Some(path) = rfd::FileDialog::new()
                 .add_filter("shadelab scene", &["toml"])
                 .pick_file()
-            {
-                self.open_path(&path);
-            }
+        {
+            self.open_path(&path);
         }
-        if actions.save_scene {
-            if let Some(path) = rfd::FileDialog::new()
+        if actions.save_scene
+            && let Some(path) = rfd::FileDialog::new()
                 .add_filter("shadelab scene", &["toml"])
                 .set_file_name("lesson.toml")
                 .save_file()
-            {
-                // The dialog asked before replacing an existing file.
-                let text = self.settings.current_scene().to_toml_string();
-                self.status = Some(
-                    match crate::png_file::write_atomically(&path, text.as_bytes(), true) {
-                        Ok(()) => format!("saved {}", path.display()),
-                        Err(e) => format!("{e:#}"),
-                    },
-                );
-            }
+        {
+            // The dialog asked before replacing an existing file.
+            let text = self.settings.current_scene().to_toml_string();
+            self.status = Some(
+                match crate::png_file::write_atomically(&path, text.as_bytes(), true) {
+                    Ok(()) => format!("saved {}", path.display()),
+                    Err(e) => format!("{e:#}"),
+                },
+            );
         }
         if actions.export_png {
             let path = export::fresh_export_path();

@@ -24,7 +24,8 @@ impl Projector {
     #[must_use]
     pub fn project(&self, p: Vec3) -> Option<Pos2> {
         let c = self.clip_from_world * p.extend(1.0);
-        if !(c.w > 1e-5) {
+        // NaN-aware: a NaN w is rejected too.
+        if c.w.partial_cmp(&1e-5) != Some(std::cmp::Ordering::Greater) {
             return None;
         }
         let (x, y) = (c.x / c.w, c.y / c.w);
@@ -38,7 +39,71 @@ impl Projector {
     }
 }
 
-/// Draws the enabled overlays for one panel.
+/// One overlay line in panel coordinates (points), with its colour and width.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Segment {
+    pub a: Pos2,
+    pub b: Pos2,
+    pub color: Color32,
+    pub width: f32,
+}
+
+/// The enabled overlays for one panel, as line segments: drawn by egui on screen and
+/// rasterized into exported images.
+#[must_use]
+pub fn segments(
+    projector: &Projector,
+    mesh: &RenderMesh,
+    eye: Vec3,
+    overlays: &Overlays,
+) -> Vec<Segment> {
+    let (_, radius) = mesh.bounding_sphere();
+    let too_many = mesh.polygon_edges.len() > MAX_OVERLAY_EDGES;
+    let mut out = Vec::new();
+    let mut segment = |a: Vec3, b: Vec3, color: Color32, width: f32| {
+        if let (Some(a), Some(b)) = (projector.project(a), projector.project(b)) {
+            out.push(Segment { a, b, color, width });
+        }
+    };
+    if overlays.wireframe && !too_many {
+        let color = Color32::from_rgba_unmultiplied(235, 235, 245, 150);
+        for (edge, faces) in mesh.polygon_edges.iter().zip(&mesh.edge_polygons) {
+            let visible = faces
+                .iter()
+                .any(|&p| p != u32::MAX && mesh.polygon_faces_eye(p, eye));
+            if visible {
+                segment(edge[0], edge[1], color, 1.0);
+            }
+        }
+    }
+    if overlays.face_normals && !too_many {
+        let color = Color32::from_rgb(250, 210, 60);
+        for p in 0..mesh.polygon_normals.len() {
+            if mesh.polygon_faces_eye(p as u32, eye) {
+                let c = mesh.polygon_centroids[p];
+                segment(c, c + mesh.polygon_normals[p] * radius * 0.12, color, 1.5);
+            }
+        }
+    }
+    if overlays.vertex_normals && !too_many {
+        let color = Color32::from_rgb(70, 220, 240);
+        for (p, n) in mesh.positions.iter().zip(&mesh.normals) {
+            if n.dot(eye - *p) > 0.0 {
+                segment(*p, *p + *n * radius * 0.12, color, 1.5);
+            }
+        }
+    }
+    if overlays.silhouette {
+        let color = Color32::from_rgb(255, 120, 40);
+        for i in mesh.silhouette_edges(eye) {
+            let [a, b] = mesh.polygon_edges[i];
+            segment(a, b, color, 2.5);
+        }
+    }
+    out
+}
+
+/// Draws the enabled overlays for one panel with egui's painter.
 pub fn draw(
     painter: &egui::Painter,
     projector: &Projector,
@@ -46,46 +111,66 @@ pub fn draw(
     eye: Vec3,
     overlays: &Overlays,
 ) {
-    let (_, radius) = mesh.bounding_sphere();
-    let too_many = mesh.polygon_edges.len() > MAX_OVERLAY_EDGES;
-    let segment = |a: Vec3, b: Vec3, stroke: Stroke| {
-        if let (Some(pa), Some(pb)) = (projector.project(a), projector.project(b)) {
-            painter.line_segment([pa, pb], stroke);
-        }
-    };
-    if overlays.wireframe && !too_many {
-        let stroke = Stroke::new(1.0, Color32::from_rgba_unmultiplied(235, 235, 245, 150));
-        for (edge, faces) in mesh.polygon_edges.iter().zip(&mesh.edge_polygons) {
-            let visible = faces
-                .iter()
-                .any(|&p| p != u32::MAX && mesh.polygon_faces_eye(p, eye));
-            if visible {
-                segment(edge[0], edge[1], stroke);
-            }
-        }
+    for s in segments(projector, mesh, eye, overlays) {
+        painter.line_segment([s.a, s.b], Stroke::new(s.width, s.color));
     }
-    if overlays.face_normals && !too_many {
-        let stroke = Stroke::new(1.5, Color32::from_rgb(250, 210, 60));
-        for p in 0..mesh.polygon_normals.len() {
-            if mesh.polygon_faces_eye(p as u32, eye) {
-                let c = mesh.polygon_centroids[p];
-                segment(c, c + mesh.polygon_normals[p] * radius * 0.12, stroke);
+}
+
+/// Rasterizes overlay segments (given in panel points, `scale` pixels per point) into an
+/// exported panel image, anti-aliased by distance to the segment.
+pub fn rasterize(
+    image: &mut shading_core::image::Rgb8Image,
+    segments: &[Segment],
+    origin: Pos2,
+    scale: f32,
+) {
+    for s in segments {
+        let a = (s.a - origin) * scale;
+        let b = (s.b - origin) * scale;
+        let half = 0.5 * s.width * scale;
+        let alpha = f32::from(s.color.a()) / 255.0;
+        let [r, g, bl] = [s.color.r(), s.color.g(), s.color.b()];
+        // Unmultiply the colour (egui stores premultiplied alpha).
+        let un = |c: u8| {
+            if alpha > 0.0 {
+                (f32::from(c) / alpha).min(255.0)
+            } else {
+                0.0
             }
-        }
-    }
-    if overlays.vertex_normals && !too_many {
-        let stroke = Stroke::new(1.5, Color32::from_rgb(70, 220, 240));
-        for (p, n) in mesh.positions.iter().zip(&mesh.normals) {
-            if n.dot(eye - *p) > 0.0 {
-                segment(*p, *p + *n * radius * 0.12, stroke);
+        };
+        let color = [un(r), un(g), un(bl)];
+        let (x0, x1) = (
+            (a.x.min(b.x) - half - 1.0).floor().max(0.0) as u32,
+            (a.x.max(b.x) + half + 1.0).ceil().min(image.width as f32) as u32,
+        );
+        let (y0, y1) = (
+            (a.y.min(b.y) - half - 1.0).floor().max(0.0) as u32,
+            (a.y.max(b.y) + half + 1.0).ceil().min(image.height as f32) as u32,
+        );
+        let d = b - a;
+        let length_squared = d.length_sq().max(1e-12);
+        for y in y0..y1 {
+            for x in x0..x1 {
+                let p = egui::vec2(x as f32 + 0.5, y as f32 + 0.5);
+                let t = ((p - a).dot(d) / length_squared).clamp(0.0, 1.0);
+                let distance = (p - (a + d * t)).length();
+                let coverage = (half + 0.5 - distance).clamp(0.0, 1.0) * alpha;
+                if coverage > 0.0 {
+                    let old = image.get(x, y);
+                    let mix = |o: u8, n: f32| {
+                        (f32::from(o) * (1.0 - coverage) + n * coverage).round() as u8
+                    };
+                    image.set(
+                        x,
+                        y,
+                        [
+                            mix(old[0], color[0]),
+                            mix(old[1], color[1]),
+                            mix(old[2], color[2]),
+                        ],
+                    );
+                }
             }
-        }
-    }
-    if overlays.silhouette {
-        let stroke = Stroke::new(2.5, Color32::from_rgb(255, 120, 40));
-        for i in mesh.silhouette_edges(eye) {
-            let [a, b] = mesh.polygon_edges[i];
-            segment(a, b, stroke);
         }
     }
 }

@@ -1,0 +1,146 @@
+//! End to end: the real binary under Xvfb, on whatever adapter wgpu finds (lavapipe in
+//! CI). It opens the default scene, takes an in-app screenshot after a few frames with
+//! `shadelab view --screenshot OUT.png --exit-after-frames N`, and the screenshot must show
+//! three panels with distinct, non-empty content and their labels.
+//!
+//! Needs `xvfb-run` (package xvfb). Without it the test says it did not run; with
+//! `SHADELAB_REQUIRE_GPU=1` (set by `.ci/run`) it fails instead.
+
+use std::process::Command;
+
+use shadelab::png_file::read_rgb8;
+use shading_core::image::Rgb8Image;
+
+fn has_xvfb() -> bool {
+    let found = Command::new("sh")
+        .args(["-c", "command -v xvfb-run"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !found {
+        assert!(
+            std::env::var("SHADELAB_REQUIRE_GPU").as_deref() != Ok("1"),
+            "SHADELAB_REQUIRE_GPU=1 but xvfb-run is missing"
+        );
+        eprintln!("NOT RUN: xvfb-run not found (apt-get install xvfb)");
+    }
+    found
+}
+
+struct Panel {
+    title: String,
+    label: [u32; 4],
+    viewport: [u32; 4],
+}
+
+fn parse(stdout: &str) -> Vec<Panel> {
+    stdout
+        .lines()
+        .filter(|l| l.starts_with("panel "))
+        .map(|l| {
+            let title = l.split('"').nth(1).unwrap_or_default().to_string();
+            let numbers: Vec<u32> = l
+                .split_whitespace()
+                .filter_map(|w| w.parse::<f32>().ok())
+                .map(|v| v as u32)
+                .collect();
+            Panel {
+                title,
+                label: [numbers[0], numbers[1], numbers[2], numbers[3]],
+                viewport: [numbers[4], numbers[5], numbers[6], numbers[7]],
+            }
+        })
+        .collect()
+}
+
+fn region(image: &Rgb8Image, [x, y, w, h]: [u32; 4]) -> Vec<[u8; 3]> {
+    let mut out = Vec::new();
+    for yy in y..(y + h).min(image.height) {
+        for xx in x..(x + w).min(image.width) {
+            out.push(image.get(xx, yy));
+        }
+    }
+    out
+}
+
+#[test]
+fn the_viewer_shows_three_distinct_labelled_panels() {
+    if !has_xvfb() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let shot = dir.path().join("viewer.png");
+    let output = Command::new("xvfb-run")
+        .args([
+            "-a",
+            "-s",
+            "-screen 0 1280x800x24",
+            env!("CARGO_BIN_EXE_shadelab"),
+            "view",
+        ])
+        .arg("--screenshot")
+        .arg(&shot)
+        .args(["--exit-after-frames", "8"])
+        .env("XDG_RUNTIME_DIR", dir.path())
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("run xvfb-run");
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        output.status.success(),
+        "viewer failed: {stdout}\n{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let image = read_rgb8(&shot).expect("the screenshot was written");
+    assert_eq!((image.width, image.height), (1280, 800));
+    let panels = parse(&stdout);
+    let titles: Vec<&str> = panels.iter().map(|p| p.title.as_str()).collect();
+    assert_eq!(titles, ["Flat", "Gouraud", "Phong"]);
+    let mut contents = Vec::new();
+    for panel in &panels {
+        let pixels = region(&image, panel.viewport);
+        let background = pixels[0];
+        let lit = pixels
+            .iter()
+            .filter(|p| {
+                p.iter()
+                    .zip(background)
+                    .map(|(a, b)| a.abs_diff(b) as u32)
+                    .sum::<u32>()
+                    > 30
+            })
+            .count();
+        assert!(
+            lit * 10 > pixels.len(),
+            "{}: only {lit} of {} pixels show the mesh",
+            panel.title,
+            pixels.len()
+        );
+        // Label text: bright glyph pixels on the dark label bar.
+        let text = region(&image, panel.label)
+            .iter()
+            .filter(|p| p[0] > 180 && p[1] > 180)
+            .count();
+        assert!(
+            text > 30,
+            "{}: no label text found ({text} bright pixels)",
+            panel.title
+        );
+        contents.push(pixels);
+    }
+    for i in 0..3 {
+        for j in i + 1..3 {
+            let differing = contents[i]
+                .iter()
+                .zip(&contents[j])
+                .filter(|(a, b)| a != b)
+                .count();
+            assert!(
+                differing > 500,
+                "panels {} and {} look the same ({differing} pixels differ)",
+                panels[i].title,
+                panels[j].title
+            );
+        }
+    }
+    println!("{stdout}");
+}

@@ -1,0 +1,213 @@
+//! The viewer driven through its UI with egui_kittest (no window, no GPU: the panels are
+//! drawn by the CPU rasterizer into egui textures, the path a machine without an adapter
+//! takes).
+
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+use eframe::egui;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use shadelab::png_file::{read_embedded, read_rgb8};
+use shadelab::viewer::settings::Settings;
+use shadelab::viewer::{ViewArgs, ViewerApp};
+
+fn harness(path: Option<PathBuf>) -> Harness<'static, ViewerApp> {
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_eframe(move |cc| {
+            // Scripted-screenshot args start from the default settings, whatever is stored.
+            let args = ViewArgs {
+                path,
+                screenshot: None,
+                ..ViewArgs::default()
+            };
+            ViewerApp::new(cc, args, Arc::new(Mutex::new(None)))
+        });
+    harness.run_steps(3);
+    harness
+}
+
+fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("crates/shading-core/tests/fixtures/hostile")
+        .join(name)
+}
+
+#[derive(Debug)]
+struct DroppedPath(PathBuf);
+
+impl egui::DroppedFile for DroppedPath {
+    fn path(&self) -> &Path {
+        &self.0
+    }
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+#[test]
+fn starts_on_the_default_scene_with_three_labelled_panels() {
+    let harness = harness(None);
+    for label in ["Flat", "Gouraud", "Phong"] {
+        harness.get_by_label(label);
+    }
+    let app = harness.state();
+    assert!(!app.uses_gpu(), "kittest has no wgpu here: the CPU path");
+    assert!(app.renderer_description().contains("CPU rasterizer"));
+    assert_eq!(
+        app.render_mesh().triangle_count(),
+        320,
+        "the default icosphere, level 2"
+    );
+    let keys = app.cpu_panel_keys();
+    assert!(
+        keys[..3].iter().all(|k| !k.is_empty()),
+        "all three panels were drawn"
+    );
+}
+
+#[test]
+fn changing_a_slider_changes_the_rendered_panels() {
+    let mut harness = harness(None);
+    let before = harness.state().cpu_panel_keys();
+    harness
+        .get_by_role_and_label(egui::accesskit::Role::Slider, "shininess h")
+        .set_value_accesskit(400.0);
+    harness.run_steps(2);
+    assert_eq!(harness.state().settings.scene.material.shininess, 400.0);
+    let after = harness.state().cpu_panel_keys();
+    for i in 0..3 {
+        assert_ne!(before[i], after[i], "panel {i} was not redrawn");
+    }
+}
+
+#[test]
+fn an_idle_viewer_does_not_render_again() {
+    let mut harness = harness(None);
+    let renders = harness.state().cpu_renders;
+    harness.run_steps(5);
+    assert_eq!(
+        harness.state().cpu_renders,
+        renders,
+        "frames without changes re-rendered the panels"
+    );
+}
+
+#[test]
+fn a_hostile_obj_shows_an_error_and_keeps_the_old_mesh() {
+    let mut harness = harness(None);
+    let triangles = harness.state().render_mesh().triangle_count();
+    harness.state_mut().open_path(&fixture("nan.obj"));
+    harness.run_steps(2);
+    let app = harness.state();
+    let error = app.error.clone().expect("an error is shown");
+    assert!(error.contains("nan.obj"), "{error}");
+    assert_eq!(
+        app.render_mesh().triangle_count(),
+        triangles,
+        "the previous mesh is kept"
+    );
+    assert_ne!(
+        app.settings.scene.mesh.kind,
+        shading_core::scene::MeshKind::Obj
+    );
+    assert!(
+        harness.get_all_by_label_contains("nan.obj").count() >= 1,
+        "the error is on screen"
+    );
+}
+
+#[test]
+fn dropping_an_obj_on_the_window_loads_it() {
+    let mut harness = harness(None);
+    let bunny = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/bunny.obj");
+    harness
+        .input_mut()
+        .dropped_files
+        .push(Arc::new(DroppedPath(bunny)));
+    harness.run_steps(2);
+    let app = harness.state();
+    assert_eq!(app.render_mesh().triangle_count(), 3674, "the bunny");
+    assert!(app.error.is_none(), "{:?}", app.error);
+}
+
+#[test]
+fn a_scene_given_on_the_command_line_is_opened() {
+    let torus = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/torus.toml");
+    let harness = harness(Some(torus));
+    assert_eq!(harness.state().render_mesh().triangle_count(), 24 * 12 * 2);
+}
+
+/// An in-memory eframe storage, to round-trip the settings as eframe does.
+#[derive(Default)]
+struct MemoryStorage(std::collections::HashMap<String, String>);
+
+impl eframe::Storage for MemoryStorage {
+    fn get_string(&self, key: &str) -> Option<String> {
+        self.0.get(key).cloned()
+    }
+    fn set_string(&mut self, key: &str, value: String) {
+        self.0.insert(key.to_string(), value);
+    }
+    fn remove_string(&mut self, key: &str) {
+        self.0.remove(key);
+    }
+    fn flush(&mut self) {}
+}
+
+#[test]
+fn settings_round_trip_through_persistence_and_survive_missing_fields() {
+    let mut settings = Settings::default();
+    settings.scene.material.shininess = 123.0;
+    settings.overlays.wireframe = true;
+    settings.ui_scale = 1.5;
+    let mut storage = MemoryStorage::default();
+    eframe::set_value(&mut storage, eframe::APP_KEY, &settings);
+    let back: Settings = eframe::get_value(&storage, eframe::APP_KEY).expect("settings load back");
+    assert_eq!(back, settings);
+    // A settings file from an older version, with fields missing, still loads.
+    let mut old = MemoryStorage::default();
+    eframe::Storage::set_string(&mut old, eframe::APP_KEY, "(ui_scale: 2.0)".into());
+    let partial: Settings = eframe::get_value(&old, eframe::APP_KEY).expect("old settings load");
+    assert_eq!(partial.ui_scale, 2.0);
+    assert_eq!(partial.scene, Settings::default().scene);
+}
+
+#[test]
+fn exporting_writes_a_labelled_png_with_the_scene_embedded() {
+    let mut harness = harness(None);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("export.png");
+    let size = harness
+        .state_mut()
+        .export_comparison(&path, 1)
+        .expect("export");
+    let image = read_rgb8(&path).unwrap();
+    assert_eq!(size, format!("{}x{}", image.width, image.height));
+    assert!(image.width > 900, "three panels side by side");
+    let (scene, command) = read_embedded(&path).unwrap();
+    assert_eq!(command, "compare");
+    assert_eq!(scene.mesh, harness.state().settings.scene.mesh);
+    // Never overwrites: a second export to the same path fails and leaves the file.
+    let again = harness.state_mut().export_comparison(&path, 2);
+    assert!(again.is_err());
+    assert_eq!(read_rgb8(&path).unwrap(), image);
+}
+
+#[test]
+fn presentation_mode_hides_the_side_panel() {
+    let mut harness = harness(None);
+    assert!(harness.query_all_by_label("Normals").count() > 0);
+    harness.key_press(egui::Key::P);
+    harness.run_steps(2);
+    assert!(harness.state().settings.presentation);
+    assert_eq!(
+        harness.query_all_by_label("Normals").count(),
+        0,
+        "the side panel is hidden"
+    );
+    harness.key_press(egui::Key::P);
+    harness.run_steps(2);
+    assert!(!harness.state().settings.presentation);
+}
