@@ -283,12 +283,26 @@ fn existing_output_is_kept_unless_forced() {
 }
 
 #[test]
-fn no_arguments_prints_help() {
-    let o = shadelab(&[]);
+fn help_lists_the_subcommands() {
+    let o = shadelab(&["--help"]);
     assert!(o.status.success());
     let text = String::from_utf8_lossy(&o.stdout);
-    assert!(
-        text.contains("render") && text.contains("compare"),
-        "{text}"
-    );
+    for command in ["render", "compare", "view"] {
+        assert!(text.contains(command), "{text}");
+    }
+}
+
+#[test]
+fn the_viewer_without_a_display_fails_cleanly() {
+    // No arguments opens the viewer; with no display that is one clear error, not a panic.
+    let o = Command::new(env!("CARGO_BIN_EXE_shadelab"))
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let line = error_line(&o);
+    assert!(line.contains("window"), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
 }
