@@ -13,7 +13,8 @@ use crate::raster::{Framebuffer, NO_TRIANGLE};
 pub struct Profile {
     /// Sample positions in pixels.
     pub points: Vec<Vec2>,
-    /// Luma of the encoded pixel, in 8-bit codes (Rec. 709 weights).
+    /// Luma in 8-bit codes (Rec. 709 weights): of the encoded pixel ([`profile`]) or of the
+    /// linear colour ([`profile_linear`]).
     pub intensity: Vec<f32>,
     /// `intensity[i + 1] - intensity[i]`.
     pub first_difference: Vec<f32>,
@@ -23,20 +24,41 @@ pub struct Profile {
     pub edge_crossings: Vec<f32>,
 }
 
+/// Samples the linear colour of `framebuffer` (luminance, scaled to 0..255 but neither
+/// encoded nor quantized) from `start` to `end`: the exact shape of the interpolation,
+/// for measuring slope changes smaller than one 8-bit code.
+#[must_use]
+pub fn profile_linear(framebuffer: &Framebuffer, start: Vec2, end: Vec2) -> Profile {
+    sample(start, end, framebuffer.width, framebuffer.height, |x, y| {
+        255.0 * crate::color::luminance(framebuffer.color[(y * framebuffer.width + x) as usize])
+    })
+}
+
 /// Samples `image` from `start` to `end` (pixel coordinates) at unit steps, nearest pixel.
 #[must_use]
 pub fn profile(image: &Rgb8Image, start: Vec2, end: Vec2) -> Profile {
+    sample(start, end, image.width, image.height, |x, y| {
+        let [r, g, b] = image.get(x, y);
+        0.2126 * f32::from(r) + 0.7152 * f32::from(g) + 0.0722 * f32::from(b)
+    })
+}
+
+fn sample(
+    start: Vec2,
+    end: Vec2,
+    width: u32,
+    height: u32,
+    value: impl Fn(u32, u32) -> f32,
+) -> Profile {
     let length = start.distance(end);
     let count = (length.ceil() as usize).max(1) + 1;
     let mut out = Profile::default();
     for i in 0..count {
         let p = start.lerp(end, i as f32 / (count - 1) as f32);
-        let x = (p.x.floor() as i64).clamp(0, image.width as i64 - 1) as u32;
-        let y = (p.y.floor() as i64).clamp(0, image.height as i64 - 1) as u32;
-        let [r, g, b] = image.get(x, y);
+        let x = (p.x.floor() as i64).clamp(0, i64::from(width) - 1) as u32;
+        let y = (p.y.floor() as i64).clamp(0, i64::from(height) - 1) as u32;
         out.points.push(p);
-        out.intensity
-            .push(0.2126 * f32::from(r) + 0.7152 * f32::from(g) + 0.0722 * f32::from(b));
+        out.intensity.push(value(x, y));
     }
     out.first_difference = out.intensity.windows(2).map(|w| w[1] - w[0]).collect();
     out.second_difference = out

@@ -334,17 +334,19 @@ pub fn t_junction(weld: bool) -> Mesh {
     Mesh::from_polygons(positions, &polygons, Some(normals))
 }
 
-/// One unit square in the xy-plane facing +z, for the lecture's orientation dependence.
+/// One quadrilateral in the xy-plane facing +z, for the lecture's orientation dependence.
 /// Its authored normals tilt at two opposite corners, so that the four vertex shades form
 /// a saddle (bright, dark, bright, dark): interpolation inside the quad then depends on
 /// how it is split or scanned. `diagonal` (0 or 1) picks the triangulation.
 #[must_use]
 pub fn quad(diagonal: u32) -> Mesh {
+    // A general convex quadrilateral: on an axis-aligned rectangle scanline interpolation
+    // equals bilinear interpolation, which does not depend on orientation.
     let positions = vec![
         Vec3::new(-0.5, -0.5, 0.0),
-        Vec3::new(0.5, -0.5, 0.0),
-        Vec3::new(0.5, 0.5, 0.0),
-        Vec3::new(-0.5, 0.5, 0.0),
+        Vec3::new(0.6, -0.35, 0.0),
+        Vec3::new(0.4, 0.55, 0.0),
+        Vec3::new(-0.45, 0.4, 0.0),
     ];
     let normals = vec![
         Vec3::Z,
