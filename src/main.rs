@@ -36,6 +36,9 @@ struct ViewCommand {
     /// Overwrite the screenshot file if it exists.
     #[arg(long)]
     force: bool,
+    /// Open lesson N of the Lessons menu (1 to 8).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=8))]
+    lesson: Option<u32>,
     /// `cpu` draws the panels with shading-core's rasterizer (on an OpenGL window).
     #[arg(long, value_enum, default_value_t = shadelab::backend::RendererChoice::Auto)]
     renderer: shadelab::backend::RendererChoice,
@@ -61,6 +64,7 @@ fn main() -> ExitCode {
                 exit_after_frames: v.exit_after_frames,
                 force: v.force,
                 cpu: v.renderer == shadelab::backend::RendererChoice::Cpu,
+                lesson: v.lesson.map(|n| n as usize),
             };
             shadelab::viewer::run(args).map(|()| String::new())
         }

@@ -24,6 +24,7 @@ pub struct Actions {
     pub export_png: bool,
     pub reset_defaults: bool,
     pub frame_mesh: bool,
+    pub lesson: Option<usize>,
 }
 
 fn model_label(model: IlluminationModel) -> &'static str {
@@ -313,11 +314,13 @@ pub fn overlays_ui(ui: &mut Ui, overlays: &mut Overlays) {
         vertex_normals,
         face_normals,
         silhouette,
+        exact_outline,
     } = overlays;
     ui.checkbox(wireframe, "wireframe (W)");
     ui.checkbox(vertex_normals, "vertex normals");
     ui.checkbox(face_normals, "face normals");
     ui.checkbox(silhouette, "silhouette edges");
+    ui.checkbox(exact_outline, "exact outline (spheres)");
 }
 
 pub fn panels_ui(
@@ -347,6 +350,25 @@ pub fn panels_ui(
                         &mut panel.model,
                         IlluminationModel::BlinnPhong,
                         "Blinn-Phong",
+                    );
+                });
+            ComboBox::from_id_salt(("panel interpolation", i))
+                .selected_text(match panel.interpolation {
+                    None => "scene's",
+                    Some(Interpolation::Perspective) => "perspective",
+                    Some(Interpolation::Affine) => "affine",
+                })
+                .show_ui(ui, |ui| {
+                    ui.selectable_value(&mut panel.interpolation, None, "scene's");
+                    ui.selectable_value(
+                        &mut panel.interpolation,
+                        Some(Interpolation::Perspective),
+                        "perspective",
+                    );
+                    ui.selectable_value(
+                        &mut panel.interpolation,
+                        Some(Interpolation::Affine),
+                        "affine",
                     );
                 });
         });

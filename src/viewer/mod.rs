@@ -6,7 +6,9 @@ mod controls;
 mod export;
 mod gpu_panel;
 mod heatmap;
+mod lessons;
 mod overlays;
+mod probe;
 pub mod settings;
 
 use std::path::{Path, PathBuf};
@@ -45,6 +47,8 @@ pub struct ViewArgs {
     pub force: bool,
     /// Draw the panels with the CPU rasterizer (the window then uses OpenGL).
     pub cpu: bool,
+    /// Open this lesson of the Lessons menu (1-based).
+    pub lesson: Option<usize>,
 }
 
 /// Starts the viewer. Tries wgpu first; if no adapter works, OpenGL with the CPU
@@ -138,6 +142,8 @@ pub struct ViewerApp {
     export_gpu: Option<(shading_gpu::OffscreenRenderer, u64)>,
     /// How many CPU panel renders were made (the reactive-repaint tests read it).
     pub cpu_renders: u64,
+    probe_cache: Option<probe::ProbeData>,
+    probe_drag_start: Option<egui::Pos2>,
 }
 
 impl ViewerApp {
@@ -204,11 +210,16 @@ impl ViewerApp {
             outcome,
             export_gpu: None,
             cpu_renders: 0,
+            probe_cache: None,
+            probe_drag_start: None,
         };
         if !app.rebuild_mesh() {
             // The remembered mesh no longer loads (a moved OBJ): fall back to the default.
             app.settings.scene.mesh = settings::default_scene().mesh;
             app.rebuild_mesh();
+        }
+        if let Some(n) = args.lesson {
+            app.open_lesson(n.saturating_sub(1));
         }
         if let Some(path) = &args.path {
             app.open_path(path);
@@ -282,6 +293,22 @@ impl ViewerApp {
         }
     }
 
+    /// Opens lesson `index` of the Lessons menu.
+    pub fn open_lesson(&mut self, index: usize) {
+        let previous = self.settings.clone();
+        match lessons::apply(&mut self.settings, index) {
+            Ok(()) if self.rebuild_mesh() => {
+                self.status = Some(format!("lesson: {}", lessons::LESSONS[index].title));
+            }
+            Ok(()) => {
+                let error = self.error.clone();
+                self.settings = previous;
+                self.error = error;
+            }
+            Err(e) => self.error = Some(e),
+        }
+    }
+
     /// Builds the mesh and its shading normals from the settings. On failure keeps the
     /// previous mesh, restores its spec and shows the error; returns whether it worked.
     fn rebuild_mesh(&mut self) -> bool {
@@ -343,11 +370,15 @@ impl ViewerApp {
     /// is widened so that it spans the panel's width instead of its height: the mesh then
     /// fits the narrow side, as in MeshLab and Blender.
     fn panel_scene(&self, i: usize) -> Scene {
-        let mut scene = self.settings.current_scene();
         let aspect = self
             .layouts
             .get(i)
             .map_or(1.0, |l| l.viewport.width() / l.viewport.height().max(1.0));
+        self.panel_scene_with_aspect(i, aspect)
+    }
+
+    fn panel_scene_with_aspect(&self, i: usize, aspect: f32) -> Scene {
+        let mut scene = self.settings.current_scene();
         if aspect < 1.0 && aspect > 0.0 {
             let half = (scene.camera.fov_y_deg.to_radians() * 0.5).tan() / aspect;
             scene.camera.fov_y_deg = (2.0 * half.atan()).to_degrees().min(170.0);
@@ -355,6 +386,9 @@ impl ViewerApp {
         if let Some(panel) = self.settings.panels.get(i) {
             scene.shading.mode = panel.mode;
             scene.lighting.model = panel.model;
+            if let Some(interpolation) = panel.interpolation {
+                scene.shading.interpolation = interpolation;
+            }
         } else {
             scene.shading.mode = ShadingMode::Reference;
         }
@@ -448,6 +482,23 @@ impl eframe::App for ViewerApp {
 
         let show_side = self.settings.side_panel_open && !self.settings.presentation;
         egui::Panel::bottom("status").show(ui, |ui| self.status_ui(ui));
+        if let Some(lesson) = self.settings.lesson.and_then(|i| lessons::LESSONS.get(i)) {
+            let mut close = false;
+            egui::Panel::bottom("lesson").show(ui, |ui| {
+                ui.add_space(4.0);
+                ui.horizontal(|ui| {
+                    ui.strong(lesson.title);
+                    if ui.small_button("close").clicked() {
+                        close = true;
+                    }
+                });
+                ui.label(lesson.explanation);
+                ui.add_space(4.0);
+            });
+            if close {
+                self.settings.lesson = None;
+            }
+        }
         if show_side {
             egui::Panel::left("controls")
                 .resizable(true)
@@ -461,6 +512,7 @@ impl eframe::App for ViewerApp {
             .frame(egui::Frame::NONE.fill(Color32::from_rgb(14, 15, 18)))
             .show(ui, |ui| self.panels_ui(ui));
         self.help_window(&ctx);
+        self.probe_window(&ctx);
 
         // Rebuild what the changes need: the mesh, or only its normals.
         if self.settings.scene.mesh != self.built_spec {
@@ -539,7 +591,17 @@ impl ViewerApp {
 
     fn side_panel_ui(&mut self, ui: &mut Ui, actions: &mut Actions) {
         ui.add_space(4.0);
-        ui.heading("shadelab");
+        ui.horizontal(|ui| {
+            ui.heading("shadelab");
+            ui.menu_button("Lessons", |ui| {
+                for (i, lesson) in lessons::LESSONS.iter().enumerate() {
+                    if ui.button(lesson.title).clicked() {
+                        actions.lesson = Some(i);
+                        ui.close();
+                    }
+                }
+            });
+        });
         let header = |ui: &mut Ui, title: &str, open: bool, body: &mut dyn FnMut(&mut Ui)| {
             egui::CollapsingHeader::new(title)
                 .default_open(open)
@@ -738,6 +800,33 @@ impl ViewerApp {
         }
         let delta = response.drag_delta();
         let shift = ui.input(|i| i.modifiers.shift);
+        let ctrl = ui.input(|i| i.modifiers.command);
+        if ctrl && response.dragged_by(egui::PointerButton::Primary) {
+            // Ctrl + drag draws the scanline probe, in panel coordinates shared by all panels.
+            let pointer = response.interact_pointer_pos();
+            if response.drag_started() || self.probe_drag_start.is_none() {
+                self.probe_drag_start = pointer;
+            }
+            if let (Some(start), Some(end)) = (self.probe_drag_start, pointer) {
+                let to_panel = |p: egui::Pos2| {
+                    [
+                        ((p.x - viewport.left()) / viewport.width().max(1.0)).clamp(0.0, 1.0),
+                        ((p.y - viewport.top()) / viewport.height().max(1.0)).clamp(0.0, 1.0),
+                    ]
+                };
+                if start.distance(end) > 3.0 {
+                    self.settings.probe = Some(settings::Probe {
+                        start: to_panel(start),
+                        end: to_panel(end),
+                    });
+                }
+            }
+            if response.drag_stopped() {
+                self.probe_drag_start = None;
+            }
+            return;
+        }
+        self.probe_drag_start = None;
         if response.dragged_by(egui::PointerButton::Primary) && !shift {
             if let Some(light) = self
                 .dragging_light
@@ -827,6 +916,21 @@ impl ViewerApp {
             scene.camera.eye,
             &self.settings.overlays,
         );
+        if let Some(probe) = self.settings.probe {
+            let at = |p: [f32; 2]| {
+                egui::pos2(
+                    viewport.left() + p[0] * viewport.width(),
+                    viewport.top() + p[1] * viewport.height(),
+                )
+            };
+            let (a, b) = (at(probe.start), at(probe.end));
+            painter.line_segment(
+                [a, b],
+                egui::Stroke::new(2.0, Color32::from_rgb(255, 230, 60)),
+            );
+            painter.circle_filled(a, 4.0, Color32::from_rgb(255, 230, 60));
+            painter.circle_filled(b, 4.0, Color32::from_rgb(255, 230, 60));
+        }
         if i < 3 {
             overlays::draw_lights(
                 &painter,
@@ -915,6 +1019,9 @@ impl ViewerApp {
     }
 
     fn handle_actions(&mut self, ctx: &egui::Context, actions: Actions) {
+        if let Some(lesson) = actions.lesson {
+            self.open_lesson(lesson);
+        }
         if actions.reset_defaults {
             self.settings = Settings::default();
             self.rebuild_mesh();

@@ -93,6 +93,29 @@ pub fn segments(
             }
         }
     }
+    if overlays.exact_outline
+        && let Some(shading_core::mesh::AnalyticSurface::Sphere { center, radius }) = mesh.analytic
+    {
+        // The exact outline: the circle where the cone from the eye touches the sphere.
+        let to_eye = eye - center;
+        let d = to_eye.length();
+        if d > radius {
+            let axis = to_eye / d;
+            let circle_center = center + axis * (radius * radius / d);
+            let circle_radius = radius * (1.0 - (radius / d).powi(2)).sqrt();
+            let u = axis.any_orthonormal_vector();
+            let v = axis.cross(u);
+            let color = Color32::from_rgb(60, 230, 255);
+            let n = 128;
+            let point = |k: usize| {
+                let a = std::f32::consts::TAU * k as f32 / n as f32;
+                circle_center + circle_radius * (u * a.cos() + v * a.sin())
+            };
+            for k in 0..n {
+                segment(point(k), point(k + 1), color, 2.0);
+            }
+        }
+    }
     if overlays.silhouette {
         let color = Color32::from_rgb(255, 120, 40);
         for i in mesh.silhouette_edges(eye) {

@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 use shading_core::camera::OrbitCamera;
 use shading_core::illumination::IlluminationModel;
 use shading_core::scene::Scene;
-use shading_core::shading::ShadingMode;
+use shading_core::shading::{Interpolation, ShadingMode};
 
 /// One of the three comparison panels.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -13,6 +13,8 @@ use shading_core::shading::ShadingMode;
 pub struct PanelSettings {
     pub mode: ShadingMode,
     pub model: IlluminationModel,
+    /// This panel's interpolation, or the scene's when `None`.
+    pub interpolation: Option<Interpolation>,
 }
 
 impl Default for PanelSettings {
@@ -20,8 +22,17 @@ impl Default for PanelSettings {
         Self {
             mode: ShadingMode::Phong,
             model: IlluminationModel::Phong,
+            interpolation: None,
         }
     }
+}
+
+/// The scanline probe: a segment in panel coordinates (0..1 across, 0..1 down), the same
+/// in every panel.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Probe {
+    pub start: [f32; 2],
+    pub end: [f32; 2],
 }
 
 /// The optional fourth panel.
@@ -42,6 +53,8 @@ pub struct Overlays {
     pub vertex_normals: bool,
     pub face_normals: bool,
     pub silhouette: bool,
+    /// The exact outline of the analytic surface (spheres), drawn over the mesh.
+    pub exact_outline: bool,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -59,6 +72,9 @@ pub struct Settings {
     pub ui_scale: f32,
     /// Export resolution, as a multiple of the panels' size on screen.
     pub export_scale: u32,
+    pub probe: Option<Probe>,
+    /// The lesson last opened from the Lessons menu (its explanation is shown).
+    pub lesson: Option<usize>,
 }
 
 impl Default for Settings {
@@ -87,6 +103,8 @@ impl Default for Settings {
             presentation: false,
             ui_scale: 1.0,
             export_scale: 2,
+            probe: None,
+            lesson: None,
         }
     }
 }

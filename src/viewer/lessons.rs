@@ -1,0 +1,182 @@
+//! The Lessons menu: every shading problem of the lecture in one click. Each lesson is a
+//! scene file in `assets/scenes/` (also renderable with `shadelab compare`) plus the
+//! viewer setup that shows it best and two or three sentences on what to look at. The
+//! tests in `tests/lessons.rs` measure that each artifact is really there.
+
+use shading_core::illumination::IlluminationModel;
+use shading_core::scene::Scene;
+use shading_core::shading::{Interpolation, ShadingMode};
+
+use super::settings::{FourthPanel, Overlays, PanelSettings, Probe, Settings};
+
+pub struct Lesson {
+    pub title: &'static str,
+    pub scene_toml: &'static str,
+    pub explanation: &'static str,
+    /// Panels, overlays, probe: what the lesson shows besides the scene.
+    pub setup: fn(&mut Settings),
+}
+
+fn panels(settings: &mut Settings, modes: [(ShadingMode, Option<Interpolation>); 3]) {
+    let model = settings.scene.lighting.model;
+    for (panel, (mode, interpolation)) in settings.panels.iter_mut().zip(modes) {
+        *panel = PanelSettings {
+            mode,
+            model,
+            interpolation,
+        };
+    }
+}
+
+fn standard(settings: &mut Settings) {
+    panels(
+        settings,
+        [
+            (ShadingMode::Flat, None),
+            (ShadingMode::Gouraud, None),
+            (ShadingMode::Phong, None),
+        ],
+    );
+}
+
+fn horizontal_probe(y: f32) -> Option<Probe> {
+    Some(Probe {
+        start: [0.08, y],
+        end: [0.92, y],
+    })
+}
+
+pub const LESSONS: [Lesson; 8] = [
+    Lesson {
+        title: "1. Mach bands",
+        scene_toml: include_str!("../../assets/scenes/lesson-01-mach-bands.toml"),
+        explanation: "Gouraud's intensity is continuous across each edge of the cylinder, but its slope changes there; the eye exaggerates such kinks into light and dark bands. The probe's second plot (first difference) steps at every edge under Gouraud, jumps under flat shading, and is nearly smooth under Phong.",
+        setup: |s| {
+            standard(s);
+            s.probe = horizontal_probe(0.5);
+        },
+    },
+    Lesson {
+        title: "2. The lost highlight",
+        scene_toml: include_str!("../../assets/scenes/lesson-02-highlight.toml"),
+        explanation: "The exact highlight falls inside one triangle, far from its vertices. Gouraud lights only the vertices, so the highlight is lost or smeared over the triangle; Phong finds it. Drag the light (the numbered sun) and watch Gouraud's highlight jump from vertex to vertex and pulse.",
+        setup: |s| {
+            standard(s);
+            s.fourth_panel = FourthPanel::Error(1);
+        },
+    },
+    Lesson {
+        title: "3. Polygonal silhouettes",
+        scene_toml: include_str!("../../assets/scenes/lesson-03-silhouettes.toml"),
+        explanation: "Phong shading makes the inside of a coarse sphere look round, but the outline stays the polygon's: compare the orange silhouette edges with the exact outline in cyan. Raise stacks and slices and the two converge.",
+        setup: |s| {
+            standard(s);
+            s.overlays = Overlays {
+                silhouette: true,
+                exact_outline: true,
+                ..Overlays::default()
+            };
+        },
+    },
+    Lesson {
+        title: "4. Perspective distortion",
+        scene_toml: include_str!("../../assets/scenes/lesson-04-perspective.toml"),
+        explanation: "Two big triangles at a grazing angle. Interpolating linearly in screen space (affine) is not linear on the floor: the colours slide towards the viewer and the diagonal shows. Perspective-correct interpolation divides by depth and has no seam.",
+        setup: |s| {
+            panels(
+                s,
+                [
+                    (ShadingMode::Gouraud, Some(Interpolation::Perspective)),
+                    (ShadingMode::Gouraud, Some(Interpolation::Affine)),
+                    (ShadingMode::Phong, Some(Interpolation::Affine)),
+                ],
+            );
+            s.overlays = Overlays {
+                wireframe: true,
+                ..Overlays::default()
+            };
+        },
+    },
+    Lesson {
+        title: "5. Orientation dependence",
+        scene_toml: include_str!("../../assets/scenes/lesson-05-orientation.toml"),
+        explanation: "The quad's four vertex shades form a saddle. Split into two triangles, the inside depends on which diagonal is chosen (mesh: diagonal A-C or B-D); interpolated along scanlines as on the lecture's slide, it depends on how the quad is turned on screen.",
+        setup: |s| {
+            panels(
+                s,
+                [
+                    (ShadingMode::Gouraud, None),
+                    (ShadingMode::Gouraud, None),
+                    (ShadingMode::Phong, None),
+                ],
+            );
+            s.overlays = Overlays {
+                wireframe: true,
+                ..Overlays::default()
+            };
+        },
+    },
+    Lesson {
+        title: "6. Shared vertices (T-junction)",
+        scene_toml: include_str!("../../assets/scenes/lesson-06-t-junction.toml"),
+        explanation: "The vertex in the middle of the shared edge belongs to the two right quads but not to the left one. The left quad interpolates straight past it; the right quads use its normal: the shading steps across the edge. Tick 'weld the T-junction vertex' and the step disappears.",
+        setup: |s| {
+            standard(s);
+            s.overlays = Overlays {
+                wireframe: true,
+                vertex_normals: true,
+                ..Overlays::default()
+            };
+            s.probe = horizontal_probe(0.5);
+        },
+    },
+    Lesson {
+        title: "7. Erroneous mean of normals",
+        scene_toml: include_str!("../../assets/scenes/lesson-07-erroneous-mean.toml"),
+        explanation: "At every fold the two faces are mirror images, so the averaged vertex normals all point straight up and Gouraud and Phong shade the strip as if it were flat. Choose face normals, or lower the crease angle below the fold angle, to bring the folds back.",
+        setup: |s| {
+            standard(s);
+            s.overlays = Overlays {
+                vertex_normals: true,
+                face_normals: true,
+                ..Overlays::default()
+            };
+            s.probe = horizontal_probe(0.5);
+        },
+    },
+    Lesson {
+        title: "8. Normal weightings compared",
+        scene_toml: include_str!("../../assets/scenes/lesson-08-normal-weightings.toml"),
+        explanation: "An irregular sphere: every vertex lies exactly on the sphere, the triangles are uneven. Max's weights give the exact normal at every vertex; mean, area and angle weighting do not. Switch the weighting (Normals) and read the error panel.",
+        setup: |s| {
+            panels(
+                s,
+                [
+                    (ShadingMode::Phong, None),
+                    (ShadingMode::Phong, None),
+                    (ShadingMode::Phong, None),
+                ],
+            );
+            s.fourth_panel = FourthPanel::Error(2);
+        },
+    },
+];
+
+/// Opens lesson `index`: its scene, camera, panels and overlays.
+pub fn apply(settings: &mut Settings, index: usize) -> Result<(), String> {
+    let lesson = LESSONS.get(index).ok_or("no such lesson")?;
+    let scene = Scene::from_toml_str(lesson.scene_toml, std::path::Path::new(lesson.title))
+        .map_err(|e| e.to_string())?;
+    settings.adopt_scene(scene);
+    settings.fourth_panel = FourthPanel::Hidden;
+    settings.overlays = Overlays::default();
+    settings.probe = None;
+    (lesson.setup)(settings);
+    for panel in &mut settings.panels {
+        if panel.model != IlluminationModel::BlinnPhong {
+            panel.model = settings.scene.lighting.model;
+        }
+    }
+    settings.lesson = Some(index);
+    Ok(())
+}
