@@ -48,25 +48,6 @@ fn probe(scene: &Scene, mode: ShadingMode, start: Vec2, end: Vec2) -> Profile {
     p
 }
 
-/// The largest |value| within 2 samples of each crossing, and the largest elsewhere
-/// (at least 4 samples from any crossing).
-fn at_and_away_from_crossings(values: &[f32], crossings: &[f32], offset: f32) -> (f32, f32) {
-    let (mut at, mut away) = (0.0f32, 0.0f32);
-    for (i, v) in values.iter().enumerate() {
-        let x = i as f32 + offset;
-        let distance = crossings
-            .iter()
-            .map(|c| (c - x).abs())
-            .fold(f32::INFINITY, f32::min);
-        if distance <= 2.0 {
-            at = at.max(v.abs());
-        } else if distance >= 4.0 {
-            away = away.max(v.abs());
-        }
-    }
-    (at, away)
-}
-
 /// The change of slope at sample `at`: the mean first difference over 8 samples after it
 /// minus the mean over 8 samples before it (2 samples left out on each side).
 fn slope_change(p: &Profile, at: f32) -> Option<f32> {

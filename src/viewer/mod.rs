@@ -455,6 +455,11 @@ fn to_color_image(image: &Rgb8Image) -> egui::ColorImage {
 }
 
 impl eframe::App for ViewerApp {
+    fn persist_egui_memory(&self) -> bool {
+        // Scripted runs leave no window positions behind.
+        self.args.screenshot.is_none()
+    }
+
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         if self.args.screenshot.is_none() {
             eframe::set_value(storage, eframe::APP_KEY, &self.settings);

@@ -1,12 +1,12 @@
 //! The scanline probe window: intensity along the probe line for every visible panel and
 //! the analytic reference, with vertical markers where the line crosses polygon edges,
 //! and a second plot of the first difference (the discontinuities behind Mach bands).
-//! The values are those displayed (8-bit luma of the encoded pixels).
+//! The values are those displayed (luma of the encoded pixels, before 8-bit rounding).
 
 use eframe::egui::{self, Color32};
 use egui_plot::{Legend, Line, Plot, PlotPoints, VLine};
 use shading_core::glam::Vec2;
-use shading_core::profile::{Profile, add_edge_crossings, profile};
+use shading_core::profile::{Profile, add_edge_crossings, profile_encoded};
 
 use super::{ViewerApp, cpu_framebuffer};
 
@@ -16,6 +16,9 @@ pub struct ProbeData {
     curves: Vec<(String, Profile)>,
     crossings: Vec<f32>,
 }
+
+/// A curve's name, its intensity points and its first-difference points.
+type Curve = (String, Vec<[f64; 2]>, Vec<[f64; 2]>);
 
 const COLORS: [Color32; 4] = [
     Color32::from_rgb(240, 160, 60),
@@ -52,8 +55,7 @@ impl ViewerApp {
             for i in 0..panel_count {
                 let scene = self.panel_scene_with_aspect(i, w as f32 / h as f32);
                 let fb = cpu_framebuffer(&scene, &self.render_mesh, w, h);
-                let image = fb.to_rgb8(scene.lighting.gamma, scene.image.background);
-                let mut p = profile(&image, start, end);
+                let mut p = profile_encoded(&fb, scene.lighting.gamma, start, end);
                 if i == 0 {
                     add_edge_crossings(
                         &mut p,
@@ -88,7 +90,7 @@ impl ViewerApp {
         let Some(data) = self.probe_data() else {
             return;
         };
-        let curves: Vec<(String, Vec<[f64; 2]>, Vec<[f64; 2]>)> = data
+        let curves: Vec<Curve> = data
             .curves
             .iter()
             .map(|(name, p)| {
@@ -108,9 +110,25 @@ impl ViewerApp {
             })
             .collect();
         let crossings = data.crossings.clone();
-        egui::Window::new("Scanline probe").open(&mut open).default_size([520.0, 420.0]).show(ctx, |ui| {
+        // The difference plot's range ignores the few huge steps at the outline, so that
+        // the small kinks inside (the Mach bands) stay readable.
+        let mut magnitudes: Vec<f32> = data
+            .curves
+            .iter()
+            .flat_map(|(_, p)| p.first_difference.iter().map(|v| v.abs()))
+            .collect();
+        magnitudes.sort_by(f32::total_cmp);
+        let robust = magnitudes
+            .get(magnitudes.len() * 95 / 100)
+            .copied()
+            .unwrap_or(1.0)
+            .max(1.0);
+        let y_limit = f64::from(robust) * 2.0;
+        egui::Window::new("Scanline probe")
+            .open(&mut open)
+            .default_pos(ctx.content_rect().right_bottom() - egui::vec2(540.0, 470.0)).default_size([520.0, 420.0]).show(ctx, |ui| {
             ui.label("Ctrl + drag across a panel to move the probe. Dashed lines: polygon edges crossed.");
-            ui.label("Intensity along the probe (displayed 8-bit luma)");
+            ui.label("Intensity along the probe (displayed luma, 0 to 255, before rounding)");
             Plot::new("probe intensity").height(170.0).legend(Legend::default()).show(ui, |plot| {
                 for (k, (name, values, _)) in curves.iter().enumerate() {
                     plot.line(Line::new(name.clone(), PlotPoints::from(values.clone())).color(COLORS[k % 4]));
@@ -120,7 +138,7 @@ impl ViewerApp {
                 }
             });
             ui.label("First difference (a step here is a kink in the intensity: Mach bands)");
-            Plot::new("probe difference").height(150.0).legend(Legend::default()).show(ui, |plot| {
+            Plot::new("probe difference").height(150.0).default_y_bounds(-y_limit, y_limit).legend(Legend::default()).show(ui, |plot| {
                 for (k, (name, _, diffs)) in curves.iter().enumerate() {
                     plot.line(Line::new(name.clone(), PlotPoints::from(diffs.clone())).color(COLORS[k % 4]));
                 }

@@ -34,6 +34,22 @@ pub fn profile_linear(framebuffer: &Framebuffer, start: Vec2, end: Vec2) -> Prof
     })
 }
 
+/// Samples `framebuffer` as displayed (encoded with `gamma`) but not quantized to 8 bits,
+/// so that slope changes below one code stay visible in plots.
+#[must_use]
+pub fn profile_encoded(
+    framebuffer: &Framebuffer,
+    gamma: crate::color::Gamma,
+    start: Vec2,
+    end: Vec2,
+) -> Profile {
+    sample(start, end, framebuffer.width, framebuffer.height, |x, y| {
+        let c = framebuffer.color[(y * framebuffer.width + x) as usize];
+        let e = |v: f32| crate::color::encode(v, gamma);
+        255.0 * (0.2126 * e(c.x) + 0.7152 * e(c.y) + 0.0722 * e(c.z))
+    })
+}
+
 /// Samples `image` from `start` to `end` (pixel coordinates) at unit steps, nearest pixel.
 #[must_use]
 pub fn profile(image: &Rgb8Image, start: Vec2, end: Vec2) -> Profile {
