@@ -45,8 +45,8 @@ struct FrameUniforms {
     lights: array<Light, 8>,
     renormalize: u32,          // Phong: renormalize the interpolated normal
     gamma_srgb: u32,           // 1: encode with sRGB, 0: write linear values
-    _pad0: u32,
-    _pad1: u32,
+    terms: u32,                // the terms summed: emissive 1, ambient 2, diffuse 4, specular 8
+    gate_specular: u32,        // 1: specular only where n.l > 0 (0: the deliberate mistake)
 }
 
 @group(0) @binding(0) var<uniform> u: FrameUniforms;
@@ -90,16 +90,26 @@ fn illuminate(point_in_world: vec3<f32>, n_in_world: vec3<f32>) -> vec3<f32> {
         let light = u.lights[i];
         let l = l_in_world(light, point_in_world);
         let n_dot_l = dot(n, l);
-        if n_dot_l <= 0.0 {
+        if n_dot_l <= 0.0 && u.gate_specular == 1u {
             // Light behind the surface: no diffuse and no specular.
             continue;
         }
-        diffuse = diffuse + u.material.diffuse * light.diffuse * n_dot_l;
+        diffuse = diffuse + u.material.diffuse * light.diffuse * max(n_dot_l, 0.0);
         let cosine = specular_cosine(n, l, v);
         if cosine > 0.0 {
             let power = pow(min(cosine, 1.0), max(u.material.shininess, 0.0));
             specular = specular + u.material.specular * light.specular * power;
         }
     }
-    return emissive + ambient + diffuse + specular;
+    return masked_total(emissive, ambient, diffuse, specular);
+}
+
+// The sum of the terms u.terms selects (all of them, except in the per-term view).
+fn masked_total(emissive: vec3<f32>, ambient: vec3<f32>, diffuse: vec3<f32>, specular: vec3<f32>) -> vec3<f32> {
+    var total = vec3<f32>(0.0);
+    if (u.terms & 1u) != 0u { total = total + emissive; }
+    if (u.terms & 2u) != 0u { total = total + ambient; }
+    if (u.terms & 4u) != 0u { total = total + diffuse; }
+    if (u.terms & 8u) != 0u { total = total + specular; }
+    return total;
 }

@@ -36,8 +36,8 @@ struct ViewCommand {
     /// Overwrite the screenshot file if it exists.
     #[arg(long)]
     force: bool,
-    /// Open lesson N of the Lessons menu (1 to 8).
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=8))]
+    /// Open lesson N of the Lessons menu (1 to 10).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=10))]
     lesson: Option<u32>,
     /// `cpu` draws the panels with shading-core's rasterizer (on an OpenGL window).
     #[arg(long, value_enum, default_value_t = shadelab::backend::RendererChoice::Auto)]

@@ -439,3 +439,180 @@ fn max_weights_are_exact_on_the_lesson_sphere_and_the_others_are_not() {
             .all(|(n, p)| n.unwrap().angle_between(p.normalize()) < 1e-3)
     );
 }
+
+/// Mean absolute difference in linear light between two renders, over pixels both cover.
+fn mean_difference(a: &Framebuffer, b: &Framebuffer) -> f32 {
+    let (mut sum, mut n) = (0.0f32, 0usize);
+    for i in 0..a.color.len() {
+        if a.triangle[i] != u32::MAX && b.triangle[i] != u32::MAX {
+            sum += (a.color[i] - b.color[i]).abs().max_element();
+            n += 1;
+        }
+    }
+    sum / n.max(1) as f32
+}
+
+#[test]
+fn each_deliberate_mistake_shows() {
+    let scene = lesson("lesson-09-mistakes.toml");
+    let (correct, _, _) = render(&scene, ShadingMode::Phong);
+    let mut mistakes: Vec<(&str, Scene)> = Vec::new();
+    let mut s = scene.clone();
+    s.shading.renormalize = false;
+    mistakes.push(("no renormalization", s));
+    let mut s = scene.clone();
+    s.lighting.gate_specular = false;
+    mistakes.push(("specular not gated", s));
+    let mut s = scene.clone();
+    s.mesh.normal_matrix = shading_core::scene::NormalMatrix::Model;
+    mistakes.push(("wrong normal matrix", s));
+    let mut s = scene.clone();
+    s.mesh.crease_angle_deg = 180.0;
+    mistakes.push(("averaging across hard edges", s));
+    for (name, wrong) in &mistakes {
+        let (fb, _, _) = render(wrong, ShadingMode::Phong);
+        let d = mean_difference(&correct, &fb);
+        assert!(d > 0.004, "{name}: the image hardly changes ({d})");
+    }
+    // Flipped winding with culling: the front faces are culled, the inside shows.
+    let mut flipped = scene.clone();
+    flipped.mesh.flip_winding = true;
+    let (fb, _, _) = render(&flipped, ShadingMode::Phong);
+    // Culling now removes the faces that face the camera: what is drawn is the far side
+    // (other triangles) seen from inside.
+    let both = fb
+        .triangle
+        .iter()
+        .zip(&correct.triangle)
+        .filter(|(a, b)| **a != u32::MAX && **b != u32::MAX);
+    let (same, total) = both.fold((0, 0), |(s, t), (a, b)| (s + usize::from(a == b), t + 1));
+    assert!(
+        total > 1000 && same * 5 < total,
+        "flipped winding: {same} of {total} pixels show the same triangle"
+    );
+}
+
+#[test]
+fn the_right_normal_matrix_keeps_normals_perpendicular_and_the_wrong_one_does_not() {
+    let scene = lesson("lesson-09-mistakes.toml");
+    let angle_to_faces = |matrix| {
+        let mut s = scene.clone();
+        s.mesh.normal_matrix = matrix;
+        s.mesh.normals = Some(NormalWeighting::Face);
+        let prepared = PreparedMesh::new(&s).unwrap();
+        let m = &prepared.render_mesh;
+        // Every face normal against the scaled triangle's true normal.
+        m.triangles
+            .iter()
+            .zip(&m.triangle_polygon)
+            .filter_map(|(t, &p)| {
+                let [a, b, c] = t.map(|i| m.positions[i as usize]);
+                let true_normal = (b - a).cross(c - a).try_normalize()?;
+                Some(
+                    m.polygon_normals[p as usize]
+                        .angle_between(true_normal)
+                        .to_degrees(),
+                )
+            })
+            .fold(0.0f32, f32::max)
+    };
+    assert!(angle_to_faces(shading_core::scene::NormalMatrix::InverseTranspose) < 0.01);
+    assert!(angle_to_faces(shading_core::scene::NormalMatrix::Model) > 10.0);
+}
+
+#[test]
+fn the_terms_rendered_apart_sum_to_the_whole() {
+    use shading_core::illumination::TermMask;
+    let scene = lesson("lesson-10-terms.toml");
+    let none = TermMask {
+        emissive: false,
+        ambient: false,
+        diffuse: false,
+        specular: false,
+    };
+    for mode in ShadingMode::RASTERIZED {
+        let (full, _, _) = render(&scene, mode);
+        let parts: Vec<Framebuffer> = [
+            TermMask {
+                emissive: true,
+                ..none
+            },
+            TermMask {
+                ambient: true,
+                ..none
+            },
+            TermMask {
+                diffuse: true,
+                ..none
+            },
+            TermMask {
+                specular: true,
+                ..none
+            },
+        ]
+        .into_iter()
+        .map(|terms| {
+            let mut s = scene.clone();
+            s.lighting.terms = terms;
+            render(&s, mode).0
+        })
+        .collect();
+        let mut checked = 0;
+        for i in 0..full.color.len() {
+            // Where the sum was not clamped (and, for Gouraud, no vertex was).
+            if full.triangle[i] == u32::MAX || full.color[i].max_element() >= 0.95 {
+                continue;
+            }
+            let sum: Vec3 = parts.iter().map(|p| p.color[i]).sum();
+            if mode == ShadingMode::Gouraud {
+                // Gouraud clamps each vertex colour before interpolating, so where a vertex
+                // of the full render was clamped the parts sum to more.
+                assert!(
+                    (sum - full.color[i]).min_element() > -2e-3,
+                    "{mode:?} pixel {i}: {sum} vs {}",
+                    full.color[i]
+                );
+            } else {
+                assert!(
+                    (sum - full.color[i]).abs().max_element() < 2e-3,
+                    "{mode:?} pixel {i}: {sum} vs {}",
+                    full.color[i]
+                );
+            }
+            checked += 1;
+        }
+        assert!(checked > 5000, "{mode:?}: only {checked} pixels checked");
+    }
+    let term = |terms: TermMask, mode| {
+        let mut s = scene.clone();
+        s.lighting.terms = terms;
+        render(&s, mode).0
+    };
+    let specular = TermMask {
+        specular: true,
+        ..none
+    };
+    let diffuse = TermMask {
+        diffuse: true,
+        ..none
+    };
+    let max_difference = |a: &Framebuffer, b: &Framebuffer| {
+        a.color
+            .iter()
+            .zip(&b.color)
+            .map(|(x, y)| (*x - *y).abs().max_element())
+            .fold(0.0f32, f32::max)
+    };
+    let spec_gap = max_difference(
+        &term(specular, ShadingMode::Gouraud),
+        &term(specular, ShadingMode::Phong),
+    );
+    let diff_gap = max_difference(
+        &term(diffuse, ShadingMode::Gouraud),
+        &term(diffuse, ShadingMode::Phong),
+    );
+    assert!(
+        spec_gap > 3.0 * diff_gap,
+        "specular gap {spec_gap} vs diffuse gap {diff_gap}"
+    );
+}

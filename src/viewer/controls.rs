@@ -7,7 +7,7 @@ use shading_core::color::Gamma;
 use shading_core::glam::Vec3;
 use shading_core::illumination::{IlluminationModel, Light, LightKind};
 use shading_core::normals::NormalWeighting;
-use shading_core::scene::{MeshKind, MeshSpec};
+use shading_core::scene::{MeshKind, MeshSpec, NormalMatrix};
 use shading_core::shading::{Interpolation, ShadingMode};
 
 use super::settings::{FourthPanel, Overlays, PanelSettings, Settings};
@@ -130,6 +130,18 @@ pub fn mesh_ui(
         }
     }
     ui.horizontal(|ui| {
+        ui.label("scale");
+        for (axis, value) in ["x", "y", "z"].iter().zip(mesh.scale.as_mut()) {
+            ui.add(
+                egui::DragValue::new(value)
+                    .speed(0.01)
+                    .range(0.05..=20.0)
+                    .prefix(format!("{axis} ")),
+            );
+        }
+    });
+    ui.checkbox(&mut mesh.flip_winding, "flipped winding (mistake)");
+    ui.horizontal(|ui| {
         actions.open_obj |= ui
             .button("Open OBJ...")
             .on_hover_text("or drop an .obj file on the window")
@@ -148,6 +160,19 @@ pub fn mesh_ui(
 }
 
 pub fn normals_ui(ui: &mut Ui, mesh: &mut MeshSpec) {
+    ui.horizontal(|ui| {
+        ui.label("normal matrix");
+        ui.radio_value(
+            &mut mesh.normal_matrix,
+            NormalMatrix::InverseTranspose,
+            "inverse transpose",
+        );
+        ui.radio_value(
+            &mut mesh.normal_matrix,
+            NormalMatrix::Model,
+            "model (mistake)",
+        );
+    });
     let mut weighting = mesh.weighting();
     ComboBox::from_label("weighting")
         .selected_text(weighting.label())
@@ -256,6 +281,15 @@ pub fn material_ui(ui: &mut Ui, settings: &mut Settings) {
     color_intensity_ui(ui, "diffuse k_D", &mut m.diffuse, 1.0);
     color_intensity_ui(ui, "specular k_S", &mut m.specular, 1.0);
     m.shininess = m.shininess.clamp(1.0, 1000.0);
+    ui.horizontal(|ui| {
+        ui.label("terms");
+        let t = &mut settings.scene.lighting.terms;
+        ui.checkbox(&mut t.emissive, "I_E");
+        ui.checkbox(&mut t.ambient, "ambient");
+        ui.checkbox(&mut t.diffuse, "diffuse");
+        ui.checkbox(&mut t.specular, "specular");
+    });
+    let m = &mut settings.scene.material;
     ui.add(
         Slider::new(&mut m.shininess, 1.0..=1000.0)
             .logarithmic(true)
@@ -296,6 +330,10 @@ pub fn rendering_ui(ui: &mut Ui, settings: &mut Settings) {
         ui.radio_value(&mut shading.interpolation, Interpolation::Affine, "affine");
     });
     ui.checkbox(&mut shading.renormalize, "renormalize the Phong normal");
+    ui.checkbox(
+        &mut settings.scene.lighting.gate_specular,
+        "specular only where n.l > 0",
+    );
     ui.checkbox(&mut shading.cull_back_faces, "cull back faces");
     ui.horizontal(|ui| {
         ui.label("gamma");

@@ -46,7 +46,7 @@ fn horizontal_probe(y: f32) -> Option<Probe> {
     })
 }
 
-pub const LESSONS: [Lesson; 8] = [
+pub const LESSONS: [Lesson; 10] = [
     Lesson {
         title: "1. Mach bands",
         scene_toml: include_str!("../../assets/scenes/lesson-01-mach-bands.toml"),
@@ -159,6 +159,18 @@ pub const LESSONS: [Lesson; 8] = [
             );
             s.fourth_panel = FourthPanel::Error(2);
         },
+    },
+    Lesson {
+        title: "9. Deliberate mistakes",
+        scene_toml: include_str!("../../assets/scenes/lesson-09-mistakes.toml"),
+        explanation: "Turn on one mistake at a time (toggles below) and name what goes wrong: unnormalized normals dim the middle of each face, ungated specular paints highlights on the dark side, the model matrix tilts the normals of a stretched shape, averaging across hard edges rounds off the caps, flipped winding shows the inside.",
+        setup: standard,
+    },
+    Lesson {
+        title: "10. The terms apart",
+        scene_toml: include_str!("../../assets/scenes/lesson-10-terms.toml"),
+        explanation: "Show emissive, ambient, diffuse and specular alone, then summed, under each shading method (toggles below). The constant terms look the same everywhere; the diffuse term differs a little between methods; the specular term, a lot.",
+        setup: standard,
     },
 ];
 

@@ -23,7 +23,6 @@ use shading_core::color::encode_rgb8;
 use shading_core::illumination::{LightKind, Lighting};
 use shading_core::image::Rgb8Image;
 use shading_core::mesh::{Mesh, RenderMesh};
-use shading_core::normals::build_render_mesh;
 use shading_core::raster::{self, FrameUniforms as CpuUniforms, Framebuffer, NO_TRIANGLE};
 use shading_core::reference::render_reference;
 use shading_core::scene::{MeshKind, MeshSpec, Scene};
@@ -335,8 +334,7 @@ impl ViewerApp {
 
     fn rebuild_normals(&mut self) {
         let spec = &self.settings.scene.mesh;
-        let (render_mesh, warnings) =
-            build_render_mesh(&self.mesh, spec.weighting(), spec.crease_angle_deg);
+        let (render_mesh, warnings) = shading_core::render::build_render_mesh_for(&self.mesh, spec);
         self.warnings
             .retain(|w| !w.starts_with("normals missing") && !w.contains("fallback normal"));
         self.warnings
@@ -409,10 +407,21 @@ impl ViewerApp {
                         "Blinn-Phong lighting"
                     }
                 };
-                (
-                    panel.mode.label().to_string(),
-                    format!("{frequency}, {model}"),
-                )
+                {
+                    let interpolation = panel
+                        .interpolation
+                        .unwrap_or(self.settings.scene.shading.interpolation);
+                    let smooth = matches!(panel.mode, ShadingMode::Gouraud | ShadingMode::Phong);
+                    let suffix = match (smooth, interpolation) {
+                        (true, shading_core::shading::Interpolation::Affine) => ", affine",
+                        (true, _) if panel.interpolation.is_some() => ", perspective-correct",
+                        _ => "",
+                    };
+                    (
+                        panel.mode.label().to_string(),
+                        format!("{frequency}, {model}{suffix}"),
+                    )
+                }
             }
             None => match self.settings.fourth_panel {
                 FourthPanel::Error(k) => ("Error".to_string(), format!("panel {} vs exact", k + 1)),
@@ -422,6 +431,92 @@ impl ViewerApp {
                 ),
             },
         }
+    }
+}
+
+/// The one-click toggles of the lessons that have them (9: mistakes, 10: terms).
+fn lesson_toggles_ui(ui: &mut Ui, settings: &mut Settings) {
+    match settings.lesson {
+        Some(8) => {
+            ui.horizontal_wrapped(|ui| {
+                let scene = &mut settings.scene;
+                let mut no_renormalize = !scene.shading.renormalize;
+                ui.checkbox(
+                    &mut no_renormalize,
+                    "no renormalization after interpolation",
+                );
+                scene.shading.renormalize = !no_renormalize;
+                let mut ungated = !scene.lighting.gate_specular;
+                ui.checkbox(&mut ungated, "specular not gated by n.l > 0");
+                scene.lighting.gate_specular = !ungated;
+                let mut wrong_matrix =
+                    scene.mesh.normal_matrix == shading_core::scene::NormalMatrix::Model;
+                ui.checkbox(
+                    &mut wrong_matrix,
+                    "wrong normal matrix (M, not its inverse transpose)",
+                );
+                scene.mesh.normal_matrix = if wrong_matrix {
+                    shading_core::scene::NormalMatrix::Model
+                } else {
+                    shading_core::scene::NormalMatrix::InverseTranspose
+                };
+                let mut across = scene.mesh.crease_angle_deg >= 180.0;
+                ui.checkbox(&mut across, "averaging across hard edges");
+                scene.mesh.crease_angle_deg = if across {
+                    180.0
+                } else {
+                    scene.mesh.crease_angle_deg.min(40.0)
+                };
+                ui.checkbox(&mut scene.mesh.flip_winding, "flipped winding");
+            });
+        }
+        Some(9) => {
+            ui.horizontal(|ui| {
+                use shading_core::illumination::TermMask;
+                let t = &mut settings.scene.lighting.terms;
+                let none = TermMask {
+                    emissive: false,
+                    ambient: false,
+                    diffuse: false,
+                    specular: false,
+                };
+                ui.label("show");
+                for (label, mask) in [
+                    ("all (the sum)", TermMask::ALL),
+                    (
+                        "I_E",
+                        TermMask {
+                            emissive: true,
+                            ..none
+                        },
+                    ),
+                    (
+                        "k_A I_A",
+                        TermMask {
+                            ambient: true,
+                            ..none
+                        },
+                    ),
+                    (
+                        "diffuse",
+                        TermMask {
+                            diffuse: true,
+                            ..none
+                        },
+                    ),
+                    (
+                        "specular",
+                        TermMask {
+                            specular: true,
+                            ..none
+                        },
+                    ),
+                ] {
+                    ui.radio_value(t, mask, label);
+                }
+            });
+        }
+        _ => {}
     }
 }
 
@@ -498,6 +593,7 @@ impl eframe::App for ViewerApp {
                     }
                 });
                 ui.label(lesson.explanation);
+                lesson_toggles_ui(ui, &mut self.settings);
                 ui.add_space(4.0);
             });
             if close {
@@ -525,6 +621,8 @@ impl eframe::App for ViewerApp {
             let only_normals = MeshSpec {
                 normals: m.1.normals,
                 crease_angle_deg: m.1.crease_angle_deg,
+                scale: m.1.scale,
+                normal_matrix: m.1.normal_matrix,
                 ..m.0.clone()
             } == *m.1;
             if only_normals {

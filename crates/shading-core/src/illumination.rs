@@ -127,6 +127,11 @@ pub struct Lighting {
     /// I_A.
     pub ambient: Vec3,
     pub lights: Vec<Light>,
+    /// Which terms are summed (all of them, except in the per-term view).
+    pub terms: TermMask,
+    /// Specular only where n.l > 0. Turning this off is one of the lesson's deliberate
+    /// mistakes: highlights then appear on the dark side of the terminator.
+    pub gate_specular: bool,
 }
 
 impl Default for Lighting {
@@ -135,7 +140,43 @@ impl Default for Lighting {
             model: IlluminationModel::Phong,
             ambient: Vec3::ONE,
             lights: vec![Light::default()],
+            terms: TermMask::ALL,
+            gate_specular: true,
         }
+    }
+}
+
+/// Which of the equation's four terms are summed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TermMask {
+    pub emissive: bool,
+    pub ambient: bool,
+    pub diffuse: bool,
+    pub specular: bool,
+}
+
+impl TermMask {
+    pub const ALL: Self = Self {
+        emissive: true,
+        ambient: true,
+        diffuse: true,
+        specular: true,
+    };
+
+    /// The mask as bits (emissive 1, ambient 2, diffuse 4, specular 8), as the WGSL reads it.
+    #[must_use]
+    pub fn bits(self) -> u32 {
+        u32::from(self.emissive)
+            | u32::from(self.ambient) << 1
+            | u32::from(self.diffuse) << 2
+            | u32::from(self.specular) << 3
+    }
+}
+
+impl Default for TermMask {
+    fn default() -> Self {
+        Self::ALL
     }
 }
 
@@ -155,6 +196,17 @@ impl Terms {
     #[inline]
     pub fn total(&self) -> Vec3 {
         self.emissive + self.ambient + self.diffuse + self.specular
+    }
+
+    /// The sum of the terms `mask` selects.
+    #[must_use]
+    #[inline]
+    pub fn masked_total(&self, mask: TermMask) -> Vec3 {
+        let pick = |on: bool, v: Vec3| if on { v } else { Vec3::ZERO };
+        pick(mask.emissive, self.emissive)
+            + pick(mask.ambient, self.ambient)
+            + pick(mask.diffuse, self.diffuse)
+            + pick(mask.specular, self.specular)
     }
 }
 
@@ -202,11 +254,11 @@ pub fn illuminate_terms(
     for light in &lighting.lights {
         let l = light.l_in_world(point_in_world);
         let n_dot_l = n.dot(l);
-        if n_dot_l <= 0.0 {
+        if n_dot_l <= 0.0 && lighting.gate_specular {
             // Light behind the surface: no diffuse and no specular.
             continue;
         }
-        diffuse += material.diffuse * light.diffuse * n_dot_l;
+        diffuse += material.diffuse * light.diffuse * n_dot_l.max(0.0);
         let cosine = specular_cosine(lighting.model, n, l, v);
         if cosine > 0.0 {
             let power = cosine.min(1.0).powf(material.shininess.max(0.0));
@@ -221,7 +273,8 @@ pub fn illuminate_terms(
     }
 }
 
-/// Evaluates the equation at one point: `I = I_E + k_A I_A + sum [k_D I_D (n.l) + k_S I_S (v.r)^h]`.
+/// Evaluates the equation at one point: `I = I_E + k_A I_A + sum [k_D I_D (n.l) + k_S I_S (v.r)^h]`
+/// (only the terms `lighting.terms` selects).
 #[must_use]
 #[inline]
 pub fn illuminate(
@@ -231,7 +284,8 @@ pub fn illuminate(
     material: &Material,
     lighting: &Lighting,
 ) -> Vec3 {
-    illuminate_terms(point_in_world, n_in_world, eye_in_world, material, lighting).total()
+    illuminate_terms(point_in_world, n_in_world, eye_in_world, material, lighting)
+        .masked_total(lighting.terms)
 }
 
 #[cfg(test)]
@@ -247,6 +301,7 @@ mod tests {
                 position,
                 ..Light::default()
             }],
+            ..Lighting::default()
         }
     }
 
@@ -306,6 +361,7 @@ mod tests {
                 specular: Vec3::ZERO,
                 ..Light::default()
             }],
+            ..Lighting::default()
         };
         let m = grey(0.8, 0.0, 1.0);
         let i = illuminate(Vec3::ZERO, Vec3::Y, Vec3::new(0.0, 5.0, 5.0), &m, &lighting);
@@ -334,6 +390,88 @@ mod tests {
         // Eye on the same side as the light: v.r < 0, no specular even at h = 0.
         let t = illuminate_terms(Vec3::ZERO, Vec3::Z, Vec3::new(3.0, 0.0, 0.1), &m, &lighting);
         assert_eq!(t.specular, Vec3::ZERO);
+    }
+
+    #[test]
+    fn the_per_term_view_sums_to_the_whole() {
+        // Each term alone, summed, is the full equation; none is the zero colour.
+        let lighting = white_point_light(Vec3::new(1.0, 0.5, 1.0));
+        let mut m = grey(0.5, 0.4, 8.0);
+        m.emissive = Vec3::splat(0.05);
+        let (p, n, eye) = (Vec3::ZERO, Vec3::Z, Vec3::new(0.2, 0.0, 3.0));
+        let full = illuminate(p, n, eye, &m, &lighting);
+        let only = |mask: TermMask| {
+            illuminate(
+                p,
+                n,
+                eye,
+                &m,
+                &Lighting {
+                    terms: mask,
+                    ..lighting.clone()
+                },
+            )
+        };
+        let none = TermMask {
+            emissive: false,
+            ambient: false,
+            diffuse: false,
+            specular: false,
+        };
+        let parts = [
+            only(TermMask {
+                emissive: true,
+                ..none
+            }),
+            only(TermMask {
+                ambient: true,
+                ..none
+            }),
+            only(TermMask {
+                diffuse: true,
+                ..none
+            }),
+            only(TermMask {
+                specular: true,
+                ..none
+            }),
+        ];
+        assert!(parts.iter().all(|c| c.min_element() > 0.0), "{parts:?}");
+        assert!(
+            (parts.iter().copied().sum::<Vec3>() - full)
+                .abs()
+                .max_element()
+                < 1e-6
+        );
+        assert_eq!(only(none), Vec3::ZERO);
+        assert_eq!(TermMask::ALL.bits(), 15);
+    }
+
+    #[test]
+    fn ungated_specular_lights_the_dark_side() {
+        // Light behind the surface (n.l < 0) but the eye near the mirror direction of -l:
+        // the gated equation gives only ambient; the mistake adds a highlight.
+        let lighting = white_point_light(Vec3::new(1.0, 0.0, -0.2));
+        let m = grey(0.5, 0.8, 4.0);
+        let eye = Vec3::new(-1.0, 0.0, -0.2) * 3.0;
+        let gated = illuminate_terms(Vec3::ZERO, Vec3::Z, eye, &m, &lighting);
+        let ungated = illuminate_terms(
+            Vec3::ZERO,
+            Vec3::Z,
+            eye,
+            &m,
+            &Lighting {
+                gate_specular: false,
+                ..lighting
+            },
+        );
+        assert_eq!(gated.specular, Vec3::ZERO);
+        assert!(ungated.specular.x > 0.1, "{ungated:?}");
+        assert_eq!(
+            ungated.diffuse,
+            Vec3::ZERO,
+            "diffuse is clamped at 0 either way"
+        );
     }
 
     #[test]
@@ -381,7 +519,7 @@ mod tests {
                 kind: if directional { LightKind::Directional } else { LightKind::Point },
                 position: lp, direction: lp, diffuse: id, specular: is,
             };
-            let lighting = Lighting { model, ambient: Vec3::ONE, lights: vec![light] };
+            let lighting = Lighting { model, ambient: Vec3::ONE, lights: vec![light], ..Lighting::default() };
             let m = Material { emissive: Vec3::ZERO, ambient: kd, diffuse: kd, specular: ks, shininess: h };
             let i = illuminate(p, n, eye, &m, &lighting);
             prop_assert!(i.is_finite(), "{i}");
@@ -398,7 +536,7 @@ mod tests {
             let n = n.normalize_or_zero();
             let eval = |kd: f32, id: f32| {
                 let lighting = Lighting { model, ambient: Vec3::ONE, lights: vec![Light {
-                    position: lp, diffuse: Vec3::splat(id), ..Light::default() }] };
+                    position: lp, diffuse: Vec3::splat(id), ..Light::default() }], ..Lighting::default() };
                 illuminate(p, n, eye, &grey(kd, 0.5, 16.0), &lighting).x
             };
             prop_assert!(eval(kd + dk, id) >= eval(kd, id));
@@ -414,7 +552,7 @@ mod tests {
             // Mirror the light to the back of the surface: n.l <= 0.
             let l_dir = if n.dot(l_dir) > 0.0 { l_dir - 2.0 * n.dot(l_dir) * n } else { l_dir };
             let lp = l_dir * 3.0;
-            let lighting = Lighting { model, ambient: Vec3::ONE, lights: vec![Light { position: lp, ..Light::default() }] };
+            let lighting = Lighting { model, ambient: Vec3::ONE, lights: vec![Light { position: lp, ..Light::default() }], ..Lighting::default() };
             let t = illuminate_terms(Vec3::ZERO, n, eye, &grey(0.5, 1.0, h), &lighting);
             prop_assert_eq!(t.specular, Vec3::ZERO);
             prop_assert_eq!(t.diffuse, Vec3::ZERO);

@@ -6,7 +6,7 @@ use crate::mesh::{Mesh, RenderMesh};
 use crate::normals::build_render_mesh;
 use crate::raster::{self, FrameUniforms, Framebuffer};
 use crate::reference::{ReferenceError, render_reference};
-use crate::scene::{Scene, SceneError};
+use crate::scene::{MeshSpec, NormalMatrix, Scene, SceneError};
 use crate::shading::{ShadingMode, ShadingOptions};
 use crate::warning::MeshWarning;
 
@@ -28,8 +28,7 @@ impl PreparedMesh {
     /// Computes the shading normals of an already built mesh under the scene's settings.
     #[must_use]
     pub fn from_mesh(mesh: Mesh, warnings: &mut Vec<MeshWarning>, scene: &Scene) -> Self {
-        let (render_mesh, normal_warnings) =
-            build_render_mesh(&mesh, scene.mesh.weighting(), scene.mesh.crease_angle_deg);
+        let (render_mesh, normal_warnings) = build_render_mesh_for(&mesh, &scene.mesh);
         warnings.extend(normal_warnings);
         Self {
             mesh,
@@ -37,6 +36,19 @@ impl PreparedMesh {
             warnings: std::mem::take(warnings),
         }
     }
+}
+
+/// The render mesh of `mesh` under a scene's `[mesh]` settings: shading normals by the
+/// weighting and crease angle, then the scale with its normal matrix.
+#[must_use]
+pub fn build_render_mesh_for(mesh: &Mesh, spec: &MeshSpec) -> (RenderMesh, Vec<MeshWarning>) {
+    let (mut render_mesh, warnings) =
+        build_render_mesh(mesh, spec.weighting(), spec.crease_angle_deg);
+    render_mesh.apply_scale(
+        spec.scale,
+        spec.normal_matrix == NormalMatrix::InverseTranspose,
+    );
+    (render_mesh, warnings)
 }
 
 /// Renders one panel with the CPU: a rasterized mode, or the ray-cast reference.

@@ -19,7 +19,7 @@ use thiserror::Error;
 
 use crate::camera::Camera;
 use crate::color::Gamma;
-use crate::illumination::{IlluminationModel, Light, Lighting, Material};
+use crate::illumination::{IlluminationModel, Light, Lighting, Material, TermMask};
 use crate::mesh::obj::{MeshError, ObjOptions, load_obj, parse_obj};
 use crate::mesh::{Mesh, procedural};
 use crate::normals::NormalWeighting;
@@ -173,6 +173,24 @@ pub struct MeshSpec {
     pub normals: Option<NormalWeighting>,
     /// Faces meeting at more than this angle do not share vertex normals (0 to 180).
     pub crease_angle_deg: f32,
+    /// A scale applied to the built mesh (world_from_object), per axis (0.001 to 1000).
+    pub scale: Vec3,
+    /// How normals follow a non-uniform `scale`: "inverse-transpose" (right) or "model"
+    /// (the deliberate mistake: normals transformed like positions).
+    pub normal_matrix: NormalMatrix,
+    /// Reverse every polygon's corner order (the deliberate mistake "flipped winding").
+    pub flip_winding: bool,
+}
+
+/// How normals are transformed by `[mesh] scale`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum NormalMatrix {
+    /// `(M^-1)^T`: normals stay perpendicular to the surface.
+    #[default]
+    InverseTranspose,
+    /// `M`, as for positions: wrong under non-uniform scale.
+    Model,
 }
 
 impl Default for MeshSpec {
@@ -205,6 +223,9 @@ impl Default for MeshSpec {
             fit_unit_sphere: true,
             normals: None,
             crease_angle_deg: 180.0,
+            scale: Vec3::ONE,
+            normal_matrix: NormalMatrix::InverseTranspose,
+            flip_winding: false,
         }
     }
 }
@@ -219,8 +240,17 @@ impl MeshSpec {
         })
     }
 
-    /// Builds the mesh; `base_dir` resolves a relative OBJ path.
+    /// Builds the mesh; `base_dir` resolves a relative OBJ path. `flip_winding` is applied
+    /// here; `scale` is applied to the render mesh (see [`crate::render::build_render_mesh_for`]).
     pub fn build(&self, base_dir: &Path) -> Result<(Mesh, Vec<MeshWarning>), SceneError> {
+        let (mut mesh, warnings) = self.build_unflipped(base_dir)?;
+        if self.flip_winding {
+            mesh.flip_winding();
+        }
+        Ok((mesh, warnings))
+    }
+
+    fn build_unflipped(&self, base_dir: &Path) -> Result<(Mesh, Vec<MeshWarning>), SceneError> {
         let mesh = match self.kind {
             MeshKind::UvSphere => {
                 procedural::uv_sphere(self.stacks, self.slices, self.radius, self.center)
@@ -314,6 +344,10 @@ pub struct LightingSettings {
     /// I_A.
     pub ambient: Vec3,
     pub gamma: Gamma,
+    /// The terms summed (all by default; the per-term view shows one at a time).
+    pub terms: TermMask,
+    /// Specular only where n.l > 0 (false shows the deliberate mistake).
+    pub gate_specular: bool,
 }
 
 impl Default for LightingSettings {
@@ -322,6 +356,8 @@ impl Default for LightingSettings {
             model: IlluminationModel::Phong,
             ambient: Vec3::ONE,
             gamma: Gamma::Srgb,
+            terms: TermMask::ALL,
+            gate_specular: true,
         }
     }
 }
@@ -417,6 +453,8 @@ impl Scene {
             model: self.lighting.model,
             ambient: self.lighting.ambient,
             lights: self.lights.clone(),
+            terms: self.lighting.terms,
+            gate_specular: self.lighting.gate_specular,
         }
     }
 
@@ -504,6 +542,13 @@ impl Scene {
                 "mesh.center",
                 format!("{}", m.center),
                 "finite, within 1e6 of the origin",
+            );
+        }
+        if !m.scale.is_finite() || m.scale.min_element() < 1e-3 || m.scale.max_element() > 1e3 {
+            return invalid(
+                "mesh.scale",
+                format!("{}", m.scale),
+                "0.001 to 1000 on each axis",
             );
         }
         if !(0.0..=180.0).contains(&m.crease_angle_deg) {

@@ -49,8 +49,9 @@ pub struct FrameUniforms {
     pub lights: [LightUniform; MAX_LIGHTS],
     pub renormalize: u32,
     pub gamma_srgb: u32,
-    pub _pad0: u32,
-    pub _pad1: u32,
+    /// `TermMask::bits`.
+    pub terms: u32,
+    pub gate_specular: u32,
 }
 
 impl FrameUniforms {
@@ -106,8 +107,8 @@ impl FrameUniforms {
             lights,
             renormalize: u32::from(renormalize),
             gamma_srgb: u32::from(gamma == Gamma::Srgb),
-            _pad0: 0,
-            _pad1: 0,
+            terms: lighting.terms.bits(),
+            gate_specular: u32::from(lighting.gate_specular),
         }
     }
 }

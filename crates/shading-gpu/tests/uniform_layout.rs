@@ -78,8 +78,8 @@ fn every_variant_validates_and_uniforms_match_the_rust_structs() {
                     lights,
                     renormalize,
                     gamma_srgb,
-                    _pad0,
-                    _pad1
+                    terms,
+                    gate_specular
                 ]
             );
         }

@@ -220,6 +220,18 @@ impl Mesh {
         });
     }
 
+    /// Reverses every polygon's corner order (and so its facing), keeping the first corner.
+    pub fn flip_winding(&mut self) {
+        for p in 0..self.polygon_count() {
+            let corners = self.polygon_corners(p);
+            self.corner_positions[corners.start + 1..corners.end].reverse();
+            if let Some(normals) = &mut self.authored_normals {
+                normals[corners.start + 1..corners.end].reverse();
+            }
+        }
+        self.triangulate(0);
+    }
+
     /// Merges vertices with bit-identical positions (patch seams in files that store each
     /// patch's border twice), so that smooth normals are shared across them. Polygons that
     /// collapse are kept; the normals code ignores their zero area. Returns how many

@@ -65,6 +65,56 @@ impl RenderMesh {
             .collect()
     }
 
+    /// Scales the mesh by `scale` per axis (world_from_object). Normals are transformed by
+    /// the inverse transpose (`correct_normals`) or, as the deliberate mistake, like the
+    /// positions; then renormalized. A non-uniform scale drops the analytic surface.
+    pub fn apply_scale(&mut self, scale: Vec3, correct_normals: bool) {
+        if scale == Vec3::ONE {
+            return;
+        }
+        let normal_matrix = if correct_normals {
+            scale.recip()
+        } else {
+            scale
+        };
+        for p in &mut self.positions {
+            *p *= scale;
+        }
+        for n in &mut self.normals {
+            *n = (*n * normal_matrix).normalize_or(*n);
+        }
+        for c in &mut self.polygon_centroids {
+            *c *= scale;
+        }
+        for n in &mut self.polygon_normals {
+            *n = (*n * normal_matrix).normalize_or_zero();
+        }
+        for e in &mut self.polygon_edges {
+            e[0] *= scale;
+            e[1] *= scale;
+        }
+        let uniform = scale.x == scale.y && scale.y == scale.z;
+        self.analytic = if uniform {
+            self.analytic.map(|surface| match surface {
+                AnalyticSurface::Sphere { center, radius } => AnalyticSurface::Sphere {
+                    center: center * scale,
+                    radius: radius * scale.x,
+                },
+                AnalyticSurface::Torus {
+                    center,
+                    major_radius,
+                    minor_radius,
+                } => AnalyticSurface::Torus {
+                    center: center * scale,
+                    major_radius: major_radius * scale.x,
+                    minor_radius: minor_radius * scale.x,
+                },
+            })
+        } else {
+            None
+        };
+    }
+
     /// Centre and radius of a sphere around every vertex.
     #[must_use]
     pub fn bounding_sphere(&self) -> (Vec3, f32) {
