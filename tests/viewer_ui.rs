@@ -185,7 +185,12 @@ fn exporting_writes_a_labelled_png_with_the_scene_embedded() {
         .expect("export");
     let image = read_rgb8(&path).unwrap();
     assert_eq!(size, format!("{}x{}", image.width, image.height));
-    assert!(image.width > 600, "three panels side by side: {}x{}", image.width, image.height);
+    assert!(
+        image.width > 600,
+        "three panels side by side: {}x{}",
+        image.width,
+        image.height
+    );
     let (scene, command) = read_embedded(&path).unwrap();
     assert_eq!(command, "compare");
     assert_eq!(scene.mesh, harness.state().settings.scene.mesh);

@@ -411,23 +411,48 @@ pub fn panels_ui(
                 });
         });
     }
-    ui.add_enabled_ui(has_reference, |ui| {
+    ui.add_enabled_ui(true, |ui| {
         ComboBox::from_label("fourth panel")
             .selected_text(match fourth {
                 FourthPanel::Hidden => "hidden".to_string(),
                 FourthPanel::Reference => "analytic reference".to_string(),
                 FourthPanel::Error(i) => format!("error of panel {}", *i + 1),
+                FourthPanel::Derivative(i) => format!("derivative of panel {}", *i + 1),
+                FourthPanel::NormalError => "normal error".to_string(),
+                FourthPanel::Scanline { .. } => "scanline (textbook)".to_string(),
             })
             .show_ui(ui, |ui| {
                 ui.selectable_value(fourth, FourthPanel::Hidden, "hidden");
-                ui.selectable_value(fourth, FourthPanel::Reference, "analytic reference");
+                if has_reference {
+                    ui.selectable_value(fourth, FourthPanel::Reference, "analytic reference");
+                    for i in 0..3 {
+                        ui.selectable_value(
+                            fourth,
+                            FourthPanel::Error(i),
+                            format!("error of panel {}", i + 1),
+                        );
+                    }
+                }
                 for i in 0..3 {
                     ui.selectable_value(
                         fourth,
-                        FourthPanel::Error(i),
-                        format!("error of panel {}", i + 1),
+                        FourthPanel::Derivative(i),
+                        format!("derivative of panel {} (exaggerate)", i + 1),
                     );
                 }
+                if has_reference {
+                    ui.selectable_value(fourth, FourthPanel::NormalError, "normal error (degrees)");
+                }
+                ui.selectable_value(
+                    fourth,
+                    FourthPanel::Scanline { rotated: false },
+                    "scanline (textbook), first polygon",
+                );
+                ui.selectable_value(
+                    fourth,
+                    FourthPanel::Scanline { rotated: true },
+                    "scanline, rotated 90 deg",
+                );
             });
     })
     .response

@@ -50,10 +50,11 @@ pub const LESSONS: [Lesson; 10] = [
     Lesson {
         title: "1. Mach bands",
         scene_toml: include_str!("../../assets/scenes/lesson-01-mach-bands.toml"),
-        explanation: "Gouraud's intensity is continuous across each edge of the cylinder, but its slope changes there; the eye exaggerates such kinks into light and dark bands. The probe's second plot (first difference) steps at every edge under Gouraud, jumps under flat shading, and is nearly smooth under Phong.",
+        explanation: "Gouraud's intensity is continuous across each edge of the cylinder, but its slope changes there; the eye exaggerates such kinks into light and dark bands. The probe's second plot (first difference) steps at every edge under Gouraud, jumps under flat shading, and is nearly smooth under Phong. The fourth panel exaggerates: Gouraud's derivative in false colour.",
         setup: |s| {
             standard(s);
             s.probe = horizontal_probe(0.5);
+            s.fourth_panel = FourthPanel::Derivative(1);
         },
     },
     Lesson {
@@ -100,7 +101,7 @@ pub const LESSONS: [Lesson; 10] = [
     Lesson {
         title: "5. Orientation dependence",
         scene_toml: include_str!("../../assets/scenes/lesson-05-orientation.toml"),
-        explanation: "The quad's four vertex shades form a saddle. Split into two triangles, the inside depends on which diagonal is chosen (mesh: diagonal A-C or B-D); interpolated along scanlines as on the lecture's slide, it depends on how the quad is turned on screen.",
+        explanation: "The quad's four vertex shades form a saddle. Split into two triangles (first three panels), the inside depends on which diagonal is chosen; interpolated along scanlines as on the lecture's slide (fourth panel), it depends on how the quad is turned on screen: rotate it and watch the shade at the ring.",
         setup: |s| {
             panels(
                 s,
@@ -114,6 +115,7 @@ pub const LESSONS: [Lesson; 10] = [
                 wireframe: true,
                 ..Overlays::default()
             };
+            s.fourth_panel = FourthPanel::Scanline { rotated: false };
         },
     },
     Lesson {
@@ -157,7 +159,7 @@ pub const LESSONS: [Lesson; 10] = [
                     (ShadingMode::Phong, None),
                 ],
             );
-            s.fourth_panel = FourthPanel::Error(2);
+            s.fourth_panel = FourthPanel::NormalError;
         },
     },
     Lesson {

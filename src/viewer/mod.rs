@@ -10,6 +10,7 @@ mod lessons;
 mod overlays;
 mod probe;
 pub mod settings;
+mod teaching;
 
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
@@ -356,7 +357,9 @@ impl ViewerApp {
     /// Panels shown this frame: the three modes, and the fourth panel if it is on and the
     /// mesh has a reference.
     fn panel_count(&self) -> usize {
-        if self.settings.fourth_panel != FourthPanel::Hidden && self.render_mesh.analytic.is_some()
+        let fourth = self.settings.fourth_panel;
+        if fourth != FourthPanel::Hidden
+            && (!fourth.needs_reference() || self.render_mesh.analytic.is_some())
         {
             4
         } else {
@@ -425,6 +428,18 @@ impl ViewerApp {
             }
             None => match self.settings.fourth_panel {
                 FourthPanel::Error(k) => ("Error".to_string(), format!("panel {} vs exact", k + 1)),
+                FourthPanel::Derivative(k) => (
+                    "Derivative".to_string(),
+                    format!("of panel {}, false colour", k + 1),
+                ),
+                FourthPanel::NormalError => (
+                    "Normal error".to_string(),
+                    "angle to the exact normal".to_string(),
+                ),
+                FourthPanel::Scanline { .. } => (
+                    "Scanline".to_string(),
+                    "the lecture's edge-then-span interpolation".to_string(),
+                ),
                 _ => (
                     "Reference".to_string(),
                     "exact surface, ray-cast".to_string(),
@@ -468,6 +483,22 @@ fn lesson_toggles_ui(ui: &mut Ui, settings: &mut Settings) {
                     scene.mesh.crease_angle_deg.min(40.0)
                 };
                 ui.checkbox(&mut scene.mesh.flip_winding, "flipped winding");
+            });
+        }
+        Some(4) => {
+            ui.horizontal(|ui| {
+                let mut rotated = matches!(
+                    settings.fourth_panel,
+                    FourthPanel::Scanline { rotated: true }
+                );
+                ui.checkbox(
+                    &mut rotated,
+                    "rotate the quad by 90 degrees (scanline panel)",
+                );
+                settings.fourth_panel = FourthPanel::Scanline { rotated };
+                let mut flipped = settings.scene.mesh.diagonal == 1;
+                ui.checkbox(&mut flipped, "flip the quad's diagonal (triangles, GPU)");
+                settings.scene.mesh.diagonal = u32::from(flipped);
             });
         }
         Some(9) => {
@@ -1101,6 +1132,32 @@ impl ViewerApp {
         let encode = |fb: &Framebuffer, scene: &Scene| {
             fb.to_rgb8(scene.lighting.gamma, scene.image.background)
         };
+        match (i, self.settings.fourth_panel) {
+            (3, FourthPanel::Derivative(k)) => {
+                let source = self.panel_scene(k.min(2));
+                let fb = cpu_framebuffer(&source, &self.render_mesh, width, height);
+                return teaching::derivative_image(&fb, source.lighting.gamma);
+            }
+            (3, FourthPanel::NormalError) => {
+                return teaching::normal_error_image(
+                    &self.render_mesh,
+                    &scene.camera,
+                    &scene.shading,
+                    width,
+                    height,
+                );
+            }
+            (3, FourthPanel::Scanline { rotated }) => {
+                return teaching::scanline_image(
+                    &self.mesh,
+                    &self.render_mesh,
+                    scene,
+                    rotated,
+                    (width, height),
+                );
+            }
+            _ => {}
+        }
         if let (3, FourthPanel::Error(k)) = (i, self.settings.fourth_panel) {
             let test_scene = self.panel_scene(k.min(2));
             let test = cpu_framebuffer(&test_scene, &self.render_mesh, width, height);

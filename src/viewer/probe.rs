@@ -126,7 +126,7 @@ impl ViewerApp {
         let y_limit = f64::from(robust) * 2.0;
         egui::Window::new("Scanline probe")
             .open(&mut open)
-            .default_pos(ctx.content_rect().right_bottom() - egui::vec2(540.0, 470.0)).default_size([520.0, 420.0]).show(ctx, |ui| {
+            .default_pos(ctx.content_rect().left_bottom() + egui::vec2(10.0, -480.0)).default_size([520.0, 420.0]).show(ctx, |ui| {
             ui.label("Ctrl + drag across a panel to move the probe. Dashed lines: polygon edges crossed.");
             ui.label("Intensity along the probe (displayed luma, 0 to 255, before rounding)");
             Plot::new("probe intensity").height(170.0).legend(Legend::default()).show(ui, |plot| {

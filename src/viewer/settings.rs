@@ -44,6 +44,20 @@ pub enum FourthPanel {
     Reference,
     /// Per-pixel error of panel `n` (0..3) against the reference, as a heat map.
     Error(usize),
+    /// The derivative of panel `n`'s intensity in false colour ("exaggerate" Mach bands).
+    Derivative(usize),
+    /// The angular error of the shading normals against the exact surface.
+    NormalError,
+    /// The lecture's scanline interpolation of the first polygon, optionally rotated.
+    Scanline { rotated: bool },
+}
+
+impl FourthPanel {
+    /// Whether this view needs an analytic surface.
+    #[must_use]
+    pub fn needs_reference(self) -> bool {
+        matches!(self, Self::Reference | Self::Error(_) | Self::NormalError)
+    }
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]

@@ -350,9 +350,9 @@ pub fn quad(diagonal: u32) -> Mesh {
     ];
     let normals = vec![
         Vec3::Z,
-        Vec3::new(0.9, 0.0, 0.45).normalize(),
+        Vec3::new(0.95, 0.0, 0.3).normalize(),
         Vec3::Z,
-        Vec3::new(-0.9, 0.0, 0.45).normalize(),
+        Vec3::new(-0.95, 0.0, 0.3).normalize(),
     ];
     let mut mesh = Mesh::from_polygons(positions, &[vec![0, 1, 2, 3]], Some(normals));
     mesh.triangulate(diagonal as usize % 2);
