@@ -199,30 +199,20 @@ fn perspective_distortion_is_at_least_the_predicted_amount_and_vanishes_facing_t
     // The prediction: along the edge with the largest depth ratio r, affine interpolation
     // errs by up to (sqrt(r) - 1) / (sqrt(r) + 1) of the attribute's range along it.
     let prepared = PreparedMesh::new(&scene).unwrap();
-    let view = scene.camera.view_from_world();
     let lighting = scene.lighting();
-    let mut predicted = 0.0f32;
-    for t in &prepared.render_mesh.triangles {
-        for k in 0..3 {
-            let (a, b) = (t[k] as usize, t[(k + 1) % 3] as usize);
-            let depth = |i: usize| -(view * prepared.render_mesh.positions[i].extend(1.0)).z;
-            let (za, zb) = (depth(a), depth(b));
-            let r = za.max(zb) / za.min(zb);
-            let shade = |i: usize| {
-                shading_core::illumination::illuminate(
-                    prepared.render_mesh.positions[i],
-                    prepared.render_mesh.normals[i],
-                    scene.camera.eye,
-                    &scene.material,
-                    &lighting,
-                )
-                .x
-                .clamp(0.0, 1.0)
-            };
-            let range = (shade(a) - shade(b)).abs();
-            predicted = predicted.max((r.sqrt() - 1.0) / (r.sqrt() + 1.0) * range);
-        }
-    }
+    let mesh = &prepared.render_mesh;
+    let shade = |i: usize| {
+        shading_core::illumination::illuminate(
+            mesh.positions[i],
+            mesh.normals[i],
+            scene.camera.eye,
+            &scene.material,
+            &lighting,
+        )
+        .x
+        .clamp(0.0, 1.0)
+    };
+    let (_, predicted) = shading_core::metrics::affine_error_prediction(mesh, &scene.camera, shade);
     let measured = correct
         .color
         .iter()

@@ -4,6 +4,7 @@
 
 mod controls;
 mod export;
+mod figures;
 mod gpu_panel;
 mod heatmap;
 mod lessons;
@@ -144,6 +145,7 @@ pub struct ViewerApp {
     pub cpu_renders: u64,
     probe_cache: Option<probe::ProbeData>,
     probe_drag_start: Option<egui::Pos2>,
+    figures_cache: Option<(String, figures::Figures)>,
 }
 
 impl ViewerApp {
@@ -212,6 +214,7 @@ impl ViewerApp {
             cpu_renders: 0,
             probe_cache: None,
             probe_drag_start: None,
+            figures_cache: None,
         };
         if !app.rebuild_mesh() {
             // The remembered mesh no longer loads (a moved OBJ): fall back to the default.
@@ -625,6 +628,7 @@ impl eframe::App for ViewerApp {
                 });
                 ui.label(lesson.explanation);
                 lesson_toggles_ui(ui, &mut self.settings);
+                self.lesson_figures_ui(ui);
                 ui.add_space(4.0);
             });
             if close {
@@ -828,6 +832,18 @@ impl ViewerApp {
                         ("wheel", "zoom"),
                         ("double-click", "reset the camera to the scene's"),
                         ("drag a numbered sun", "move that light"),
+                        (
+                            "Ctrl + drag",
+                            "draw the scanline probe (plots of intensity and its difference)",
+                        ),
+                        (
+                            "Alt + hover",
+                            "n, l, v, r, h, n.l and each panel's colour at that point",
+                        ),
+                        (
+                            "Lessons menu",
+                            "every shading problem of the lecture, set up and explained",
+                        ),
                         ("F", "frame the mesh"),
                         ("W", "wireframe on or off"),
                         ("P", "presentation mode: no side panel, larger text"),
@@ -988,6 +1004,16 @@ impl ViewerApp {
         }
         if response.double_clicked() {
             self.reset_camera();
+        }
+        if response.hovered()
+            && !response.dragged()
+            && ui.input(|i| i.modifiers.alt)
+            && let Some(pointer) = response.hover_pos()
+            && let Some(text) = self.inspector_text(i, pointer, viewport)
+        {
+            response.clone().on_hover_ui_at_pointer(|ui| {
+                ui.label(egui::RichText::new(text).monospace());
+            });
         }
         if response.hovered() {
             let scroll = ui.input(|i| i.smooth_scroll_delta.y);

@@ -148,6 +148,35 @@ fn pixel_error(a: &[u8], b: &[u8]) -> (f64, u8) {
     (sq, max)
 }
 
+/// The lecture's perspective-distortion prediction for a mesh seen by a camera: over every
+/// triangle edge, the depth ratio r of its ends and the worst affine interpolation error
+/// `(sqrt(r) - 1) / (sqrt(r) + 1)` times the range of `attribute` along the edge. Returns
+/// the largest depth ratio and the largest predicted error.
+#[must_use]
+pub fn affine_error_prediction(
+    mesh: &crate::mesh::RenderMesh,
+    camera: &crate::camera::Camera,
+    attribute: impl Fn(usize) -> f32,
+) -> (f32, f32) {
+    let view_from_world = camera.view_from_world();
+    let depth = |i: usize| -(view_from_world * mesh.positions[i].extend(1.0)).z;
+    let (mut worst_ratio, mut predicted) = (1.0f32, 0.0f32);
+    for t in &mesh.triangles {
+        for k in 0..3 {
+            let (a, b) = (t[k] as usize, t[(k + 1) % 3] as usize);
+            let (za, zb) = (depth(a), depth(b));
+            if !(za > 0.0 && zb > 0.0) {
+                continue;
+            }
+            let r = za.max(zb) / za.min(zb);
+            worst_ratio = worst_ratio.max(r);
+            let bound = (r.sqrt() - 1.0) / (r.sqrt() + 1.0);
+            predicted = predicted.max(bound * (attribute(a) - attribute(b)).abs());
+        }
+    }
+    (worst_ratio, predicted)
+}
+
 /// Mean FLIP error (LDR-FLIP, sRGB inputs) at nv-flip's default 67 pixels per degree.
 #[must_use]
 pub fn flip_mean(test: &Rgb8Image, reference: &Rgb8Image) -> f32 {

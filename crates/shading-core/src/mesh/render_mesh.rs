@@ -43,6 +43,50 @@ impl RenderMesh {
         self.positions.len()
     }
 
+    /// The nearest triangle hit by the ray `origin + t dir` (t > 0): its index, the
+    /// barycentric weights of its three vertices, and t (Moller-Trumbore, both sides).
+    #[must_use]
+    pub fn pick(&self, origin: Vec3, dir: Vec3) -> Option<(usize, [f32; 3], f32)> {
+        let mut best: Option<(usize, [f32; 3], f32)> = None;
+        for (i, t) in self.triangles.iter().enumerate() {
+            let [a, b, c] = t.map(|v| self.positions[v as usize]);
+            let (e1, e2) = (b - a, c - a);
+            let p = dir.cross(e2);
+            let det = e1.dot(p);
+            if det.abs() < 1e-12 {
+                continue;
+            }
+            let inv = 1.0 / det;
+            let s = origin - a;
+            let u = s.dot(p) * inv;
+            let q = s.cross(e1);
+            let v = dir.dot(q) * inv;
+            let distance = e2.dot(q) * inv;
+            if u >= 0.0
+                && v >= 0.0
+                && u + v <= 1.0
+                && distance > 0.0
+                && best.is_none_or(|(_, _, d)| distance < d)
+            {
+                best = Some((i, [1.0 - u - v, u, v], distance));
+            }
+        }
+        best
+    }
+
+    /// The interpolated (renormalized) normal and position at a picked point.
+    #[must_use]
+    pub fn interpolate(&self, triangle: usize, weights: [f32; 3]) -> (Vec3, Vec3) {
+        let t = self.triangles[triangle];
+        let mut position = Vec3::ZERO;
+        let mut normal = Vec3::ZERO;
+        for k in 0..3 {
+            position += self.positions[t[k] as usize] * weights[k];
+            normal += self.normals[t[k] as usize] * weights[k];
+        }
+        (position, normal.normalize_or_zero())
+    }
+
     /// True when polygon `p` faces the eye (its normal points towards it).
     #[must_use]
     pub fn polygon_faces_eye(&self, p: u32, eye_in_world: Vec3) -> bool {
