@@ -86,6 +86,9 @@ fn mach_bands_gouraud_slope_kinks_at_edges_and_phong_is_smoother() {
     };
     // Gouraud: continuous intensity whose slope changes at every edge (and not between).
     let (g_edges, g_between) = (least(&gouraud, &crossings), worst(&gouraud, &midpoints));
+    println!(
+        "mach bands: gouraud slope change at edges >= {g_edges:.3}, between edges <= {g_between:.3} (codes/px)"
+    );
     assert!(
         g_edges > 0.3 && g_edges > 3.0 * g_between,
         "gouraud slope change at edges {g_edges}, between {g_between}"
@@ -101,6 +104,9 @@ fn mach_bands_gouraud_slope_kinks_at_edges_and_phong_is_smoother() {
     // Phong on the same mesh: the kinks are far smaller.
     let phong = probe(&scene, ShadingMode::Phong, start, end);
     let (p_edges, g_worst) = (worst(&phong, &crossings), worst(&gouraud, &crossings));
+    println!(
+        "mach bands: largest slope change at edges, phong {p_edges:.3} vs gouraud {g_worst:.3}"
+    );
     assert!(
         p_edges * 3.0 < g_worst,
         "phong slope change at edges {p_edges} vs gouraud's {g_worst}"
@@ -123,21 +129,36 @@ fn the_highlight_inside_a_triangle_is_lost_by_gouraud_and_pulses_with_the_light(
         peak(&scene, ShadingMode::Gouraud),
         peak(&scene, ShadingMode::Phong),
     );
+    println!("highlight: peak luma gouraud {gouraud:.1}, phong {phong:.1}");
     assert!(phong > 240.0, "phong keeps the highlight: peak {phong}");
     assert!(
         gouraud < phong - 40.0,
         "gouraud's peak {gouraud} should be well below phong's {phong}"
     );
-    // Swing the light by up to 40 degrees: the exact highlight glides over the surface
-    // (Phong's peak stays), while Gouraud's flares up each time it nears a vertex.
+    // Swing the light so that the exact highlight glides from the triangle's centre to
+    // its nearest vertex and a little past it: Phong's peak stays, Gouraud's flares up as
+    // the highlight reaches the vertex.
+    let prepared = PreparedMesh::new(&scene).unwrap();
+    let target = scene.camera.target;
+    let towards_eye = (scene.camera.eye - target).normalize();
+    let vertex = prepared
+        .render_mesh
+        .positions
+        .iter()
+        .map(|p| (*p - target).normalize())
+        .max_by(|a, b| a.dot(towards_eye).total_cmp(&b.dot(towards_eye)))
+        .unwrap();
+    let axis = towards_eye.cross(vertex).normalize();
+    let angle_to_vertex = towards_eye.angle_between(vertex);
     let mut gouraud_peaks = Vec::new();
     let mut phong_peaks = Vec::new();
-    let base = scene.lights[0].position;
-    for step in 0..11 {
-        let angle = (step as f32 * 4.0).to_radians();
-        let rotation = shading_core::glam::Quat::from_axis_angle(Vec3::Y, angle);
+    let base = scene.lights[0].position - target;
+    for step in 0..=10 {
+        // The half-vector turns about half as fast as the light.
+        let angle = 2.4 * angle_to_vertex * step as f32 / 10.0;
+        let rotation = shading_core::glam::Quat::from_axis_angle(axis, angle);
         let mut moved = scene.clone();
-        moved.lights[0].position = rotation * base;
+        moved.lights[0].position = target + rotation * base;
         gouraud_peaks.push(peak(&moved, ShadingMode::Gouraud));
         phong_peaks.push(peak(&moved, ShadingMode::Phong));
     }
@@ -145,6 +166,9 @@ fn the_highlight_inside_a_triangle_is_lost_by_gouraud_and_pulses_with_the_light(
         v.iter().copied().fold(f32::MIN, f32::max) - v.iter().copied().fold(f32::MAX, f32::min)
     };
     let (g, p) = (range(&gouraud_peaks), range(&phong_peaks));
+    println!(
+        "highlight: peak range as the highlight swings to the nearest vertex, gouraud {g:.1}, phong {p:.1}"
+    );
     assert!(
         g > 3.0 * p.max(1.0),
         "gouraud's peak varies by {g} ({gouraud_peaks:?}), phong's by {p} ({phong_peaks:?})"
@@ -176,6 +200,9 @@ fn silhouettes_stay_polygonal_under_phong_and_converge_with_tessellation() {
     scene.mesh.stacks = 48;
     scene.mesh.slices = 64;
     let fine = mismatch(&scene, ShadingMode::Phong);
+    println!(
+        "silhouettes: mismatch pixels 6x8 flat {coarse_flat}, phong {coarse_phong}; 48x64 phong {fine}"
+    );
     assert!(
         fine * 10 < coarse_phong,
         "finer tessellation: {fine} vs {coarse_phong} pixels"
@@ -221,6 +248,7 @@ fn perspective_distortion_is_at_least_the_predicted_amount_and_vanishes_facing_t
         .filter(|(_, (a, b))| **a != u32::MAX && **b != u32::MAX)
         .map(|((c, a), _)| (c.x - a.x).abs())
         .fold(0.0f32, f32::max);
+    println!("perspective: predicted worst affine error {predicted:.3}, measured {measured:.3}");
     assert!(
         predicted > 0.05,
         "the lesson's floor should distort: predicted {predicted}"
@@ -299,6 +327,7 @@ fn rotating_the_quad_changes_the_scanline_shade_of_the_same_point() {
         .scanline_shade_at(rotate(point))
         .unwrap()
         .x;
+    println!("orientation: scanline shade {before:.3} -> {after:.3} after a 90 degree turn");
     assert!(
         (before - after).abs() > 0.05,
         "scanline shade {before} vs {after} after rotating by 90 degrees"
@@ -350,6 +379,7 @@ fn t_junction_step(weld: bool) -> f32 {
 #[test]
 fn the_t_junction_steps_until_welded() {
     let (before, after) = (t_junction_step(false), t_junction_step(true));
+    println!("t-junction: step across the shared edge {before:.1} codes, welded {after:.1}");
     assert!(
         before > 8.0,
         "the step across the shared edge is visible: {before} codes"
@@ -370,6 +400,9 @@ fn the_erroneous_mean_flattens_the_folds_and_the_fixes_restore_them() {
     let scene = lesson("lesson-07-erroneous-mean.toml");
     for mode in [ShadingMode::Gouraud, ShadingMode::Phong] {
         let averaged = fold_variation(&scene, mode);
+        println!(
+            "erroneous mean: {mode:?} deviation across folds with averaged normals {averaged:.2}"
+        );
         assert!(
             averaged < 2.0,
             "{mode:?}: averaged normals should look flat, deviation {averaged}"

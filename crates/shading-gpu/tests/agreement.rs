@@ -156,18 +156,33 @@ fn the_shaders_encode_srgb_exactly_as_the_cpu() {
     scene.material.specular = shading_core::glam::Vec3::ZERO;
     let prepared = PreparedMesh::new(&scene).unwrap();
     renderer.set_mesh(&prepared.render_mesh);
-    for gamma in [shading_core::color::Gamma::Srgb, shading_core::color::Gamma::None] {
+    for gamma in [
+        shading_core::color::Gamma::Srgb,
+        shading_core::color::Gamma::None,
+    ] {
         scene.lighting.gamma = gamma;
         for level in 0..=64 {
             let value = level as f32 / 64.0;
-            scene.material.emissive = shading_core::glam::Vec3::new(value, value * 0.5, value * 0.25);
+            scene.material.emissive =
+                shading_core::glam::Vec3::new(value, value * 0.5, value * 0.25);
             let lighting = scene.lighting();
             let frame = FrameDescription::from_scene(&scene, &lighting);
-            let image = renderer.render(&frame, &ShadingOptions { mode: ShadingMode::Flat, ..scene.shading }, 16, 16);
+            let image = renderer.render(
+                &frame,
+                &ShadingOptions {
+                    mode: ShadingMode::Flat,
+                    ..scene.shading
+                },
+                16,
+                16,
+            );
             let expected = shading_core::color::encode_rgb8(scene.material.emissive, gamma);
             let got = image.get(8, 8);
             for k in 0..3 {
-                assert!(got[k].abs_diff(expected[k]) <= 1, "{gamma:?} level {level}: GPU {got:?}, CPU {expected:?}");
+                assert!(
+                    got[k].abs_diff(expected[k]) <= 1,
+                    "{gamma:?} level {level}: GPU {got:?}, CPU {expected:?}"
+                );
             }
         }
     }
