@@ -132,6 +132,9 @@ pub struct Lighting {
     /// Specular only where n.l > 0. Turning this off is one of the lesson's deliberate
     /// mistakes: highlights then appear on the dark side of the terminator.
     pub gate_specular: bool,
+    /// Skip work that cannot change the result: dark lights, the specular term when
+    /// k_S or I_S is zero, `powf` for integer shininess. Off only to measure the gain.
+    pub skip_unneeded_work: bool,
 }
 
 impl Default for Lighting {
@@ -142,6 +145,7 @@ impl Default for Lighting {
             lights: vec![Light::default()],
             terms: TermMask::ALL,
             gate_specular: true,
+            skip_unneeded_work: true,
         }
     }
 }
@@ -217,6 +221,29 @@ pub fn reflect(incident: Vec3, n: Vec3) -> Vec3 {
     incident - 2.0 * n.dot(incident) * n
 }
 
+/// `cosine^shininess`. With `fast` and an integer exponent up to 4096, by repeated
+/// squaring (about a dozen multiplications instead of `powf`'s log and exp); the result
+/// differs from `powf` only in the last bits.
+#[must_use]
+#[inline]
+pub fn specular_power(cosine: f32, shininess: f32, fast: bool) -> f32 {
+    if fast && shininess.fract() == 0.0 && shininess <= 4096.0 {
+        let mut exponent = shininess as u32;
+        let mut base = cosine;
+        let mut result = 1.0f32;
+        while exponent > 0 {
+            if exponent & 1 == 1 {
+                result *= base;
+            }
+            base *= base;
+            exponent >>= 1;
+        }
+        result
+    } else {
+        cosine.powf(shininess)
+    }
+}
+
 /// The specular cosine for one light: `v.r` (Phong) or `n.h` (Blinn-Phong).
 #[must_use]
 #[inline]
@@ -251,7 +278,13 @@ pub fn illuminate_terms(
     let ambient = material.ambient * lighting.ambient;
     let mut diffuse = Vec3::ZERO;
     let mut specular = Vec3::ZERO;
+    let skip = lighting.skip_unneeded_work;
+    let material_has_specular = material.specular != Vec3::ZERO;
     for light in &lighting.lights {
+        if skip && light.is_dark() {
+            // A light with zero I_D and I_S adds exactly nothing.
+            continue;
+        }
         let l = light.l_in_world(point_in_world);
         let n_dot_l = n.dot(l);
         if n_dot_l <= 0.0 && lighting.gate_specular {
@@ -259,9 +292,13 @@ pub fn illuminate_terms(
             continue;
         }
         diffuse += material.diffuse * light.diffuse * n_dot_l.max(0.0);
+        if skip && (!material_has_specular || light.specular == Vec3::ZERO) {
+            // k_S I_S = 0: the specular term is zero whatever the cosine.
+            continue;
+        }
         let cosine = specular_cosine(lighting.model, n, l, v);
         if cosine > 0.0 {
-            let power = cosine.min(1.0).powf(material.shininess.max(0.0));
+            let power = specular_power(cosine.min(1.0), material.shininess.max(0.0), skip);
             specular += material.specular * light.specular * power;
         }
     }
@@ -472,6 +509,43 @@ mod tests {
             Vec3::ZERO,
             "diffuse is clamped at 0 either way"
         );
+    }
+
+    #[test]
+    fn squaring_matches_powf() {
+        for h in [0.0f32, 1.0, 2.0, 7.0, 32.0, 100.0, 1000.0, 4096.0] {
+            for c in [0.0f32, 0.1, 0.5, 0.9, 0.99, 0.999_9, 1.0] {
+                let (fast, slow) = (specular_power(c, h, true), specular_power(c, h, false));
+                // Twelve squarings at most: a relative error far below one 8-bit code.
+                assert!(
+                    (fast - slow).abs() <= 4e-5 * slow.max(1e-3),
+                    "{c}^{h}: {fast} vs {slow}"
+                );
+            }
+        }
+        // Non-integer exponents always take powf.
+        assert_eq!(specular_power(0.5, 2.5, true), 0.5f32.powf(2.5));
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 2000, ..ProptestConfig::default() })]
+
+        /// Skipping unneeded work never changes a colour by more than float rounding.
+        #[test]
+        fn skipping_unneeded_work_does_not_change_the_result(
+            p in vec3(2.0), n in vec3(1.0), eye in vec3(5.0), lp in vec3(5.0),
+            ks in prop_oneof![Just(0.0f32), 0.0f32..1.0], is in prop_oneof![Just(0.0f32), 0.0f32..1.0],
+            id in prop_oneof![Just(0.0f32), 0.0f32..1.0], h in prop_oneof![(0u32..300).prop_map(|h| h as f32), 0.0f32..300.0],
+            model in model(),
+        ) {
+            let n = n.normalize_or_zero();
+            let light = Light { position: lp, diffuse: Vec3::splat(id), specular: Vec3::splat(is), ..Light::default() };
+            let fast = Lighting { model, lights: vec![light, Light { diffuse: Vec3::ZERO, specular: Vec3::ZERO, ..light }], ..Lighting::default() };
+            let slow = Lighting { skip_unneeded_work: false, ..fast.clone() };
+            let m = grey(0.6, ks, h);
+            let (a, b) = (illuminate(p, n, eye, &m, &fast), illuminate(p, n, eye, &m, &slow));
+            prop_assert!((a - b).abs().max_element() <= 1e-5 * b.max_element().max(1.0), "{a} vs {b}");
+        }
     }
 
     #[test]

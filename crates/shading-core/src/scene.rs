@@ -455,6 +455,7 @@ impl Scene {
             lights: self.lights.clone(),
             terms: self.lighting.terms,
             gate_specular: self.lighting.gate_specular,
+            skip_unneeded_work: true,
         }
     }
 
