@@ -3,6 +3,7 @@
 //! shading-gpu know nothing of it.
 
 pub mod backend;
+pub mod bench;
 pub mod commands;
 pub mod compose;
 pub mod png_file;

@@ -21,6 +21,22 @@ enum Command {
     Compare(CompareArgs),
     /// Open the viewer (the default) on a scene (.toml) or a mesh (.obj).
     View(ViewCommand),
+    /// Run time against error: every mode x tessellation x renderer, scored against the
+    /// analytic surface; writes DIR/bench.csv and DIR/bench.md.
+    Bench(BenchCommand),
+}
+
+#[derive(clap::Args)]
+struct BenchCommand {
+    /// One resolution (256x256) and 3 frames a configuration instead of 2 and 7.
+    #[arg(long)]
+    quick: bool,
+    /// Folder for bench.csv and bench.md.
+    #[arg(long, value_name = "DIR")]
+    out: std::path::PathBuf,
+    /// Replace bench.csv and bench.md if they exist.
+    #[arg(long)]
+    force: bool,
 }
 
 #[derive(clap::Args)]
@@ -42,6 +58,41 @@ struct ViewCommand {
     /// `cpu` draws the panels with shading-core's rasterizer (on an OpenGL window).
     #[arg(long, value_enum, default_value_t = shadelab::backend::RendererChoice::Auto)]
     renderer: shadelab::backend::RendererChoice,
+}
+
+fn run_bench(b: &BenchCommand) -> anyhow::Result<String> {
+    for name in ["bench.csv", "bench.md"] {
+        let path = b.out.join(name);
+        if path.exists() && !b.force {
+            anyhow::bail!(
+                "{}: already exists (use --force to overwrite)",
+                path.display()
+            );
+        }
+    }
+    let (rows, gpu) = shadelab::bench::run(b.quick, |done, total, row| {
+        eprintln!(
+            "[{done}/{total}] {} level {} {} {} {}x{}: {:.2} ms, RMSE {:.3}",
+            row.mesh,
+            row.level,
+            row.mode.label(),
+            row.renderer,
+            row.width,
+            row.height,
+            row.time_ms,
+            row.rmse
+        );
+    })?;
+    let orders = shadelab::bench::write(&b.out, &rows, &gpu, b.force)?;
+    for line in &orders {
+        println!("convergence order, {line}");
+    }
+    Ok(format!(
+        "wrote {} and {} ({} configurations)",
+        b.out.join("bench.csv").display(),
+        b.out.join("bench.md").display(),
+        rows.len()
+    ))
 }
 
 fn main() -> ExitCode {
@@ -69,6 +120,7 @@ fn main() -> ExitCode {
             shadelab::viewer::run(args).map(|()| String::new())
         }
         Some(Command::Render(args)) => commands::render(&args),
+        Some(Command::Bench(b)) => run_bench(&b),
         Some(Command::Compare(args)) => commands::compare(&args),
     };
     match result {

@@ -306,3 +306,46 @@ fn the_viewer_without_a_display_fails_cleanly() {
     assert!(line.contains("window"), "{}", stderr(&o));
     assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
 }
+
+#[test]
+fn bench_quick_writes_the_table_and_refuses_to_overwrite() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("bench");
+    let o = shadelab(&["bench", "--quick", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(out.join("bench.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "mesh,mode,renderer,level,triangles,width,height,time_ms,rmse,max_err,flip_mean,silhouette_px"
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    // 3 meshes x 5 levels x 3 modes x (CPU, and the GPU when there is one).
+    assert!(rows.len() == 45 || rows.len() == 90, "{} rows", rows.len());
+    assert!(
+        rows.iter()
+            .all(|r| r.len() == 12 && r[7].parse::<f64>().unwrap() > 0.0)
+    );
+    // Finer meshes are more accurate: Phong's RMSE on the icosphere falls from level 0 to 4.
+    let rmse = |level: &str| -> f64 {
+        rows.iter()
+            .find(|r| r[0] == "icosphere" && r[1] == "phong" && r[2] == "cpu" && r[3] == level)
+            .unwrap()[8]
+            .parse()
+            .unwrap()
+    };
+    assert!(
+        rmse("4") < rmse("0") / 4.0,
+        "{} vs {}",
+        rmse("4"),
+        rmse("0")
+    );
+    assert!(String::from_utf8_lossy(&o.stdout).contains("convergence order"));
+    assert!(
+        std::fs::read_to_string(out.join("bench.md"))
+            .unwrap()
+            .contains("| icosphere |")
+    );
+    let again = shadelab(&["bench", "--quick", "--out", out.to_str().unwrap()]);
+    assert!(!again.status.success() && error_line(&again).contains("--force"));
+}
