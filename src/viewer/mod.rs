@@ -146,6 +146,8 @@ pub struct ViewerApp {
     probe_cache: Option<probe::ProbeData>,
     probe_drag_start: Option<egui::Pos2>,
     figures_cache: Option<(String, figures::Figures)>,
+    /// Set by wgpu when the GPU device is lost: the panels then fall back to the CPU.
+    device_lost: Arc<std::sync::atomic::AtomicBool>,
 }
 
 impl ViewerApp {
@@ -168,6 +170,14 @@ impl ViewerApp {
             .is_err()
         {
             settings = Settings::default();
+        }
+        let device_lost = Arc::new(std::sync::atomic::AtomicBool::new(false));
+        if let Some(rs) = &cc.wgpu_render_state {
+            let flag = device_lost.clone();
+            rs.device.set_device_lost_callback(move |_reason, message| {
+                eprintln!("shadelab: the GPU device was lost ({message}); the panels fall back to the CPU rasterizer");
+                flag.store(true, std::sync::atomic::Ordering::SeqCst);
+            });
         }
         let renderer = match &cc.wgpu_render_state {
             Some(rs) => {
@@ -215,6 +225,7 @@ impl ViewerApp {
             probe_cache: None,
             probe_drag_start: None,
             figures_cache: None,
+            device_lost,
         };
         if !app.rebuild_mesh() {
             // The remembered mesh no longer loads (a moved OBJ): fall back to the default.
@@ -604,6 +615,13 @@ impl eframe::App for ViewerApp {
         self.frame_count += 1;
         let ctx = ui.ctx().clone();
         let before = self.settings.clone();
+        if self.uses_gpu() && self.device_lost.load(std::sync::atomic::Ordering::SeqCst) {
+            self.renderer = PanelRenderer::Cpu {
+                reason: "the GPU device was lost".into(),
+            };
+            self.export_gpu = None;
+            self.status = Some("GPU device lost: drawing with the CPU rasterizer".into());
+        }
         let mut actions = Actions::default();
 
         self.shortcuts(&ctx, &mut actions);
