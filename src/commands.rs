@@ -185,6 +185,22 @@ fn check_output(args: &SceneArgs) -> Result<()> {
     Ok(())
 }
 
+/// Writes the output PNG of `render` or `compare`, with the scene embedded.
+fn write_png(
+    args: &SceneArgs,
+    image: &shading_core::image::Rgb8Image,
+    scene: &Scene,
+    command: &str,
+    description: String,
+) -> Result<()> {
+    let embedded = Embedded {
+        scene_toml: embeddable(scene).to_toml_string(),
+        command: command.into(),
+        description,
+    };
+    write_atomically(&args.output, &encode_png(image, &embedded)?, args.force)
+}
+
 /// `shadelab render`.
 pub fn render(args: &RenderArgs) -> Result<String> {
     check_output(&args.scene)?;
@@ -213,20 +229,12 @@ pub fn render(args: &RenderArgs) -> Result<String> {
         scene.image.width,
         scene.image.height,
     )?;
-    let embedded = Embedded {
-        scene_toml: embeddable(&scene).to_toml_string(),
-        command: "render".into(),
-        description: format!(
-            "{} shading, {}",
-            scene.shading.mode.label(),
-            backend.description
-        ),
-    };
-    write_atomically(
-        &args.scene.output,
-        &encode_png(&image, &embedded)?,
-        args.scene.force,
-    )?;
+    let description = format!(
+        "{} shading, {}",
+        scene.shading.mode.label(),
+        backend.description
+    );
+    write_png(&args.scene, &image, &scene, "render", description)?;
     Ok(format!(
         "wrote {} ({}x{}, {}, {})",
         args.scene.output.display(),
@@ -276,19 +284,11 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
         });
     }
     let image = compose(&panels);
-    let embedded = Embedded {
-        scene_toml: embeddable(&scene).to_toml_string(),
-        command: "compare".into(),
-        description: format!(
-            "flat, Gouraud and Phong side by side; {}",
-            backend.description
-        ),
-    };
-    write_atomically(
-        &args.scene.output,
-        &encode_png(&image, &embedded)?,
-        args.scene.force,
-    )?;
+    let description = format!(
+        "flat, Gouraud and Phong side by side; {}",
+        backend.description
+    );
+    write_png(&args.scene, &image, &scene, "compare", description)?;
     Ok(format!(
         "wrote {} ({}x{}, {} panels, {})",
         args.scene.output.display(),

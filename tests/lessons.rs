@@ -240,14 +240,7 @@ fn perspective_distortion_is_at_least_the_predicted_amount_and_vanishes_facing_t
         .clamp(0.0, 1.0)
     };
     let (_, predicted) = shading_core::metrics::affine_error_prediction(mesh, &scene.camera, shade);
-    let measured = correct
-        .color
-        .iter()
-        .zip(&affine.color)
-        .zip(correct.triangle.iter().zip(&affine.triangle))
-        .filter(|(_, (a, b))| **a != u32::MAX && **b != u32::MAX)
-        .map(|((c, a), _)| (c.x - a.x).abs())
-        .fold(0.0f32, f32::max);
+    let measured = shading_core::metrics::max_red_difference(&correct, &affine);
     println!("perspective: predicted worst affine error {predicted:.3}, measured {measured:.3}");
     assert!(
         predicted > 0.05,

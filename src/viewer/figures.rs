@@ -8,7 +8,7 @@ use egui_plot::{Legend, Line, Plot, PlotPoints, VLine};
 use shading_core::glam::{Quat, Vec3};
 use shading_core::illumination::{illuminate, reflect};
 use shading_core::mesh::RenderMesh;
-use shading_core::metrics::affine_error_prediction;
+use shading_core::metrics::{affine_error_prediction, max_red_difference};
 use shading_core::scene::Scene;
 use shading_core::shading::{Interpolation, ShadingMode};
 
@@ -70,14 +70,7 @@ impl ViewerApp {
                     let correct = cpu_framebuffer(&scene, mesh, SIZE, SIZE);
                     scene.shading.interpolation = Interpolation::Affine;
                     let affine = cpu_framebuffer(&scene, mesh, SIZE, SIZE);
-                    let measured = correct
-                        .color
-                        .iter()
-                        .zip(&affine.color)
-                        .zip(correct.triangle.iter().zip(&affine.triangle))
-                        .filter(|(_, (a, b))| **a != u32::MAX && **b != u32::MAX)
-                        .map(|((c, a), _)| (c.x - a.x).abs())
-                        .fold(0.0f32, f32::max);
+                    let measured = max_red_difference(&correct, &affine);
                     Figures::Perspective {
                         worst_ratio,
                         predicted,

@@ -177,6 +177,22 @@ pub fn affine_error_prediction(
     (worst_ratio, predicted)
 }
 
+/// The largest difference in the red channel of linear light between two framebuffers,
+/// over the pixels both cover: the measured side of [`affine_error_prediction`] for the
+/// grey floor lesson.
+#[must_use]
+pub fn max_red_difference(a: &crate::raster::Framebuffer, b: &crate::raster::Framebuffer) -> f32 {
+    a.color
+        .iter()
+        .zip(&b.color)
+        .zip(a.triangle.iter().zip(&b.triangle))
+        .filter(|(_, (ta, tb))| {
+            **ta != crate::raster::NO_TRIANGLE && **tb != crate::raster::NO_TRIANGLE
+        })
+        .map(|((ca, cb), _)| (ca.x - cb.x).abs())
+        .fold(0.0f32, f32::max)
+}
+
 /// Mean FLIP error (LDR-FLIP, sRGB inputs) at nv-flip's default 67 pixels per degree.
 #[must_use]
 pub fn flip_mean(test: &Rgb8Image, reference: &Rgb8Image) -> f32 {
