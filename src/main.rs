@@ -22,19 +22,21 @@ enum Command {
     /// Open the viewer (the default) on a scene (.toml) or a mesh (.obj).
     View(ViewCommand),
     /// Run time against error: every mode x tessellation x renderer, scored against the
-    /// analytic surface; writes DIR/bench.csv and DIR/bench.md.
+    /// analytic surface, and what each skip saves; writes DIR/bench.csv, bench.md, bench.png
+    /// and skips.csv.
     Bench(BenchCommand),
 }
 
 #[derive(clap::Args)]
 struct BenchCommand {
-    /// One resolution (256x256) and 3 frames a configuration instead of 2 and 7.
+    /// One resolution (256x256) and 3 frames a configuration instead of three (256, 512,
+    /// 1024) and 7: 90 configurations instead of 270 with a GPU.
     #[arg(long)]
     quick: bool,
-    /// Folder for bench.csv and bench.md.
+    /// Folder for the results (created if missing).
     #[arg(long, value_name = "DIR")]
     out: std::path::PathBuf,
-    /// Replace bench.csv and bench.md if they exist.
+    /// Replace the result files if they exist.
     #[arg(long)]
     force: bool,
 }
@@ -61,7 +63,7 @@ struct ViewCommand {
 }
 
 fn run_bench(b: &BenchCommand) -> anyhow::Result<String> {
-    for name in ["bench.csv", "bench.md"] {
+    for name in shadelab::bench::OUTPUT_FILES {
         let path = b.out.join(name);
         if path.exists() && !b.force {
             anyhow::bail!(
@@ -70,7 +72,13 @@ fn run_bench(b: &BenchCommand) -> anyhow::Result<String> {
             );
         }
     }
-    let (rows, gpu) = shadelab::bench::run(b.quick, |done, total, row| {
+    let report = shadelab::bench::run_all(b.quick, |done, total, row| {
+        if done == 1 {
+            eprintln!(
+                "shadelab bench: {total} configurations ({}), then the skips",
+                if b.quick { "--quick" } else { "full sweep" }
+            );
+        }
         eprintln!(
             "[{done}/{total}] {} level {} {} {} {}x{}: {:.2} ms, RMSE {:.3}",
             row.mesh,
@@ -83,15 +91,17 @@ fn run_bench(b: &BenchCommand) -> anyhow::Result<String> {
             row.rmse
         );
     })?;
-    let orders = shadelab::bench::write(&b.out, &rows, &gpu, b.force)?;
+    let orders = shadelab::bench::write(&b.out, &report, b.force)?;
     for line in &orders {
         println!("convergence order, {line}");
     }
     Ok(format!(
-        "wrote {} and {} ({} configurations)",
-        b.out.join("bench.csv").display(),
-        b.out.join("bench.md").display(),
-        rows.len()
+        "wrote {} ({} configurations, {} skips)",
+        shadelab::bench::OUTPUT_FILES
+            .map(|f| b.out.join(f).display().to_string())
+            .join(", "),
+        report.rows.len(),
+        report.skips.len()
     ))
 }
 

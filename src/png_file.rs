@@ -30,7 +30,10 @@ pub fn encode_png(image: &Rgb8Image, embedded: &Embedded) -> Result<Vec<u8>> {
         encoder.set_color(png::ColorType::Rgb);
         encoder.set_depth(png::BitDepth::Eight);
         encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
-        encoder.add_itxt_chunk(SCENE_KEYWORD.into(), embedded.scene_toml.clone())?;
+        // A plot has no scene: it gets no scene chunk, so `--from-png` refuses it.
+        if !embedded.scene_toml.is_empty() {
+            encoder.add_itxt_chunk(SCENE_KEYWORD.into(), embedded.scene_toml.clone())?;
+        }
         encoder.add_itxt_chunk(COMMAND_KEYWORD.into(), embedded.command.clone())?;
         encoder.add_text_chunk(
             "Software".into(),

@@ -317,30 +317,43 @@ fn bench_quick_writes_the_table_and_refuses_to_overwrite() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "mesh,mode,renderer,level,triangles,width,height,time_ms,rmse,max_err,flip_mean,silhouette_px"
+        "mesh,mode,renderer,level,triangles,width,height,time_ms,rmse,max_err,flip_mean,silhouette_px,rmse_linear"
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     // 3 meshes x 5 levels x 3 modes x (CPU, and the GPU when there is one).
     assert!(rows.len() == 45 || rows.len() == 90, "{} rows", rows.len());
     assert!(
         rows.iter()
-            .all(|r| r.len() == 12 && r[7].parse::<f64>().unwrap() > 0.0)
+            .all(|r| r.len() == 13 && r[7].parse::<f64>().unwrap() > 0.0)
     );
-    // Finer meshes are more accurate: Phong's RMSE on the icosphere falls from level 0 to 4.
-    let rmse = |level: &str| -> f64 {
+    // Column `column` of the icosphere's Phong CPU row at `level`.
+    let phong = |level: &str, column: usize| -> f64 {
         rows.iter()
             .find(|r| r[0] == "icosphere" && r[1] == "phong" && r[2] == "cpu" && r[3] == level)
-            .unwrap()[8]
+            .unwrap()[column]
             .parse()
             .unwrap()
     };
+    // Finer meshes are more accurate: Phong's 8-bit RMSE falls from level 0 to 4.
+    let (coarse, fine) = (phong("0", 8), phong("4", 8));
+    assert!(fine < coarse / 4.0, "{fine} vs {coarse}");
+    // The linear-light error (CPU rows only) shows the theoretical order: it falls by more
+    // than 100x over the 4 halvings of the edge (order 2 would be 256x).
+    let (coarse, fine) = (phong("0", 12), phong("4", 12));
+    assert!(coarse / fine > 100.0, "{fine} vs {coarse}");
     assert!(
-        rmse("4") < rmse("0") / 4.0,
-        "{} vs {}",
-        rmse("4"),
-        rmse("0")
+        rows.iter()
+            .filter(|r| r[2] == "gpu")
+            .all(|r| r[12].is_empty()),
+        "the GPU path has no float framebuffer, so no linear-light error"
     );
     assert!(String::from_utf8_lossy(&o.stdout).contains("convergence order"));
+    // The plot is a real image of the expected size, and the skips were timed.
+    let plot = image::open(out.join("bench.png")).unwrap();
+    assert_eq!((plot.width(), plot.height()), (1800, 620));
+    let skips = std::fs::read_to_string(out.join("skips.csv")).unwrap();
+    assert!(skips.lines().count() >= 7, "{skips}");
+    assert!(skips.contains("\"back-face culling\""));
     assert!(
         std::fs::read_to_string(out.join("bench.md"))
             .unwrap()

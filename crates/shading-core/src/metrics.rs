@@ -111,6 +111,71 @@ pub fn compare(
     }
 }
 
+/// Pixels of `coverage` at least `distance_px` pixels (chessboard distance) from every
+/// uncovered pixel and from the image border: the interior far from the silhouette, where
+/// the shading's own convergence can be measured without the silhouette's grazing-view
+/// error. Two passes of a chessboard distance transform, O(pixels).
+#[must_use]
+pub fn far_from_silhouette(
+    coverage: &[bool],
+    width: u32,
+    height: u32,
+    distance_px: u32,
+) -> Vec<bool> {
+    let (w, h) = (width as usize, height as usize);
+    let mut d = vec![0u32; w * h];
+    let get = |d: &[u32], x: isize, y: isize| -> u32 {
+        if x < 0 || y < 0 || x >= w as isize || y >= h as isize {
+            0
+        } else {
+            d[y as usize * w + x as usize]
+        }
+    };
+    for y in 0..h {
+        for x in 0..w {
+            if coverage[y * w + x] {
+                let (xi, yi) = (x as isize, y as isize);
+                let m = get(&d, xi - 1, yi)
+                    .min(get(&d, xi - 1, yi - 1))
+                    .min(get(&d, xi, yi - 1))
+                    .min(get(&d, xi + 1, yi - 1));
+                d[y * w + x] = m + 1;
+            }
+        }
+    }
+    for y in (0..h).rev() {
+        for x in (0..w).rev() {
+            if d[y * w + x] > 0 {
+                let (xi, yi) = (x as isize, y as isize);
+                let m = get(&d, xi + 1, yi)
+                    .min(get(&d, xi + 1, yi + 1))
+                    .min(get(&d, xi, yi + 1))
+                    .min(get(&d, xi - 1, yi + 1));
+                d[y * w + x] = d[y * w + x].min(m + 1);
+            }
+        }
+    }
+    d.iter().map(|v| *v > distance_px).collect()
+}
+
+/// RMSE in linear light, scaled to 0..255 and per channel, between two float framebuffers
+/// over `mask`: the error before 8-bit quantization, whose floor of about 0.29 codes would
+/// otherwise flatten the convergence of the finest meshes. `None` when the mask is empty.
+#[must_use]
+pub fn linear_rmse(
+    test: &crate::raster::Framebuffer,
+    reference: &crate::raster::Framebuffer,
+    mask: &[bool],
+) -> Option<f64> {
+    let (mut sum, mut n) = (0.0f64, 0usize);
+    for (i, _) in mask.iter().enumerate().filter(|(_, m)| **m) {
+        let d = (test.color[i] - reference.color[i]) * 255.0;
+        sum += f64::from(d.length_squared());
+        n += 3;
+    }
+    (n > 0).then(|| (sum / n as f64).sqrt())
+}
+
 /// Error over the pixels where `mask` is set.
 #[must_use]
 pub fn masked_error(a: &Rgb8Image, b: &Rgb8Image, mask: &[bool]) -> ErrorStats {
@@ -213,6 +278,48 @@ pub fn flip_mean(test: &Rgb8Image, reference: &Rgb8Image) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn far_from_silhouette_keeps_the_pixels_at_least_that_far_inside() {
+        // A 20x20 covered square at (5, 5) in a 30x30 image: chessboard distance to the
+        // nearest uncovered pixel is min(x - 4, 25 - x, y - 4, 25 - y).
+        let (w, h) = (30u32, 30u32);
+        let coverage: Vec<bool> = (0..w * h)
+            .map(|i| (5..25).contains(&(i % w)) && (5..25).contains(&(i / w)))
+            .collect();
+        for distance in [0u32, 1, 3, 9, 10] {
+            let mask = far_from_silhouette(&coverage, w, h, distance);
+            for i in 0..(w * h) as usize {
+                let (x, y) = (i as i64 % 30, i as i64 / 30);
+                let expected =
+                    coverage[i] && (x - 4).min(25 - x).min(y - 4).min(25 - y) > i64::from(distance);
+                assert_eq!(mask[i], expected, "distance {distance}, pixel ({x}, {y})");
+            }
+        }
+        // The image border counts as uncovered.
+        let full = vec![true; 9];
+        assert_eq!(
+            far_from_silhouette(&full, 3, 3, 1)
+                .iter()
+                .filter(|m| **m)
+                .count(),
+            1
+        );
+    }
+
+    #[test]
+    fn linear_rmse_is_the_per_channel_error_in_codes() {
+        let mut a = crate::raster::Framebuffer::new(2, 1);
+        let b = crate::raster::Framebuffer::new(2, 1);
+        a.color[0] = glam::Vec3::new(0.1, 0.0, 0.0);
+        let rmse = linear_rmse(&a, &b, &[true, true]).unwrap();
+        // One channel of six is off by 25.5 codes.
+        assert!(
+            (rmse - (25.5f64 * 25.5 / 6.0).sqrt()).abs() < 1e-4,
+            "{rmse}"
+        );
+        assert_eq!(linear_rmse(&a, &b, &[false, false]), None);
+    }
 
     #[test]
     fn identical_images_have_no_error() {

@@ -1,0 +1,403 @@
+//! `shadelab bench`: run time against error. A sweep over mesh (icosphere, UV sphere,
+//! torus) x tessellation level x shading mode x renderer x resolution; each configuration
+//! is timed (median of repeated frames after a warm-up; wall time including the read-back,
+//! which synchronizes with the device) and scored against the analytic reference.
+//! `plot` draws the error-against-time plot, `skips` times what each skip saves.
+
+pub mod plot;
+pub mod skips;
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use shading_core::metrics::{compare, far_from_silhouette, flip_mean, linear_rmse};
+use shading_core::raster::NO_TRIANGLE;
+use shading_core::render::{PreparedMesh, render_cpu};
+use shading_core::scene::{MeshKind, Scene};
+use shading_core::shading::{ShadingMode, ShadingOptions};
+
+use crate::backend::{Backend, RendererChoice};
+use crate::png_file::write_atomically;
+
+/// One measured configuration.
+#[derive(Clone, Debug)]
+pub struct Row {
+    pub mesh: &'static str,
+    pub mode: ShadingMode,
+    pub renderer: &'static str,
+    pub level: u32,
+    pub triangles: usize,
+    /// Mean edge length of the triangles (world units), for the convergence fit.
+    pub edge: f64,
+    pub width: u32,
+    pub height: u32,
+    pub time_ms: f64,
+    pub rmse: f64,
+    pub max_err: u8,
+    pub flip_mean: f32,
+    pub silhouette_px: usize,
+    /// Interior RMSE in linear light before 8-bit quantization, far from the silhouette
+    /// (see [`far_from_silhouette`]); only for the CPU rasterizer, whose float framebuffer
+    /// this needs (the GPU path reads back 8-bit sRGB).
+    pub rmse_linear: Option<f64>,
+}
+
+impl Row {
+    /// The row's values in the order of the CSV header.
+    fn fields(&self) -> [String; 13] {
+        [
+            self.mesh.to_string(),
+            self.mode.label().to_lowercase(),
+            self.renderer.to_string(),
+            self.level.to_string(),
+            self.triangles.to_string(),
+            self.width.to_string(),
+            self.height.to_string(),
+            format!("{:.3}", self.time_ms),
+            format!("{:.3}", self.rmse),
+            self.max_err.to_string(),
+            format!("{:.4}", self.flip_mean),
+            self.silhouette_px.to_string(),
+            self.rmse_linear
+                .map_or(String::new(), |e| format!("{e:.4}")),
+        ]
+    }
+}
+
+/// The meshes of the sweep.
+pub const MESHES: [(&str, MeshKind); 3] = [
+    ("icosphere", MeshKind::Icosphere),
+    ("uv-sphere", MeshKind::UvSphere),
+    ("torus", MeshKind::Torus),
+];
+/// Tessellation levels per mesh.
+pub const LEVELS: u32 = 5;
+
+/// The sweep's resolutions and frames timed per configuration.
+#[must_use]
+pub fn sweep_settings(quick: bool) -> (&'static [u32], usize) {
+    if quick {
+        (&[256], 3)
+    } else {
+        (&[256, 512, 1024], 7)
+    }
+}
+
+/// How many configurations the sweep measures.
+#[must_use]
+pub fn sweep_size(quick: bool, with_gpu: bool) -> usize {
+    MESHES.len() * LEVELS as usize * 3 * (1 + usize::from(with_gpu)) * sweep_settings(quick).0.len()
+}
+
+/// The scene of one mesh at one tessellation level (levels 0 to 4).
+fn scene_for(mesh: MeshKind, level: u32) -> Scene {
+    let mut scene = Scene::default();
+    scene.mesh.kind = mesh;
+    scene.mesh.normals = Some(shading_core::normals::NormalWeighting::Max);
+    match mesh {
+        MeshKind::Icosphere => scene.mesh.subdivisions = level + 1,
+        MeshKind::UvSphere => {
+            scene.mesh.stacks = 4 << level;
+            scene.mesh.slices = 8 << level;
+        }
+        _ => {
+            scene.mesh.major_segments = 8 << level;
+            scene.mesh.minor_segments = 4 << level;
+            scene.camera.eye = shading_core::glam::Vec3::new(0.0, 2.0, 2.8);
+        }
+    }
+    scene.material.shininess = 16.0;
+    scene
+}
+
+fn mean_edge(prepared: &PreparedMesh) -> f64 {
+    let m = &prepared.render_mesh;
+    let mut sum = 0.0f64;
+    for t in &m.triangles {
+        for k in 0..3 {
+            sum += f64::from(
+                m.positions[t[k] as usize].distance(m.positions[t[(k + 1) % 3] as usize]),
+            );
+        }
+    }
+    sum / (3 * m.triangles.len().max(1)) as f64
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Runs the sweep and then the skips: everything `shadelab bench` writes.
+pub fn run_all(quick: bool, progress: impl FnMut(usize, usize, &Row)) -> Result<Report> {
+    let (rows, renderer_note, mut gpu) = run(quick, progress)?;
+    let skips = skips::run(sweep_settings(quick).1, gpu.as_mut())?;
+    Ok(Report {
+        rows,
+        renderer_note,
+        skips,
+    })
+}
+
+/// Runs the sweep; `progress` is told each finished configuration. Returns the rows, the
+/// GPU adapter's name (or why there is none) and the GPU backend, when there is one.
+pub fn run(
+    quick: bool,
+    mut progress: impl FnMut(usize, usize, &Row),
+) -> Result<(Vec<Row>, String, Option<Backend>)> {
+    let (sizes, frames) = sweep_settings(quick);
+    let mut backends = vec![("cpu", Backend::new(RendererChoice::Cpu)?)];
+    let gpu = Backend::new(RendererChoice::Auto)?;
+    let gpu_name = gpu.description.clone();
+    if gpu.is_gpu() {
+        backends.push(("gpu", gpu));
+    }
+    let total = sweep_size(quick, backends.len() > 1);
+    let mut rows = Vec::with_capacity(total);
+    for (mesh_name, kind) in MESHES {
+        for level in 0..LEVELS {
+            let scene = scene_for(kind, level);
+            let prepared = PreparedMesh::new(&scene).map_err(|e| anyhow::anyhow!("{e}"))?;
+            let edge = mean_edge(&prepared);
+            for &size in sizes {
+                let reference_fb = render_cpu(
+                    &scene,
+                    &prepared,
+                    &ShadingOptions {
+                        mode: ShadingMode::Reference,
+                        ..scene.shading
+                    },
+                    size,
+                    size,
+                )?;
+                let reference = reference_fb.to_rgb8(scene.lighting.gamma, scene.image.background);
+                let reference_coverage: Vec<bool> = reference_fb
+                    .triangle
+                    .iter()
+                    .map(|t| *t != NO_TRIANGLE)
+                    .collect();
+                for mode in ShadingMode::RASTERIZED {
+                    let options = ShadingOptions {
+                        mode,
+                        ..scene.shading
+                    };
+                    // Coverage from the CPU render (the GPU covers the same pixels, see the
+                    // agreement test), so that silhouette mismatch is counted the same way.
+                    let cpu_fb = render_cpu(&scene, &prepared, &options, size, size)?;
+                    let coverage: Vec<bool> =
+                        cpu_fb.triangle.iter().map(|t| *t != NO_TRIANGLE).collect();
+                    let both: Vec<bool> = coverage
+                        .iter()
+                        .zip(&reference_coverage)
+                        .map(|(a, b)| *a && *b)
+                        .collect();
+                    let far = far_from_silhouette(&both, size, size, size / 10);
+                    let cpu_rmse_linear = linear_rmse(&cpu_fb, &reference_fb, &far);
+                    for (renderer, backend) in &mut backends {
+                        backend.set_mesh(&prepared);
+                        let mut image = backend.render(&scene, &prepared, &options, size, size)?;
+                        let mut times = Vec::with_capacity(frames);
+                        for _ in 0..frames {
+                            let start = Instant::now();
+                            image = backend.render(&scene, &prepared, &options, size, size)?;
+                            times.push(start.elapsed().as_secs_f64() * 1000.0);
+                        }
+                        let c = compare(&image, &coverage, &reference, &reference_coverage);
+                        let row = Row {
+                            mesh: mesh_name,
+                            mode,
+                            renderer,
+                            level,
+                            triangles: prepared.render_mesh.triangle_count(),
+                            edge,
+                            width: size,
+                            height: size,
+                            time_ms: median(times),
+                            rmse: c.interior.rmse,
+                            max_err: c.interior.max_err,
+                            flip_mean: flip_mean(&image, &reference),
+                            silhouette_px: c.coverage_mismatch,
+                            rmse_linear: if *renderer == "cpu" {
+                                cpu_rmse_linear
+                            } else {
+                                None
+                            },
+                        };
+                        progress(rows.len() + 1, total, &row);
+                        rows.push(row);
+                    }
+                }
+            }
+        }
+    }
+    let gpu = backends
+        .into_iter()
+        .find(|(name, _)| *name == "gpu")
+        .map(|(_, b)| b);
+    Ok((rows, gpu_name, gpu))
+}
+
+/// Which error a convergence order is fitted to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ErrorMeasure {
+    /// 8-bit sRGB interior RMSE (both renderers).
+    Encoded,
+    /// Linear-light RMSE far from the silhouette (CPU rows only).
+    Linear,
+}
+
+impl ErrorMeasure {
+    fn of(self, row: &Row) -> Option<f64> {
+        match self {
+            Self::Encoded => Some(row.rmse),
+            Self::Linear => row.rmse_linear,
+        }
+    }
+}
+
+/// Least-squares slope of log(error) against log(edge length) for one mode's rows at
+/// 256x256: the convergence order (1 for flat, 2 for Gouraud and Phong, in theory).
+#[must_use]
+pub fn convergence_order(
+    rows: &[Row],
+    mesh: &str,
+    mode: ShadingMode,
+    renderer: &str,
+    measure: ErrorMeasure,
+) -> Option<f64> {
+    let points: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| r.mesh == mesh && r.mode == mode && r.renderer == renderer && r.width == 256)
+        .filter_map(|r| {
+            measure
+                .of(r)
+                .filter(|e| *e > 0.0)
+                .map(|e| (r.edge.ln(), e.ln()))
+        })
+        .collect();
+    if points.len() < 3 {
+        return None;
+    }
+    let n = points.len() as f64;
+    let (mx, my) = (
+        points.iter().map(|p| p.0).sum::<f64>() / n,
+        points.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let num: f64 = points.iter().map(|(x, y)| (x - mx) * (y - my)).sum();
+    let den: f64 = points.iter().map(|(x, _)| (x - mx).powi(2)).sum();
+    Some(num / den)
+}
+
+/// Indices of the rows on the Pareto front of (time, error): no other row is both faster
+/// and more accurate. Sorted by time.
+#[must_use]
+pub fn pareto_front(points: &[(f64, f64)]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..points.len()).collect();
+    order.sort_by(|a, b| {
+        points[*a]
+            .0
+            .total_cmp(&points[*b].0)
+            .then(points[*a].1.total_cmp(&points[*b].1))
+    });
+    let mut front = Vec::new();
+    let mut best = f64::INFINITY;
+    for i in order {
+        if points[i].1 < best {
+            best = points[i].1;
+            front.push(i);
+        }
+    }
+    front
+}
+
+/// Everything one `shadelab bench` run measured.
+pub struct Report {
+    pub rows: Vec<Row>,
+    /// The GPU adapter, or why there is none.
+    pub renderer_note: String,
+    pub skips: Vec<skips::SkipRow>,
+}
+
+/// The files [`write`] writes.
+pub const OUTPUT_FILES: [&str; 4] = ["bench.csv", "bench.md", "bench.png", "skips.csv"];
+
+/// The fitted orders, one line per mesh and renderer and measure.
+#[must_use]
+pub fn order_lines(rows: &[Row]) -> Vec<(String, [Option<f64>; 3])> {
+    let mut out = Vec::new();
+    for (mesh, _) in MESHES {
+        for (renderer, measure, label) in [
+            ("cpu", ErrorMeasure::Linear, "cpu, linear light"),
+            ("cpu", ErrorMeasure::Encoded, "cpu, 8-bit"),
+            ("gpu", ErrorMeasure::Encoded, "gpu, 8-bit"),
+        ] {
+            let orders = ShadingMode::RASTERIZED
+                .map(|mode| convergence_order(rows, mesh, mode, renderer, measure));
+            if orders.iter().any(Option::is_some) {
+                out.push((format!("{mesh} {label}"), orders));
+            }
+        }
+    }
+    out
+}
+
+fn fmt_order(o: Option<f64>) -> String {
+    o.map_or("-".to_string(), |o| format!("{o:.2}"))
+}
+
+/// Writes `bench.csv`, `bench.md`, `bench.png` and `skips.csv` into `dir` (created if missing; existing
+/// files are replaced only with `force`). Returns the convergence-order lines to print.
+pub fn write(dir: &Path, report: &Report, force: bool) -> Result<Vec<String>> {
+    std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
+    let rows = &report.rows;
+    let mut csv = String::from(
+        "mesh,mode,renderer,level,triangles,width,height,time_ms,rmse,max_err,flip_mean,silhouette_px,rmse_linear\n",
+    );
+    let mut md = format!(
+        "# shadelab bench\n\nRenderers: CPU rasterizer; {}.\n\n![error against time](bench.png)\n\n\
+         RMSE and max are interior errors in 8-bit sRGB codes; linear RMSE is in linear light \
+         (0..255) before quantization, far from the silhouette, on the CPU rasterizer's float \
+         framebuffer. Time is the median wall time of a frame including the read-back.\n\n\
+         | mesh | mode | renderer | level | triangles | width | height | time (ms) | RMSE | max | FLIP | silhouette px | linear RMSE |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        report.renderer_note
+    );
+    for r in rows {
+        let fields = r.fields();
+        let _ = writeln!(csv, "{}", fields.join(","));
+        let _ = writeln!(md, "| {} |", fields.join(" | "));
+    }
+    let mut printed = Vec::new();
+    md.push_str(
+        "\n## Convergence order\n\nSlope of log error against log mean edge length, 256x256; \
+         in theory 1 for flat and 2 for Gouraud and Phong. The 8-bit orders are lower at the \
+         finest levels, where the error reaches the quantization floor.\n\n\
+         | mesh, renderer, error | flat | Gouraud | Phong |\n|---|---|---|---|\n",
+    );
+    for (label, [f, g, p]) in order_lines(rows) {
+        let (f, g, p) = (fmt_order(f), fmt_order(g), fmt_order(p));
+        printed.push(format!("{label}: flat {f}, Gouraud {g}, Phong {p}"));
+        let _ = writeln!(md, "| {label} | {f} | {g} | {p} |");
+    }
+    md.push_str(&skips::markdown(&report.skips));
+    let png = plot::draw(rows, &report.renderer_note)?;
+    write_atomically(&dir.join("bench.csv"), csv.as_bytes(), force)?;
+    write_atomically(&dir.join("bench.md"), md.as_bytes(), force)?;
+    write_atomically(&dir.join("bench.png"), &png, force)?;
+    let mut skip_csv = String::from("skip,scene,with_skip_ms,without_skip_ms,saved_ratio\n");
+    for s in &report.skips {
+        let _ = writeln!(
+            skip_csv,
+            "\"{}\",\"{}\",{:.3},{:.3},{:.2}",
+            s.skip,
+            s.scene,
+            s.with_ms,
+            s.without_ms,
+            s.without_ms / s.with_ms
+        );
+    }
+    write_atomically(&dir.join("skips.csv"), skip_csv.as_bytes(), force)?;
+    Ok(printed)
+}

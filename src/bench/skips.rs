@@ -1,0 +1,217 @@
+//! What each skip saves: the same frame timed with the skip and without it, on the scene the
+//! skip is for. That the skips never change the image is tested in
+//! `crates/shading-core/tests/skips.rs`; here only their cost is measured.
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::Result;
+use shading_core::glam::Vec3;
+use shading_core::illumination::Light;
+use shading_core::mesh::obj::{ObjOptions, parse_obj};
+use shading_core::raster::{self, FrameUniforms};
+use shading_core::render::PreparedMesh;
+use shading_core::scene::{MeshKind, Scene};
+use shading_core::shading::{ShadingMode, ShadingOptions};
+
+use crate::backend::Backend;
+
+/// One skip, timed both ways.
+#[derive(Clone, Debug)]
+pub struct SkipRow {
+    pub skip: &'static str,
+    pub scene: &'static str,
+    /// Median frame time with the skip (what shadelab does).
+    pub with_ms: f64,
+    /// Median frame time doing the work the skip avoids.
+    pub without_ms: f64,
+}
+
+const SIZE: u32 = 512;
+
+fn median_ms(frames: usize, mut frame: impl FnMut()) -> f64 {
+    frame();
+    let mut times: Vec<f64> = (0..frames)
+        .map(|_| {
+            let start = Instant::now();
+            frame();
+            start.elapsed().as_secs_f64() * 1000.0
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    times[times.len() / 2]
+}
+
+/// The Stanford bunny of assets/, built into the binary so the bench runs from anywhere.
+fn bunny_scene() -> Result<(Scene, PreparedMesh)> {
+    let mut scene = Scene::default();
+    scene.mesh.kind = MeshKind::Obj;
+    scene.camera.eye = Vec3::new(0.0, 0.3, 2.6);
+    scene.material.shininess = 24.0;
+    let bytes = include_bytes!("../../assets/bunny.obj");
+    let (mut mesh, mut warnings) =
+        parse_obj(bytes, Path::new("assets/bunny.obj"), &ObjOptions::default())
+            .map_err(|e| anyhow::anyhow!("{e}"))?;
+    mesh.fit_unit_sphere();
+    let prepared = PreparedMesh::from_mesh(mesh, &mut warnings, &scene);
+    Ok((scene, prepared))
+}
+
+fn cpu_frame(scene: &Scene, prepared: &PreparedMesh, options: &ShadingOptions, skip: bool) {
+    let mut lighting = scene.lighting();
+    lighting.skip_unneeded_work = skip;
+    let uniforms = FrameUniforms::new(&scene.camera, 1.0, &scene.material, &lighting);
+    std::hint::black_box(raster::render(
+        &prepared.render_mesh,
+        &uniforms,
+        options,
+        SIZE,
+        SIZE,
+    ));
+}
+
+/// Times every skip on the CPU rasterizer at 512x512 (and the mesh upload on `gpu`, when
+/// there is one).
+pub fn run(frames: usize, gpu: Option<&mut Backend>) -> Result<Vec<SkipRow>> {
+    let (scene, prepared) = bunny_scene()?;
+    let phong = ShadingOptions {
+        mode: ShadingMode::Phong,
+        ..scene.shading
+    };
+    let mut rows = Vec::new();
+    let mut both_ways = |skip, name, scene: &Scene, options: &ShadingOptions| {
+        rows.push(SkipRow {
+            skip,
+            scene: name,
+            with_ms: median_ms(frames, || cpu_frame(scene, &prepared, options, true)),
+            without_ms: median_ms(frames, || cpu_frame(scene, &prepared, options, false)),
+        });
+    };
+
+    let mut no_specular = scene.clone();
+    no_specular.material.specular = Vec3::ZERO;
+    both_ways(
+        "specular term when k_S = 0",
+        "bunny, Phong, k_S = 0",
+        &no_specular,
+        &phong,
+    );
+
+    let mut dark_lights = scene.clone();
+    for k in 0..7 {
+        dark_lights.lights.push(Light {
+            position: Vec3::new(k as f32 - 3.0, 2.0, 1.0),
+            diffuse: Vec3::ZERO,
+            specular: Vec3::ZERO,
+            ..Light::default()
+        });
+    }
+    both_ways(
+        "lights with zero intensity",
+        "bunny, Phong, 1 lit + 7 dark lights",
+        &dark_lights,
+        &phong,
+    );
+
+    let mut integer = scene.clone();
+    integer.material.shininess = 64.0;
+    both_ways(
+        "integer shininess by squaring, not powf",
+        "bunny, Phong, h = 64",
+        &integer,
+        &phong,
+    );
+
+    let no_cull = ShadingOptions {
+        cull_back_faces: false,
+        ..phong
+    };
+    rows.push(SkipRow {
+        skip: "back-face culling",
+        scene: "bunny, Phong",
+        with_ms: median_ms(frames, || cpu_frame(&scene, &prepared, &phong, true)),
+        without_ms: median_ms(frames, || cpu_frame(&scene, &prepared, &no_cull, true)),
+    });
+
+    let flat = ShadingOptions {
+        mode: ShadingMode::Flat,
+        ..scene.shading
+    };
+    rows.push(SkipRow {
+        skip: "vertex normals and face data only on mesh change",
+        scene: "bunny, flat",
+        with_ms: median_ms(frames, || cpu_frame(&scene, &prepared, &flat, true)),
+        without_ms: median_ms(frames, || {
+            let rebuilt = PreparedMesh::from_mesh(prepared.mesh.clone(), &mut Vec::new(), &scene);
+            cpu_frame(&scene, &rebuilt, &flat, true);
+        }),
+    });
+
+    let three_panels = |with_hidden: bool| {
+        for mode in ShadingMode::RASTERIZED {
+            let options = ShadingOptions {
+                mode,
+                ..scene.shading
+            };
+            cpu_frame(&scene, &prepared, &options, true);
+        }
+        if with_hidden {
+            let options = ShadingOptions {
+                mode: ShadingMode::Flat,
+                ..scene.shading
+            };
+            cpu_frame(&scene, &prepared, &options, true);
+        }
+    };
+    rows.push(SkipRow {
+        skip: "hidden panels not rendered",
+        scene: "bunny, 3 panels shown, a 4th hidden",
+        with_ms: median_ms(frames, || three_panels(false)),
+        without_ms: median_ms(frames, || three_panels(true)),
+    });
+
+    if let Some(gpu) = gpu.filter(|g| g.is_gpu()) {
+        gpu.set_mesh(&prepared);
+        let mut frame = |upload: bool| {
+            if upload {
+                gpu.set_mesh(&prepared);
+            }
+            std::hint::black_box(gpu.render(&scene, &prepared, &phong, SIZE, SIZE).ok());
+        };
+        let with_ms = median_ms(frames, || frame(false));
+        let without_ms = median_ms(frames, || frame(true));
+        rows.push(SkipRow {
+            skip: "GPU buffers only on mesh change",
+            scene: "bunny, Phong, GPU incl. read-back",
+            with_ms,
+            without_ms,
+        });
+    }
+    Ok(rows)
+}
+
+/// The skips as a Markdown section.
+#[must_use]
+pub fn markdown(rows: &[SkipRow]) -> String {
+    let mut md = format!(
+        "\n## What each skip saves ({SIZE}x{SIZE}, CPU rasterizer unless noted)\n\n\
+         | skip | scene | with (ms) | without (ms) | without / with |\n|---|---|---|---|---|\n"
+    );
+    for r in rows {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {:.2} | {:.2} | {:.2} |",
+            r.skip,
+            r.scene,
+            r.with_ms,
+            r.without_ms,
+            r.without_ms / r.with_ms
+        );
+    }
+    md.push_str(
+        "\nNot timed: no redraw when nothing changes (the viewer repaints only on input, \
+         so an idle window costs no frames at all).\n",
+    );
+    md
+}
