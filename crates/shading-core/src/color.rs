@@ -76,14 +76,57 @@ pub fn quantize(encoded: f32) -> u8 {
     (saturate(encoded) * 255.0 + 0.5) as u8
 }
 
+/// For each 8-bit code k in 1..=255, the smallest linear value (as an f32) that
+/// `quantize(linear_to_srgb(x))` maps to k or above. `quantize` and `linear_to_srgb` are
+/// monotonic over [0, 1] (tested), so this table reproduces them bit for bit while
+/// replacing a `powf` per channel with a binary search over 255 values.
+fn srgb8_thresholds() -> &'static [f32; 255] {
+    static TABLE: std::sync::OnceLock<[f32; 255]> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        let code_of = |bits: u32| quantize(linear_to_srgb(f32::from_bits(bits)));
+        let mut table = [0.0f32; 255];
+        for (k, threshold) in table.iter_mut().enumerate() {
+            let code = k as u8 + 1;
+            // Non-negative f32s are ordered like their bit patterns: bisect the bits.
+            let (mut lo, mut hi) = (0u32, 1.0f32.to_bits());
+            while lo < hi {
+                let mid = lo + (hi - lo) / 2;
+                if code_of(mid) >= code {
+                    hi = mid;
+                } else {
+                    lo = mid + 1;
+                }
+            }
+            *threshold = f32::from_bits(lo);
+        }
+        table
+    })
+}
+
+/// `quantize(linear_to_srgb(linear))`, exactly, through [`srgb8_thresholds`].
+#[must_use]
+#[inline]
+pub fn linear_to_srgb8(linear: f32) -> u8 {
+    let c = saturate(linear);
+    srgb8_thresholds().partition_point(|t| *t <= c) as u8
+}
+
 /// Encodes a linear RGB colour to 8-bit codes.
 #[must_use]
+#[inline]
 pub fn encode_rgb8(linear: Vec3, gamma: Gamma) -> [u8; 3] {
-    [
-        quantize(encode(linear.x, gamma)),
-        quantize(encode(linear.y, gamma)),
-        quantize(encode(linear.z, gamma)),
-    ]
+    match gamma {
+        Gamma::Srgb => [
+            linear_to_srgb8(linear.x),
+            linear_to_srgb8(linear.y),
+            linear_to_srgb8(linear.z),
+        ],
+        Gamma::None => [
+            quantize(saturate(linear.x)),
+            quantize(saturate(linear.y)),
+            quantize(saturate(linear.z)),
+        ],
+    }
 }
 
 /// Luminance of a linear colour (Rec. 709 weights), used for scalar profiles.
@@ -118,6 +161,32 @@ mod tests {
         let below = 12.92 * 0.003_130_8_f32;
         let above = 1.055 * 0.003_130_8_f32.powf(1.0 / 2.4) - 0.055;
         assert!((below - above).abs() < 1e-5);
+    }
+
+    #[test]
+    fn the_threshold_table_encodes_exactly_like_the_formula() {
+        // Every 61st f32 in [0, 1] (17 million values), and 200 values either side of every
+        // threshold, where a table off by one ulp would show.
+        let one = 1.0f32.to_bits();
+        let slow = |x: f32| quantize(linear_to_srgb(x));
+        let mut previous = 0u8;
+        for bits in (0..=one).step_by(61) {
+            let x = f32::from_bits(bits);
+            let code = slow(x);
+            assert!(code >= previous, "the formula is not monotonic at {x:e}");
+            previous = code;
+            assert_eq!(linear_to_srgb8(x), code, "at {x:e}");
+        }
+        for threshold in srgb8_thresholds() {
+            let bits = threshold.to_bits();
+            for b in bits.saturating_sub(200)..=(bits + 200).min(one) {
+                let x = f32::from_bits(b);
+                assert_eq!(linear_to_srgb8(x), slow(x), "at {x:e}");
+            }
+        }
+        for x in [-1.0, f32::NAN, f32::INFINITY, 2.0, 1.0, 0.0, -0.0] {
+            assert_eq!(linear_to_srgb8(x), slow(x), "at {x}");
+        }
     }
 
     #[test]

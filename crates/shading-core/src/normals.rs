@@ -15,9 +15,8 @@
 //! Sums are accumulated in f64, so that very small (1e-5) or very large (1e5) meshes do
 //! not underflow or overflow the squared lengths in Max's weights.
 
-use std::collections::HashMap;
-
 use glam::{DVec3, Vec3};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::mesh::{Mesh, RenderMesh};
@@ -132,33 +131,37 @@ pub fn vertex_normals(mesh: &Mesh, weighting: NormalWeighting) -> Vec<Option<Vec
 /// ring of edge neighbours.
 fn corner_sums(mesh: &Mesh, weighting: NormalWeighting) -> Vec<DVec3> {
     let pos = |c: usize| mesh.positions[mesh.corner_positions[c] as usize].as_dvec3();
-    let mut sums = vec![DVec3::ZERO; mesh.corner_positions.len()];
-    for p in 0..mesh.polygon_count() {
-        let corners = mesh.polygon_corners(p);
-        let n = corners.len();
-        // Newell's vector area: twice the area times the unit normal.
-        let mut vector_area = DVec3::ZERO;
-        for i in 0..n {
-            vector_area += (pos(corners.start + i) - pos(corners.start))
-                .cross(pos(corners.start + (i + 1) % n) - pos(corners.start));
-        }
-        let Some(unit) = vector_area.try_normalize() else {
-            continue;
-        };
-        for i in 0..n {
-            let c = corners.start + i;
-            let next = corners.start + (i + 1) % n;
-            let prev = corners.start + (i + n - 1) % n;
-            sums[c] = match weighting {
-                NormalWeighting::Mean => unit,
-                NormalWeighting::Angle | NormalWeighting::Max => {
-                    corner_weighted_normal(weighting, pos(c), pos(next), pos(prev))
+    // Polygons in parallel; each yields its corners in order, so the result is the same
+    // on any number of threads.
+    (0..mesh.polygon_count())
+        .into_par_iter()
+        .flat_map_iter(|p| {
+            let corners = mesh.polygon_corners(p);
+            let n = corners.len();
+            // Newell's vector area: twice the area times the unit normal.
+            let mut vector_area = DVec3::ZERO;
+            for i in 0..n {
+                vector_area += (pos(corners.start + i) - pos(corners.start))
+                    .cross(pos(corners.start + (i + 1) % n) - pos(corners.start));
+            }
+            let unit = vector_area.try_normalize();
+            (0..n).map(move |i| {
+                let Some(unit) = unit else {
+                    return DVec3::ZERO;
+                };
+                let c = corners.start + i;
+                let next = corners.start + (i + 1) % n;
+                let prev = corners.start + (i + n - 1) % n;
+                match weighting {
+                    NormalWeighting::Mean => unit,
+                    NormalWeighting::Angle | NormalWeighting::Max => {
+                        corner_weighted_normal(weighting, pos(c), pos(next), pos(prev))
+                    }
+                    _ => vector_area,
                 }
-                _ => vector_area,
-            };
-        }
-    }
-    sums
+            })
+        })
+        .collect()
 }
 
 /// Builds what the rasterizers draw: shading normals under `weighting`, with vertices split
@@ -177,9 +180,11 @@ pub fn build_render_mesh(
     let mut warnings = Vec::new();
     let polygon_count = mesh.polygon_count();
     let polygon_normals: Vec<Vec3> = (0..polygon_count)
+        .into_par_iter()
         .map(|p| mesh.try_polygon_normal(p).unwrap_or(Vec3::ZERO))
         .collect();
     let polygon_centroids: Vec<Vec3> = (0..polygon_count)
+        .into_par_iter()
         .map(|p| mesh.polygon_centroid(p))
         .collect();
     let (mesh_center, _) = mesh.bounding_sphere();
@@ -227,7 +232,10 @@ pub fn build_render_mesh(
             .push([mesh.positions[e[0] as usize], mesh.positions[e[1] as usize]]);
         render.edge_polygons.push(faces);
     }
-    let mut vertex_of: HashMap<(u32, [u32; 3]), u32> = HashMap::new();
+    // The render vertices made so far for each position, as linked lists (most positions
+    // have one or two): a render vertex is found by its position and normal bits.
+    let mut first_vertex_of = vec![u32::MAX; mesh.positions.len()];
+    let mut next_same_position: Vec<u32> = Vec::with_capacity(mesh.positions.len());
     let mut fallbacks = 0usize;
     render.triangles.reserve(mesh.triangle_count());
     for (t, corners) in mesh.triangle_corners.iter().enumerate() {
@@ -248,18 +256,22 @@ pub fn build_render_mesh(
                 }
             };
             let n = n.as_vec3();
-            let key = (
-                position_index,
-                [n.x.to_bits(), n.y.to_bits(), n.z.to_bits()],
-            );
-            triangle[k] = *vertex_of.entry(key).or_insert_with(|| {
+            let bits = |n: Vec3| [n.x.to_bits(), n.y.to_bits(), n.z.to_bits()];
+            let mut found = first_vertex_of[position_index as usize];
+            while found != u32::MAX && bits(render.normals[found as usize]) != bits(n) {
+                found = next_same_position[found as usize];
+            }
+            if found == u32::MAX {
+                found = render.positions.len() as u32;
                 render
                     .positions
                     .push(mesh.positions[position_index as usize]);
                 render.normals.push(n);
                 render.source_vertex.push(position_index);
-                render.positions.len() as u32 - 1
-            });
+                next_same_position.push(first_vertex_of[position_index as usize]);
+                first_vertex_of[position_index as usize] = found;
+            }
+            triangle[k] = found;
         }
         render.triangles.push(triangle);
     }
@@ -312,6 +324,7 @@ fn shared_corner_normals(
     }
     let cos_crease = f64::from(crease_angle_deg.max(0.0).to_radians().cos());
     (0..mesh.corner_positions.len())
+        .into_par_iter()
         .map(|c| {
             let own = polygon_normals[corner_polygon[c] as usize].as_dvec3();
             let v = mesh.corner_positions[c] as usize;

@@ -82,6 +82,23 @@ impl Mesh {
             corner_positions.extend_from_slice(polygon);
             polygon_offsets.push(corner_positions.len() as u32);
         }
+        Self::from_corner_list(
+            positions,
+            polygon_offsets,
+            corner_positions,
+            authored_normals,
+        )
+    }
+
+    /// [`Mesh::from_polygons`] with the polygons already flat: polygon `p`'s corners are
+    /// `corner_positions[polygon_offsets[p]..polygon_offsets[p + 1]]`.
+    #[must_use]
+    pub fn from_corner_list(
+        positions: Vec<Vec3>,
+        polygon_offsets: Vec<u32>,
+        corner_positions: Vec<u32>,
+        authored_normals: Option<Vec<Vec3>>,
+    ) -> Self {
         let mut mesh = Self {
             positions,
             polygon_offsets,
@@ -269,28 +286,47 @@ impl Mesh {
     /// first two.
     #[must_use]
     pub fn polygon_edges_with_faces(&self) -> Vec<([u32; 2], [u32; 2])> {
-        let mut edges: Vec<([u32; 2], u32)> = Vec::with_capacity(self.corner_positions.len());
-        for p in 0..self.polygon_count() {
-            let corners = self.polygon_corners(p);
-            let n = corners.len();
-            for i in 0..n {
-                let a = self.corner_positions[corners.start + i];
-                let b = self.corner_positions[corners.start + (i + 1) % n];
-                if a != b {
-                    edges.push(([a.min(b), a.max(b)], p as u32));
-                }
-            }
-        }
-        edges.sort_unstable();
-        let mut out: Vec<([u32; 2], [u32; 2])> = Vec::with_capacity(edges.len() / 2 + 1);
-        for (edge, polygon) in edges {
-            match out.last_mut() {
-                Some((last, faces)) if *last == edge => {
-                    if faces[1] == u32::MAX && faces[0] != polygon {
-                        faces[1] = polygon;
+        // Bucket the directed polygon edges by their smaller end (a counting sort, linear
+        // in the number of edges), then sort each small bucket by (other end, polygon):
+        // the order of a full sort of (edge, polygon), at a fraction of its cost.
+        let each_edge = |f: &mut dyn FnMut(u32, u32, u32)| {
+            for p in 0..self.polygon_count() {
+                let corners = self.polygon_corners(p);
+                let n = corners.len();
+                for i in 0..n {
+                    let a = self.corner_positions[corners.start + i];
+                    let b = self.corner_positions[corners.start + (i + 1) % n];
+                    if a != b {
+                        f(a.min(b), a.max(b), p as u32);
                     }
                 }
-                _ => out.push((edge, [polygon, u32::MAX])),
+            }
+        };
+        let mut starts = vec![0u32; self.positions.len() + 1];
+        each_edge(&mut |low, _, _| starts[low as usize + 1] += 1);
+        for v in 0..self.positions.len() {
+            starts[v + 1] += starts[v];
+        }
+        let mut fill = starts.clone();
+        let mut bucketed = vec![(0u32, 0u32); *starts.last().unwrap_or(&0) as usize];
+        each_edge(&mut |low, high, p| {
+            bucketed[fill[low as usize] as usize] = (high, p);
+            fill[low as usize] += 1;
+        });
+        let mut out: Vec<([u32; 2], [u32; 2])> = Vec::with_capacity(bucketed.len() / 2 + 1);
+        for low in 0..self.positions.len() {
+            let bucket = &mut bucketed[starts[low] as usize..starts[low + 1] as usize];
+            bucket.sort_unstable();
+            for &(high, polygon) in bucket.iter() {
+                let edge = [low as u32, high];
+                match out.last_mut() {
+                    Some((last, faces)) if *last == edge => {
+                        if faces[1] == u32::MAX && faces[0] != polygon {
+                            faces[1] = polygon;
+                        }
+                    }
+                    _ => out.push((edge, [polygon, u32::MAX])),
+                }
             }
         }
         out
@@ -315,6 +351,61 @@ mod tests {
                 .abs_diff_eq(Vec3::new(0.5, 0.5, 0.0), 1e-6)
         );
         assert_eq!(mesh.polygon_edges().len(), 4);
+    }
+
+    #[test]
+    fn edges_with_faces_match_a_full_sort() {
+        // The bucketed edge list against the obvious implementation: sort every
+        // (edge, polygon) pair, keep the first two distinct polygons per edge.
+        let naive = |mesh: &Mesh| {
+            let mut edges = Vec::new();
+            for p in 0..mesh.polygon_count() {
+                let c = mesh.polygon_corners(p);
+                for i in 0..c.len() {
+                    let a = mesh.corner_positions[c.start + i];
+                    let b = mesh.corner_positions[c.start + (i + 1) % c.len()];
+                    if a != b {
+                        edges.push(([a.min(b), a.max(b)], p as u32));
+                    }
+                }
+            }
+            edges.sort_unstable();
+            let mut out: Vec<([u32; 2], [u32; 2])> = Vec::new();
+            for (edge, p) in edges {
+                match out.last_mut() {
+                    Some((last, faces)) if *last == edge => {
+                        if faces[1] == u32::MAX && faces[0] != p {
+                            faces[1] = p;
+                        }
+                    }
+                    _ => out.push((edge, [p, u32::MAX])),
+                }
+            }
+            out
+        };
+        let mut odd = Mesh::from_polygons(
+            vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::ONE, Vec3::Z],
+            // A quad, a triangle sharing an edge twice over, a polygon with a repeated
+            // corner, and an edge shared by three polygons.
+            &[
+                vec![0, 1, 3, 2],
+                vec![1, 0, 4],
+                vec![2, 2, 3],
+                vec![0, 1, 2],
+                vec![4, 3, 1, 1],
+            ],
+            None,
+        );
+        odd.weld_identical_positions();
+        for mesh in [
+            procedural::icosphere(3, 1.0, Vec3::ZERO),
+            procedural::irregular_sphere(2, 0.3, 7, 1.0),
+            procedural::torus(1.0, 0.3, 12, 7, Vec3::ZERO),
+            procedural::plane(2.0, 5),
+            odd,
+        ] {
+            assert_eq!(mesh.polygon_edges_with_faces(), naive(&mesh));
+        }
     }
 
     #[test]

@@ -11,6 +11,7 @@ use std::io::BufReader;
 use std::path::{Path, PathBuf};
 
 use glam::{DVec3, Vec3};
+use rayon::prelude::*;
 use thiserror::Error;
 
 use super::Mesh;
@@ -118,10 +119,15 @@ pub fn parse_obj(
         return Err(MeshError::NotText { path: path_buf });
     }
     let mut warnings = Vec::new();
-    let invalid_lines = bytes
-        .split(|&b| b == b'\n')
-        .filter(|line| std::str::from_utf8(line).is_err())
-        .count();
+    // Checking the whole buffer first keeps the per-line count off the common path.
+    let invalid_lines = if std::str::from_utf8(bytes).is_ok() {
+        0
+    } else {
+        bytes
+            .split(|&b| b == b'\n')
+            .filter(|line| std::str::from_utf8(line).is_err())
+            .count()
+    };
     if invalid_lines > 0 {
         warnings.push(MeshWarning::InvalidUtf8Lines(invalid_lines));
     }
@@ -155,7 +161,18 @@ pub fn parse_obj(
             });
         }
     };
-    if materials.is_err() || text.lines().any(|l| l.trim_start().starts_with("usemtl")) {
+    // What tobj does not report: `usemtl` lines (materials are ignored) and faces with
+    // fewer than three corners (which it drops silently). One pass over the text.
+    let (mut uses_materials, mut short_in_text) = (false, 0usize);
+    for line in text.lines() {
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("usemtl") => uses_materials = true,
+            Some("f") if words.nth(2).is_none() => short_in_text += 1,
+            _ => {}
+        }
+    }
+    if materials.is_err() || uses_materials {
         warnings.push(MeshWarning::MaterialsIgnored);
     }
     if models.len() > 1 {
@@ -164,7 +181,10 @@ pub fn parse_obj(
 
     // Merge the models into one indexed polygon list, checking every value.
     let mut positions: Vec<Vec3> = Vec::new();
-    let mut polygons: Vec<Vec<u32>> = Vec::new();
+    // Polygons as one flat corner list with offsets (a million small vectors would cost
+    // a million allocations).
+    let mut corners: Vec<u32> = Vec::new();
+    let mut offsets: Vec<u32> = vec![0];
     let mut normals: Vec<Vec3> = Vec::new();
     let mut normals_ok = Ok(());
     let mut short_faces = 0usize;
@@ -213,7 +233,8 @@ pub fn parse_obj(
             if arity < 3 {
                 short_faces += 1;
             } else {
-                polygons.push(face.iter().map(|&i| (base + i as usize) as u32).collect());
+                corners.extend(face.iter().map(|&i| (base + i as usize) as u32));
+                offsets.push(corners.len() as u32);
                 if has_normals && normals_ok.is_ok() {
                     for &ni in &m.normal_indices[start..end] {
                         let n = m.normals.get(3 * ni as usize..3 * ni as usize + 3);
@@ -232,35 +253,35 @@ pub fn parse_obj(
             start = end;
         }
     }
-    // tobj drops some short faces silently; count them in the text as well.
-    let short_in_text = text
-        .lines()
-        .filter(|l| {
-            let mut words = l.split_whitespace();
-            words.next() == Some("f") && words.count() < 3
-        })
-        .count();
     let short_faces = short_faces.max(short_in_text);
     if short_faces > 0 {
         warnings.push(MeshWarning::ShortFacesDropped(short_faces));
     }
 
     // Drop faces with no area (measured in f64, relative to the face's size).
-    let before = polygons.len();
+    let before = offsets.len() - 1;
+    let keep: Vec<bool> = offsets
+        .par_windows(2)
+        .map(|w| polygon_has_area(&positions, &corners[w[0] as usize..w[1] as usize]))
+        .collect();
+    let (mut kept_corners, mut kept_offsets) = (Vec::with_capacity(corners.len()), vec![0u32]);
     let mut kept_normals = Vec::with_capacity(normals.len());
-    let mut corner = 0usize;
-    polygons.retain(|polygon| {
-        let keep = polygon_has_area(&positions, polygon);
-        if keep && normals_ok.is_ok() && corner + polygon.len() <= normals.len() {
-            kept_normals.extend_from_slice(&normals[corner..corner + polygon.len()]);
+    for (w, keep) in offsets.windows(2).zip(keep) {
+        let range = w[0] as usize..w[1] as usize;
+        if keep {
+            if normals_ok.is_ok() && range.end <= normals.len() {
+                kept_normals.extend_from_slice(&normals[range.clone()]);
+            }
+            kept_corners.extend_from_slice(&corners[range]);
+            kept_offsets.push(kept_corners.len() as u32);
         }
-        corner += polygon.len();
-        keep
-    });
-    if polygons.len() < before {
-        warnings.push(MeshWarning::DegenerateFacesDropped(before - polygons.len()));
     }
-    if polygons.is_empty() {
+    let (corners, offsets) = (kept_corners, kept_offsets);
+    let polygon_count = offsets.len() - 1;
+    if polygon_count < before {
+        warnings.push(MeshWarning::DegenerateFacesDropped(before - polygon_count));
+    }
+    if polygon_count == 0 {
         return Err(MeshError::Empty { path: path_buf });
     }
     let authored = match normals_ok {
@@ -274,15 +295,12 @@ pub fn parse_obj(
         }
     };
     let mut used = vec![false; positions.len()];
-    polygons
-        .iter()
-        .flatten()
-        .for_each(|&i| used[i as usize] = true);
+    corners.iter().for_each(|&i| used[i as usize] = true);
     let unused = used.iter().filter(|u| !**u).count();
     if unused > 0 {
         warnings.push(MeshWarning::UnusedVertices(unused));
     }
-    let mut mesh = Mesh::from_polygons(positions, &polygons, authored);
+    let mut mesh = Mesh::from_corner_list(positions, offsets, corners, authored);
     if options.fit_unit_sphere {
         mesh.fit_unit_sphere();
     }

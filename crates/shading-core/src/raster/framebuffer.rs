@@ -2,6 +2,7 @@
 //! covers each pixel (which the metrics use to tell interior pixels from edges).
 
 use glam::Vec3;
+use rayon::prelude::*;
 
 use crate::color::{Gamma, encode_rgb8};
 use crate::image::Rgb8Image;
@@ -49,15 +50,20 @@ impl Framebuffer {
     #[must_use]
     pub fn to_rgb8(&self, gamma: Gamma, background: Vec3) -> Rgb8Image {
         let background = encode_rgb8(background, gamma);
-        let mut pixels = Vec::with_capacity(self.color.len() * 3);
-        for (c, t) in self.color.iter().zip(&self.triangle) {
-            let rgb = if *t == NO_TRIANGLE {
-                background
-            } else {
-                encode_rgb8(*c, gamma)
-            };
-            pixels.extend_from_slice(&rgb);
-        }
+        let mut pixels = vec![0u8; self.color.len() * 3];
+        pixels
+            .par_chunks_mut(3 * 4096)
+            .zip(self.color.par_chunks(4096))
+            .zip(self.triangle.par_chunks(4096))
+            .for_each(|((out, color), triangle)| {
+                for ((rgb, c), t) in out.chunks_exact_mut(3).zip(color).zip(triangle) {
+                    rgb.copy_from_slice(&if *t == NO_TRIANGLE {
+                        background
+                    } else {
+                        encode_rgb8(*c, gamma)
+                    });
+                }
+            });
         Rgb8Image {
             width: self.width,
             height: self.height,
