@@ -1,0 +1,124 @@
+//! Rasterizer throughput, pixels per second, per shading mode, at 512x512 and 1024x1024,
+//! on the icosphere (level 5, 20,480 triangles) and the Stanford bunny:
+//!
+//! - `cpu_<mesh>_<size>/<mode>_1t` and `.../<mode>_all`: shading-core's CPU rasterizer on
+//!   one thread and on every thread rayon has, including the 8-bit sRGB encode;
+//! - `gpu_<mesh>_<size>/<mode>`: shading-gpu on the adapter wgpu finds (lavapipe without
+//!   a GPU), including the copy to a buffer and the read-back, so both sides end with the
+//!   same 8-bit image in memory.
+//!
+//! The run ends with the ratio CPU / GPU per configuration (target: at most 2, and below 1
+//! is the goal). Without an adapter the GPU groups are left out and say so.
+
+mod common;
+
+use std::hint::black_box;
+
+use criterion::Throughput;
+use shadelab::backend::{Backend, RendererChoice};
+use shading_core::render::PreparedMesh;
+use shading_core::scene::{MeshKind, Scene};
+use shading_core::shading::{ShadingMode, ShadingOptions};
+
+fn scenes() -> Vec<(&'static str, Scene)> {
+    let mut icosphere = Scene::default();
+    icosphere.mesh.kind = MeshKind::Icosphere;
+    icosphere.mesh.subdivisions = 5;
+    let bunny_path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/bunny.toml");
+    let bunny = Scene::load(&bunny_path).expect("assets/scenes/bunny.toml");
+    vec![("icosphere", icosphere), ("bunny", bunny)]
+}
+
+fn mode_name(mode: ShadingMode) -> String {
+    mode.label().to_lowercase()
+}
+
+fn main() {
+    let mut c = common::criterion();
+    let mut cpu = Backend::new(RendererChoice::Cpu).unwrap();
+    let mut gpu = Backend::new(RendererChoice::Auto).unwrap();
+    if gpu.is_gpu() {
+        println!("{}", gpu.description);
+    } else {
+        println!(
+            "no GPU adapter ({}): the gpu_* groups are left out",
+            gpu.description
+        );
+    }
+    let one_thread = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    println!(
+        "CPU rasterizer: 1 thread and {} threads",
+        rayon::current_num_threads()
+    );
+
+    let mut configurations = Vec::new();
+    for (mesh, scene) in scenes() {
+        let prepared = PreparedMesh::new(&scene).unwrap();
+        cpu.set_mesh(&prepared);
+        gpu.set_mesh(&prepared);
+        for size in [512u32, 1024] {
+            let cpu_group = format!("cpu_{mesh}_{size}");
+            let gpu_group = format!("gpu_{mesh}_{size}");
+            let mut group = c.benchmark_group(&cpu_group);
+            group.throughput(Throughput::Elements(u64::from(size * size)));
+            for mode in ShadingMode::RASTERIZED {
+                let options = ShadingOptions {
+                    mode,
+                    ..scene.shading
+                };
+                let mut frame = || black_box(cpu.render(&scene, &prepared, &options, size, size));
+                group.bench_function(format!("{}_1t", mode_name(mode)), |b| {
+                    b.iter(|| one_thread.install(&mut frame));
+                });
+                group.bench_function(format!("{}_all", mode_name(mode)), |b| b.iter(&mut frame));
+            }
+            group.finish();
+            if gpu.is_gpu() {
+                let mut group = c.benchmark_group(&gpu_group);
+                group.throughput(Throughput::Elements(u64::from(size * size)));
+                for mode in ShadingMode::RASTERIZED {
+                    let options = ShadingOptions {
+                        mode,
+                        ..scene.shading
+                    };
+                    group.bench_function(mode_name(mode), |b| {
+                        b.iter(|| black_box(gpu.render(&scene, &prepared, &options, size, size)));
+                    });
+                }
+                group.finish();
+            }
+            configurations.push((cpu_group, gpu_group, mesh, size));
+        }
+    }
+    c.final_summary();
+
+    for (cpu_group, gpu_group, mesh, size) in &configurations {
+        for mode in ShadingMode::RASTERIZED {
+            let name = mode_name(mode);
+            let all = format!("{name}_all");
+            let one = format!("{name}_1t");
+            if let Some(ns) = common::median_ns(cpu_group, &all) {
+                println!(
+                    "{mesh} {size}x{size} {name}: CPU {:.1} Mpixel/s on all threads",
+                    f64::from(size * size) / ns * 1e3
+                );
+            }
+            common::print_ratio(
+                &format!("{mesh} {size}x{size} {name}, CPU 1 thread / all threads"),
+                (cpu_group, &one),
+                (cpu_group, &all),
+            );
+            if gpu.is_gpu() {
+                common::print_ratio(
+                    &format!("{mesh} {size}x{size} {name}, CPU all threads / GPU (target <= 2)"),
+                    (cpu_group, &all),
+                    (gpu_group, &name),
+                );
+            }
+        }
+    }
+}
