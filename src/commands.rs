@@ -208,7 +208,9 @@ pub fn render(args: &RenderArgs) -> Result<String> {
     if let Some(mode) = args.mode {
         scene.shading.mode = mode.into();
     }
-    let prepared = prepare(&scene)?;
+    // Rendered with a floating origin; the file embeds the scene as written.
+    let render_scene = scene.in_render_space();
+    let prepared = prepare(&render_scene)?;
     if scene.shading.mode == ShadingMode::Reference && prepared.render_mesh.analytic.is_none() {
         bail!(
             "{}: the reference mode needs an analytic surface (uv-sphere, icosphere, irregular-sphere or torus), not `{}`",
@@ -223,7 +225,7 @@ pub fn render(args: &RenderArgs) -> Result<String> {
     let mut backend = Backend::new(args.scene.renderer)?;
     backend.set_mesh(&prepared);
     let image = backend.render(
-        &scene,
+        &render_scene,
         &prepared,
         &scene.shading,
         scene.image.width,
@@ -249,7 +251,8 @@ pub fn render(args: &RenderArgs) -> Result<String> {
 pub fn compare(args: &CompareArgs) -> Result<String> {
     check_output(&args.scene)?;
     let (scene, _) = load_scene(&args.scene)?;
-    let prepared = prepare(&scene)?;
+    let render_scene = scene.in_render_space();
+    let prepared = prepare(&render_scene)?;
     let mut backend = Backend::new(args.scene.renderer)?;
     backend.set_mesh(&prepared);
     let mut modes = ShadingMode::RASTERIZED.to_vec();
@@ -270,7 +273,7 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
         };
         let image = backend
             .render(
-                &scene,
+                &render_scene,
                 &prepared,
                 &options,
                 scene.image.width,

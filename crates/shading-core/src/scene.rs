@@ -394,6 +394,41 @@ impl Default for Scene {
 }
 
 impl Scene {
+    /// Where the renderers put their origin: the mesh's centre, for the kinds placed by
+    /// `mesh.center` (the sphere kinds and the torus), times `mesh.scale`; else the origin.
+    #[must_use]
+    pub fn render_origin(&self) -> glam::DVec3 {
+        match self.mesh.kind {
+            MeshKind::UvSphere
+            | MeshKind::Icosphere
+            | MeshKind::IrregularSphere
+            | MeshKind::Torus => self.mesh.center.as_dvec3() * self.mesh.scale.as_dvec3(),
+            _ => glam::DVec3::ZERO,
+        }
+    }
+
+    /// The same scene moved by `-render_origin()` (a floating origin): the mesh is built
+    /// around the origin, and the camera and the point lights are moved with it in f64. The
+    /// image is the same, but a sphere 1e5 units out no longer has its vertices rounded to
+    /// f32's 0.008-unit spacing there, nor do the view transforms cancel 1e5-sized terms.
+    /// Renderers take this; files and the viewer keep the scene as written.
+    #[must_use]
+    pub fn in_render_space(&self) -> Scene {
+        let origin = self.render_origin();
+        let mut moved = self.clone();
+        if origin == glam::DVec3::ZERO {
+            return moved;
+        }
+        let shift = |p: Vec3| (p.as_dvec3() - origin).as_vec3();
+        moved.mesh.center = Vec3::ZERO;
+        moved.camera.eye = shift(self.camera.eye);
+        moved.camera.target = shift(self.camera.target);
+        for light in &mut moved.lights {
+            light.position = shift(light.position);
+        }
+        moved
+    }
+
     /// Reads and validates a scene file.
     pub fn load(path: &Path) -> Result<Self, SceneError> {
         let io = |source| SceneError::Io {
