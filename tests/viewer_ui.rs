@@ -216,3 +216,46 @@ fn presentation_mode_hides_the_side_panel() {
     harness.run_steps(2);
     assert!(!harness.state().settings.presentation);
 }
+
+#[test]
+fn the_benchmark_window_measures_live_and_stops_when_asked() {
+    let mut harness = harness(None);
+    harness.get_by_label("Benchmark").click();
+    harness.run_steps(2);
+    harness.get_by_label_contains("Run quick").click();
+    harness.run_steps(1);
+    // The sweep runs on its own thread; wait (bounded) for its first configurations.
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(300);
+    while harness.state().benchmark_progress().0 < 4 {
+        assert!(std::time::Instant::now() < deadline, "no progress in 300 s");
+        assert!(
+            harness.state().benchmark_progress().1,
+            "the sweep ended early"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(50));
+        harness.run_steps(1);
+    }
+    // Progress is shown as "k of N", N the size of the quick sweep (45 without a GPU).
+    assert!(
+        harness.query_by_label_contains(" of 90").is_some()
+            || harness.query_by_label_contains(" of 45").is_some()
+    );
+    harness.get_by_label("Stop").click();
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    while harness.state().benchmark_progress().1 {
+        assert!(
+            std::time::Instant::now() < deadline,
+            "Stop did not stop the sweep"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(50));
+        harness.run_steps(1);
+    }
+    harness.run_steps(2);
+    let (measured, _) = harness.state().benchmark_progress();
+    assert!((4..45).contains(&measured), "{measured} configurations");
+    harness.get_by_label_contains("stopped after");
+    // The plotted mesh can be switched, and the results can be saved (button enabled).
+    harness.get_by_label("torus").click();
+    harness.run_steps(2);
+    harness.get_by_label("Save results...");
+}

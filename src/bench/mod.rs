@@ -8,6 +8,7 @@ pub mod plot;
 pub mod skips;
 
 use std::fmt::Write as _;
+use std::ops::ControlFlow;
 use std::path::Path;
 use std::time::Instant;
 
@@ -131,8 +132,11 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 /// Runs the sweep and then the skips: everything `shadelab bench` writes.
-pub fn run_all(quick: bool, progress: impl FnMut(usize, usize, &Row)) -> Result<Report> {
-    let (rows, renderer_note, mut gpu) = run(quick, progress)?;
+pub fn run_all(quick: bool, mut progress: impl FnMut(usize, usize, &Row)) -> Result<Report> {
+    let (rows, renderer_note, mut gpu) = run(quick, |done, total, row| {
+        progress(done, total, row);
+        ControlFlow::Continue(())
+    })?;
     let skips = skips::run(sweep_settings(quick).1, gpu.as_mut())?;
     Ok(Report {
         rows,
@@ -141,11 +145,12 @@ pub fn run_all(quick: bool, progress: impl FnMut(usize, usize, &Row)) -> Result<
     })
 }
 
-/// Runs the sweep; `progress` is told each finished configuration. Returns the rows, the
+/// Runs the sweep; `progress` is told each finished configuration and may stop the sweep
+/// there (the viewer's Stop button). Returns the rows measured, the
 /// GPU adapter's name (or why there is none) and the GPU backend, when there is one.
 pub fn run(
     quick: bool,
-    mut progress: impl FnMut(usize, usize, &Row),
+    mut progress: impl FnMut(usize, usize, &Row) -> ControlFlow<()>,
 ) -> Result<(Vec<Row>, String, Option<Backend>)> {
     let (sizes, frames) = sweep_settings(quick);
     let mut backends = vec![("cpu", Backend::new(RendererChoice::Cpu)?)];
@@ -156,7 +161,7 @@ pub fn run(
     }
     let total = sweep_size(quick, backends.len() > 1);
     let mut rows = Vec::with_capacity(total);
-    for (mesh_name, kind) in MESHES {
+    'sweep: for (mesh_name, kind) in MESHES {
         for level in 0..LEVELS {
             let scene = scene_for(kind, level);
             let prepared = PreparedMesh::new(&scene).map_err(|e| anyhow::anyhow!("{e}"))?;
@@ -225,8 +230,11 @@ pub fn run(
                                 None
                             },
                         };
-                        progress(rows.len() + 1, total, &row);
+                        let flow = progress(rows.len() + 1, total, &row);
                         rows.push(row);
+                        if flow.is_break() {
+                            break 'sweep;
+                        }
                     }
                 }
             }

@@ -2,6 +2,7 @@
 //! every control a teacher needs. eframe + egui on wgpu; without a usable GPU adapter it
 //! runs on OpenGL and draws with the CPU rasterizer into egui textures, and says so.
 
+mod benchmark;
 mod controls;
 mod export;
 mod figures;
@@ -130,6 +131,7 @@ pub struct ViewerApp {
     cpu_panels: [Option<CpuPanel>; 4],
     layouts: Vec<PanelLayout>,
     help_open: bool,
+    benchmark: benchmark::BenchmarkWindow,
     status: Option<String>,
     frame_count: u64,
     last_frame: Option<Instant>,
@@ -210,6 +212,7 @@ impl ViewerApp {
             cpu_panels: Default::default(),
             layouts: Vec::new(),
             help_open: false,
+            benchmark: benchmark::BenchmarkWindow::default(),
             status: None,
             frame_count: 0,
             last_frame: None,
@@ -667,6 +670,7 @@ impl eframe::App for ViewerApp {
             .show(ui, |ui| self.panels_ui(ui));
         self.help_window(&ctx);
         self.probe_window(&ctx);
+        self.benchmark.show(&ctx);
 
         // Rebuild what the changes need: the mesh, or only its normals.
         if self.settings.scene.mesh != self.built_spec {
@@ -757,6 +761,13 @@ impl ViewerApp {
                     }
                 }
             });
+            if ui
+                .button("Benchmark")
+                .on_hover_text("run time against error, measured live")
+                .clicked()
+            {
+                self.benchmark.open = true;
+            }
         });
         let header = |ui: &mut Ui, title: &str, open: bool, body: &mut dyn FnMut(&mut Ui)| {
             egui::CollapsingHeader::new(title)
@@ -1358,6 +1369,12 @@ impl ViewerApp {
     #[must_use]
     pub fn panel_lighting(&self, i: usize) -> Lighting {
         self.panel_scene(i).lighting()
+    }
+
+    /// The Benchmark window's configurations measured so far, and whether it is running.
+    #[must_use]
+    pub fn benchmark_progress(&self) -> (usize, bool) {
+        self.benchmark.progress()
     }
 
     /// The CPU-drawn panel images' cache keys, for tests that check a change reached them.
