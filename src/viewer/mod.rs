@@ -597,7 +597,40 @@ fn to_color_image(image: &Rgb8Image) -> egui::ColorImage {
     egui::ColorImage::from_rgb([image.width as usize, image.height as usize], &image.pixels)
 }
 
+/// The colour between and around the panels.
+const GAP_COLOR: Color32 = Color32::from_rgb(14, 15, 18);
+
+/// Paints what of `outer` the panel columns (label and viewport) do not cover: the margin
+/// around `inner` and the gaps between columns, as strips that meet only at their ends.
+fn paint_gaps(painter: &egui::Painter, outer: Rect, inner: Rect, layouts: &[PanelLayout]) {
+    let strip = |min: egui::Pos2, max: egui::Pos2| {
+        let r = Rect::from_min_max(min, max);
+        if r.width() > 0.0 && r.height() > 0.0 {
+            painter.rect_filled(r, 0.0, GAP_COLOR);
+        }
+    };
+    strip(outer.min, egui::pos2(outer.right(), inner.top()));
+    strip(egui::pos2(outer.left(), inner.bottom()), outer.max);
+    let mut x = outer.left();
+    for layout in layouts {
+        let left = layout.label_rect.left();
+        strip(egui::pos2(x, inner.top()), egui::pos2(left, inner.bottom()));
+        x = layout.label_rect.right().max(left);
+    }
+    strip(
+        egui::pos2(x, inner.top()),
+        egui::pos2(outer.right(), inner.bottom()),
+    );
+}
+
 impl eframe::App for ViewerApp {
+    /// The panels' background, so that the GPU panels need no fill of their own.
+    fn clear_color(&self, _visuals: &egui::Visuals) -> [f32; 4] {
+        let scene = &self.settings.scene;
+        let [r, g, b] = encode_rgb8(scene.image.background, scene.lighting.gamma);
+        Color32::from_rgb(r, g, b).to_normalized_gamma_f32()
+    }
+
     fn persist_egui_memory(&self) -> bool {
         // Scripted runs leave no window positions behind.
         self.args.screenshot.is_none()
@@ -666,7 +699,10 @@ impl eframe::App for ViewerApp {
                 });
         }
         egui::CentralPanel::default()
-            .frame(egui::Frame::NONE.fill(Color32::from_rgb(14, 15, 18)))
+            // No fill: the window is cleared to the panels' background (see `clear_color`)
+            // and only the margins and gaps are painted, which on lavapipe halves the
+            // frame time (every filled pixel is a fragment-shader pixel there).
+            .frame(egui::Frame::NONE)
             .show(ui, |ui| self.panels_ui(ui));
         self.help_window(&ctx);
         self.probe_window(&ctx);
@@ -917,6 +953,7 @@ impl ViewerApp {
                 viewport,
             });
         }
+        paint_gaps(ui.painter(), ui.max_rect(), area, &self.layouts);
         for i in 0..n {
             let layout = self.layouts[i].clone();
             self.panel_label_ui(ui, i, &layout);
@@ -1061,11 +1098,15 @@ impl ViewerApp {
         let scene = self.panel_scene(i);
         let background = encode_rgb8(scene.image.background, scene.lighting.gamma);
         let painter = ui.painter_at(viewport);
-        painter.rect_filled(
-            viewport,
-            0.0,
-            Color32::from_rgb(background[0], background[1], background[2]),
-        );
+        if i >= 3 || !self.uses_gpu() {
+            // The window's clear colour is this background already; only panels drawn as
+            // images (CPU panels, the fourth panel) might leave something to cover.
+            painter.rect_filled(
+                viewport,
+                0.0,
+                Color32::from_rgb(background[0], background[1], background[2]),
+            );
+        }
         let gpu_panel = i < 3 && self.uses_gpu();
         if gpu_panel {
             let aspect = viewport.width() / viewport.height().max(1.0);
