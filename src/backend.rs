@@ -56,6 +56,13 @@ impl Backend {
         self.gpu.is_some()
     }
 
+    /// The GPU's own time for the last frame's render pass (timestamp queries), where the
+    /// adapter has them; `None` on the CPU rasterizer.
+    #[must_use]
+    pub fn last_gpu_pass_ms(&self) -> Option<f64> {
+        self.gpu.as_ref().and_then(|g| g.last_pass_ms)
+    }
+
     /// Uploads the mesh to the GPU (once per mesh).
     pub fn set_mesh(&mut self, prepared: &PreparedMesh) {
         if let Some(gpu) = &mut self.gpu {

@@ -317,14 +317,14 @@ fn bench_quick_writes_the_table_and_refuses_to_overwrite() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "mesh,mode,renderer,level,triangles,width,height,time_ms,rmse,max_err,flip_mean,silhouette_px,rmse_linear"
+        "mesh,mode,renderer,level,triangles,width,height,time_ms,rmse,max_err,flip_mean,silhouette_px,rmse_linear,gpu_pass_ms"
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     // 3 meshes x 5 levels x 3 modes x (CPU, and the GPU when there is one).
     assert!(rows.len() == 45 || rows.len() == 90, "{} rows", rows.len());
     assert!(
         rows.iter()
-            .all(|r| r.len() == 13 && r[7].parse::<f64>().unwrap() > 0.0)
+            .all(|r| r.len() == 14 && r[7].parse::<f64>().unwrap() > 0.0)
     );
     // Column `column` of the icosphere's Phong CPU row at `level`.
     let phong = |level: &str, column: usize| -> f64 {

@@ -43,11 +43,14 @@ pub struct Row {
     /// (see [`far_from_silhouette`]); only for the CPU rasterizer, whose float framebuffer
     /// this needs (the GPU path reads back 8-bit sRGB).
     pub rmse_linear: Option<f64>,
+    /// GPU rows: the median GPU time of the render pass alone (timestamp queries), where
+    /// the adapter has them. `time_ms` is wall time including the read-back for every row.
+    pub gpu_pass_ms: Option<f64>,
 }
 
 impl Row {
     /// The row's values in the order of the CSV header.
-    fn fields(&self) -> [String; 13] {
+    fn fields(&self) -> [String; 14] {
         [
             self.mesh.to_string(),
             self.mode.label().to_lowercase(),
@@ -63,6 +66,8 @@ impl Row {
             self.silhouette_px.to_string(),
             self.rmse_linear
                 .map_or(String::new(), |e| format!("{e:.4}")),
+            self.gpu_pass_ms
+                .map_or(String::new(), |t| format!("{t:.3}")),
         ]
     }
 }
@@ -204,10 +209,12 @@ pub fn run(
                         backend.set_mesh(&prepared);
                         let mut image = backend.render(&scene, &prepared, &options, size, size)?;
                         let mut times = Vec::with_capacity(frames);
+                        let mut pass_times = Vec::with_capacity(frames);
                         for _ in 0..frames {
                             let start = Instant::now();
                             image = backend.render(&scene, &prepared, &options, size, size)?;
                             times.push(start.elapsed().as_secs_f64() * 1000.0);
+                            pass_times.extend(backend.last_gpu_pass_ms());
                         }
                         let c = compare(&image, &coverage, &reference, &reference_coverage);
                         let row = Row {
@@ -224,6 +231,7 @@ pub fn run(
                             max_err: c.interior.max_err,
                             flip_mean: flip_mean(&image, &reference),
                             silhouette_px: c.coverage_mismatch,
+                            gpu_pass_ms: (!pass_times.is_empty()).then(|| median(pass_times)),
                             rmse_linear: if *renderer == "cpu" {
                                 cpu_rmse_linear
                             } else {
@@ -361,15 +369,17 @@ pub fn write(dir: &Path, report: &Report, force: bool) -> Result<Vec<String>> {
     std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
     let rows = &report.rows;
     let mut csv = String::from(
-        "mesh,mode,renderer,level,triangles,width,height,time_ms,rmse,max_err,flip_mean,silhouette_px,rmse_linear\n",
+        "mesh,mode,renderer,level,triangles,width,height,time_ms,rmse,max_err,flip_mean,silhouette_px,rmse_linear,gpu_pass_ms\n",
     );
     let mut md = format!(
         "# shadelab bench\n\nRenderers: CPU rasterizer; {}.\n\n![error against time](bench.png)\n\n\
          RMSE and max are interior errors in 8-bit sRGB codes; linear RMSE is in linear light \
          (0..255) before quantization, far from the silhouette, on the CPU rasterizer's float \
-         framebuffer. Time is the median wall time of a frame including the read-back.\n\n\
-         | mesh | mode | renderer | level | triangles | width | height | time (ms) | RMSE | max | FLIP | silhouette px | linear RMSE |\n\
-         |---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+         framebuffer. Time is the median wall time of a frame including the read-back; GPU \
+         pass is the GPU's own time for the render pass (timestamp queries), where the \
+         adapter has them.\n\n\
+         | mesh | mode | renderer | level | triangles | width | height | time (ms) | RMSE | max | FLIP | silhouette px | linear RMSE | GPU pass (ms) |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
         report.renderer_note
     );
     for r in rows {

@@ -93,9 +93,12 @@ impl GpuContext {
         } else {
             wgpu::Limits::default().using_resolution(adapter.limits())
         };
+        // Timestamp queries where the adapter has them: the bench then reports the GPU's
+        // own time for the render pass beside the wall time.
+        let optional = wgpu::Features::TIMESTAMP_QUERY;
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("shadelab"),
-            required_features: wgpu::Features::empty(),
+            required_features: adapter.features() & optional,
             required_limits: limits,
             ..Default::default()
         }))
@@ -105,6 +108,14 @@ impl GpuContext {
             queue,
             adapter: AdapterDescription::from_info(&info),
         })
+    }
+
+    /// Whether render passes can be timed on the GPU (timestamp queries).
+    #[must_use]
+    pub fn has_timestamps(&self) -> bool {
+        self.device
+            .features()
+            .contains(wgpu::Features::TIMESTAMP_QUERY)
     }
 
     /// The largest texture side this device can render to.

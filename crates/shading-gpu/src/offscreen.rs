@@ -1,5 +1,7 @@
 //! Offscreen rendering into the renderer's own colour and depth textures, with read-back
-//! to memory (rows padded to 256 bytes on the GPU, unpadded here).
+//! to memory (rows padded to 256 bytes on the GPU, unpadded here). The targets are kept
+//! between frames of the same size, and where the device has timestamp queries the render
+//! pass is timed on the GPU.
 
 use shading_core::camera::Camera;
 use shading_core::color::{Gamma, encode_rgb8};
@@ -47,13 +49,119 @@ impl<'a> FrameDescription<'a> {
 pub struct OffscreenRenderer {
     pub context: GpuContext,
     pub renderer: MeshRenderer,
+    targets: Option<Targets>,
+    timer: Option<PassTimer>,
+    /// The GPU time of the last frame's render pass, when the device has timestamps.
+    pub last_pass_ms: Option<f64>,
+}
+
+/// The colour and depth textures and the read-back buffer of one size.
+struct Targets {
+    size: (u32, u32),
+    color: wgpu::Texture,
+    color_view: wgpu::TextureView,
+    depth_view: wgpu::TextureView,
+    readback: wgpu::Buffer,
+    padded_row: u32,
+}
+
+/// Two timestamps around the render pass, resolved and read back with the image.
+struct PassTimer {
+    queries: wgpu::QuerySet,
+    resolved: wgpu::Buffer,
+    readback: wgpu::Buffer,
+}
+
+impl Targets {
+    fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
+        let texture = |label, format, usage| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size,
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let color = texture(
+            "shadelab offscreen colour",
+            OFFSCREEN_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        );
+        let depth = texture(
+            "shadelab offscreen depth",
+            DEPTH_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+        );
+        let padded_row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("shadelab read-back"),
+            size: u64::from(padded_row) * u64::from(height),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        Self {
+            size: (width, height),
+            color_view: color.create_view(&wgpu::TextureViewDescriptor::default()),
+            depth_view: depth.create_view(&wgpu::TextureViewDescriptor::default()),
+            color,
+            readback,
+            padded_row,
+        }
+    }
+}
+
+impl PassTimer {
+    fn new(device: &wgpu::Device) -> Self {
+        let buffer = |label, usage| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: 2 * wgpu::QUERY_SIZE as u64,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
+        Self {
+            queries: device.create_query_set(&wgpu::QuerySetDescriptor {
+                label: Some("shadelab pass timestamps"),
+                ty: wgpu::QueryType::Timestamp,
+                count: 2,
+            }),
+            resolved: buffer(
+                "shadelab resolved timestamps",
+                wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+            ),
+            readback: buffer(
+                "shadelab timestamp read-back",
+                wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            ),
+        }
+    }
 }
 
 impl OffscreenRenderer {
     #[must_use]
     pub fn new(context: GpuContext) -> Self {
         let renderer = MeshRenderer::new(&context.device, OFFSCREEN_FORMAT, Some(DEPTH_FORMAT), 1);
-        Self { context, renderer }
+        let timer = context
+            .has_timestamps()
+            .then(|| PassTimer::new(&context.device));
+        Self {
+            context,
+            renderer,
+            targets: None,
+            timer,
+            last_pass_ms: None,
+        }
     }
 
     pub fn set_mesh(&mut self, mesh: &RenderMesh) {
@@ -91,33 +199,16 @@ impl OffscreenRenderer {
         self.renderer.write_panel(queue, 0, &uniforms);
         self.renderer.prepare_pipeline(device, key);
 
-        let size = wgpu::Extent3d {
-            width,
-            height,
-            depth_or_array_layers: 1,
+        if self
+            .targets
+            .as_ref()
+            .is_none_or(|t| t.size != (width, height))
+        {
+            self.targets = Some(Targets::new(device, width, height));
+        }
+        let Some(targets) = &self.targets else {
+            unreachable!("made just above")
         };
-        let color = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("shadelab offscreen colour"),
-            size,
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: OFFSCREEN_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        });
-        let depth = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("shadelab offscreen depth"),
-            size,
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: DEPTH_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-            view_formats: &[],
-        });
-        let color_view = color.create_view(&wgpu::TextureViewDescriptor::default());
-        let depth_view = depth.create_view(&wgpu::TextureViewDescriptor::default());
         // The clear colour is the background, encoded as the shaders encode.
         let [r, g, b] = encode_rgb8(frame.background, frame.gamma).map(|c| f64::from(c) / 255.0);
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -127,7 +218,7 @@ impl OffscreenRenderer {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("shadelab offscreen"),
                 color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &color_view,
+                    view: &targets.color_view,
                     depth_slice: None,
                     resolve_target: None,
                     ops: wgpu::Operations {
@@ -136,14 +227,21 @@ impl OffscreenRenderer {
                     },
                 })],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &depth_view,
+                    view: &targets.depth_view,
                     depth_ops: Some(wgpu::Operations {
                         load: wgpu::LoadOp::Clear(1.0),
                         store: wgpu::StoreOp::Store,
                     }),
                     stencil_ops: None,
                 }),
-                timestamp_writes: None,
+                timestamp_writes: self
+                    .timer
+                    .as_ref()
+                    .map(|t| wgpu::RenderPassTimestampWrites {
+                        query_set: &t.queries,
+                        beginning_of_pass_write_index: Some(0),
+                        end_of_pass_write_index: Some(1),
+                    }),
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
@@ -151,23 +249,21 @@ impl OffscreenRenderer {
                 self.renderer.draw(&mut pass, 0, key);
             }
         }
-        let padded_row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
-            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-        let readback = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("shadelab read-back"),
-            size: u64::from(padded_row) * u64::from(height),
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
+        if let Some(t) = &self.timer {
+            encoder.resolve_query_set(&t.queries, 0..2, &t.resolved, 0);
+            encoder.copy_buffer_to_buffer(&t.resolved, 0, &t.readback, 0, t.resolved.size());
+        }
+        let (readback, padded_row, size) =
+            (&targets.readback, targets.padded_row, targets.color.size());
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
-                texture: &color,
+                texture: &targets.color,
                 mip_level: 0,
                 origin: wgpu::Origin3d::ZERO,
                 aspect: wgpu::TextureAspect::All,
             },
             wgpu::TexelCopyBufferInfo {
-                buffer: &readback,
+                buffer: readback,
                 layout: wgpu::TexelCopyBufferLayout {
                     offset: 0,
                     bytes_per_row: Some(padded_row),
@@ -182,7 +278,25 @@ impl OffscreenRenderer {
         slice.map_async(wgpu::MapMode::Read, move |result| {
             let _ = sender.send(result);
         });
+        let (time_sender, time_receiver) = std::sync::mpsc::channel();
+        if let Some(t) = &self.timer {
+            t.readback
+                .slice(..)
+                .map_async(wgpu::MapMode::Read, move |result| {
+                    let _ = time_sender.send(result);
+                });
+        }
         let _ = device.poll(wgpu::PollType::wait_indefinitely());
+        self.last_pass_ms = None;
+        if let (Some(t), Ok(Ok(()))) = (&self.timer, time_receiver.try_recv()) {
+            if let Ok(data) = t.readback.slice(..).get_mapped_range() {
+                let ticks: &[u64] = bytemuck::cast_slice(&data);
+                let ns = ticks[1].saturating_sub(ticks[0]) as f64
+                    * f64::from(queue.get_timestamp_period());
+                self.last_pass_ms = Some(ns / 1e6);
+            }
+            t.readback.unmap();
+        }
         let mut pixels = Vec::with_capacity((width * height * 3) as usize);
         if let Ok(Ok(())) = receiver.recv() {
             if let Ok(data) = slice.get_mapped_range() {

@@ -187,3 +187,46 @@ fn the_shaders_encode_srgb_exactly_as_the_cpu() {
         }
     }
 }
+
+/// The offscreen targets are kept between frames and remade on a size change without
+/// mixing frames up, and where the adapter has timestamp queries the render pass's GPU time
+/// is reported, positive and no longer than the whole frame's wall time.
+#[test]
+fn reused_targets_give_the_same_frames_and_pass_times_are_sane() {
+    let Some(context) = gpu() else { return };
+    let has_timestamps = context.has_timestamps();
+    eprintln!("timestamp queries: {has_timestamps}");
+    let mut renderer = OffscreenRenderer::new(context);
+    let scene = scene("sphere.toml");
+    let prepared = PreparedMesh::new(&scene).unwrap();
+    renderer.set_mesh(&prepared.render_mesh);
+    let lighting = scene.lighting();
+    let frame = FrameDescription::from_scene(&scene, &lighting);
+    let options = ShadingOptions {
+        mode: ShadingMode::Phong,
+        ..scene.shading
+    };
+    let first = renderer.render(&frame, &options, 96, 64);
+    let other_size = renderer.render(&frame, &options, 50, 70);
+    let start = std::time::Instant::now();
+    let again = renderer.render(&frame, &options, 96, 64);
+    let wall_ms = start.elapsed().as_secs_f64() * 1000.0;
+    assert_eq!((other_size.width, other_size.height), (50, 70));
+    assert_eq!(
+        first, again,
+        "the same frame twice, with a different size between"
+    );
+    match renderer.last_pass_ms {
+        Some(pass_ms) => {
+            assert!(has_timestamps);
+            assert!(
+                pass_ms > 0.0 && pass_ms <= wall_ms,
+                "pass {pass_ms} ms, frame {wall_ms} ms"
+            );
+        }
+        None => assert!(
+            !has_timestamps,
+            "the adapter has timestamps but none was read"
+        ),
+    }
+}
