@@ -274,7 +274,8 @@ impl ErrorMeasure {
 }
 
 /// Least-squares slope of log(error) against log(edge length) for one mode's rows at
-/// 256x256: the convergence order (1 for flat, 2 for Gouraud and Phong, in theory).
+/// 256x256 and tessellation `levels`: the convergence order (1 for flat, 2 for Gouraud and
+/// Phong, in theory, once the triangles are small next to the highlight).
 #[must_use]
 pub fn convergence_order(
     rows: &[Row],
@@ -282,10 +283,12 @@ pub fn convergence_order(
     mode: ShadingMode,
     renderer: &str,
     measure: ErrorMeasure,
+    levels: std::ops::RangeInclusive<u32>,
 ) -> Option<f64> {
     let points: Vec<(f64, f64)> = rows
         .iter()
         .filter(|r| r.mesh == mesh && r.mode == mode && r.renderer == renderer && r.width == 256)
+        .filter(|r| levels.contains(&r.level))
         .filter_map(|r| {
             measure
                 .of(r)
@@ -339,20 +342,47 @@ pub struct Report {
 /// The files [`write`] writes.
 pub const OUTPUT_FILES: [&str; 4] = ["bench.csv", "bench.md", "bench.png", "skips.csv"];
 
-/// The fitted orders, one line per mesh and renderer and measure.
+/// The fitted orders, one line per mesh, renderer, measure and range of levels: all
+/// levels, and the three finest (nearer the asymptotic order; the coarse levels miss or
+/// smear the highlight, which Gouraud's error is mostly about).
 #[must_use]
 pub fn order_lines(rows: &[Row]) -> Vec<(String, [Option<f64>; 3])> {
     let mut out = Vec::new();
     for (mesh, _) in MESHES {
-        for (renderer, measure, label) in [
-            ("cpu", ErrorMeasure::Linear, "cpu, linear light"),
-            ("cpu", ErrorMeasure::Encoded, "cpu, 8-bit"),
-            ("gpu", ErrorMeasure::Encoded, "gpu, 8-bit"),
+        for (renderer, measure, label, levels, range) in [
+            (
+                "cpu",
+                ErrorMeasure::Linear,
+                "cpu, linear light",
+                0..=LEVELS - 1,
+                "all levels",
+            ),
+            (
+                "cpu",
+                ErrorMeasure::Linear,
+                "cpu, linear light",
+                LEVELS - 3..=LEVELS - 1,
+                "finest 3",
+            ),
+            (
+                "cpu",
+                ErrorMeasure::Encoded,
+                "cpu, 8-bit",
+                0..=LEVELS - 1,
+                "all levels",
+            ),
+            (
+                "gpu",
+                ErrorMeasure::Encoded,
+                "gpu, 8-bit",
+                0..=LEVELS - 1,
+                "all levels",
+            ),
         ] {
             let orders = ShadingMode::RASTERIZED
-                .map(|mode| convergence_order(rows, mesh, mode, renderer, measure));
+                .map(|mode| convergence_order(rows, mesh, mode, renderer, measure, levels.clone()));
             if orders.iter().any(Option::is_some) {
-                out.push((format!("{mesh} {label}"), orders));
+                out.push((format!("{mesh} {label}, {range}"), orders));
             }
         }
     }
