@@ -91,7 +91,12 @@ impl Backend {
                 let frame = FrameDescription::from_scene(scene, &lighting);
                 Ok(gpu.render(&frame, options, width, height))
             }
-            _ => Ok(render_cpu_rgb8(scene, prepared, options, width, height)?),
+            _ => {
+                if let Some(gpu) = &mut self.gpu {
+                    gpu.last_pass_ms = None;
+                }
+                Ok(render_cpu_rgb8(scene, prepared, options, width, height)?)
+            }
         }
     }
 }

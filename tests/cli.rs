@@ -341,6 +341,17 @@ fn bench_quick_writes_the_table_and_refuses_to_overwrite() {
     // than 100x over the 4 halvings of the edge (order 2 would be 256x).
     let (coarse, fine) = (phong("0", 12), phong("4", 12));
     assert!(coarse / fine > 100.0, "{fine} vs {coarse}");
+    // GPU pass times (timestamp queries) only on GPU rows, and positive where present.
+    assert!(
+        rows.iter()
+            .filter(|r| r[2] == "cpu")
+            .all(|r| r[13].is_empty())
+    );
+    assert!(
+        rows.iter()
+            .filter(|r| !r[13].is_empty())
+            .all(|r| r[2] == "gpu" && r[13].parse::<f64>().unwrap() > 0.0)
+    );
     assert!(
         rows.iter()
             .filter(|r| r[2] == "gpu")

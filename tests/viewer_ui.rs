@@ -7,7 +7,7 @@ use std::sync::{Arc, Mutex};
 
 use eframe::egui;
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable;
+use egui_kittest::kittest::{NodeT, Queryable};
 use shadelab::png_file::{read_embedded, read_rgb8};
 use shadelab::viewer::settings::Settings;
 use shadelab::viewer::{ViewArgs, ViewerApp};
@@ -257,5 +257,10 @@ fn the_benchmark_window_measures_live_and_stops_when_asked() {
     // The plotted mesh can be switched, and the results can be saved (button enabled).
     harness.get_by_label("torus").click();
     harness.run_steps(2);
-    harness.get_by_label("Save results...");
+    assert!(
+        !harness
+            .get_by_label("Save results...")
+            .accesskit_node()
+            .is_disabled()
+    );
 }

@@ -5,6 +5,8 @@
 #![allow(dead_code)] // each bench uses its own part
 
 use std::path::PathBuf;
+use std::sync::OnceLock;
+use std::time::SystemTime;
 
 use criterion::Criterion;
 use shading_core::glam::Vec3;
@@ -20,9 +22,13 @@ fn output_dir() -> PathBuf {
         .join("criterion")
 }
 
+/// When this run started: estimates older than this are another run's.
+static STARTED: OnceLock<SystemTime> = OnceLock::new();
+
 /// Criterion with short runs (the slowest benches take a second a frame on two cores).
 #[must_use]
 pub fn criterion() -> Criterion {
+    STARTED.get_or_init(SystemTime::now);
     Criterion::default()
         .output_directory(&output_dir())
         .sample_size(10)
@@ -31,10 +37,15 @@ pub fn criterion() -> Criterion {
         .configure_from_args()
 }
 
-/// The median time in nanoseconds criterion measured for `group/id` in this run.
+/// The median time in nanoseconds criterion measured for `group/id` in this run (`None`
+/// when it was not measured in this run, e.g. filtered out: its file is older).
 #[must_use]
 pub fn median_ns(group: &str, id: &str) -> Option<f64> {
     let path = output_dir().join(group).join(id).join("new/estimates.json");
+    let written = std::fs::metadata(&path).ok()?.modified().ok()?;
+    if written < *STARTED.get()? {
+        return None;
+    }
     let json: serde_json::Value = serde_json::from_slice(&std::fs::read(path).ok()?).ok()?;
     json["median"]["point_estimate"].as_f64()
 }

@@ -393,10 +393,21 @@ fn fmt_order(o: Option<f64>) -> String {
     o.map_or("-".to_string(), |o| format!("{o:.2}"))
 }
 
-/// Writes `bench.csv`, `bench.md`, `bench.png` and `skips.csv` into `dir` (created if missing; existing
+/// Writes `bench.csv`, `bench.md`, `bench.png` and (when the skips were timed) `skips.csv`
+/// into `dir` (created if missing; existing
 /// files are replaced only with `force`). Returns the convergence-order lines to print.
 pub fn write(dir: &Path, report: &Report, force: bool) -> Result<Vec<String>> {
     std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
+    // All or nothing: refuse before writing any file if one of them exists.
+    for name in OUTPUT_FILES {
+        let path = dir.join(name);
+        if !force && path.exists() {
+            anyhow::bail!(
+                "{}: already exists (use --force to overwrite)",
+                path.display()
+            );
+        }
+    }
     let rows = &report.rows;
     let mut csv = String::from(
         "mesh,mode,renderer,level,triangles,width,height,time_ms,rmse,max_err,flip_mean,silhouette_px,rmse_linear,gpu_pass_ms\n",
@@ -446,6 +457,87 @@ pub fn write(dir: &Path, report: &Report, force: bool) -> Result<Vec<String>> {
             s.without_ms / s.with_ms
         );
     }
-    write_atomically(&dir.join("skips.csv"), skip_csv.as_bytes(), force)?;
+    if !report.skips.is_empty() {
+        write_atomically(&dir.join("skips.csv"), skip_csv.as_bytes(), force)?;
+    }
     Ok(printed)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(level: u32, time_ms: f64, rmse: f64) -> Row {
+        Row {
+            mesh: "icosphere",
+            mode: ShadingMode::Phong,
+            renderer: "cpu",
+            level,
+            triangles: 80 << (2 * level),
+            edge: 0.5f64.powi(level as i32),
+            width: 256,
+            height: 256,
+            time_ms,
+            rmse,
+            max_err: 1,
+            flip_mean: 0.01,
+            silhouette_px: 0,
+            rmse_linear: Some(rmse),
+            gpu_pass_ms: None,
+        }
+    }
+
+    #[test]
+    fn pareto_front_keeps_only_the_undominated_points_in_time_order() {
+        let points = [(1.0, 9.0), (2.0, 5.0), (3.0, 6.0), (2.5, 1.0), (0.5, 20.0)];
+        assert_eq!(pareto_front(&points), vec![4, 0, 1, 3]);
+        assert!(pareto_front(&[]).is_empty());
+    }
+
+    #[test]
+    fn convergence_order_recovers_the_slope() {
+        // Error 3 h^2: order 2 exactly, over all levels and over the finest three.
+        let rows: Vec<Row> = (0..5)
+            .map(|l| row(l, 1.0, 3.0 * 0.25f64.powi(l as i32)))
+            .collect();
+        for levels in [0..=4, 2..=4] {
+            let order = convergence_order(
+                &rows,
+                "icosphere",
+                ShadingMode::Phong,
+                "cpu",
+                ErrorMeasure::Linear,
+                levels,
+            )
+            .unwrap();
+            assert!((order - 2.0).abs() < 1e-9, "{order}");
+        }
+    }
+
+    #[test]
+    fn write_is_all_or_nothing_without_force() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("bench.png"), b"someone's plot").unwrap();
+        let report = Report {
+            rows: vec![row(0, 1.0, 2.0)],
+            renderer_note: "test".into(),
+            skips: Vec::new(),
+        };
+        let error = write(dir.path(), &report, false).unwrap_err().to_string();
+        assert!(
+            error.contains("bench.png") && error.contains("--force"),
+            "{error}"
+        );
+        assert!(!dir.path().join("bench.csv").exists(), "nothing written");
+        assert_eq!(
+            std::fs::read(dir.path().join("bench.png")).unwrap(),
+            b"someone's plot"
+        );
+        // With force everything is written; without skips there is no skips.csv.
+        write(dir.path(), &report, true).unwrap();
+        assert!(dir.path().join("bench.csv").exists());
+        assert!(!dir.path().join("skips.csv").exists());
+        let md = std::fs::read_to_string(dir.path().join("bench.md")).unwrap();
+        assert!(md.contains("Not timed in this run"));
+    }
 }

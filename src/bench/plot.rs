@@ -53,6 +53,9 @@ fn range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
     });
     if lo.is_finite() && hi > lo {
         lo / 1.3..hi * 1.3
+    } else if lo.is_finite() && lo > 0.0 {
+        // One value (or all equal): a range around it.
+        lo / 2.0..lo * 2.0
     } else {
         0.1..10.0
     }

@@ -158,7 +158,7 @@ pub fn run(frames: usize, gpu: Option<&mut Backend>) -> Result<Vec<SkipRow>> {
         }
         if with_hidden {
             let options = ShadingOptions {
-                mode: ShadingMode::Flat,
+                mode: ShadingMode::Phong,
                 ..scene.shading
             };
             cpu_frame(&scene, &prepared, &options, true);
@@ -166,7 +166,7 @@ pub fn run(frames: usize, gpu: Option<&mut Backend>) -> Result<Vec<SkipRow>> {
     };
     rows.push(SkipRow {
         skip: "hidden panels not rendered",
-        scene: "bunny, 3 panels shown, a 4th hidden",
+        scene: "bunny, 3 panels shown, a hidden 4th (Phong)",
         with_ms: median_ms(frames, || three_panels(false)),
         without_ms: median_ms(frames, || three_panels(true)),
     });
@@ -194,6 +194,11 @@ pub fn run(frames: usize, gpu: Option<&mut Backend>) -> Result<Vec<SkipRow>> {
 /// The skips as a Markdown section.
 #[must_use]
 pub fn markdown(rows: &[SkipRow]) -> String {
+    if rows.is_empty() {
+        return "\n## What each skip saves\n\nNot timed in this run (the viewer's Benchmark \
+                window times the sweep only; `shadelab bench` also times the skips).\n"
+            .into();
+    }
     let mut md = format!(
         "\n## What each skip saves ({SIZE}x{SIZE}, CPU rasterizer unless noted)\n\n\
          | skip | scene | with (ms) | without (ms) | without / with |\n|---|---|---|---|---|\n"

@@ -80,13 +80,19 @@ impl BenchmarkWindow {
     fn poll(&mut self) {
         let Some(running) = &self.running else { return };
         let mut finished = None;
-        while let Ok(event) = running.events.try_recv() {
-            match event {
-                Event::Row(total, row) => {
+        loop {
+            match running.events.try_recv() {
+                Ok(Event::Row(total, row)) => {
                     self.total = total;
                     self.rows.push(row);
                 }
-                Event::Finished(result) => finished = Some(result),
+                Ok(Event::Finished(result)) => finished = Some(result),
+                Err(mpsc::TryRecvError::Empty) => break,
+                // The thread ended without saying so: it panicked.
+                Err(mpsc::TryRecvError::Disconnected) => {
+                    finished.get_or_insert(Err("the benchmark thread stopped unexpectedly".into()));
+                    break;
+                }
             }
         }
         if let Some(result) = finished {
@@ -119,6 +125,7 @@ impl BenchmarkWindow {
             renderer_note: self.renderer_note.clone(),
             skips: Vec::new(),
         };
+        // Without --force, `write` refuses before writing anything if any file exists.
         self.message = Some(match bench::write(&dir, &report, false) {
             Ok(_) => format!("saved the results in {}", dir.display()),
             Err(e) => format!("not saved: {e:#}"),

@@ -111,7 +111,7 @@ pub fn compare(
     }
 }
 
-/// Pixels of `coverage` at least `distance_px` pixels (chessboard distance) from every
+/// Pixels of `coverage` more than `distance_px` pixels (chessboard distance) from every
 /// uncovered pixel and from the image border: the interior far from the silhouette, where
 /// the shading's own convergence can be measured without the silhouette's grazing-view
 /// error. Two passes of a chessboard distance transform, O(pixels).

@@ -207,16 +207,23 @@ fn reused_targets_give_the_same_frames_and_pass_times_are_sane() {
         ..scene.shading
     };
     let first = renderer.render(&frame, &options, 96, 64);
-    let other_size = renderer.render(&frame, &options, 50, 70);
     let start = std::time::Instant::now();
-    let again = renderer.render(&frame, &options, 96, 64);
+    let reused = renderer.render(&frame, &options, 96, 64);
     let wall_ms = start.elapsed().as_secs_f64() * 1000.0;
-    assert_eq!((other_size.width, other_size.height), (50, 70));
-    assert_eq!(
-        first, again,
-        "the same frame twice, with a different size between"
+    let pass_ms = renderer.last_pass_ms;
+    let other_size = renderer.render(&frame, &options, 50, 70);
+    let again = renderer.render(&frame, &options, 96, 64);
+    assert_eq!(first, reused, "the same frame twice into the same targets");
+    assert_eq!(first, again, "the same frame after a size change and back");
+    // A fresh renderer (fresh targets) gives the frame of the other size exactly too.
+    let mut fresh = OffscreenRenderer::new(gpu().expect("the adapter found above"));
+    fresh.set_mesh(&prepared.render_mesh);
+    assert_eq!(other_size, fresh.render(&frame, &options, 50, 70));
+    assert!(
+        first.pixels.iter().any(|&c| c > 100),
+        "the sphere was drawn"
     );
-    match renderer.last_pass_ms {
+    match pass_ms {
         Some(pass_ms) => {
             assert!(has_timestamps);
             assert!(
