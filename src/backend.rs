@@ -1,6 +1,9 @@
-//! Which renderer draws a panel: the GPU (shading-gpu, on whatever adapter wgpu finds,
-//! lavapipe included) or the CPU rasterizer of shading-core. The analytic reference is
-//! always ray-cast on the CPU.
+//! The one render path from a scene to an image: [`Backend::render`], on the GPU
+//! (shading-gpu, on whatever adapter wgpu finds, lavapipe included) or with the CPU
+//! rasterizer of shading-core. `shadelab render` and `compare`, the viewer's CPU panels and
+//! the viewer's exports all call it. It draws the scene in render space (a floating
+//! origin, [`Scene::in_render_space`]), as [`PreparedMesh::new`] builds the mesh. The
+//! analytic reference is always ray-cast on the CPU.
 
 use anyhow::{Result, bail};
 use clap::ValueEnum;
@@ -30,10 +33,7 @@ pub struct Backend {
 impl Backend {
     pub fn new(choice: RendererChoice) -> Result<Self> {
         if choice == RendererChoice::Cpu {
-            return Ok(Self {
-                gpu: None,
-                description: "CPU rasterizer (shading-core)".into(),
-            });
+            return Ok(Self::cpu());
         }
         match GpuContext::new_headless() {
             Ok(context) => {
@@ -48,6 +48,25 @@ impl Backend {
                 gpu: None,
                 description: format!("CPU rasterizer ({e})"),
             }),
+        }
+    }
+
+    /// shading-core's CPU rasterizer.
+    #[must_use]
+    pub fn cpu() -> Self {
+        Self {
+            gpu: None,
+            description: "CPU rasterizer (shading-core)".into(),
+        }
+    }
+
+    /// The GPU of an existing device (the viewer's).
+    #[must_use]
+    pub fn with_context(context: GpuContext) -> Self {
+        let description = format!("GPU: {}", context.adapter);
+        Self {
+            gpu: Some(OffscreenRenderer::new(context)),
+            description,
         }
     }
 
@@ -70,7 +89,9 @@ impl Backend {
         }
     }
 
-    /// Renders one panel. Call [`Backend::set_mesh`] first.
+    /// Renders one panel of `scene` (as written, or already in render space) with `options`.
+    /// `prepared` is [`PreparedMesh::new`] of the scene; call [`Backend::set_mesh`] with it
+    /// first.
     pub fn render(
         &mut self,
         scene: &Scene,
@@ -79,6 +100,7 @@ impl Backend {
         width: u32,
         height: u32,
     ) -> Result<Rgb8Image> {
+        let scene = &scene.in_render_space();
         match &mut self.gpu {
             Some(gpu) if options.mode != ShadingMode::Reference => {
                 let limit = gpu.context.max_texture_side();

@@ -4,13 +4,15 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, anyhow, bail};
 use clap::{Args, ValueEnum};
+use shading_core::caption::panel_caption;
 use shading_core::render::PreparedMesh;
 use shading_core::scene::{MeshKind, Scene};
 use shading_core::shading::{Interpolation, ShadingMode, ShadingOptions};
 
+use crate::atomic_file::write_atomically;
 use crate::backend::{Backend, RendererChoice};
 use crate::compose::{LabelledPanel, compose};
-use crate::png_file::{Embedded, encode_png, read_embedded, write_atomically};
+use crate::png_file::{Embedded, encode_png, read_embedded};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum ModeArg {
@@ -152,29 +154,6 @@ fn prepare(scene: &Scene) -> Result<PreparedMesh> {
     Ok(prepared)
 }
 
-fn subtitle(scene: &Scene, options: &ShadingOptions) -> String {
-    let frequency = match options.mode {
-        ShadingMode::Flat => "per polygon",
-        ShadingMode::Gouraud => "per vertex",
-        ShadingMode::Phong => "per pixel",
-        ShadingMode::Reference => "exact surface, ray-cast",
-    };
-    let model = match scene.lighting.model {
-        shading_core::illumination::IlluminationModel::Phong => "Phong lighting",
-        shading_core::illumination::IlluminationModel::BlinnPhong => "Blinn-Phong lighting",
-    };
-    let mut text = format!("{frequency}, {model}");
-    if options.interpolation == Interpolation::Affine
-        && matches!(options.mode, ShadingMode::Gouraud | ShadingMode::Phong)
-    {
-        text.push_str(", affine");
-    }
-    if options.mode == ShadingMode::Phong && !options.renormalize {
-        text.push_str(", not renormalized");
-    }
-    text
-}
-
 fn check_output(args: &SceneArgs) -> Result<()> {
     if !args.force && args.output.exists() {
         bail!(
@@ -208,9 +187,9 @@ pub fn render(args: &RenderArgs) -> Result<String> {
     if let Some(mode) = args.mode {
         scene.shading.mode = mode.into();
     }
-    // Rendered with a floating origin; the file embeds the scene as written.
-    let render_scene = scene.in_render_space();
-    let prepared = prepare(&render_scene)?;
+    // Rendered with a floating origin (in `Backend::render`); the file embeds the scene as
+    // written.
+    let prepared = prepare(&scene)?;
     if scene.shading.mode == ShadingMode::Reference && prepared.render_mesh.analytic.is_none() {
         bail!(
             "{}: the reference mode needs an analytic surface (uv-sphere, icosphere, irregular-sphere or torus), not `{}`",
@@ -225,7 +204,7 @@ pub fn render(args: &RenderArgs) -> Result<String> {
     let mut backend = Backend::new(args.scene.renderer)?;
     backend.set_mesh(&prepared);
     let image = backend.render(
-        &render_scene,
+        &scene,
         &prepared,
         &scene.shading,
         scene.image.width,
@@ -251,8 +230,7 @@ pub fn render(args: &RenderArgs) -> Result<String> {
 pub fn compare(args: &CompareArgs) -> Result<String> {
     check_output(&args.scene)?;
     let (scene, _) = load_scene(&args.scene)?;
-    let render_scene = scene.in_render_space();
-    let prepared = prepare(&render_scene)?;
+    let prepared = prepare(&scene)?;
     let mut backend = Backend::new(args.scene.renderer)?;
     backend.set_mesh(&prepared);
     let mut modes = ShadingMode::RASTERIZED.to_vec();
@@ -273,16 +251,17 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
         };
         let image = backend
             .render(
-                &render_scene,
+                &scene,
                 &prepared,
                 &options,
                 scene.image.width,
                 scene.image.height,
             )
             .with_context(|| format!("rendering the {} panel", mode.label()))?;
+        let caption = panel_caption(&options, scene.lighting.model, false);
         panels.push(LabelledPanel {
-            title: mode.label().into(),
-            subtitle: subtitle(&scene, &options),
+            title: caption.title,
+            subtitle: caption.subtitle,
             image,
         });
     }

@@ -2,10 +2,12 @@
 //! Everything that knows about files, windows and input lives here; shading-core and
 //! shading-gpu know nothing of it.
 
+pub mod atomic_file;
 pub mod backend;
 pub mod bench;
 pub mod commands;
 pub mod compose;
+pub mod palette;
 pub mod png_file;
 pub mod text;
 pub mod viewer;

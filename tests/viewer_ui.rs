@@ -62,7 +62,7 @@ fn starts_on_the_default_scene_with_three_labelled_panels() {
     );
     let keys = app.cpu_panel_keys();
     assert!(
-        keys[..3].iter().all(|k| !k.is_empty()),
+        keys[..3].iter().all(Option::is_some),
         "all three panels were drawn"
     );
 }
@@ -75,7 +75,10 @@ fn changing_a_slider_changes_the_rendered_panels() {
         .get_by_role_and_label(egui::accesskit::Role::Slider, "shininess h")
         .set_value_accesskit(400.0);
     harness.run_steps(2);
-    assert_eq!(harness.state().settings.scene.material.shininess, 400.0);
+    assert_eq!(
+        harness.state().state.settings.scene.material.shininess,
+        400.0
+    );
     let after = harness.state().cpu_panel_keys();
     for i in 0..3 {
         assert_ne!(before[i], after[i], "panel {i} was not redrawn");
@@ -85,10 +88,10 @@ fn changing_a_slider_changes_the_rendered_panels() {
 #[test]
 fn an_idle_viewer_does_not_render_again() {
     let mut harness = harness(None);
-    let renders = harness.state().cpu_renders;
+    let renders = harness.state().cpu_renders();
     harness.run_steps(5);
     assert_eq!(
-        harness.state().cpu_renders,
+        harness.state().cpu_renders(),
         renders,
         "frames without changes re-rendered the panels"
     );
@@ -101,7 +104,7 @@ fn a_hostile_obj_shows_an_error_and_keeps_the_old_mesh() {
     harness.state_mut().open_path(&fixture("nan.obj"));
     harness.run_steps(2);
     let app = harness.state();
-    let error = app.error.clone().expect("an error is shown");
+    let error = app.state.error.clone().expect("an error is shown");
     assert!(error.contains("nan.obj"), "{error}");
     assert_eq!(
         app.render_mesh().triangle_count(),
@@ -109,7 +112,7 @@ fn a_hostile_obj_shows_an_error_and_keeps_the_old_mesh() {
         "the previous mesh is kept"
     );
     assert_ne!(
-        app.settings.scene.mesh.kind,
+        app.state.settings.scene.mesh.kind,
         shading_core::scene::MeshKind::Obj
     );
     assert!(
@@ -129,7 +132,7 @@ fn dropping_an_obj_on_the_window_loads_it() {
     harness.run_steps(2);
     let app = harness.state();
     assert_eq!(app.render_mesh().triangle_count(), 3674, "the bunny");
-    assert!(app.error.is_none(), "{:?}", app.error);
+    assert!(app.state.error.is_none(), "{:?}", app.state.error);
 }
 
 #[test]
@@ -193,7 +196,7 @@ fn exporting_writes_a_labelled_png_with_the_scene_embedded() {
     );
     let (scene, command) = read_embedded(&path).unwrap();
     assert_eq!(command, "compare");
-    assert_eq!(scene.mesh, harness.state().settings.scene.mesh);
+    assert_eq!(scene.mesh, harness.state().state.settings.scene.mesh);
     // Never overwrites: a second export to the same path fails and leaves the file.
     let again = harness.state_mut().export_comparison(&path, 2);
     assert!(again.is_err());
@@ -206,7 +209,7 @@ fn presentation_mode_hides_the_side_panel() {
     assert!(harness.query_all_by_label("Normals").count() > 0);
     harness.key_press(egui::Key::P);
     harness.run_steps(2);
-    assert!(harness.state().settings.presentation);
+    assert!(harness.state().state.settings.presentation);
     assert_eq!(
         harness.query_all_by_label("Normals").count(),
         0,
@@ -214,7 +217,7 @@ fn presentation_mode_hides_the_side_panel() {
     );
     harness.key_press(egui::Key::P);
     harness.run_steps(2);
-    assert!(!harness.state().settings.presentation);
+    assert!(!harness.state().state.settings.presentation);
 }
 
 #[test]

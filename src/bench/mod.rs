@@ -19,8 +19,8 @@ use shading_core::render::{PreparedMesh, render_cpu};
 use shading_core::scene::{MeshKind, Scene};
 use shading_core::shading::{ShadingMode, ShadingOptions};
 
+use crate::atomic_file::write_atomically;
 use crate::backend::{Backend, RendererChoice};
-use crate::png_file::write_atomically;
 
 /// One measured configuration.
 #[derive(Clone, Debug)]

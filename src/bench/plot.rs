@@ -12,20 +12,11 @@ use shading_core::image::Rgb8Image;
 use shading_core::shading::ShadingMode;
 
 use super::{MESHES, Row, pareto_front};
+use crate::palette::mode_rgb;
 use crate::png_file::{Embedded, encode_png};
 
 const WIDTH: u32 = 1800;
 const HEIGHT: u32 = 620;
-
-/// The mode's colour in the plot, the same in the viewer's Benchmark window.
-#[must_use]
-pub fn mode_rgb(mode: ShadingMode) -> [u8; 3] {
-    match mode {
-        ShadingMode::Flat => [214, 96, 39],
-        ShadingMode::Gouraud => [44, 120, 200],
-        _ => [40, 150, 70],
-    }
-}
 
 fn register_fonts() {
     static ONCE: Once = Once::new();

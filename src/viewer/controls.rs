@@ -1,6 +1,9 @@
-//! The side panel: grouped controls for the mesh, normals, lights, material, rendering,
-//! overlays, panels and view. Each group is a `*_ui` function that edits the settings in
-//! place; the app compares before and after to decide what to rebuild.
+//! The side panel's groups of controls: mesh, normals, lights, material, rendering,
+//! overlays, panels and view. Each is a `*_ui` function that edits the settings in place
+//! (the state compares before and after to decide what to rebuild) and pushes a
+//! [`Command`] for what only the app can do (dialogs, export). A value is written only
+//! when its control is used: a scene whose values lie outside a slider's range stays as
+//! typed until the user moves that slider.
 
 use eframe::egui::{self, ComboBox, Slider, Ui};
 use shading_core::color::Gamma;
@@ -10,28 +13,20 @@ use shading_core::normals::NormalWeighting;
 use shading_core::scene::{MeshKind, MeshSpec, NormalMatrix};
 use shading_core::shading::{Interpolation, ShadingMode};
 
+use shading_core::warning::MeshWarning;
+
+use super::commands::Command;
 use super::settings::{FourthPanel, Overlays, PanelSettings, Settings};
 
 /// The most lights the viewer offers (as many as the GPU path evaluates).
 pub const MAX_LIGHTS: usize = shading_gpu::uniforms::MAX_LIGHTS;
 
-/// Buttons pressed in the side panel, handled by the app after the UI pass.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Actions {
-    pub open_obj: bool,
-    pub open_scene: bool,
-    pub save_scene: bool,
-    pub export_png: bool,
-    pub reset_defaults: bool,
-    pub frame_mesh: bool,
-    pub lesson: Option<usize>,
-}
-
-fn model_label(model: IlluminationModel) -> &'static str {
-    match model {
-        IlluminationModel::Phong => "Phong (v.r)^h",
-        IlluminationModel::BlinnPhong => "Blinn-Phong (n.h)^h",
-    }
+/// A slider that clamps only what the user enters, never the value it is shown.
+fn slider<Num: egui::emath::Numeric>(
+    value: &mut Num,
+    range: std::ops::RangeInclusive<Num>,
+) -> Slider<'_> {
+    Slider::new(value, range).clamping(egui::SliderClamping::Edits)
 }
 
 /// A linear colour edited as a colour (picker) times an intensity (slider).
@@ -46,7 +41,7 @@ fn color_intensity_ui(ui: &mut Ui, label: &str, value: &mut Vec3, max_intensity:
     ui.horizontal(|ui| {
         ui.color_edit_button_rgb(&mut color)
             .on_hover_text(format!("{label}: colour (linear RGB)"));
-        ui.add(Slider::new(&mut new_intensity, 0.0..=max_intensity).text(label));
+        ui.add(slider(&mut new_intensity, 0.0..=max_intensity).text(label));
     });
     let rebuilt = Vec3::from_array(color) * new_intensity;
     if (rebuilt - *value).abs().max_element() > 1e-6 {
@@ -57,8 +52,8 @@ fn color_intensity_ui(ui: &mut Ui, label: &str, value: &mut Vec3, max_intensity:
 pub fn mesh_ui(
     ui: &mut Ui,
     mesh: &mut MeshSpec,
-    actions: &mut Actions,
-    warnings: &[String],
+    commands: &mut Vec<Command>,
+    warnings: &[MeshWarning],
     error: Option<&str>,
 ) {
     ComboBox::from_label("Mesh")
@@ -70,43 +65,51 @@ pub fn mesh_ui(
         });
     match mesh.kind {
         MeshKind::UvSphere => {
-            ui.add(Slider::new(&mut mesh.stacks, 2..=64).text("stacks"));
-            ui.add(Slider::new(&mut mesh.slices, 3..=128).text("slices"));
+            ui.add(slider(&mut mesh.stacks, 2..=64).text("stacks"));
+            ui.add(slider(&mut mesh.slices, 3..=128).text("slices"));
         }
         MeshKind::Icosphere => {
-            ui.add(Slider::new(&mut mesh.subdivisions, 0..=7).text("subdivision level"));
+            ui.add(slider(&mut mesh.subdivisions, 0..=7).text("subdivision level"));
         }
         MeshKind::IrregularSphere => {
-            ui.add(Slider::new(&mut mesh.subdivisions, 0..=7).text("subdivision level"));
-            ui.add(Slider::new(&mut mesh.jitter, 0.0..=0.45).text("jitter (edge lengths)"));
-            ui.add(Slider::new(&mut mesh.seed, 1..=99).text("seed"));
+            ui.add(slider(&mut mesh.subdivisions, 0..=7).text("subdivision level"));
+            ui.add(slider(&mut mesh.jitter, 0.0..=0.45).text("jitter (edge lengths)"));
+            ui.add(slider(&mut mesh.seed, 1..=99).text("seed"));
         }
         MeshKind::Torus => {
-            ui.add(Slider::new(&mut mesh.major_segments, 3..=128).text("ring segments"));
-            ui.add(Slider::new(&mut mesh.minor_segments, 3..=128).text("tube segments"));
-            ui.add(Slider::new(&mut mesh.minor_radius, 0.05..=0.9).text("tube radius"));
+            ui.add(slider(&mut mesh.major_segments, 3..=128).text("ring segments"));
+            ui.add(slider(&mut mesh.minor_segments, 3..=128).text("tube segments"));
+            ui.add(slider(&mut mesh.minor_radius, 0.05..=0.9).text("tube radius"));
         }
         MeshKind::Cylinder => {
-            ui.add(Slider::new(&mut mesh.segments, 3..=128).text("segments"));
+            ui.add(slider(&mut mesh.segments, 3..=128).text("segments"));
             ui.checkbox(&mut mesh.caps, "end caps (n-gons)");
         }
         MeshKind::Cube => {
             let mut size = mesh.size.unwrap_or(1.5);
-            ui.add(Slider::new(&mut size, 0.2..=3.0).text("edge length"));
-            mesh.size = Some(size);
+            if ui
+                .add(slider(&mut size, 0.2..=3.0).text("edge length"))
+                .changed()
+            {
+                mesh.size = Some(size);
+            }
             ui.weak("crease angle below 90 deg makes it hard");
         }
         MeshKind::Plane => {
-            ui.add(Slider::new(&mut mesh.subdivisions_per_side, 1..=64).text("quads per side"));
+            ui.add(slider(&mut mesh.subdivisions_per_side, 1..=64).text("quads per side"));
         }
         MeshKind::Corrugated => {
-            ui.add(Slider::new(&mut mesh.folds, 2..=32).text("folds"));
-            ui.add(Slider::new(&mut mesh.fold_height, 0.0..=1.0).text("fold height"));
+            ui.add(slider(&mut mesh.folds, 2..=32).text("folds"));
+            ui.add(slider(&mut mesh.fold_height, 0.0..=1.0).text("fold height"));
         }
         MeshKind::TJunction => {
             let mut weld = mesh.weld.unwrap_or(false);
-            ui.checkbox(&mut weld, "weld the T-junction vertex");
-            mesh.weld = Some(weld);
+            if ui
+                .checkbox(&mut weld, "weld the T-junction vertex")
+                .changed()
+            {
+                mesh.weld = Some(weld);
+            }
         }
         MeshKind::Quad => {
             ui.horizontal(|ui| {
@@ -117,8 +120,9 @@ pub fn mesh_ui(
         }
         MeshKind::Teapot => {
             let mut weld = mesh.weld.unwrap_or(true);
-            ui.checkbox(&mut weld, "weld patch seams");
-            mesh.weld = Some(weld);
+            if ui.checkbox(&mut weld, "weld patch seams").changed() {
+                mesh.weld = Some(weld);
+            }
             ui.weak("fixed triangulation (992 triangles)");
         }
         MeshKind::Obj => {
@@ -142,16 +146,22 @@ pub fn mesh_ui(
     });
     ui.checkbox(&mut mesh.flip_winding, "flipped winding (mistake)");
     ui.horizontal(|ui| {
-        actions.open_obj |= ui
+        if ui
             .button("Open OBJ...")
             .on_hover_text("or drop an .obj file on the window")
-            .clicked();
-        actions.frame_mesh |= ui.button("Frame (F)").clicked();
+            .clicked()
+        {
+            commands.push(Command::OpenObjDialog);
+        }
+        if ui.button("Frame (F)").clicked() {
+            commands.push(Command::FrameMesh);
+        }
     });
     if let Some(error) = error {
         ui.colored_label(egui::Color32::from_rgb(255, 110, 100), error);
     }
     for w in warnings {
+        // `w` is a typed `MeshWarning`; its words are its `Display`.
         ui.colored_label(
             egui::Color32::from_rgb(240, 200, 90),
             format!("warning: {w}"),
@@ -185,14 +195,15 @@ pub fn normals_ui(ui: &mut Ui, mesh: &mut MeshSpec) {
         mesh.normals = Some(weighting);
     }
     ui.add(
-        Slider::new(&mut mesh.crease_angle_deg, 0.0..=180.0)
+        slider(&mut mesh.crease_angle_deg, 0.0..=180.0)
             .text("crease angle")
             .suffix(" deg"),
     )
     .on_hover_text("faces meeting at more than this angle do not share a vertex normal");
 }
 
-/// Azimuth and elevation (degrees) and distance of a point seen from the origin.
+/// Azimuth and elevation (degrees) and distance of an offset (a point seen from the
+/// camera's target).
 fn spherical(p: Vec3) -> (f32, f32, f32) {
     let distance = p.length().max(1e-4);
     let azimuth = p.x.atan2(p.z).to_degrees();
@@ -206,7 +217,10 @@ fn from_spherical(azimuth_deg: f32, elevation_deg: f32, distance: f32) -> Vec3 {
     distance * Vec3::new(ce * sa, se, ce * ca)
 }
 
-pub fn lights_ui(ui: &mut Ui, ambient: &mut Vec3, lights: &mut Vec<Light>) {
+/// The ambient light and every light. A point light's azimuth, elevation and distance are
+/// measured from `target` (the camera's), so that a scene far from the origin is lit from
+/// where its sliders say.
+pub fn lights_ui(ui: &mut Ui, ambient: &mut Vec3, lights: &mut Vec<Light>, target: Vec3) {
     color_intensity_ui(ui, "ambient I_A", ambient, 2.0);
     let mut remove = None;
     for (i, light) in lights.iter_mut().enumerate() {
@@ -220,32 +234,39 @@ pub fn lights_ui(ui: &mut Ui, ambient: &mut Vec3, lights: &mut Vec<Light>) {
             }
         });
         let from = if light.kind == LightKind::Point {
-            light.position
+            light.position - target
         } else {
             -light.direction
         };
         let (mut azimuth, mut elevation, mut distance) = spherical(from);
-        let before = (azimuth, elevation, distance);
-        ui.add(
-            Slider::new(&mut azimuth, -180.0..=180.0)
-                .text("azimuth")
-                .suffix(" deg"),
-        );
-        ui.add(
-            Slider::new(&mut elevation, -89.0..=89.0)
-                .text("elevation")
-                .suffix(" deg"),
-        );
+        let mut changed = ui
+            .add(
+                slider(&mut azimuth, -180.0..=180.0)
+                    .text("azimuth")
+                    .suffix(" deg"),
+            )
+            .changed();
+        changed |= ui
+            .add(
+                slider(&mut elevation, -89.0..=89.0)
+                    .text("elevation")
+                    .suffix(" deg"),
+            )
+            .changed();
         if light.kind == LightKind::Point {
-            ui.add(
-                Slider::new(&mut distance, 0.2..=20.0)
-                    .logarithmic(true)
-                    .text("distance"),
-            );
+            changed |= ui
+                .add(
+                    slider(&mut distance, 0.2..=20.0)
+                        .logarithmic(true)
+                        .text("distance"),
+                )
+                .changed();
         }
-        if before != (azimuth, elevation, distance) {
+        if changed {
             match light.kind {
-                LightKind::Point => light.position = from_spherical(azimuth, elevation, distance),
+                LightKind::Point => {
+                    light.position = target + from_spherical(azimuth, elevation, distance);
+                }
                 LightKind::Directional => {
                     light.direction = -from_spherical(azimuth, elevation, 1.0)
                 }
@@ -265,7 +286,7 @@ pub fn lights_ui(ui: &mut Ui, ambient: &mut Vec3, lights: &mut Vec<Light>) {
     {
         let azimuth = -40.0 + 70.0 * lights.len() as f32;
         lights.push(Light {
-            position: from_spherical(azimuth, 35.0, 4.0),
+            position: target + from_spherical(azimuth, 35.0, 4.0),
             ..Light::default()
         });
     }
@@ -280,7 +301,6 @@ pub fn material_ui(ui: &mut Ui, settings: &mut Settings) {
     color_intensity_ui(ui, "ambient k_A", &mut m.ambient, 1.0);
     color_intensity_ui(ui, "diffuse k_D", &mut m.diffuse, 1.0);
     color_intensity_ui(ui, "specular k_S", &mut m.specular, 1.0);
-    m.shininess = m.shininess.clamp(1.0, 1000.0);
     ui.horizontal(|ui| {
         ui.label("terms");
         let t = &mut settings.scene.lighting.terms;
@@ -291,23 +311,23 @@ pub fn material_ui(ui: &mut Ui, settings: &mut Settings) {
     });
     let m = &mut settings.scene.material;
     ui.add(
-        Slider::new(&mut m.shininess, 1.0..=1000.0)
+        slider(&mut m.shininess, 1.0..=1000.0)
             .logarithmic(true)
             .text("shininess h"),
     );
     let mut model = settings.scene.lighting.model;
     ComboBox::from_label("illumination model (all panels)")
-        .selected_text(model_label(model))
+        .selected_text(model.label_with_term())
         .show_ui(ui, |ui| {
             ui.selectable_value(
                 &mut model,
                 IlluminationModel::Phong,
-                model_label(IlluminationModel::Phong),
+                IlluminationModel::Phong.label_with_term(),
             );
             ui.selectable_value(
                 &mut model,
                 IlluminationModel::BlinnPhong,
-                model_label(IlluminationModel::BlinnPhong),
+                IlluminationModel::BlinnPhong.label_with_term(),
             );
         });
     if model != settings.scene.lighting.model {
@@ -378,17 +398,11 @@ pub fn panels_ui(
                     }
                 });
             ComboBox::from_id_salt(("panel model", i))
-                .selected_text(match panel.model {
-                    IlluminationModel::Phong => "Phong",
-                    IlluminationModel::BlinnPhong => "Blinn-Phong",
-                })
+                .selected_text(panel.model.label())
                 .show_ui(ui, |ui| {
-                    ui.selectable_value(&mut panel.model, IlluminationModel::Phong, "Phong");
-                    ui.selectable_value(
-                        &mut panel.model,
-                        IlluminationModel::BlinnPhong,
-                        "Blinn-Phong",
-                    );
+                    for model in IlluminationModel::ALL {
+                        ui.selectable_value(&mut panel.model, model, model.label());
+                    }
                 });
             ComboBox::from_id_salt(("panel interpolation", i))
                 .selected_text(match panel.interpolation {
@@ -461,8 +475,8 @@ pub fn panels_ui(
     );
 }
 
-pub fn view_ui(ui: &mut Ui, settings: &mut Settings, actions: &mut Actions) {
-    ui.add(Slider::new(&mut settings.ui_scale, 0.75..=2.5).text("UI scale"));
+pub fn view_ui(ui: &mut Ui, settings: &mut Settings, commands: &mut Vec<Command>) {
+    ui.add(slider(&mut settings.ui_scale, 0.75..=2.5).text("UI scale"));
     ui.checkbox(&mut settings.presentation, "presentation mode (P)");
     ui.horizontal(|ui| {
         ui.label("export size");
@@ -470,12 +484,15 @@ pub fn view_ui(ui: &mut Ui, settings: &mut Settings, actions: &mut Actions) {
             ui.radio_value(&mut settings.export_scale, scale, format!("{scale}x"));
         }
     });
+    let mut button = |ui: &mut Ui, label: &str, command: Command| {
+        if ui.button(label).clicked() {
+            commands.push(command);
+        }
+    };
+    ui.horizontal(|ui| button(ui, "Export PNG... (Ctrl+S)", Command::ExportPng));
     ui.horizontal(|ui| {
-        actions.export_png |= ui.button("Export PNG... (Ctrl+S)").clicked();
+        button(ui, "Open scene...", Command::OpenSceneDialog);
+        button(ui, "Save scene...", Command::SaveSceneDialog);
     });
-    ui.horizontal(|ui| {
-        actions.open_scene |= ui.button("Open scene...").clicked();
-        actions.save_scene |= ui.button("Save scene...").clicked();
-    });
-    actions.reset_defaults |= ui.button("Reset to defaults").clicked();
+    button(ui, "Reset to defaults", Command::ResetDefaults);
 }

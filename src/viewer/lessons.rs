@@ -3,14 +3,56 @@
 //! viewer setup that shows it best and two or three sentences on what to look at. The
 //! tests in `tests/lessons.rs` measure that each artifact is really there.
 
+use serde::{Deserialize, Serialize};
 use shading_core::illumination::IlluminationModel;
-use shading_core::scene::Scene;
+use shading_core::scene::{Scene, SceneError};
 use shading_core::shading::{Interpolation, ShadingMode};
 
 use super::settings::{FourthPanel, Overlays, PanelSettings, Probe, Settings};
 
+/// A lesson's identity, as settings remember it (stable across reordering).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LessonId {
+    MachBands,
+    LostHighlight,
+    Silhouettes,
+    Perspective,
+    Orientation,
+    SharedVertices,
+    ErroneousMean,
+    NormalWeightings,
+    Mistakes,
+    Terms,
+}
+
+/// The one-click toggles a lesson shows under its explanation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LessonToggles {
+    None,
+    /// Rotate the quad (scanline panel), flip its diagonal.
+    Orientation,
+    /// The deliberate mistakes, one checkbox each.
+    Mistakes,
+    /// One term of the equation at a time.
+    Terms,
+}
+
+/// The measurement a lesson shows beside its explanation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FigureKind {
+    /// The worst depth ratio, and the predicted and measured affine error.
+    Perspective,
+    /// Each mode's peak intensity as the light swings.
+    HighlightPeaks,
+}
+
 pub struct Lesson {
+    pub id: LessonId,
+    /// The title without its number (see [`Lesson::heading`]).
     pub title: &'static str,
+    pub toggles: LessonToggles,
+    pub figures: Option<FigureKind>,
     pub scene_toml: &'static str,
     pub explanation: &'static str,
     /// Panels, overlays, probe: what the lesson shows besides the scene.
@@ -46,9 +88,12 @@ fn horizontal_probe(y: f32) -> Option<Probe> {
     })
 }
 
-pub const LESSONS: [Lesson; 10] = [
+pub static LESSONS: [Lesson; 10] = [
     Lesson {
-        title: "1. Mach bands",
+        id: LessonId::MachBands,
+        title: "Mach bands",
+        toggles: LessonToggles::None,
+        figures: None,
         scene_toml: include_str!("../../assets/scenes/lesson-01-mach-bands.toml"),
         explanation: "Gouraud's intensity is continuous across each edge of the cylinder, but its slope changes there; the eye exaggerates such kinks into light and dark bands. The probe's second plot (first difference) steps at every edge under Gouraud, jumps under flat shading, and is nearly smooth under Phong. The fourth panel exaggerates: Gouraud's derivative in false colour.",
         setup: |s| {
@@ -58,7 +103,10 @@ pub const LESSONS: [Lesson; 10] = [
         },
     },
     Lesson {
-        title: "2. The lost highlight",
+        id: LessonId::LostHighlight,
+        title: "The lost highlight",
+        toggles: LessonToggles::None,
+        figures: Some(FigureKind::HighlightPeaks),
         scene_toml: include_str!("../../assets/scenes/lesson-02-highlight.toml"),
         explanation: "The exact highlight falls inside one triangle, far from its vertices. Gouraud lights only the vertices, so the highlight is lost or smeared over the triangle; Phong finds it. Drag the light (the numbered sun) and watch Gouraud's highlight jump from vertex to vertex and pulse.",
         setup: |s| {
@@ -67,7 +115,10 @@ pub const LESSONS: [Lesson; 10] = [
         },
     },
     Lesson {
-        title: "3. Polygonal silhouettes",
+        id: LessonId::Silhouettes,
+        title: "Polygonal silhouettes",
+        toggles: LessonToggles::None,
+        figures: None,
         scene_toml: include_str!("../../assets/scenes/lesson-03-silhouettes.toml"),
         explanation: "Phong shading makes the inside of a coarse sphere look round, but the outline stays the polygon's: compare the orange silhouette edges with the exact outline in cyan. Raise stacks and slices and the two converge.",
         setup: |s| {
@@ -80,7 +131,10 @@ pub const LESSONS: [Lesson; 10] = [
         },
     },
     Lesson {
-        title: "4. Perspective distortion",
+        id: LessonId::Perspective,
+        title: "Perspective distortion",
+        toggles: LessonToggles::None,
+        figures: Some(FigureKind::Perspective),
         scene_toml: include_str!("../../assets/scenes/lesson-04-perspective.toml"),
         explanation: "Two big triangles at a grazing angle. Interpolating linearly in screen space (affine) is not linear on the floor: the colours slide towards the viewer and the diagonal shows. Perspective-correct interpolation divides by depth and has no seam.",
         setup: |s| {
@@ -99,7 +153,10 @@ pub const LESSONS: [Lesson; 10] = [
         },
     },
     Lesson {
-        title: "5. Orientation dependence",
+        id: LessonId::Orientation,
+        title: "Orientation dependence",
+        toggles: LessonToggles::Orientation,
+        figures: None,
         scene_toml: include_str!("../../assets/scenes/lesson-05-orientation.toml"),
         explanation: "The quad's four vertex shades form a saddle. Split into two triangles (first three panels), the inside depends on which diagonal is chosen; interpolated along scanlines as on the lecture's slide (fourth panel), it depends on how the quad is turned on screen: rotate it and watch the shade at the ring.",
         setup: |s| {
@@ -119,7 +176,10 @@ pub const LESSONS: [Lesson; 10] = [
         },
     },
     Lesson {
-        title: "6. Shared vertices (T-junction)",
+        id: LessonId::SharedVertices,
+        title: "Shared vertices (T-junction)",
+        toggles: LessonToggles::None,
+        figures: None,
         scene_toml: include_str!("../../assets/scenes/lesson-06-t-junction.toml"),
         explanation: "The vertex in the middle of the shared edge belongs to the two right quads but not to the left one. The left quad interpolates straight past it; the right quads use its normal: the shading steps across the edge. Tick 'weld the T-junction vertex' and the step disappears.",
         setup: |s| {
@@ -133,7 +193,10 @@ pub const LESSONS: [Lesson; 10] = [
         },
     },
     Lesson {
-        title: "7. Erroneous mean of normals",
+        id: LessonId::ErroneousMean,
+        title: "Erroneous mean of normals",
+        toggles: LessonToggles::None,
+        figures: None,
         scene_toml: include_str!("../../assets/scenes/lesson-07-erroneous-mean.toml"),
         explanation: "At every fold the two faces are mirror images, so the averaged vertex normals all point straight up and Gouraud and Phong shade the strip as if it were flat. Choose face normals, or lower the crease angle below the fold angle, to bring the folds back.",
         setup: |s| {
@@ -147,7 +210,10 @@ pub const LESSONS: [Lesson; 10] = [
         },
     },
     Lesson {
-        title: "8. Normal weightings compared",
+        id: LessonId::NormalWeightings,
+        title: "Normal weightings compared",
+        toggles: LessonToggles::None,
+        figures: None,
         scene_toml: include_str!("../../assets/scenes/lesson-08-normal-weightings.toml"),
         explanation: "An irregular sphere: every vertex lies exactly on the sphere, the triangles are uneven. Max's weights give the exact normal at every vertex; mean, area and angle weighting do not. Switch the weighting (Normals) and read the error panel.",
         setup: |s| {
@@ -163,24 +229,58 @@ pub const LESSONS: [Lesson; 10] = [
         },
     },
     Lesson {
-        title: "9. Deliberate mistakes",
+        id: LessonId::Mistakes,
+        title: "Deliberate mistakes",
+        toggles: LessonToggles::Mistakes,
+        figures: None,
         scene_toml: include_str!("../../assets/scenes/lesson-09-mistakes.toml"),
         explanation: "Turn on one mistake at a time (toggles below) and name what goes wrong: unnormalized normals dim the middle of each face, ungated specular paints highlights on the dark side, the model matrix tilts the normals of a stretched shape, averaging across hard edges rounds off the caps, flipped winding shows the inside.",
         setup: standard,
     },
     Lesson {
-        title: "10. The terms apart",
+        id: LessonId::Terms,
+        title: "The terms apart",
+        toggles: LessonToggles::Terms,
+        figures: None,
         scene_toml: include_str!("../../assets/scenes/lesson-10-terms.toml"),
         explanation: "Show emissive, ambient, diffuse and specular alone, then summed, under each shading method (toggles below). The constant terms look the same everywhere; the diffuse term differs a little between methods; the specular term, a lot.",
         setup: standard,
     },
 ];
 
-/// Opens lesson `index`: its scene, camera, panels and overlays.
-pub fn apply(settings: &mut Settings, index: usize) -> Result<(), String> {
-    let lesson = LESSONS.get(index).ok_or("no such lesson")?;
-    let scene = Scene::from_toml_str(lesson.scene_toml, std::path::Path::new(lesson.title))
-        .map_err(|e| e.to_string())?;
+impl Lesson {
+    /// Its place in the Lessons menu, from 1.
+    #[must_use]
+    pub fn number(&self) -> usize {
+        LESSONS
+            .iter()
+            .position(|l| l.id == self.id)
+            .map_or(0, |i| i + 1)
+    }
+
+    /// "1. Mach bands".
+    #[must_use]
+    pub fn heading(&self) -> String {
+        format!("{}. {}", self.number(), self.title)
+    }
+}
+
+/// The lesson with this identity.
+#[must_use]
+pub fn lesson(id: LessonId) -> &'static Lesson {
+    LESSONS.iter().find(|l| l.id == id).unwrap_or(&LESSONS[0])
+}
+
+/// The lesson numbered `number` in the menu (from 1), as `--lesson N` names it.
+#[must_use]
+pub fn by_number(number: usize) -> Option<LessonId> {
+    LESSONS.get(number.checked_sub(1)?).map(|l| l.id)
+}
+
+/// Opens a lesson: its scene, camera, panels and overlays.
+pub fn apply(settings: &mut Settings, id: LessonId) -> Result<(), SceneError> {
+    let lesson = lesson(id);
+    let scene = Scene::from_toml_str(lesson.scene_toml, std::path::Path::new(&lesson.heading()))?;
     settings.adopt_scene(scene);
     settings.fourth_panel = FourthPanel::Hidden;
     settings.overlays = Overlays::default();
@@ -191,6 +291,6 @@ pub fn apply(settings: &mut Settings, index: usize) -> Result<(), String> {
             panel.model = settings.scene.lighting.model;
         }
     }
-    settings.lesson = Some(index);
+    settings.lesson = Some(id);
     Ok(())
 }

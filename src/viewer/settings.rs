@@ -2,10 +2,12 @@
 //! `#[serde(default)]`, so a settings file written by an older version still loads.
 
 use serde::{Deserialize, Serialize};
-use shading_core::camera::OrbitCamera;
+use shading_core::camera::Camera;
 use shading_core::illumination::IlluminationModel;
 use shading_core::scene::Scene;
 use shading_core::shading::{Interpolation, ShadingMode};
+
+use super::lessons::LessonId;
 
 /// One of the three comparison panels.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -74,10 +76,11 @@ pub struct Overlays {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct Settings {
-    /// The lesson setup: mesh, material, lights, shading options.
+    /// The scene on screen: mesh, camera, material, lights, shading options. The only copy
+    /// of each: the camera and light controls edit it in place, and saving writes it.
     pub scene: Scene,
-    /// The shared camera (the scene's camera is set from it when saving or exporting).
-    pub orbit: OrbitCamera,
+    /// The camera as the scene was opened (double-click returns to it).
+    pub home_camera: Camera,
     pub panels: [PanelSettings; 3],
     pub fourth_panel: FourthPanel,
     pub overlays: Overlays,
@@ -88,14 +91,14 @@ pub struct Settings {
     pub export_scale: u32,
     pub probe: Option<Probe>,
     /// The lesson last opened from the Lessons menu (its explanation is shown).
-    pub lesson: Option<usize>,
+    pub lesson: Option<LessonId>,
 }
 
 impl Default for Settings {
     fn default() -> Self {
         let scene = default_scene();
         Self {
-            orbit: OrbitCamera::from_camera(&scene.camera),
+            home_camera: scene.camera,
             scene,
             panels: [
                 PanelSettings {
@@ -131,21 +134,13 @@ pub fn default_scene() -> Scene {
 }
 
 impl Settings {
-    /// Settings for a scene just opened: its camera and its mode in the panel that shows it.
+    /// Settings for a scene just opened: its camera, and its illumination model in every
+    /// panel.
     pub fn adopt_scene(&mut self, scene: Scene) {
-        self.orbit = OrbitCamera::from_camera(&scene.camera);
+        self.home_camera = scene.camera;
         for panel in &mut self.panels {
             panel.model = scene.lighting.model;
         }
         self.scene = scene;
-    }
-
-    /// The scene as it is on screen now (camera from the orbit).
-    #[must_use]
-    pub fn current_scene(&self) -> Scene {
-        let mut scene = self.scene.clone();
-        scene.camera = self.orbit.to_camera();
-        scene.camera.up = self.scene.camera.up;
-        scene
     }
 }

@@ -35,6 +35,28 @@ pub enum IlluminationModel {
     BlinnPhong,
 }
 
+impl IlluminationModel {
+    pub const ALL: [Self; 2] = [Self::Phong, Self::BlinnPhong];
+
+    /// The model's name.
+    #[must_use]
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Phong => "Phong",
+            Self::BlinnPhong => "Blinn-Phong",
+        }
+    }
+
+    /// The name with its specular term.
+    #[must_use]
+    pub fn label_with_term(self) -> &'static str {
+        match self {
+            Self::Phong => "Phong (v.r)^h",
+            Self::BlinnPhong => "Blinn-Phong (n.h)^h",
+        }
+    }
+}
+
 /// Surface reflectance: the k's of the equation, linear RGB.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]

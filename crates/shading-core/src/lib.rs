@@ -10,6 +10,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod camera;
+pub mod caption;
 pub mod color;
 pub mod illumination;
 pub mod image;

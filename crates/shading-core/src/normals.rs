@@ -17,52 +17,10 @@
 
 use glam::{DVec3, Vec3};
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
 
 use crate::mesh::{Mesh, RenderMesh};
+pub use crate::shading::NormalWeighting;
 use crate::warning::MeshWarning;
-
-/// Where the shading normals come from.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum NormalWeighting {
-    /// The normals in the file (or built into the procedural mesh).
-    Authored,
-    /// Each polygon's own normal: no sharing at all.
-    Face,
-    /// Unweighted mean of incident polygon normals (Gouraud).
-    Mean,
-    /// Area-weighted.
-    #[default]
-    Area,
-    /// Angle-weighted (Thurmer and Wuthrich 1998).
-    Angle,
-    /// Sine over the product of edge lengths (Max 1999).
-    Max,
-}
-
-impl NormalWeighting {
-    pub const ALL: [Self; 6] = [
-        Self::Authored,
-        Self::Face,
-        Self::Mean,
-        Self::Area,
-        Self::Angle,
-        Self::Max,
-    ];
-
-    #[must_use]
-    pub fn label(self) -> &'static str {
-        match self {
-            Self::Authored => "authored",
-            Self::Face => "face",
-            Self::Mean => "mean (Gouraud)",
-            Self::Area => "area",
-            Self::Angle => "angle (Thurmer-Wuthrich)",
-            Self::Max => "Max 1999",
-        }
-    }
-}
 
 /// The unit normal of triangle `a b c` (counter-clockwise), or `None` when it has no area.
 #[must_use]

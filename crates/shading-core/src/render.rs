@@ -1,5 +1,8 @@
-//! From a scene to pixels on the CPU: build the mesh and its shading normals once, then
-//! render any shading mode (rasterized, or the analytic reference) at any size.
+//! From a scene to pixels on the CPU: move it into render space (a floating origin), build
+//! the mesh and its shading normals once, then render any shading mode (rasterized, or the
+//! analytic reference) at any size.
+
+use glam::Vec3;
 
 use crate::image::Rgb8Image;
 use crate::mesh::{Mesh, RenderMesh};
@@ -9,6 +12,54 @@ use crate::reference::{ReferenceError, render_reference};
 use crate::scene::{MeshSpec, NormalMatrix, Scene, SceneError};
 use crate::shading::{ShadingMode, ShadingOptions};
 use crate::warning::MeshWarning;
+
+/// The floating origin: every renderer draws `scene.in_render_space()`, so a scene far
+/// from the world origin renders as precisely as one at it.
+impl Scene {
+    /// Where the renderers put their origin: the mesh's centre, for the kinds placed by
+    /// `mesh.center` (the sphere kinds and the torus), times `mesh.scale`; else the origin.
+    #[must_use]
+    pub fn render_origin(&self) -> glam::DVec3 {
+        match self.mesh.kind {
+            crate::scene::MeshKind::UvSphere
+            | crate::scene::MeshKind::Icosphere
+            | crate::scene::MeshKind::IrregularSphere
+            | crate::scene::MeshKind::Torus => {
+                self.mesh.center.as_dvec3() * self.mesh.scale.as_dvec3()
+            }
+            _ => glam::DVec3::ZERO,
+        }
+    }
+
+    /// The same scene moved by `-render_origin()` (a floating origin): the mesh is built
+    /// around the origin, and the camera and the point lights are moved with it in f64. The
+    /// image is the same, but a sphere 1e5 units out no longer has its vertices rounded to
+    /// f32's 0.008-unit spacing there, nor do the view transforms cancel 1e5-sized terms.
+    /// Renderers take this; files and the viewer keep the scene as written.
+    #[must_use]
+    pub fn in_render_space(&self) -> Scene {
+        let origin = self.render_origin();
+        let mut moved = self.clone();
+        if origin == glam::DVec3::ZERO {
+            return moved;
+        }
+        let shift = |p: Vec3| (p.as_dvec3() - origin).as_vec3();
+        moved.mesh.center = Vec3::ZERO;
+        moved.camera.eye = shift(self.camera.eye);
+        moved.camera.target = shift(self.camera.target);
+        for light in &mut moved.lights {
+            light.position = shift(light.position);
+        }
+        moved
+    }
+
+    /// A point of render space (the mesh as built from [`Scene::in_render_space`]) back in
+    /// the world, in f64 before rounding.
+    #[must_use]
+    pub fn point_in_world(&self, point_in_render: Vec3) -> Vec3 {
+        (self.render_origin() + point_in_render.as_dvec3()).as_vec3()
+    }
+}
 
 /// A scene's mesh, built and given its shading normals: rebuilt only when the mesh, the
 /// weighting or the crease angle changes.
@@ -20,9 +71,11 @@ pub struct PreparedMesh {
 }
 
 impl PreparedMesh {
+    /// Builds the mesh of `scene` in render space (see [`Scene::in_render_space`]).
     pub fn new(scene: &Scene) -> Result<Self, SceneError> {
+        let scene = scene.in_render_space();
         let (mesh, mut warnings) = scene.mesh.build(&scene.base_dir())?;
-        Ok(Self::from_mesh(mesh, &mut warnings, scene))
+        Ok(Self::from_mesh(mesh, &mut warnings, &scene))
     }
 
     /// Computes the shading normals of an already built mesh under the scene's settings.
@@ -51,7 +104,9 @@ pub fn build_render_mesh_for(mesh: &Mesh, spec: &MeshSpec) -> (RenderMesh, Vec<M
     (render_mesh, warnings)
 }
 
-/// Renders one panel with the CPU: a rasterized mode, or the ray-cast reference.
+/// Renders one panel with the CPU: a rasterized mode, or the ray-cast reference. `scene`
+/// may be as written or already in render space (moving it is idempotent); `prepared` is
+/// [`PreparedMesh::new`] of it.
 pub fn render_cpu(
     scene: &Scene,
     prepared: &PreparedMesh,
@@ -59,6 +114,7 @@ pub fn render_cpu(
     width: u32,
     height: u32,
 ) -> Result<Framebuffer, ReferenceError> {
+    let scene = &scene.in_render_space();
     let lighting = scene.lighting();
     let aspect = width as f32 / height.max(1) as f32;
     match options.mode {

@@ -1,5 +1,5 @@
-//! The per-panel shading settings: where the illumination equation is evaluated, and how
-//! values are interpolated across a triangle.
+//! The shading settings: where the illumination equation is evaluated, how values are
+//! interpolated across a triangle, and where the vertex normals come from.
 
 use serde::{Deserialize, Serialize};
 
@@ -29,6 +29,23 @@ impl ShadingMode {
             Self::Phong => "Phong",
             Self::Reference => "Reference",
         }
+    }
+
+    /// Where the illumination equation is evaluated, in the lecture's words.
+    #[must_use]
+    pub fn frequency(self) -> &'static str {
+        match self {
+            Self::Flat => "per polygon",
+            Self::Gouraud => "per vertex",
+            Self::Phong => "per pixel",
+            Self::Reference => "exact surface, ray-cast",
+        }
+    }
+
+    /// Whether values are interpolated across a triangle (so the interpolation matters).
+    #[must_use]
+    pub fn is_smooth(self) -> bool {
+        matches!(self, Self::Gouraud | Self::Phong)
     }
 }
 
@@ -63,6 +80,48 @@ impl Default for ShadingOptions {
             interpolation: Interpolation::Perspective,
             renormalize: true,
             cull_back_faces: true,
+        }
+    }
+}
+
+/// Where the shading normals come from.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum NormalWeighting {
+    /// The normals in the file (or built into the procedural mesh).
+    Authored,
+    /// Each polygon's own normal: no sharing at all.
+    Face,
+    /// Unweighted mean of incident polygon normals (Gouraud).
+    Mean,
+    /// Area-weighted.
+    #[default]
+    Area,
+    /// Angle-weighted (Thurmer and Wuthrich 1998).
+    Angle,
+    /// Sine over the product of edge lengths (Max 1999).
+    Max,
+}
+
+impl NormalWeighting {
+    pub const ALL: [Self; 6] = [
+        Self::Authored,
+        Self::Face,
+        Self::Mean,
+        Self::Area,
+        Self::Angle,
+        Self::Max,
+    ];
+
+    #[must_use]
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Authored => "authored",
+            Self::Face => "face",
+            Self::Mean => "mean (Gouraud)",
+            Self::Area => "area",
+            Self::Angle => "angle (Thurmer-Wuthrich)",
+            Self::Max => "Max 1999",
         }
     }
 }

@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-use crate::normals::NormalWeighting;
+use crate::shading::NormalWeighting;
 
 /// A counted, structured warning returned beside a mesh. Shown in the viewer's status and
 /// printed by the command line; never silently dropped.

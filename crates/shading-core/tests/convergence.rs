@@ -41,7 +41,7 @@ fn rmse(level: u32, mode: ShadingMode) -> (f64, f64) {
     let coverage = |fb: &shading_core::raster::Framebuffer| {
         fb.triangle
             .iter()
-            .map(|t| *t != u32::MAX)
+            .map(|t| *t != shading_core::raster::NO_TRIANGLE)
             .collect::<Vec<_>>()
     };
     let (test_coverage, reference_coverage) = (coverage(&test), coverage(&reference));

@@ -19,7 +19,11 @@ fn every_example_scene_parses_builds_and_renders() {
         let prepared = PreparedMesh::new(&scene).unwrap_or_else(|e| panic!("{e}"));
         let fb = render_cpu(&scene, &prepared, &scene.shading, 64, 64)
             .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        let covered = fb.triangle.iter().filter(|t| **t != u32::MAX).count();
+        let covered = fb
+            .triangle
+            .iter()
+            .filter(|t| **t != shading_core::raster::NO_TRIANGLE)
+            .count();
         assert!(
             covered > 64,
             "{}: only {covered} pixels covered",

@@ -43,6 +43,20 @@ impl<'a> FrameDescription<'a> {
             background: scene.image.background,
         }
     }
+
+    /// The uniforms of this frame drawn with `options` into a target of `aspect` (width
+    /// over height): the one place offscreen frames and the viewer's panels get them.
+    #[must_use]
+    pub fn uniforms(&self, options: &ShadingOptions, aspect: f32) -> FrameUniforms {
+        FrameUniforms::new(
+            self.camera.clip_from_world(aspect),
+            self.camera.eye,
+            self.material,
+            self.lighting,
+            options.renormalize,
+            self.gamma,
+        )
+    }
 }
 
 /// A GPU renderer for export and tests: a device, the mesh renderer and its mesh.
@@ -181,33 +195,15 @@ impl OffscreenRenderer {
         let (width, height) = (width.clamp(1, limit), height.clamp(1, limit));
         let device = &self.context.device;
         let queue = &self.context.queue;
-        let key = PipelineKey {
-            mode: options.mode,
-            interpolation: options.interpolation,
-            cull_back_faces: options.cull_back_faces,
-        };
-        let aspect = width as f32 / height as f32;
-        let uniforms = FrameUniforms::new(
-            frame.camera.clip_from_world(aspect),
-            frame.camera.eye,
-            frame.material,
-            frame.lighting,
-            options.renormalize,
-            frame.gamma,
-        );
+        let key = PipelineKey::for_options(options);
+        let uniforms = frame.uniforms(options, width as f32 / height as f32);
         self.renderer.ensure_panels(device, 1);
         self.renderer.write_panel(queue, 0, &uniforms);
         self.renderer.prepare_pipeline(device, key);
 
-        if self
-            .targets
-            .as_ref()
-            .is_none_or(|t| t.size != (width, height))
-        {
-            self.targets = Some(Targets::new(device, width, height));
-        }
-        let Some(targets) = &self.targets else {
-            unreachable!("made just above")
+        let targets = match &mut self.targets {
+            Some(t) if t.size == (width, height) => t,
+            slot => slot.insert(Targets::new(device, width, height)),
         };
         // The clear colour is the background, encoded as the shaders encode.
         let [r, g, b] = encode_rgb8(frame.background, frame.gamma).map(|c| f64::from(c) / 255.0);

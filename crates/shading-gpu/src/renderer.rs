@@ -7,7 +7,7 @@ use std::collections::HashMap;
 
 use bytemuck::{Pod, Zeroable};
 use shading_core::mesh::RenderMesh;
-use shading_core::shading::{Interpolation, ShadingMode};
+use shading_core::shading::{Interpolation, ShadingMode, ShadingOptions};
 use wgpu::util::DeviceExt;
 
 use crate::shaders::shader_source;
@@ -20,6 +20,18 @@ pub struct PipelineKey {
     pub mode: ShadingMode,
     pub interpolation: Interpolation,
     pub cull_back_faces: bool,
+}
+
+impl PipelineKey {
+    /// The pipeline that draws a panel with these options.
+    #[must_use]
+    pub fn for_options(options: &ShadingOptions) -> Self {
+        Self {
+            mode: options.mode,
+            interpolation: options.interpolation,
+            cull_back_faces: options.cull_back_faces,
+        }
+    }
 }
 
 /// Vertex of the shared (indexed) buffer used by Gouraud and Phong.

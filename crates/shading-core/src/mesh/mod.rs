@@ -13,6 +13,9 @@ use glam::{DVec3, Vec3};
 
 pub use render_mesh::RenderMesh;
 
+/// Marks "no polygon" on the far side of a boundary edge.
+pub const NO_POLYGON: u32 = u32::MAX;
+
 /// The exact surface a mesh approximates, for the analytic reference and normal errors.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum AnalyticSurface {
@@ -281,7 +284,7 @@ impl Mesh {
             .collect()
     }
 
-    /// Each undirected polygon edge with the polygons on its two sides (`u32::MAX` where
+    /// Each undirected polygon edge with the polygons on its two sides (`NO_POLYGON` where
     /// there is none: a boundary edge). An edge shared by more than two polygons keeps the
     /// first two.
     #[must_use]
@@ -321,11 +324,11 @@ impl Mesh {
                 let edge = [low as u32, high];
                 match out.last_mut() {
                     Some((last, faces)) if *last == edge => {
-                        if faces[1] == u32::MAX && faces[0] != polygon {
+                        if faces[1] == NO_POLYGON && faces[0] != polygon {
                             faces[1] = polygon;
                         }
                     }
-                    _ => out.push((edge, [polygon, u32::MAX])),
+                    _ => out.push((edge, [polygon, NO_POLYGON])),
                 }
             }
         }
@@ -374,11 +377,11 @@ mod tests {
             for (edge, p) in edges {
                 match out.last_mut() {
                     Some((last, faces)) if *last == edge => {
-                        if faces[1] == u32::MAX && faces[0] != p {
+                        if faces[1] == NO_POLYGON && faces[0] != p {
                             faces[1] = p;
                         }
                     }
-                    _ => out.push((edge, [p, u32::MAX])),
+                    _ => out.push((edge, [p, NO_POLYGON])),
                 }
             }
             out

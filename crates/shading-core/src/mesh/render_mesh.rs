@@ -26,7 +26,7 @@ pub struct RenderMesh {
     /// Polygon edges (not triangulation diagonals) as pairs of positions, for overlays and
     /// edge-crossing markers.
     pub polygon_edges: Vec<[Vec3; 2]>,
-    /// The polygons on the two sides of each polygon edge (`u32::MAX`: none).
+    /// The polygons on the two sides of each polygon edge ([`super::NO_POLYGON`]: none).
     pub edge_polygons: Vec<[u32; 2]>,
     /// The analytic surface approximated, if any.
     pub analytic: Option<AnalyticSurface>,
@@ -102,7 +102,8 @@ impl RenderMesh {
             .iter()
             .enumerate()
             .filter(|(_, [a, b])| {
-                let facing = |p: u32| p != u32::MAX && self.polygon_faces_eye(p, eye_in_world);
+                let facing =
+                    |p: u32| p != super::NO_POLYGON && self.polygon_faces_eye(p, eye_in_world);
                 facing(*a) != facing(*b)
             })
             .map(|(i, _)| i)

@@ -46,6 +46,12 @@ impl Framebuffer {
         self.triangle[(y * self.width + x) as usize] != NO_TRIANGLE
     }
 
+    /// Which pixels a triangle covers, row by row.
+    #[must_use]
+    pub fn coverage_mask(&self) -> Vec<bool> {
+        self.triangle.iter().map(|t| *t != NO_TRIANGLE).collect()
+    }
+
     /// Encodes to 8-bit RGB, with `background` (linear) where nothing was drawn.
     #[must_use]
     pub fn to_rgb8(&self, gamma: Gamma, background: Vec3) -> Rgb8Image {

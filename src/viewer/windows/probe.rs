@@ -8,92 +8,129 @@ use egui_plot::{Legend, Line, Plot, PlotPoints, VLine};
 use shading_core::glam::Vec2;
 use shading_core::profile::{Profile, add_edge_crossings, profile_encoded};
 
-use super::{ViewerApp, cpu_framebuffer};
+use shading_core::render::render_cpu;
+use shading_core::shading::ShadingMode;
 
-/// The probe's curves, computed on the CPU once per change of scene, probe or size.
-pub struct ProbeData {
-    key: String,
-    curves: Vec<(String, Profile)>,
+use super::super::commands::Command;
+use super::super::settings::Probe;
+use super::super::view::ViewContext;
+use crate::palette::mode_rgb;
+
+/// What the probe's curves depend on: the panels' scenes, the mesh, the probe, the size.
+#[derive(Clone, Debug, PartialEq)]
+struct ProbeKey {
+    scenes: Vec<shading_core::scene::Scene>,
+    generation: u64,
+    probe: Probe,
+    size: [u32; 2],
+}
+
+/// The probe's curves, computed on the CPU once per change of its key.
+struct ProbeData {
+    key: ProbeKey,
+    /// Name, colour (the mode's), dashed (a mode already drawn), profile.
+    curves: Vec<(String, Color32, bool, Profile)>,
     crossings: Vec<f32>,
 }
 
-/// A curve's name, its intensity points and its first-difference points.
-type Curve = (String, Vec<[f64; 2]>, Vec<[f64; 2]>);
+/// The probe window and its cache.
+#[derive(Default)]
+pub struct ProbeWindow {
+    cache: Option<ProbeData>,
+}
 
-const COLORS: [Color32; 4] = [
-    Color32::from_rgb(240, 160, 60),
-    Color32::from_rgb(90, 200, 120),
-    Color32::from_rgb(90, 160, 250),
-    Color32::from_rgb(230, 230, 230),
-];
+/// A curve's name, colour, intensity points and first-difference points.
+type Curve = (String, Color32, bool, Vec<[f64; 2]>, Vec<[f64; 2]>);
 
-impl ViewerApp {
-    fn probe_data(&mut self) -> Option<&ProbeData> {
-        let probe = self.settings.probe?;
-        let layout = self.layouts.first()?.clone();
+/// A curve in its mode's colour, dashed where an earlier panel has the same mode.
+fn styled<'a>(line: Line<'a>, color: Color32, dashed: bool) -> Line<'a> {
+    let line = line.color(color);
+    if dashed {
+        line.style(egui_plot::LineStyle::dashed_dense())
+    } else {
+        line
+    }
+}
+
+fn color32([r, g, b]: [u8; 3]) -> Color32 {
+    Color32::from_rgb(r, g, b)
+}
+
+impl ProbeWindow {
+    fn data(&mut self, view: &ViewContext<'_>) -> Option<&ProbeData> {
+        let probe = view.settings.probe?;
+        let layout = view.layouts.first()?;
         let (w, h) = (
             layout.viewport.width().round().max(1.0) as u32,
             layout.viewport.height().round().max(1.0) as u32,
         );
         let start = Vec2::new(probe.start[0] * w as f32, probe.start[1] * h as f32);
         let end = Vec2::new(probe.end[0] * w as f32, probe.end[1] * h as f32);
-        let key = format!(
-            "{:?}|{:?}|{}|{w}x{h}|{:?}",
-            self.settings.current_scene(),
-            self.settings.panels,
-            self.generation,
-            probe
-        );
-        if self.probe_cache.as_ref().is_none_or(|d| d.key != key) {
+        let panel_count = if view.prepared.render_mesh.analytic.is_some() {
+            4
+        } else {
+            3
+        };
+        let aspect = w as f32 / h as f32;
+        let key = ProbeKey {
+            scenes: (0..panel_count)
+                .map(|i| view.panel_scene(i, aspect))
+                .collect(),
+            generation: view.generation,
+            probe,
+            size: [w, h],
+        };
+        if self.cache.as_ref().is_none_or(|d| d.key != key) {
             let mut curves = Vec::new();
             let mut crossings = Vec::new();
-            let panel_count = if self.render_mesh.analytic.is_some() {
-                4
-            } else {
-                3
-            };
-            for i in 0..panel_count {
-                let scene = self.panel_scene_with_aspect(i, w as f32 / h as f32);
-                let fb = cpu_framebuffer(&scene, &self.render_mesh, w, h);
+            for (i, scene) in key.scenes.iter().enumerate() {
+                let fb = render_cpu(scene, view.prepared, &scene.shading, w, h).ok()?;
                 let mut p = profile_encoded(&fb, scene.lighting.gamma, start, end);
                 if i == 0 {
                     add_edge_crossings(
                         &mut p,
-                        &self.render_mesh,
-                        scene.camera.clip_from_world(w as f32 / h as f32),
+                        &view.prepared.render_mesh,
+                        scene.in_render_space().camera.clip_from_world(aspect),
                         &fb,
                     );
                     crossings = p.edge_crossings.clone();
                 }
-                let name = if i < 3 {
-                    format!("{} {}", i + 1, self.settings.panels[i].mode.label())
-                } else {
+                let mode = scene.shading.mode;
+                let name = if mode == ShadingMode::Reference {
                     "reference".into()
+                } else {
+                    format!("{} {}", i + 1, mode.label())
                 };
-                curves.push((name, p));
+                let repeated = key.scenes[..i].iter().any(|s| s.shading.mode == mode);
+                curves.push((name, color32(mode_rgb(mode)), repeated, p));
             }
-            self.probe_cache = Some(ProbeData {
+            self.cache = Some(ProbeData {
                 key,
                 curves,
                 crossings,
             });
         }
-        self.probe_cache.as_ref()
+        self.cache.as_ref()
     }
 
-    /// The probe window, while a probe is set.
-    pub(super) fn probe_window(&mut self, ctx: &egui::Context) {
-        if self.settings.probe.is_none() {
+    /// The probe window, while a probe is set; closing it removes the probe.
+    pub fn show(
+        &mut self,
+        ctx: &egui::Context,
+        view: &ViewContext<'_>,
+        commands: &mut Vec<Command>,
+    ) {
+        if view.settings.probe.is_none() {
             return;
         }
         let mut open = true;
-        let Some(data) = self.probe_data() else {
+        let Some(data) = self.data(view) else {
             return;
         };
         let curves: Vec<Curve> = data
             .curves
             .iter()
-            .map(|(name, p)| {
+            .map(|(name, color, dashed, p)| {
                 let values = p
                     .intensity
                     .iter()
@@ -106,7 +143,7 @@ impl ViewerApp {
                     .enumerate()
                     .map(|(i, v)| [i as f64 + 0.5, f64::from(*v)])
                     .collect();
-                (name.clone(), values, diffs)
+                (name.clone(), *color, *dashed, values, diffs)
             })
             .collect();
         let crossings = data.crossings.clone();
@@ -115,7 +152,7 @@ impl ViewerApp {
         let mut magnitudes: Vec<f32> = data
             .curves
             .iter()
-            .flat_map(|(_, p)| p.first_difference.iter().map(|v| v.abs()))
+            .flat_map(|(_, _, _, p)| p.first_difference.iter().map(|v| v.abs()))
             .collect();
         magnitudes.sort_by(f32::total_cmp);
         let robust = magnitudes
@@ -130,8 +167,8 @@ impl ViewerApp {
             ui.label("Ctrl + drag across a panel to move the probe. Dashed lines: polygon edges crossed.");
             ui.label("Intensity along the probe (displayed luma, 0 to 255, before rounding)");
             Plot::new("probe intensity").height(170.0).legend(Legend::default()).show(ui, |plot| {
-                for (k, (name, values, _)) in curves.iter().enumerate() {
-                    plot.line(Line::new(name.clone(), PlotPoints::from(values.clone())).color(COLORS[k % 4]));
+                for (name, color, dashed, values, _) in &curves {
+                    plot.line(styled(Line::new(name.clone(), PlotPoints::from(values.clone())), *color, *dashed));
                 }
                 for c in &crossings {
                     plot.vline(VLine::new("edge", f64::from(*c)).color(Color32::from_gray(110)).style(egui_plot::LineStyle::dashed_loose()));
@@ -139,8 +176,8 @@ impl ViewerApp {
             });
             ui.label("First difference (a step here is a kink in the intensity: Mach bands)");
             Plot::new("probe difference").height(150.0).default_y_bounds(-y_limit, y_limit).legend(Legend::default()).show(ui, |plot| {
-                for (k, (name, _, diffs)) in curves.iter().enumerate() {
-                    plot.line(Line::new(name.clone(), PlotPoints::from(diffs.clone())).color(COLORS[k % 4]));
+                for (name, color, dashed, _, diffs) in &curves {
+                    plot.line(styled(Line::new(name.clone(), PlotPoints::from(diffs.clone())), *color, *dashed));
                 }
                 for c in &crossings {
                     plot.vline(VLine::new("edge", f64::from(*c)).color(Color32::from_gray(110)).style(egui_plot::LineStyle::dashed_loose()));
@@ -148,7 +185,7 @@ impl ViewerApp {
             });
         });
         if !open {
-            self.settings.probe = None;
+            commands.push(Command::CloseProbe);
         }
     }
 }

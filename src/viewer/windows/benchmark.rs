@@ -13,7 +13,8 @@ use eframe::egui::{self, Color32, Ui};
 use egui_plot::{Legend, Line, LineStyle, MarkerShape, Plot, PlotPoints, Points};
 use shading_core::shading::ShadingMode;
 
-use crate::bench::{self, MESHES, Report, Row, pareto_front, plot::mode_rgb, sweep_size};
+use crate::bench::{self, MESHES, Report, Row, pareto_front, sweep_size};
+use crate::palette::mode_rgb;
 
 enum Event {
     Row(usize, Row),

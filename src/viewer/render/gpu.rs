@@ -8,8 +8,9 @@ use std::sync::Arc;
 use eframe::egui;
 use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, ScreenDescriptor};
 use eframe::wgpu;
-use shading_core::mesh::RenderMesh;
-use shading_gpu::{FrameUniforms, MeshRenderer, PipelineKey};
+use shading_core::render::PreparedMesh;
+use shading_core::scene::Scene;
+use shading_gpu::{FrameDescription, FrameUniforms, MeshRenderer, PipelineKey};
 
 /// Lives in egui-wgpu's callback resources for the whole run.
 pub struct ViewerGpu {
@@ -39,8 +40,33 @@ pub struct PanelCallback {
     pub panel: usize,
     pub key: PipelineKey,
     pub uniforms: FrameUniforms,
-    pub mesh: Arc<RenderMesh>,
+    pub mesh: Arc<PreparedMesh>,
     pub generation: u64,
+}
+
+impl PanelCallback {
+    /// Panel `panel` of `scene` (as written) in a viewport of `aspect`: the uniforms are
+    /// made in render space by the function the offscreen renderer uses, so that the
+    /// panel on screen is the image `shadelab render` writes.
+    #[must_use]
+    pub fn new(
+        panel: usize,
+        scene: &Scene,
+        aspect: f32,
+        mesh: Arc<PreparedMesh>,
+        generation: u64,
+    ) -> Self {
+        let render_scene = scene.in_render_space();
+        let lighting = render_scene.lighting();
+        let frame = FrameDescription::from_scene(&render_scene, &lighting);
+        Self {
+            panel,
+            key: PipelineKey::for_options(&render_scene.shading),
+            uniforms: frame.uniforms(&render_scene.shading, aspect),
+            mesh,
+            generation,
+        }
+    }
 }
 
 impl CallbackTrait for PanelCallback {
@@ -54,7 +80,7 @@ impl CallbackTrait for PanelCallback {
     ) -> Vec<wgpu::CommandBuffer> {
         if let Some(gpu) = resources.get_mut::<ViewerGpu>() {
             if gpu.generation != self.generation {
-                gpu.renderer.set_mesh(device, &self.mesh);
+                gpu.renderer.set_mesh(device, &self.mesh.render_mesh);
                 gpu.generation = self.generation;
             }
             gpu.renderer.ensure_panels(device, 4);

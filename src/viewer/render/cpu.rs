@@ -1,0 +1,117 @@
+//! Panels drawn on the CPU into egui textures: the three shaded panels where there is no
+//! GPU, and the fourth panel always. Each is kept until its [`PanelKey`] changes.
+
+use eframe::egui::{self, Color32, Rect};
+use shading_core::image::Rgb8Image;
+use shading_core::render::PreparedMesh;
+
+use super::image::{PanelKey, panel_image};
+use crate::backend::Backend;
+
+/// One CPU-drawn panel.
+struct CpuPanel {
+    key: PanelKey,
+    texture: egui::TextureHandle,
+    image: Rgb8Image,
+    caption: Option<String>,
+}
+
+/// The CPU-drawn panels, kept between frames.
+pub struct CpuPanels {
+    slots: [Option<CpuPanel>; 4],
+    backend: Backend,
+    /// How many panel images were rendered (the reactive-repaint tests read it).
+    pub renders: u64,
+}
+
+impl Default for CpuPanels {
+    fn default() -> Self {
+        Self {
+            slots: Default::default(),
+            backend: Backend::cpu(),
+            renders: 0,
+        }
+    }
+}
+
+impl CpuPanels {
+    /// Paints panel `i` into `viewport`, rendering it first if `key` changed. A failure is
+    /// written into the panel, never a crash.
+    pub fn paint(
+        &mut self,
+        ctx: &egui::Context,
+        painter: &egui::Painter,
+        i: usize,
+        viewport: Rect,
+        key: PanelKey,
+        prepared: &PreparedMesh,
+    ) {
+        let Some(slot) = self.slots.get_mut(i) else {
+            return;
+        };
+        if slot.as_ref().is_none_or(|p| p.key != key) {
+            self.renders += 1;
+            match panel_image(&key, prepared, &mut self.backend) {
+                Ok(rendered) => {
+                    let color = to_color_image(&rendered.image);
+                    let texture = match slot.take() {
+                        Some(mut old) => {
+                            old.texture.set(color, egui::TextureOptions::LINEAR);
+                            old.texture
+                        }
+                        None => ctx.load_texture(
+                            format!("panel {i}"),
+                            color,
+                            egui::TextureOptions::LINEAR,
+                        ),
+                    };
+                    *slot = Some(CpuPanel {
+                        key,
+                        texture,
+                        image: rendered.image,
+                        caption: rendered.caption,
+                    });
+                }
+                Err(e) => {
+                    *slot = None;
+                    painter.text(
+                        viewport.center(),
+                        egui::Align2::CENTER_CENTER,
+                        format!("{e:#}"),
+                        egui::FontId::proportional(14.0),
+                        Color32::from_rgb(255, 110, 100),
+                    );
+                    return;
+                }
+            }
+        }
+        if let Some(panel) = slot {
+            let uv = Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+            painter.image(panel.texture.id(), viewport, uv, Color32::WHITE);
+        }
+    }
+
+    /// The caption panel `i` drew (the error panel's RMSE), if any.
+    #[must_use]
+    pub fn caption(&self, i: usize) -> Option<&str> {
+        self.slots.get(i)?.as_ref()?.caption.as_deref()
+    }
+
+    /// Panel `i`'s key and pixels as last drawn.
+    #[must_use]
+    pub fn panel(&self, i: usize) -> Option<(&PanelKey, &Rgb8Image)> {
+        let p = self.slots.get(i)?.as_ref()?;
+        Some((&p.key, &p.image))
+    }
+
+    /// Forgets panel `i` (it is drawn by the GPU now).
+    pub fn clear(&mut self, i: usize) {
+        if let Some(slot) = self.slots.get_mut(i) {
+            *slot = None;
+        }
+    }
+}
+
+fn to_color_image(image: &Rgb8Image) -> egui::ColorImage {
+    egui::ColorImage::from_rgb([image.width as usize, image.height as usize], &image.pixels)
+}

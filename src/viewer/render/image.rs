@@ -1,0 +1,139 @@
+//! The image of any panel at any size, from exactly what it depends on: the three shaded
+//! panels through [`Backend::render`] (the command line's path), the fourth panel's views
+//! on the CPU. The viewer's CPU panels and its exports both call [`panel_image`].
+
+use anyhow::Result;
+use shading_core::image::Rgb8Image;
+use shading_core::render::{PreparedMesh, render_cpu};
+use shading_core::scene::Scene;
+use shading_core::shading::ShadingMode;
+
+use super::super::heatmap;
+use super::super::settings::FourthPanel;
+use super::super::teaching;
+use super::super::view::ViewContext;
+use crate::backend::Backend;
+
+/// What a panel shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PanelView {
+    /// The scene shaded in its mode (the analytic reference included).
+    Shaded,
+    /// The derivative of the scene's intensity, false colour.
+    Derivative,
+    /// The scene's error against the reference, as a heat map.
+    Error,
+    /// The vertex normals' angle to the exact surface.
+    NormalError,
+    /// The lecture's scanline interpolation of the first polygon.
+    Scanline { rotated: bool },
+}
+
+/// Everything a panel's image depends on, and nothing else: equal keys, equal images.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PanelKey {
+    pub view: PanelView,
+    /// The scene the image is computed from, as written (for the derived views, the scene
+    /// of the panel they derive from).
+    pub scene: Scene,
+    /// The mesh generation (see `ViewerState::generation`).
+    pub generation: u64,
+    pub size: [u32; 2],
+}
+
+impl PanelKey {
+    /// Panel `i` of the view at `size` pixels.
+    #[must_use]
+    pub fn new(view: &ViewContext<'_>, i: usize, size: [u32; 2]) -> Self {
+        let aspect = size[0] as f32 / size[1].max(1) as f32;
+        let source = |k: usize| view.panel_scene(k.min(2), aspect);
+        let (panel_view, scene) = match (i, view.settings.fourth_panel) {
+            (0..=2, _) => (PanelView::Shaded, view.panel_scene(i, aspect)),
+            (_, FourthPanel::Derivative(k)) => (PanelView::Derivative, source(k)),
+            (_, FourthPanel::Error(k)) => (PanelView::Error, source(k)),
+            (_, FourthPanel::NormalError) => (PanelView::NormalError, view.panel_scene(i, aspect)),
+            (_, FourthPanel::Scanline { rotated }) => {
+                (PanelView::Scanline { rotated }, view.panel_scene(i, aspect))
+            }
+            (_, FourthPanel::Reference | FourthPanel::Hidden) => {
+                (PanelView::Shaded, view.panel_scene(i, aspect))
+            }
+        };
+        Self {
+            view: panel_view,
+            scene,
+            generation: view.generation,
+            size,
+        }
+    }
+}
+
+/// A panel's pixels, and the caption that replaces its subtitle (the error panel's RMSE).
+pub struct PanelImage {
+    pub image: Rgb8Image,
+    pub caption: Option<String>,
+}
+
+/// Renders the panel `key` describes. `backend` draws the shaded panels (its mesh set to
+/// `prepared`); the derived views are CPU work.
+pub fn panel_image(
+    key: &PanelKey,
+    prepared: &PreparedMesh,
+    backend: &mut Backend,
+) -> Result<PanelImage> {
+    let [width, height] = key.size;
+    let scene = &key.scene;
+    let encode = |fb: &shading_core::raster::Framebuffer, scene: &Scene| {
+        fb.to_rgb8(scene.lighting.gamma, scene.image.background)
+    };
+    let (image, caption) = match key.view {
+        PanelView::Shaded => (
+            backend.render(scene, prepared, &scene.shading, width, height)?,
+            None,
+        ),
+        PanelView::Derivative => {
+            let fb = render_cpu(scene, prepared, &scene.shading, width, height)?;
+            let (image, caption) = teaching::derivative_image(&fb, scene.lighting.gamma);
+            (image, Some(caption))
+        }
+        PanelView::Error => {
+            let test = render_cpu(scene, prepared, &scene.shading, width, height)?;
+            let mut exact = scene.clone();
+            exact.shading.mode = ShadingMode::Reference;
+            let reference = render_cpu(&exact, prepared, &exact.shading, width, height)?;
+            let (image, comparison) = heatmap::error_heatmap(
+                &encode(&test, scene),
+                &test.coverage_mask(),
+                &encode(&reference, &exact),
+                &reference.coverage_mask(),
+            );
+            let caption = format!(
+                "RMSE {:.2}, max {}, {} px outline",
+                comparison.interior.rmse, comparison.interior.max_err, comparison.coverage_mismatch
+            );
+            (image, Some(caption))
+        }
+        PanelView::NormalError => {
+            let render_scene = scene.in_render_space();
+            let (image, caption) = teaching::normal_error_image(
+                &prepared.render_mesh,
+                &render_scene.camera,
+                &render_scene.shading,
+                width,
+                height,
+            );
+            (image, Some(caption))
+        }
+        PanelView::Scanline { rotated } => {
+            let (image, caption) = teaching::scanline_image(
+                &prepared.mesh,
+                &prepared.render_mesh,
+                &scene.in_render_space(),
+                rotated,
+                (width, height),
+            );
+            (image, Some(caption).filter(|c| !c.is_empty()))
+        }
+    };
+    Ok(PanelImage { image, caption })
+}

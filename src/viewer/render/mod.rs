@@ -1,0 +1,138 @@
+//! What draws the panels: the GPU through egui paint callbacks ([`gpu`]), or the CPU
+//! rasterizer into textures ([`cpu`]); the fourth panel is always CPU work ([`image`]).
+//! A lost GPU device switches to the CPU for the rest of the run.
+
+pub mod cpu;
+pub mod gpu;
+pub mod image;
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use eframe::egui_wgpu;
+use shading_core::render::PreparedMesh;
+use shading_gpu::{AdapterDescription, GpuContext};
+
+use self::gpu::ViewerGpu;
+use crate::backend::Backend;
+
+enum Kind {
+    Gpu {
+        adapter: AdapterDescription,
+        render_state: egui_wgpu::RenderState,
+        /// The offscreen renderer on the same device, for exports, and the mesh generation
+        /// it holds.
+        export: Option<Box<(Backend, u64)>>,
+    },
+    Cpu {
+        reason: String,
+    },
+}
+
+/// The panels' renderer, chosen at start.
+pub struct PanelRenderer {
+    kind: Kind,
+    /// Set by wgpu when the device is lost.
+    device_lost: Arc<AtomicBool>,
+    /// The CPU exports' backend.
+    cpu_backend: Backend,
+}
+
+impl PanelRenderer {
+    /// The GPU of eframe's wgpu state where there is one; else the CPU, and why.
+    #[must_use]
+    pub fn new(render_state: Option<&egui_wgpu::RenderState>, cpu_requested: bool) -> Self {
+        let device_lost = Arc::new(AtomicBool::new(false));
+        let kind = match render_state {
+            Some(rs) => {
+                let flag = device_lost.clone();
+                rs.device.set_device_lost_callback(move |_reason, message| {
+                    eprintln!("shadelab: the GPU device was lost ({message}); the panels fall back to the CPU rasterizer");
+                    flag.store(true, Ordering::SeqCst);
+                });
+                rs.renderer
+                    .write()
+                    .callback_resources
+                    .insert(ViewerGpu::new(rs));
+                Kind::Gpu {
+                    adapter: AdapterDescription::from_info(&rs.adapter.get_info()),
+                    render_state: rs.clone(),
+                    export: None,
+                }
+            }
+            None if cpu_requested => Kind::Cpu {
+                reason: "chosen with --renderer cpu".into(),
+            },
+            None => Kind::Cpu {
+                reason: "no usable wgpu adapter".into(),
+            },
+        };
+        Self {
+            kind,
+            device_lost,
+            cpu_backend: Backend::cpu(),
+        }
+    }
+
+    /// Whether the three shaded panels are drawn by the GPU.
+    #[must_use]
+    pub fn uses_gpu(&self) -> bool {
+        matches!(self.kind, Kind::Gpu { .. })
+    }
+
+    /// The status line's words: what renders, and why.
+    #[must_use]
+    pub fn description(&self) -> String {
+        match &self.kind {
+            Kind::Gpu { adapter, .. } => format!("GPU: {adapter}"),
+            Kind::Cpu { reason } => format!("CPU rasterizer ({reason})"),
+        }
+    }
+
+    /// Whether the pixels come from software (lavapipe, or the CPU rasterizer).
+    #[must_use]
+    pub fn is_software(&self) -> bool {
+        match &self.kind {
+            Kind::Gpu { adapter, .. } => adapter.is_software,
+            Kind::Cpu { .. } => true,
+        }
+    }
+
+    /// Switches to the CPU if the device was lost; returns whether it just did.
+    pub fn check_device_lost(&mut self) -> bool {
+        if self.uses_gpu() && self.device_lost.load(Ordering::SeqCst) {
+            self.kind = Kind::Cpu {
+                reason: "the GPU device was lost".into(),
+            };
+            return true;
+        }
+        false
+    }
+
+    /// The backend exports render with, its mesh set to `prepared`: an offscreen renderer
+    /// on the viewer's own GPU device, or the CPU rasterizer.
+    pub fn export_backend(&mut self, prepared: &PreparedMesh, generation: u64) -> &mut Backend {
+        match &mut self.kind {
+            Kind::Gpu {
+                adapter,
+                render_state,
+                export,
+            } => {
+                let (backend, uploaded) = &mut **export.get_or_insert_with(|| {
+                    let context = GpuContext {
+                        device: render_state.device.clone(),
+                        queue: render_state.queue.clone(),
+                        adapter: adapter.clone(),
+                    };
+                    Box::new((Backend::with_context(context), u64::MAX))
+                });
+                if *uploaded != generation {
+                    backend.set_mesh(prepared);
+                    *uploaded = generation;
+                }
+                backend
+            }
+            Kind::Cpu { .. } => &mut self.cpu_backend,
+        }
+    }
+}

@@ -1,0 +1,353 @@
+//! The viewer's document: the settings (with the one scene on screen), the mesh prepared
+//! from them, its warnings as typed values, and the last error or status line. Nothing
+//! here knows about egui: it is unit-tested without a window.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use shading_core::mesh::RenderMesh;
+use shading_core::render::{PreparedMesh, build_render_mesh_for};
+use shading_core::scene::{MeshKind, MeshSpec, Scene};
+use shading_core::warning::MeshWarning;
+
+use super::lessons::{self, LessonId};
+use super::settings::{self, Settings};
+
+/// Settings and what is built from them.
+pub struct ViewerState {
+    pub settings: Settings,
+    /// The mesh of `settings.scene`, built in render space (see `Scene::in_render_space`),
+    /// with its shading normals. Shared with the GPU paint callbacks.
+    pub prepared: Arc<PreparedMesh>,
+    /// Counts the rebuilds of `prepared`: caches and GPU uploads compare it.
+    pub generation: u64,
+    /// What loading the mesh reported (kept while only the normals are rebuilt).
+    load_warnings: Vec<MeshWarning>,
+    /// The `[mesh]` that `prepared` was built from.
+    built_spec: MeshSpec,
+    /// The last failure (an unreadable file, an invalid scene), shown until the next success.
+    pub error: Option<String>,
+    /// The last thing done ("opened ..."), for the status line.
+    pub status: Option<String>,
+}
+
+impl ViewerState {
+    /// The state for `settings`; if their mesh no longer builds (a moved OBJ), the default
+    /// scene's mesh instead, and the error says why.
+    #[must_use]
+    pub fn new(mut settings: Settings) -> Self {
+        if settings
+            .scene
+            .validate(Path::new("saved settings"))
+            .is_err()
+        {
+            settings = Settings::default();
+        }
+        let mut state = Self {
+            built_spec: settings.scene.mesh.clone(),
+            settings,
+            prepared: Arc::new(PreparedMesh {
+                mesh: Default::default(),
+                render_mesh: RenderMesh::default(),
+                warnings: Vec::new(),
+            }),
+            generation: 0,
+            load_warnings: Vec::new(),
+            error: None,
+            status: None,
+        };
+        if !state.rebuild_mesh() {
+            let error = state.error.clone();
+            state.settings.scene.mesh = settings::default_scene().mesh;
+            state.rebuild_mesh();
+            state.error = error;
+        }
+        state
+    }
+
+    #[must_use]
+    pub fn render_mesh(&self) -> &RenderMesh {
+        &self.prepared.render_mesh
+    }
+
+    /// Everything the mesh and its normals reported, typed.
+    #[must_use]
+    pub fn warnings(&self) -> &[MeshWarning] {
+        &self.prepared.warnings
+    }
+
+    /// Whether the mesh approximates an exact surface (so the reference views exist).
+    #[must_use]
+    pub fn has_reference(&self) -> bool {
+        self.prepared.render_mesh.analytic.is_some()
+    }
+
+    /// The scene "Save scene" writes: exactly the one on screen.
+    #[must_use]
+    pub fn scene_to_save(&self) -> Scene {
+        self.settings.scene.clone()
+    }
+
+    /// Opens a scene (.toml) or a mesh (.obj, or anything else, read as OBJ). On failure
+    /// the current scene and mesh are kept and the error names the file.
+    pub fn open_path(&mut self, path: &Path) {
+        let is_scene = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| e.eq_ignore_ascii_case("toml"));
+        let previous = self.settings.clone();
+        if is_scene {
+            match Scene::load(path) {
+                Ok(mut scene) => {
+                    // A relative OBJ path made absolute: the settings outlive the folder.
+                    if let (MeshKind::Obj, Some(p)) = (scene.mesh.kind, &scene.mesh.path) {
+                        scene.mesh.path = Some(scene.base_dir().join(p));
+                    }
+                    self.settings.adopt_scene(scene);
+                }
+                Err(e) => {
+                    self.error = Some(e.to_string());
+                    return;
+                }
+            }
+        } else {
+            let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+            self.settings.scene.mesh = MeshSpec {
+                kind: MeshKind::Obj,
+                path: Some(absolute),
+                ..previous.scene.mesh.clone()
+            };
+        }
+        if self.rebuild_mesh() {
+            self.status = Some(format!("opened {}", path.display()));
+            if !is_scene {
+                self.frame_mesh();
+            }
+        } else {
+            self.settings = previous;
+        }
+    }
+
+    /// Opens a lesson of the Lessons menu; on failure nothing changes but the error.
+    pub fn open_lesson(&mut self, id: LessonId) {
+        let previous = self.settings.clone();
+        match lessons::apply(&mut self.settings, id) {
+            Ok(()) if self.rebuild_mesh() => {
+                self.status = Some(format!("lesson: {}", lessons::lesson(id).heading()));
+            }
+            Ok(()) => self.settings = previous,
+            Err(e) => self.error = Some(e.to_string()),
+        }
+    }
+
+    /// Back to the defaults (the UI options too).
+    pub fn reset_defaults(&mut self) {
+        self.settings = Settings::default();
+        self.rebuild_mesh();
+        self.status = Some("settings reset to defaults".into());
+    }
+
+    /// Aims the camera at the mesh's bounding sphere.
+    pub fn frame_mesh(&mut self) {
+        let (center_in_render, radius) = self.prepared.render_mesh.bounding_sphere();
+        let scene = &mut self.settings.scene;
+        let center = scene.point_in_world(center_in_render);
+        let mut orbit = shading_core::camera::OrbitCamera::from_camera(&scene.camera);
+        orbit.frame(center, radius);
+        scene.camera = shading_core::camera::Camera {
+            up: scene.camera.up,
+            ..orbit.to_camera()
+        };
+    }
+
+    /// Back to the camera the scene was opened with.
+    pub fn reset_camera(&mut self) {
+        self.settings.scene.camera = self.settings.home_camera;
+    }
+
+    /// After the UI edited the settings: an invalid scene is undone, and the mesh or only
+    /// its normals are rebuilt if their settings changed.
+    pub fn sync(&mut self, before: &Settings) {
+        if before.scene != self.settings.scene
+            && let Err(e) = self.settings.scene.validate(Path::new("scene"))
+        {
+            self.settings.scene = before.scene.clone();
+            self.error = Some(format!("{e} (the change was undone)"));
+        }
+        if self.settings.scene.mesh == self.built_spec {
+            return;
+        }
+        let (now, built) = (&self.settings.scene.mesh, &self.built_spec);
+        let only_normals = MeshSpec {
+            normals: built.normals,
+            crease_angle_deg: built.crease_angle_deg,
+            scale: built.scale,
+            normal_matrix: built.normal_matrix,
+            ..now.clone()
+        } == *built;
+        if only_normals {
+            self.rebuild_normals();
+        } else {
+            self.rebuild_mesh();
+        }
+    }
+
+    /// Builds the mesh and its normals from the settings. On failure keeps the previous
+    /// mesh, restores its spec and records the error; returns whether it worked.
+    fn rebuild_mesh(&mut self) -> bool {
+        let scene = &self.settings.scene;
+        let built = scene
+            .validate(Path::new("scene"))
+            .and_then(|()| scene.in_render_space().mesh.build(&scene.base_dir()));
+        match built {
+            Ok((mesh, warnings)) => {
+                self.load_warnings = warnings;
+                let mut all = self.load_warnings.clone();
+                let render_scene = scene.in_render_space();
+                self.install(PreparedMesh::from_mesh(mesh, &mut all, &render_scene));
+                self.error = None;
+                true
+            }
+            Err(e) => {
+                self.error = Some(format!("{e} (the previous mesh is kept)"));
+                self.settings.scene.mesh = self.built_spec.clone();
+                false
+            }
+        }
+    }
+
+    /// Only the shading normals (weighting, crease angle, scale, normal matrix) changed.
+    fn rebuild_normals(&mut self) {
+        let spec = &self.settings.scene.mesh;
+        let mesh = self.prepared.mesh.clone();
+        let (render_mesh, normal_warnings) = build_render_mesh_for(&mesh, spec);
+        let mut warnings = self.load_warnings.clone();
+        warnings.extend(normal_warnings);
+        self.install(PreparedMesh {
+            mesh,
+            render_mesh,
+            warnings,
+        });
+    }
+
+    fn install(&mut self, prepared: PreparedMesh) {
+        self.prepared = Arc::new(prepared);
+        self.generation += 1;
+        self.built_spec = self.settings.scene.mesh.clone();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use shading_core::glam::Vec3;
+
+    use super::*;
+
+    fn far_scene() -> Scene {
+        let mut scene = settings::default_scene();
+        scene.mesh.center = Vec3::new(1e5, 0.0, 0.0);
+        scene.camera.eye += scene.mesh.center;
+        scene.camera.target += scene.mesh.center;
+        for light in &mut scene.lights {
+            light.position += scene.mesh.center;
+        }
+        scene
+    }
+
+    #[test]
+    fn the_mesh_is_built_in_render_space_and_framed_in_the_world() {
+        let mut settings = Settings::default();
+        settings.adopt_scene(far_scene());
+        let mut state = ViewerState::new(settings);
+        let (center, _) = state.render_mesh().bounding_sphere();
+        assert!(
+            center.length() < 1e-3,
+            "the far sphere is built around the render origin: {center}"
+        );
+        let target_before = state.settings.scene.camera.target;
+        state.frame_mesh();
+        let target = state.settings.scene.camera.target;
+        assert!(
+            (target - Vec3::new(1e5, 0.0, 0.0)).length() < 0.05,
+            "framing aims at the sphere in the world: {target} (was {target_before})"
+        );
+    }
+
+    #[test]
+    fn opening_a_scene_keeps_every_value_to_the_last_bit() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("far.toml");
+        let mut scene = far_scene();
+        scene.lights[0].position = Vec3::new(100_003.14, 2.718_281_7, -9.999_999);
+        std::fs::write(&path, scene.to_toml_string()).unwrap();
+        let mut state = ViewerState::new(Settings::default());
+        state.open_path(&path);
+        assert!(state.error.is_none(), "{:?}", state.error);
+        let saved = state.scene_to_save();
+        assert_eq!(saved.lights, scene.lights, "lights as typed");
+        assert_eq!(saved.camera, scene.camera, "camera as typed");
+        assert_eq!(saved.mesh, scene.mesh);
+    }
+
+    #[test]
+    fn a_bad_file_names_itself_and_keeps_the_previous_state() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("broken.toml");
+        std::fs::write(&path, "[mesh]\nkind = \"no-such-kind\"\n").unwrap();
+        let mut state = ViewerState::new(Settings::default());
+        let (settings, generation) = (state.settings.clone(), state.generation);
+        state.open_path(&path);
+        let error = state.error.clone().expect("an error");
+        assert!(error.contains("broken.toml"), "{error}");
+        assert_eq!(state.settings, settings);
+        assert_eq!(state.generation, generation, "the mesh was not rebuilt");
+    }
+
+    #[test]
+    fn a_normals_change_rebuilds_only_the_normals_and_keeps_load_warnings_typed() {
+        let bunny = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/bunny.obj");
+        let mut state = ViewerState::new(Settings::default());
+        state.open_path(&bunny);
+        assert!(state.error.is_none(), "{:?}", state.error);
+        let loaded: Vec<MeshWarning> = state.warnings().to_vec();
+        let before = state.settings.clone();
+        state.settings.scene.mesh.crease_angle_deg = 30.0;
+        let generation = state.generation;
+        state.sync(&before);
+        assert_eq!(state.generation, generation + 1);
+        for w in &loaded {
+            if !matches!(w, MeshWarning::NormalsMissing { .. }) {
+                assert!(state.warnings().contains(w), "{w} was lost");
+            }
+        }
+        // An invalid edit is undone and explained.
+        let before = state.settings.clone();
+        state.settings.scene.mesh.crease_angle_deg = 500.0;
+        state.sync(&before);
+        assert_eq!(state.settings.scene.mesh.crease_angle_deg, 30.0);
+        assert!(
+            state
+                .error
+                .as_deref()
+                .unwrap_or("")
+                .contains("crease_angle_deg")
+        );
+    }
+
+    #[test]
+    fn lessons_open_by_identity() {
+        let mut state = ViewerState::new(Settings::default());
+        state.open_lesson(LessonId::Perspective);
+        assert_eq!(state.settings.lesson, Some(LessonId::Perspective));
+        assert!(
+            state
+                .status
+                .as_deref()
+                .unwrap_or("")
+                .contains("4. Perspective")
+        );
+        assert_eq!(lessons::by_number(4), Some(LessonId::Perspective));
+        assert_eq!(lessons::by_number(0), None);
+        assert_eq!(lessons::by_number(11), None);
+    }
+}

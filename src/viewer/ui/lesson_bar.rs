@@ -1,0 +1,148 @@
+//! The lesson bar under the panels: the open lesson's title, its explanation, its
+//! one-click toggles and its measured figures.
+
+use eframe::egui::{self, Ui};
+use shading_core::illumination::TermMask;
+use shading_core::render::PreparedMesh;
+use shading_core::scene::NormalMatrix;
+
+use super::super::commands::Command;
+use super::super::lessons::{self, LessonToggles};
+use super::super::settings::{FourthPanel, Settings};
+use super::super::view::ViewContext;
+use super::super::windows::figures::LessonFigures;
+
+/// The bar, if a lesson is open: the toggles edit `settings`, then the figures are
+/// measured on the settings as edited.
+pub fn lesson_bar(
+    ui: &mut Ui,
+    settings: &mut Settings,
+    prepared: &PreparedMesh,
+    generation: u64,
+    figures: &mut LessonFigures,
+    commands: &mut Vec<Command>,
+) {
+    let Some(id) = settings.lesson else {
+        return;
+    };
+    let lesson = lessons::lesson(id);
+    egui::Panel::bottom("lesson").show(ui, |ui| {
+        ui.add_space(4.0);
+        ui.horizontal(|ui| {
+            ui.strong(lesson.heading());
+            if ui.small_button("close").clicked() {
+                commands.push(Command::CloseLesson);
+            }
+        });
+        ui.label(lesson.explanation);
+        toggles_ui(ui, lesson.toggles, settings);
+        let view = ViewContext {
+            settings,
+            prepared,
+            generation,
+            layouts: &[],
+        };
+        figures.ui(ui, &view);
+        ui.add_space(4.0);
+    });
+}
+
+/// The one-click toggles of the lessons that have them.
+fn toggles_ui(ui: &mut Ui, toggles: LessonToggles, settings: &mut Settings) {
+    match toggles {
+        LessonToggles::Mistakes => {
+            ui.horizontal_wrapped(|ui| {
+                let scene = &mut settings.scene;
+                let mut no_renormalize = !scene.shading.renormalize;
+                ui.checkbox(
+                    &mut no_renormalize,
+                    "no renormalization after interpolation",
+                );
+                scene.shading.renormalize = !no_renormalize;
+                let mut ungated = !scene.lighting.gate_specular;
+                ui.checkbox(&mut ungated, "specular not gated by n.l > 0");
+                scene.lighting.gate_specular = !ungated;
+                let mut wrong_matrix = scene.mesh.normal_matrix == NormalMatrix::Model;
+                ui.checkbox(
+                    &mut wrong_matrix,
+                    "wrong normal matrix (M, not its inverse transpose)",
+                );
+                scene.mesh.normal_matrix = if wrong_matrix {
+                    NormalMatrix::Model
+                } else {
+                    NormalMatrix::InverseTranspose
+                };
+                let mut across = scene.mesh.crease_angle_deg >= 180.0;
+                ui.checkbox(&mut across, "averaging across hard edges");
+                scene.mesh.crease_angle_deg = if across {
+                    180.0
+                } else {
+                    scene.mesh.crease_angle_deg.min(40.0)
+                };
+                ui.checkbox(&mut scene.mesh.flip_winding, "flipped winding");
+            });
+        }
+        LessonToggles::Orientation => {
+            ui.horizontal(|ui| {
+                let mut rotated = matches!(
+                    settings.fourth_panel,
+                    FourthPanel::Scanline { rotated: true }
+                );
+                ui.checkbox(
+                    &mut rotated,
+                    "rotate the quad by 90 degrees (scanline panel)",
+                );
+                settings.fourth_panel = FourthPanel::Scanline { rotated };
+                let mut flipped = settings.scene.mesh.diagonal == 1;
+                ui.checkbox(&mut flipped, "flip the quad's diagonal (triangles, GPU)");
+                settings.scene.mesh.diagonal = u32::from(flipped);
+            });
+        }
+        LessonToggles::Terms => {
+            ui.horizontal(|ui| {
+                let t = &mut settings.scene.lighting.terms;
+                let none = TermMask {
+                    emissive: false,
+                    ambient: false,
+                    diffuse: false,
+                    specular: false,
+                };
+                ui.label("show");
+                for (label, mask) in [
+                    ("all (the sum)", TermMask::ALL),
+                    (
+                        "I_E",
+                        TermMask {
+                            emissive: true,
+                            ..none
+                        },
+                    ),
+                    (
+                        "k_A I_A",
+                        TermMask {
+                            ambient: true,
+                            ..none
+                        },
+                    ),
+                    (
+                        "diffuse",
+                        TermMask {
+                            diffuse: true,
+                            ..none
+                        },
+                    ),
+                    (
+                        "specular",
+                        TermMask {
+                            specular: true,
+                            ..none
+                        },
+                    ),
+                ] {
+                    ui.radio_value(t, mask, label);
+                }
+            });
+        }
+        LessonToggles::None => {}
+    }
+}

@@ -1,0 +1,94 @@
+//! The panels' surroundings: the margins and gaps between them, the caption strip above
+//! each, and what is drawn over the image (overlays, the probe line, the light suns).
+
+use eframe::egui::{self, Color32, Rect, Ui};
+use shading_core::render::PreparedMesh;
+
+use super::super::overlays::{self, Projector};
+use super::super::settings::Settings;
+use super::super::view::PanelLayout;
+
+/// The colour between and around the panels.
+pub const GAP_COLOR: Color32 = Color32::from_rgb(14, 15, 18);
+/// The caption strip's background, title and subtitle colours.
+pub const LABEL_BACKGROUND: Color32 = Color32::from_rgb(24, 26, 31);
+pub const TITLE_COLOR: Color32 = Color32::from_gray(240);
+pub const SUBTITLE_COLOR: Color32 = Color32::from_gray(170);
+/// The scanline probe's line and end points.
+pub const PROBE_COLOR: Color32 = Color32::from_rgb(255, 230, 60);
+
+/// Paints what of `outer` the panel columns (label and viewport) do not cover: the margin
+/// around `inner` and the gaps between columns, as strips that meet only at their ends.
+pub fn paint_gaps(painter: &egui::Painter, outer: Rect, inner: Rect, layouts: &[PanelLayout]) {
+    let strip = |min: egui::Pos2, max: egui::Pos2| {
+        let r = Rect::from_min_max(min, max);
+        if r.width() > 0.0 && r.height() > 0.0 {
+            painter.rect_filled(r, 0.0, GAP_COLOR);
+        }
+    };
+    strip(outer.min, egui::pos2(outer.right(), inner.top()));
+    strip(egui::pos2(outer.left(), inner.bottom()), outer.max);
+    let mut x = outer.left();
+    for layout in layouts {
+        let left = layout.label_rect.left();
+        strip(egui::pos2(x, inner.top()), egui::pos2(left, inner.bottom()));
+        x = layout.label_rect.right().max(left);
+    }
+    strip(
+        egui::pos2(x, inner.top()),
+        egui::pos2(outer.right(), inner.bottom()),
+    );
+}
+
+/// The caption strip: title, and the subtitle (or `caption`, a measurement, instead).
+pub fn panel_label_ui(ui: &mut Ui, layout: &PanelLayout, caption: Option<&str>) {
+    ui.painter()
+        .rect_filled(layout.label_rect, 0.0, LABEL_BACKGROUND);
+    let mut child = ui.new_child(
+        egui::UiBuilder::new().max_rect(layout.label_rect.shrink2(egui::vec2(4.0, 2.0))),
+    );
+    child.vertical_centered(|ui| {
+        ui.label(
+            egui::RichText::new(&layout.caption.title)
+                .heading()
+                .color(TITLE_COLOR),
+        );
+        let subtitle = caption.unwrap_or(&layout.caption.subtitle);
+        ui.label(egui::RichText::new(subtitle).small().color(SUBTITLE_COLOR));
+    });
+}
+
+/// Everything over panel `i`'s image. `projector` is in render space, as the mesh is.
+pub fn paint_over_panel(
+    painter: &egui::Painter,
+    i: usize,
+    projector: &Projector,
+    settings: &Settings,
+    prepared: &PreparedMesh,
+    dragging_light: Option<usize>,
+) {
+    let render_scene = settings.scene.in_render_space();
+    overlays::draw(
+        painter,
+        projector,
+        &prepared.render_mesh,
+        render_scene.camera.eye,
+        &settings.overlays,
+    );
+    let viewport = projector.rect;
+    if let Some(probe) = settings.probe {
+        let at = |p: [f32; 2]| {
+            egui::pos2(
+                viewport.left() + p[0] * viewport.width(),
+                viewport.top() + p[1] * viewport.height(),
+            )
+        };
+        let (a, b) = (at(probe.start), at(probe.end));
+        painter.line_segment([a, b], egui::Stroke::new(2.0, PROBE_COLOR));
+        painter.circle_filled(a, 4.0, PROBE_COLOR);
+        painter.circle_filled(b, 4.0, PROBE_COLOR);
+    }
+    if i < 3 {
+        overlays::draw_lights(painter, projector, &render_scene.lights, dragging_light);
+    }
+}

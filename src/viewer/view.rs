@@ -1,0 +1,239 @@
+//! Pure functions from the settings to what the panels show: how many panels, the scene
+//! each one renders, their captions and where they sit. Used by the screen, the exports,
+//! the probe and the figures alike, so that they cannot disagree.
+
+use eframe::egui::{Rect, pos2, vec2};
+use shading_core::caption::{PanelCaption, panel_caption};
+use shading_core::render::PreparedMesh;
+use shading_core::scene::Scene;
+use shading_core::shading::{Interpolation, ShadingMode};
+
+use super::settings::{FourthPanel, Settings};
+
+/// The widest field of view a tall panel may widen to (degrees).
+pub const MAX_PANEL_FOV_Y_DEG: f32 = 170.0;
+
+/// Space between panels, and around them (points).
+pub const PANEL_GAP: f32 = 6.0;
+
+/// One panel as laid out this frame: its caption above, its image below.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PanelLayout {
+    pub caption: PanelCaption,
+    pub label_rect: Rect,
+    pub viewport: Rect,
+}
+
+/// The read-only view every panel, window and export takes of the state.
+#[derive(Clone, Copy)]
+pub struct ViewContext<'a> {
+    pub settings: &'a Settings,
+    pub prepared: &'a PreparedMesh,
+    pub generation: u64,
+    pub layouts: &'a [PanelLayout],
+}
+
+impl ViewContext<'_> {
+    /// Panel `i`'s scene at an aspect ratio (see [`panel_scene`]).
+    #[must_use]
+    pub fn panel_scene(&self, i: usize, aspect: f32) -> Scene {
+        panel_scene(self.settings, i, aspect)
+    }
+
+    /// Panel `i`'s scene at its size on screen.
+    #[must_use]
+    pub fn panel_scene_on_screen(&self, i: usize) -> Scene {
+        let aspect = self.layouts.get(i).map_or(1.0, |l| aspect_of(l.viewport));
+        self.panel_scene(i, aspect)
+    }
+}
+
+/// Width over height, never dividing by zero.
+#[must_use]
+pub fn aspect_of(rect: Rect) -> f32 {
+    rect.width() / rect.height().max(1.0)
+}
+
+/// Panels shown: the three modes, and the fourth panel if it is on and the mesh has what
+/// it needs (an exact surface, for the reference views).
+#[must_use]
+pub fn panel_count(settings: &Settings, has_reference: bool) -> usize {
+    let fourth = settings.fourth_panel;
+    if fourth != FourthPanel::Hidden && (!fourth.needs_reference() || has_reference) {
+        4
+    } else {
+        3
+    }
+}
+
+/// The field of view of a panel of `aspect` (width over height). The scene's `fov_y_deg`
+/// spans the height of a panel at least as wide as tall; in a taller panel it spans the
+/// width instead, so that the mesh fits the narrow side (as in MeshLab and Blender):
+/// `tan(fov_y / 2) = tan(fov / 2) / aspect`, at most [`MAX_PANEL_FOV_Y_DEG`].
+#[must_use]
+pub fn panel_fov_y_deg(fov_y_deg: f32, aspect: f32) -> f32 {
+    if aspect < 1.0 && aspect > 0.0 {
+        let half = (fov_y_deg.to_radians() * 0.5).tan() / aspect;
+        (2.0 * half.atan()).to_degrees().min(MAX_PANEL_FOV_Y_DEG)
+    } else {
+        fov_y_deg
+    }
+}
+
+/// The scene panel `i` renders, as written (the renderers move it into render space):
+/// the settings' scene with the panel's mode, model and interpolation, and the field of
+/// view for its aspect. Panel 3 (the fourth) is the reference.
+#[must_use]
+pub fn panel_scene(settings: &Settings, i: usize, aspect: f32) -> Scene {
+    let mut scene = settings.scene.clone();
+    scene.camera.fov_y_deg = panel_fov_y_deg(scene.camera.fov_y_deg, aspect);
+    match settings.panels.get(i) {
+        Some(panel) => {
+            scene.shading.mode = panel.mode;
+            scene.lighting.model = panel.model;
+            if let Some(interpolation) = panel.interpolation {
+                scene.shading.interpolation = interpolation;
+            }
+        }
+        None => scene.shading.mode = ShadingMode::Reference,
+    }
+    scene
+}
+
+/// Panel `i`'s title and subtitle (the fourth panel's say what it measures).
+#[must_use]
+pub fn panel_caption_of(settings: &Settings, i: usize) -> PanelCaption {
+    let caption = |title: &str, subtitle: String| PanelCaption {
+        title: title.to_string(),
+        subtitle,
+    };
+    if i < settings.panels.len() {
+        let scene = panel_scene(settings, i, 1.0);
+        let any_affine = (0..settings.panels.len()).any(|k| {
+            let s = panel_scene(settings, k, 1.0);
+            s.shading.mode.is_smooth() && s.shading.interpolation == Interpolation::Affine
+        });
+        return panel_caption(&scene.shading, scene.lighting.model, any_affine);
+    }
+    match settings.fourth_panel {
+        FourthPanel::Error(k) => caption("Error", format!("panel {} vs exact", k + 1)),
+        FourthPanel::Derivative(k) => {
+            caption("Derivative", format!("of panel {}, false colour", k + 1))
+        }
+        FourthPanel::NormalError => caption("Normal error", "angle to the exact normal".into()),
+        FourthPanel::Scanline { .. } => caption(
+            "Scanline",
+            "the lecture's edge-then-span interpolation".into(),
+        ),
+        FourthPanel::Reference | FourthPanel::Hidden => {
+            let scene = panel_scene(settings, 3, 1.0);
+            panel_caption(&scene.shading, scene.lighting.model, false)
+        }
+    }
+}
+
+/// `n` panels side by side in `area`: each a label strip of `label_height` over its
+/// viewport, [`PANEL_GAP`] apart.
+#[must_use]
+pub fn layout_panels(
+    settings: &Settings,
+    area: Rect,
+    n: usize,
+    label_height: f32,
+) -> Vec<PanelLayout> {
+    let width = ((area.width() - PANEL_GAP * (n as f32 - 1.0)) / n as f32).max(0.0);
+    (0..n)
+        .map(|i| {
+            let left = area.left() + i as f32 * (width + PANEL_GAP);
+            let label_rect = Rect::from_min_size(pos2(left, area.top()), vec2(width, label_height));
+            let viewport = Rect::from_min_max(
+                pos2(left, label_rect.bottom()),
+                pos2(left + width, area.bottom()),
+            );
+            PanelLayout {
+                caption: panel_caption_of(settings, i),
+                label_rect,
+                viewport,
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::viewer::settings::PanelSettings;
+
+    #[test]
+    fn tall_panels_widen_the_field_of_view_to_span_their_width() {
+        assert_eq!(panel_fov_y_deg(45.0, 1.5), 45.0);
+        assert_eq!(panel_fov_y_deg(45.0, 1.0), 45.0);
+        let tall = panel_fov_y_deg(45.0, 0.5);
+        let horizontal = 2.0 * ((tall.to_radians() * 0.5).tan() * 0.5).atan();
+        assert!((horizontal.to_degrees() - 45.0).abs() < 1e-3, "{tall}");
+        assert_eq!(panel_fov_y_deg(120.0, 0.01), MAX_PANEL_FOV_Y_DEG);
+    }
+
+    #[test]
+    fn panel_scenes_carry_the_panel_options_and_nothing_else() {
+        let mut settings = Settings::default();
+        settings.panels[1] = PanelSettings {
+            mode: ShadingMode::Gouraud,
+            model: shading_core::illumination::IlluminationModel::BlinnPhong,
+            interpolation: Some(Interpolation::Affine),
+        };
+        let scene = panel_scene(&settings, 1, 2.0);
+        assert_eq!(scene.shading.mode, ShadingMode::Gouraud);
+        assert_eq!(scene.shading.interpolation, Interpolation::Affine);
+        let mut back = scene.clone();
+        back.shading = settings.scene.shading;
+        back.lighting.model = settings.scene.lighting.model;
+        assert_eq!(back, settings.scene, "only the panel's options differ");
+        assert_eq!(
+            panel_scene(&settings, 3, 1.0).shading.mode,
+            ShadingMode::Reference
+        );
+    }
+
+    #[test]
+    fn captions_come_from_the_core_and_mark_perspective_only_beside_affine() {
+        let mut settings = Settings::default();
+        assert_eq!(
+            panel_caption_of(&settings, 1).subtitle,
+            "per vertex, Phong lighting"
+        );
+        settings.panels[2].interpolation = Some(Interpolation::Affine);
+        assert_eq!(
+            panel_caption_of(&settings, 1).subtitle,
+            "per vertex, Phong lighting, perspective-correct"
+        );
+        assert_eq!(
+            panel_caption_of(&settings, 2).subtitle,
+            "per pixel, Phong lighting, affine"
+        );
+        settings.fourth_panel = FourthPanel::Reference;
+        assert_eq!(panel_caption_of(&settings, 3).title, "Reference");
+    }
+
+    #[test]
+    fn layouts_tile_the_area_without_overlap() {
+        let settings = Settings::default();
+        let area = Rect::from_min_size(pos2(10.0, 20.0), vec2(900.0, 500.0));
+        let layouts = layout_panels(&settings, area, 3, 40.0);
+        assert_eq!(layouts.len(), 3);
+        for pair in layouts.windows(2) {
+            assert!((pair[1].viewport.left() - pair[0].viewport.right() - PANEL_GAP).abs() < 1e-3);
+        }
+        assert!((layouts[2].viewport.right() - area.right()).abs() < 1e-3);
+        assert_eq!(layouts[0].viewport.bottom(), area.bottom());
+        assert_eq!(layouts[1].caption.title, "Gouraud");
+        // A window resized to nothing gives empty panels, not negative ones.
+        let none = layout_panels(
+            &settings,
+            Rect::from_min_size(area.min, vec2(0.0, 0.0)),
+            4,
+            0.0,
+        );
+        assert!(none.iter().all(|l| l.viewport.width() >= 0.0));
+    }
+}

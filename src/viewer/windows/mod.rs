@@ -1,0 +1,8 @@
+//! Windows over the panels. Each owns its state and caches and takes a read-only
+//! [`ViewContext`](super::view::ViewContext) of the viewer's state.
+
+pub mod benchmark;
+pub mod figures;
+pub mod help;
+pub mod inspector;
+pub mod probe;
