@@ -267,3 +267,91 @@ fn the_benchmark_window_measures_live_and_stops_when_asked() {
             .is_disabled()
     );
 }
+
+/// The default scene moved `offset` from the origin, lit by a point light about 10 units
+/// from the sphere, on its left (so light from the wrong side shows at once).
+fn scene_at(offset: f32) -> shading_core::scene::Scene {
+    use shading_core::glam::Vec3;
+    let mut scene = shadelab::viewer::settings::default_scene();
+    let shift = Vec3::new(offset, 0.0, 0.0);
+    scene.mesh.center = shift;
+    scene.camera.eye += shift;
+    scene.camera.target += shift;
+    scene.lights[0].position = shift + Vec3::new(-7.0, 5.0, 5.0);
+    scene
+}
+
+/// One render path: each of the viewer's panels, pixel for pixel, is what `shadelab
+/// render` writes for the scene the viewer would save, at the panel's size, with the
+/// field of view widened by the documented rule for tall panels
+/// (`view::panel_fov_y_deg`). Checked for a scene 1e5 units from the origin (before the
+/// viewer used the floating origin, about 71% of such a panel's pixels were within 2
+/// codes of the command line's) and for the same scene at the origin.
+#[test]
+fn viewer_panels_equal_shadelab_render_near_and_far_from_the_origin() {
+    use shadelab::viewer::view::panel_fov_y_deg;
+    for offset in [0.0, 1e5] {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("scene.toml");
+        std::fs::write(&path, scene_at(offset).to_toml_string()).unwrap();
+        let harness = harness(Some(path));
+        let app = harness.state();
+        assert!(app.state.error.is_none(), "{:?}", app.state.error);
+        assert_eq!(
+            app.state.scene_to_save().lights,
+            scene_at(offset).lights,
+            "opening the scene kept its light to the last bit"
+        );
+        for (i, mode) in ["flat", "gouraud", "phong"].into_iter().enumerate() {
+            let panel = app.cpu_panel_pixels(i).expect("a CPU panel").clone();
+            let (w, h) = (panel.width, panel.height);
+            assert!(h > w, "kittest's panels are tall: {w}x{h}");
+            let mut saved = app.state.scene_to_save();
+            saved.camera.fov_y_deg = panel_fov_y_deg(saved.camera.fov_y_deg, w as f32 / h as f32);
+            let scene_path = dir.path().join(format!("{mode}.toml"));
+            std::fs::write(&scene_path, saved.to_toml_string()).unwrap();
+            let out = dir.path().join(format!("{mode}.png"));
+            let status = std::process::Command::new(env!("CARGO_BIN_EXE_shadelab"))
+                .args(["render", "--renderer", "cpu", "--mode", mode])
+                .args(["--width", &w.to_string(), "--height", &h.to_string()])
+                .arg(&scene_path)
+                .arg("-o")
+                .arg(&out)
+                .output()
+                .unwrap();
+            assert!(status.status.success(), "{status:?}");
+            let cli = read_rgb8(&out).unwrap();
+            let differing = panel
+                .pixels
+                .chunks_exact(3)
+                .zip(cli.pixels.chunks_exact(3))
+                .filter(|(a, b)| a != b)
+                .count();
+            let background = panel.get(0, 0);
+            let lit = panel
+                .pixels
+                .chunks_exact(3)
+                .filter(|p| **p != background)
+                .count();
+
+            println!(
+                "offset {offset}: panel {mode} {w}x{h}, {differing} pixels differ from shadelab render, {lit} lit"
+            );
+            assert_eq!(differing, 0, "panel {mode} at offset {offset}");
+            assert!(lit > (w * h / 20) as usize, "the sphere is drawn and lit");
+        }
+        // Lit from the left, as the light is placed: the left half is the brighter.
+        let phong = app.cpu_panel_pixels(2).unwrap();
+        let half = |left: bool| -> u64 {
+            (0..phong.height)
+                .flat_map(|y| (0..phong.width).map(move |x| (x, y)))
+                .filter(|(x, _)| (*x < phong.width / 2) == left)
+                .map(|(x, y)| u64::from(phong.get(x, y)[0]))
+                .sum()
+        };
+        assert!(
+            half(true) > half(false),
+            "offset {offset}: lit from the wrong side"
+        );
+    }
+}
