@@ -3,28 +3,12 @@
 //! viewer setup that shows it best and two or three sentences on what to look at. The
 //! tests in `tests/lessons.rs` measure that each artifact is really there.
 
-use serde::{Deserialize, Serialize};
 use shading_core::illumination::IlluminationModel;
 use shading_core::scene::{Scene, SceneError};
 use shading_core::shading::{Interpolation, ShadingMode};
 
+pub use super::settings::LessonId;
 use super::settings::{FourthPanel, Overlays, PanelSettings, Probe, Settings};
-
-/// A lesson's identity, as settings remember it (stable across reordering).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum LessonId {
-    MachBands,
-    LostHighlight,
-    Silhouettes,
-    Perspective,
-    Orientation,
-    SharedVertices,
-    ErroneousMean,
-    NormalWeightings,
-    Mistakes,
-    Terms,
-}
 
 /// The one-click toggles a lesson shows under its explanation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -7,7 +7,23 @@ use shading_core::illumination::IlluminationModel;
 use shading_core::scene::Scene;
 use shading_core::shading::{Interpolation, ShadingMode};
 
-use super::lessons::LessonId;
+
+/// A lesson's identity, as settings remember it (stable across reordering); the lessons
+/// themselves are in `lessons.rs`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LessonId {
+    MachBands,
+    LostHighlight,
+    Silhouettes,
+    Perspective,
+    Orientation,
+    SharedVertices,
+    ErroneousMean,
+    NormalWeightings,
+    Mistakes,
+    Terms,
+}
 
 /// One of the three comparison panels.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
