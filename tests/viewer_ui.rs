@@ -355,3 +355,28 @@ fn viewer_panels_equal_shadelab_render_near_and_far_from_the_origin() {
         );
     }
 }
+
+/// Showing a scene never edits it: values outside the sliders' ranges (a light straight
+/// above the target and 50 units away, shininess 5000, a camera off the orbit's poles
+/// limit) stay as typed, to the last bit, until the user moves their control.
+#[test]
+fn showing_a_scene_leaves_every_value_as_typed() {
+    use shading_core::glam::Vec3;
+    let mut scene = scene_at(1e5);
+    scene.lights[0].position = scene.camera.target + Vec3::new(0.0, 50.0, 0.0);
+    scene.lights.push(shading_core::illumination::Light {
+        position: scene.camera.target + Vec3::new(0.1, -0.2, 33.3),
+        ..Default::default()
+    });
+    scene.material.shininess = 5000.0;
+    scene.camera.eye = scene.camera.target + Vec3::new(0.0, 3.0, 0.001);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("scene.toml");
+    std::fs::write(&path, scene.to_toml_string()).unwrap();
+    let mut harness = harness(Some(path.clone()));
+    harness.run_steps(3);
+    let loaded = shading_core::scene::Scene::load(&path).unwrap();
+    let mut shown = harness.state().state.scene_to_save();
+    shown.source = loaded.source.clone();
+    assert_eq!(shown, loaded);
+}

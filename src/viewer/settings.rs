@@ -7,7 +7,6 @@ use shading_core::illumination::IlluminationModel;
 use shading_core::scene::Scene;
 use shading_core::shading::{Interpolation, ShadingMode};
 
-
 /// A lesson's identity, as settings remember it (stable across reordering); the lessons
 /// themselves are in `lessons.rs`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
