@@ -3,6 +3,7 @@
 
 use std::path::Path;
 
+use shadelab::viewer::windows::figures::{Figures, perspective_figure};
 use shading_core::glam::{Vec2, Vec3};
 use shading_core::image::Rgb8Image;
 use shading_core::mesh::procedural;
@@ -114,12 +115,7 @@ fn mach_bands_gouraud_slope_kinks_at_edges_and_phong_is_smoother() {
 }
 
 fn peak(scene: &Scene, mode: ShadingMode) -> f32 {
-    let (_, image, _) = render(scene, mode);
-    image
-        .pixels
-        .chunks_exact(3)
-        .map(|p| 0.2126 * f32::from(p[0]) + 0.7152 * f32::from(p[1]) + 0.0722 * f32::from(p[2]))
-        .fold(0.0, f32::max)
+    render(scene, mode).1.peak_luma()
 }
 
 #[test]
@@ -224,23 +220,23 @@ fn perspective_distortion_is_at_least_the_predicted_amount_and_vanishes_facing_t
     let correct = render_interp(&scene, Interpolation::Perspective);
     let affine = render_interp(&scene, Interpolation::Affine);
     // The prediction: along the edge with the largest depth ratio r, affine interpolation
-    // errs by up to (sqrt(r) - 1) / (sqrt(r) + 1) of the attribute's range along it.
+    // errs by up to (sqrt(r) - 1) / (sqrt(r) + 1) of the attribute's range along it. The
+    // viewer's lesson figure computes it; this holds that figure to its claim.
     let prepared = PreparedMesh::new(&scene).unwrap();
-    let lighting = scene.lighting();
-    let mesh = &prepared.render_mesh;
-    let shade = |i: usize| {
-        shading_core::illumination::illuminate(
-            mesh.positions[i],
-            mesh.normals[i],
-            scene.camera.eye,
-            &scene.material,
-            &lighting,
-        )
-        .x
-        .clamp(0.0, 1.0)
+    let Figures::Perspective {
+        predicted,
+        measured: figure_measured,
+        ..
+    } = perspective_figure(&scene, &prepared)
+    else {
+        panic!("the perspective figure")
     };
-    let (_, predicted) = shading_core::metrics::affine_error_prediction(mesh, &scene.camera, shade);
     let measured = shading_core::metrics::max_red_difference(&correct, &affine);
+    println!("perspective: the viewer's figure says {figure_measured:.3} measured at its size");
+    assert!(
+        figure_measured >= 0.8 * predicted,
+        "the figure's measurement {figure_measured} below the predicted {predicted}"
+    );
     println!("perspective: predicted worst affine error {predicted:.3}, measured {measured:.3}");
     assert!(
         predicted > 0.05,

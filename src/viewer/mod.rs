@@ -21,7 +21,7 @@ pub mod state;
 mod teaching;
 mod ui;
 pub mod view;
-mod windows;
+pub mod windows;
 
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};

@@ -35,6 +35,15 @@ impl Rgb8Image {
     }
 
     /// Copies `other` into this image with its top-left corner at `(x0, y0)`, clipped.
+    /// The brightest pixel's luma (Rec. 709 weights on the encoded values, 0 to 255).
+    #[must_use]
+    pub fn peak_luma(&self) -> f32 {
+        self.pixels
+            .chunks_exact(3)
+            .map(|p| 0.2126 * f32::from(p[0]) + 0.7152 * f32::from(p[1]) + 0.0722 * f32::from(p[2]))
+            .fold(0.0, f32::max)
+    }
+
     pub fn blit(&mut self, other: &Rgb8Image, x0: u32, y0: u32) {
         for y in 0..other.height.min(self.height.saturating_sub(y0)) {
             for x in 0..other.width.min(self.width.saturating_sub(x0)) {

@@ -52,12 +52,9 @@ fn cpu(scene: &Scene, prepared: &PreparedMesh, size: u32) -> shading_core::raste
 }
 
 fn peak_luma(scene: &Scene, prepared: &PreparedMesh) -> f32 {
-    let image = cpu(scene, prepared, 96).to_rgb8(scene.lighting.gamma, scene.image.background);
-    image
-        .pixels
-        .chunks_exact(3)
-        .map(|p| 0.2126 * f32::from(p[0]) + 0.7152 * f32::from(p[1]) + 0.0722 * f32::from(p[2]))
-        .fold(0.0, f32::max)
+    cpu(scene, prepared, 96)
+        .to_rgb8(scene.lighting.gamma, scene.image.background)
+        .peak_luma()
 }
 
 /// The perspective lesson's figure for `scene`: the worst edge depth ratio, the affine
