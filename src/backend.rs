@@ -24,6 +24,10 @@ pub enum RendererChoice {
     Cpu,
 }
 
+/// Set, this makes the first GPU read-back fail: for the command line's tests of the error
+/// path only.
+pub const INJECT_READ_BACK_FAILURE: &str = "SHADELAB_TEST_FAIL_GPU_READ_BACK";
+
 pub struct Backend {
     gpu: Option<OffscreenRenderer>,
     /// One line for the user: what renders, and why.
@@ -37,11 +41,13 @@ impl Backend {
         }
         match GpuContext::new_headless() {
             Ok(context) => {
-                let description = format!("GPU: {}", context.adapter);
-                Ok(Self {
-                    gpu: Some(OffscreenRenderer::new(context)),
-                    description,
-                })
+                let mut backend = Self::with_context(context);
+                if std::env::var_os(INJECT_READ_BACK_FAILURE).is_some()
+                    && let Some(gpu) = &mut backend.gpu
+                {
+                    gpu.fail_next_read_back();
+                }
+                Ok(backend)
             }
             Err(e) if choice == RendererChoice::Gpu => bail!("--renderer gpu: {e}"),
             Err(e) => Ok(Self {
@@ -111,7 +117,7 @@ impl Backend {
                 }
                 let lighting = scene.lighting();
                 let frame = FrameDescription::from_scene(scene, &lighting);
-                Ok(gpu.render(&frame, options, width, height))
+                Ok(gpu.render(&frame, options, width, height)?)
             }
             _ => {
                 if let Some(gpu) = &mut self.gpu {

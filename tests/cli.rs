@@ -373,3 +373,32 @@ fn bench_quick_writes_the_table_and_refuses_to_overwrite() {
     let again = shadelab(&["bench", "--quick", "--out", out.to_str().unwrap()]);
     assert!(!again.status.success() && error_line(&again).contains("--force"));
 }
+
+/// A GPU frame that cannot be read back is an error with one line and no file, never a
+/// black picture (the failure is injected through the backend's test hook).
+#[test]
+fn a_failed_gpu_read_back_exits_with_one_line_and_writes_nothing() {
+    let probe = shadelab::backend::Backend::new(shadelab::backend::RendererChoice::Auto).unwrap();
+    if !probe.is_gpu() {
+        assert!(
+            std::env::var("SHADELAB_REQUIRE_GPU").as_deref() != Ok("1"),
+            "SHADELAB_REQUIRE_GPU=1 but {}",
+            probe.description
+        );
+        eprintln!("NOT RUN: {}", probe.description);
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let output = out(&dir, "black.png");
+    let o = Command::new(env!("CARGO_BIN_EXE_shadelab"))
+        .env(shadelab::backend::INJECT_READ_BACK_FAILURE, "1")
+        .args(["render", &scene("sphere.toml"), "--renderer", "gpu", "-o"])
+        .arg(&output)
+        .output()
+        .unwrap();
+    assert!(!o.status.success(), "{}", stderr(&o));
+    let line = error_line(&o);
+    assert_eq!(line.lines().count(), 1, "{}", stderr(&o));
+    assert!(line.contains("reading the frame back failed"), "{line}");
+    assert!(!output.exists(), "no file is written");
+}

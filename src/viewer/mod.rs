@@ -446,8 +446,8 @@ impl eframe::App for ViewerApp {
         self.stats.last_frame = Some(started);
         self.stats.count += 1;
         let ctx = ui.ctx().clone();
-        if self.renderer.check_device_lost() {
-            self.state.status = Some("GPU device lost: drawing with the CPU rasterizer".into());
+        if let Some(why) = self.renderer.check_gpu_failure() {
+            self.state.status = Some(format!("{why}: drawing with the CPU rasterizer"));
         }
         let before = self.state.settings.clone();
         let mut commands = Vec::new();

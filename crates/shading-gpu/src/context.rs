@@ -3,11 +3,14 @@
 
 use std::fmt;
 
-/// Why no GPU device is available. The caller falls back to shading-core's CPU rasterizer.
+/// Why the GPU gives no device, or no frame. Without a device the caller falls back to
+/// shading-core's CPU rasterizer; a failed frame is an error the user sees.
 #[derive(Debug)]
 pub enum GpuError {
     NoAdapter(String),
     Device(String),
+    /// A frame could not be rendered or read back (validation, memory, a lost device).
+    Render(String),
 }
 
 impl fmt::Display for GpuError {
@@ -20,6 +23,7 @@ impl fmt::Display for GpuError {
                 f,
                 "the GPU adapter could not create a device ({why}); using the CPU rasterizer"
             ),
+            Self::Render(why) => write!(f, "the GPU could not render the frame: {why}"),
         }
     }
 }

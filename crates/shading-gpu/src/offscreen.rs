@@ -11,7 +11,7 @@ use shading_core::image::Rgb8Image;
 use shading_core::mesh::RenderMesh;
 use shading_core::shading::{ShadingMode, ShadingOptions};
 
-use crate::context::GpuContext;
+use crate::context::{GpuContext, GpuError};
 use crate::renderer::{MeshRenderer, PipelineKey};
 use crate::uniforms::FrameUniforms;
 
@@ -67,6 +67,8 @@ pub struct OffscreenRenderer {
     timer: Option<PassTimer>,
     /// The GPU time of the last frame's render pass, when the device has timestamps.
     pub last_pass_ms: Option<f64>,
+    /// Set by [`OffscreenRenderer::fail_next_read_back`] (tests only).
+    fail_next_read_back: bool,
 }
 
 /// The colour and depth textures and the read-back buffer of one size.
@@ -175,6 +177,7 @@ impl OffscreenRenderer {
             targets: None,
             timer,
             last_pass_ms: None,
+            fail_next_read_back: false,
         }
     }
 
@@ -182,17 +185,51 @@ impl OffscreenRenderer {
         self.renderer.set_mesh(&self.context.device, mesh);
     }
 
-    /// Renders one frame of a rasterized mode and reads it back. Sizes are clamped to the
-    /// device's texture limit (callers check first and tell the user).
+    /// Makes the next read-back fail, as a lost device or a failed map would: for tests
+    /// of the error path only.
+    #[doc(hidden)]
+    pub fn fail_next_read_back(&mut self) {
+        self.fail_next_read_back = true;
+    }
+
+    /// Renders one frame of a rasterized mode and reads it back. A size beyond the
+    /// device's texture limit, a validation or out-of-memory error, a failed poll or a
+    /// failed read-back is an error, never a black image.
     pub fn render(
         &mut self,
         frame: &FrameDescription<'_>,
         options: &ShadingOptions,
         width: u32,
         height: u32,
-    ) -> Rgb8Image {
+    ) -> Result<Rgb8Image, GpuError> {
         let limit = self.context.max_texture_side();
-        let (width, height) = (width.clamp(1, limit), height.clamp(1, limit));
+        let (width, height) = (width.max(1), height.max(1));
+        if width > limit || height > limit {
+            return Err(GpuError::Render(format!(
+                "{width}x{height} is larger than this GPU's limit of {limit} pixels a side"
+            )));
+        }
+        let device = self.context.device.clone();
+        let out_of_memory = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        self.encode_and_submit(frame, options, width, height);
+        let read = self.read_back(width, height);
+        let errors = [validation, out_of_memory]
+            .map(|scope| pollster::block_on(scope.pop()).map(|e| e.to_string()));
+        if let Some(error) = errors.into_iter().flatten().next() {
+            return Err(GpuError::Render(error));
+        }
+        read
+    }
+
+    /// Records the render pass (and the timestamp and read-back copies) and submits it.
+    fn encode_and_submit(
+        &mut self,
+        frame: &FrameDescription<'_>,
+        options: &ShadingOptions,
+        width: u32,
+        height: u32,
+    ) {
         let device = &self.context.device;
         let queue = &self.context.queue;
         let key = PipelineKey::for_options(options);
@@ -200,7 +237,6 @@ impl OffscreenRenderer {
         self.renderer.ensure_panels(device, 1);
         self.renderer.write_panel(queue, 0, &uniforms);
         self.renderer.prepare_pipeline(device, key);
-
         let targets = match &mut self.targets {
             Some(t) if t.size == (width, height) => t,
             slot => slot.insert(Targets::new(device, width, height)),
@@ -249,8 +285,6 @@ impl OffscreenRenderer {
             encoder.resolve_query_set(&t.queries, 0..2, &t.resolved, 0);
             encoder.copy_buffer_to_buffer(&t.resolved, 0, &t.readback, 0, t.resolved.size());
         }
-        let (readback, padded_row, size) =
-            (&targets.readback, targets.padded_row, targets.color.size());
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
                 texture: &targets.color,
@@ -259,17 +293,27 @@ impl OffscreenRenderer {
                 aspect: wgpu::TextureAspect::All,
             },
             wgpu::TexelCopyBufferInfo {
-                buffer: readback,
+                buffer: &targets.readback,
                 layout: wgpu::TexelCopyBufferLayout {
                     offset: 0,
-                    bytes_per_row: Some(padded_row),
+                    bytes_per_row: Some(targets.padded_row),
                     rows_per_image: Some(height),
                 },
             },
-            size,
+            targets.color.size(),
         );
         queue.submit([encoder.finish()]);
-        let slice = readback.slice(..);
+    }
+
+    /// Maps the read-back buffer (and the timestamps), waits for the GPU, and unpads the
+    /// rows into an image.
+    fn read_back(&mut self, width: u32, height: u32) -> Result<Rgb8Image, GpuError> {
+        let failed =
+            |why: String| GpuError::Render(format!("reading the frame back failed: {why}"));
+        let Some(targets) = &self.targets else {
+            return Err(failed("no frame was rendered".into()));
+        };
+        let slice = targets.readback.slice(..);
         let (sender, receiver) = std::sync::mpsc::channel();
         slice.map_async(wgpu::MapMode::Read, move |result| {
             let _ = sender.send(result);
@@ -282,33 +326,54 @@ impl OffscreenRenderer {
                     let _ = time_sender.send(result);
                 });
         }
-        let _ = device.poll(wgpu::PollType::wait_indefinitely());
+        let polled = self
+            .context
+            .device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| failed(format!("waiting for the GPU: {e}")));
         self.last_pass_ms = None;
         if let (Some(t), Ok(Ok(()))) = (&self.timer, time_receiver.try_recv()) {
             if let Ok(data) = t.readback.slice(..).get_mapped_range() {
                 let ticks: &[u64] = bytemuck::cast_slice(&data);
                 let ns = ticks[1].saturating_sub(ticks[0]) as f64
-                    * f64::from(queue.get_timestamp_period());
+                    * f64::from(self.context.queue.get_timestamp_period());
                 self.last_pass_ms = Some(ns / 1e6);
             }
             t.readback.unmap();
         }
-        let mut pixels = Vec::with_capacity((width * height * 3) as usize);
-        if let Ok(Ok(())) = receiver.recv() {
-            if let Ok(data) = slice.get_mapped_range() {
-                for row in data.chunks_exact(padded_row as usize).take(height as usize) {
-                    for rgba in row[..(width * 4) as usize].chunks_exact(4) {
-                        pixels.extend_from_slice(&rgba[..3]);
-                    }
+        let mapped = match receiver.try_recv() {
+            Ok(Ok(())) => Ok(()),
+            Ok(Err(e)) => Err(failed(e.to_string())),
+            Err(_) => Err(failed("the GPU did not finish the copy".into())),
+        };
+        let is_mapped = mapped.is_ok();
+        let injected = std::mem::take(&mut self.fail_next_read_back);
+        let result = polled.and(mapped).and_then(|()| {
+            if injected {
+                return Err(failed("injected for a test".into()));
+            }
+            let data = slice
+                .get_mapped_range()
+                .map_err(|e| failed(e.to_string()))?;
+            let mut pixels = Vec::with_capacity((width * height * 3) as usize);
+            for row in data
+                .chunks_exact(targets.padded_row as usize)
+                .take(height as usize)
+            {
+                for rgba in row[..(width * 4) as usize].chunks_exact(4) {
+                    pixels.extend_from_slice(&rgba[..3]);
                 }
             }
-            readback.unmap();
+            Ok(pixels)
+        });
+        if is_mapped {
+            targets.readback.unmap();
         }
-        pixels.resize((width * height * 3) as usize, 0);
-        Rgb8Image {
+        let pixels = result?;
+        Ok(Rgb8Image {
             width,
             height,
             pixels,
-        }
+        })
     }
 }

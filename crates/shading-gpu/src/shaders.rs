@@ -1,20 +1,22 @@
-//! Loading the WGSL: each mode's file is joined after the shared lighting and colour code
-//! (WGSL has no include), and `INTERPOLATION` is replaced by the chosen qualifier.
+//! Loading the WGSL: each mode's file is joined after the shared lighting, colour and
+//! interpolation code (WGSL has no include), and `AFFINE` is replaced by `true` or `false`.
 
 use shading_core::shading::{Interpolation, ShadingMode};
 
 pub const LIGHTING_WGSL: &str = include_str!("../../../shaders/lighting.wgsl");
 pub const COLOR_WGSL: &str = include_str!("../../../shaders/color.wgsl");
+pub const INTERPOLATION_WGSL: &str = include_str!("../../../shaders/interpolation.wgsl");
 pub const FLAT_WGSL: &str = include_str!("../../../shaders/flat.wgsl");
 pub const GOURAUD_WGSL: &str = include_str!("../../../shaders/gouraud.wgsl");
 pub const PHONG_WGSL: &str = include_str!("../../../shaders/phong.wgsl");
 
-/// The WGSL `@interpolate` sampling type for an interpolation setting.
+/// What replaces `AFFINE` in the WGSL. Both settings use the default perspective-correct
+/// `@interpolate`; affine divides `q * w` by `w` per fragment (see interpolation.wgsl).
 #[must_use]
-pub fn interpolation_qualifier(interpolation: Interpolation) -> &'static str {
+pub fn affine_flag(interpolation: Interpolation) -> &'static str {
     match interpolation {
-        Interpolation::Perspective => "perspective",
-        Interpolation::Affine => "linear",
+        Interpolation::Perspective => "false",
+        Interpolation::Affine => "true",
     }
 }
 
@@ -28,6 +30,8 @@ pub fn shader_source(mode: ShadingMode, interpolation: Interpolation) -> Option<
         ShadingMode::Phong => PHONG_WGSL,
         ShadingMode::Reference => return None,
     };
-    let body = body.replace("INTERPOLATION", interpolation_qualifier(interpolation));
-    Some(format!("{LIGHTING_WGSL}\n{COLOR_WGSL}\n{body}"))
+    let body = body.replace("AFFINE", affine_flag(interpolation));
+    Some(format!(
+        "{LIGHTING_WGSL}\n{COLOR_WGSL}\n{INTERPOLATION_WGSL}\n{body}"
+    ))
 }

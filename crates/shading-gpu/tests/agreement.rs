@@ -1,7 +1,8 @@
-//! GPU and CPU agree. Each mode of four scenes (sphere, bunny, torus, perspective floor)
-//! is rendered by shading-gpu and by shading-core's CPU rasterizer at 256x256 and compared
-//! on the pixels that are interior on the CPU side (the pixel and its 8 neighbours covered
-//! by the same triangle, so not on a triangle edge or silhouette).
+//! GPU and CPU agree. Every scene in `assets/scenes/` (and a floor seen from so close that
+//! every triangle is clipped), every mode, both interpolations, at 240x560, 256x256 and
+//! 640x240, rendered by shading-gpu and by shading-core's CPU rasterizer, compared on the
+//! pixels the CPU covers and, apart, on those interior on the CPU side (the pixel and its 8
+//! neighbours covered by the same triangle).
 //!
 //! Tolerance: at least 99.5% of those pixels within 2 of 255 in every channel. Measured on
 //! lavapipe (Mesa's software Vulkan driver, "llvmpipe (LLVM 15.0.6, 256 bits)"), which
@@ -44,20 +45,34 @@ fn scene(name: &str) -> Scene {
     Scene::load(&path).unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// The fraction of CPU-interior pixels within `tolerance`, and how many there were.
+/// How GPU and CPU agree on one frame.
+struct Agreement {
+    /// Of the pixels the CPU covers, the fraction within 2 codes in every channel.
+    covered: f64,
+    covered_pixels: usize,
+    /// Of the CPU-interior pixels (the pixel and its 8 neighbours covered by the same
+    /// triangle), the fraction within 2 codes.
+    interior: f64,
+    worst: u8,
+}
+
+/// Renders `scene` (as written; both sides move it into render space, as every renderer
+/// does) with `options` at `width` x `height` on both sides and compares.
 fn agreement(
     renderer: &mut OffscreenRenderer,
     scene: &Scene,
     options: &ShadingOptions,
-) -> (f64, usize, u8) {
+    (width, height): (u32, u32),
+) -> Agreement {
     let prepared = PreparedMesh::new(scene).unwrap();
     renderer.set_mesh(&prepared.render_mesh);
-    let lighting = scene.lighting();
-    let frame = FrameDescription::from_scene(scene, &lighting);
-    let gpu = renderer.render(&frame, options, SIZE, SIZE);
-    let cpu_fb = render_cpu(scene, &prepared, options, SIZE, SIZE).unwrap();
+    let render_scene = scene.in_render_space();
+    let lighting = render_scene.lighting();
+    let frame = FrameDescription::from_scene(&render_scene, &lighting);
+    let gpu = renderer.render(&frame, options, width, height).unwrap();
+    let cpu_fb = render_cpu(scene, &prepared, options, width, height).unwrap();
     let cpu = cpu_fb.to_rgb8(scene.lighting.gamma, scene.image.background);
-    let (w, h) = (SIZE as i64, SIZE as i64);
+    let (w, h) = (i64::from(width), i64::from(height));
     let id = |x: i64, y: i64| {
         if x < 0 || y < 0 || x >= w || y >= h {
             NO_TRIANGLE
@@ -65,55 +80,96 @@ fn agreement(
             cpu_fb.triangle[(y * w + x) as usize]
         }
     };
-    let (mut ok, mut n, mut worst) = (0usize, 0usize, 0u8);
+    let (mut covered_ok, mut covered, mut interior_ok, mut interior, mut worst) =
+        (0usize, 0usize, 0usize, 0usize, 0u8);
     for y in 0..h {
         for x in 0..w {
             let t = id(x, y);
-            if t == NO_TRIANGLE || !(-1..=1).all(|dy| (-1..=1).all(|dx| id(x + dx, y + dy) == t)) {
+            if t == NO_TRIANGLE {
                 continue;
             }
-            n += 1;
             let (a, b) = (gpu.get(x as u32, y as u32), cpu.get(x as u32, y as u32));
             let diff = (0..3).map(|k| a[k].abs_diff(b[k])).max().unwrap_or(0);
-            worst = worst.max(diff);
-            if diff <= 2 {
-                ok += 1;
+            let close = usize::from(diff <= 2);
+            covered += 1;
+            covered_ok += close;
+            if (-1..=1).all(|dy| (-1..=1).all(|dx| id(x + dx, y + dy) == t)) {
+                interior += 1;
+                interior_ok += close;
+                worst = worst.max(diff);
             }
         }
     }
-    (ok as f64 / n.max(1) as f64, n, worst)
+    Agreement {
+        covered: covered_ok as f64 / covered.max(1) as f64,
+        covered_pixels: covered,
+        interior: interior_ok as f64 / interior.max(1) as f64,
+        worst,
+    }
 }
 
+/// Every scene file, and a floor seen from so close that its corners lie far outside the
+/// viewport on every side (every triangle is clipped by the viewport and the near plane).
+fn all_scenes() -> Vec<(String, Scene)> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes");
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.ends_with(".toml"))
+        .collect();
+    names.sort();
+    let mut scenes: Vec<(String, Scene)> = names.iter().map(|n| (n.clone(), scene(n))).collect();
+    let mut close = scene("floor.toml");
+    close.camera.eye = shading_core::glam::Vec3::new(0.05, 0.25, 0.3);
+    close.camera.target = shading_core::glam::Vec3::ZERO;
+    close.camera.near = 0.01;
+    scenes.push(("floor seen from close".into(), close));
+    scenes
+}
+
+/// GPU = CPU on every scene, mode and interpolation, at a tall, a square and a wide size:
+/// at least 99.5% of the pixels the CPU covers within 2 codes, edges and silhouettes
+/// included, and the same of the interior pixels.
 #[test]
-fn gpu_and_cpu_agree_on_interior_pixels() {
+fn gpu_and_cpu_agree_on_every_scene_mode_interpolation_and_size() {
     let Some(context) = gpu() else { return };
     let adapter = context.adapter.clone();
     let mut renderer = OffscreenRenderer::new(context);
     let mut report = Vec::new();
-    for name in ["sphere.toml", "bunny.toml", "torus.toml", "floor.toml"] {
-        let scene = scene(name);
+    let mut failures = Vec::new();
+    for (name, scene) in all_scenes() {
         for mode in ShadingMode::RASTERIZED {
             for interpolation in [Interpolation::Perspective, Interpolation::Affine] {
-                let options = ShadingOptions {
-                    mode,
-                    interpolation,
-                    ..scene.shading
-                };
-                let (fraction, pixels, worst) = agreement(&mut renderer, &scene, &options);
-                report.push(format!("{name} {mode:?} {interpolation:?}: {:.3}% of {pixels} within 2 (worst {worst})", 100.0 * fraction));
-                assert!(
-                    pixels > 1000,
-                    "{name} {mode:?}: only {pixels} interior pixels"
-                );
-                assert!(
-                    fraction >= 0.995,
-                    "{name} {mode:?} {interpolation:?} on {adapter}: {:.3}% within 2",
-                    100.0 * fraction
-                );
+                for size in [(240, 560), (SIZE, SIZE), (640, 240)] {
+                    let options = ShadingOptions {
+                        mode,
+                        interpolation,
+                        ..scene.shading
+                    };
+                    let a = agreement(&mut renderer, &scene, &options, size);
+                    let line = format!(
+                        "{name} {mode:?} {interpolation:?} {}x{}: {:.2}% of {} covered, {:.2}% interior within 2 (worst interior {})",
+                        size.0,
+                        size.1,
+                        100.0 * a.covered,
+                        a.covered_pixels,
+                        100.0 * a.interior,
+                        a.worst
+                    );
+                    if a.covered < 0.995 || a.interior < 0.995 || a.covered_pixels < 500 {
+                        failures.push(line.clone());
+                    }
+                    report.push(line);
+                }
             }
         }
     }
     eprintln!("{}", report.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "on {adapter}:\n{}",
+        failures.join("\n")
+    );
 }
 
 #[test]
@@ -135,7 +191,7 @@ fn changing_a_setting_does_not_reupload_the_mesh() {
             gamma: scene.lighting.gamma,
             background: scene.image.background,
         };
-        images.push(renderer.render(&frame, &scene.shading, 64, 64));
+        images.push(renderer.render(&frame, &scene.shading, 64, 64).unwrap());
     }
     assert_ne!(images[0], images[1], "the new shininess reached the GPU");
     assert_eq!(
@@ -167,15 +223,17 @@ fn the_shaders_encode_srgb_exactly_as_the_cpu() {
                 shading_core::glam::Vec3::new(value, value * 0.5, value * 0.25);
             let lighting = scene.lighting();
             let frame = FrameDescription::from_scene(&scene, &lighting);
-            let image = renderer.render(
-                &frame,
-                &ShadingOptions {
-                    mode: ShadingMode::Flat,
-                    ..scene.shading
-                },
-                16,
-                16,
-            );
+            let image = renderer
+                .render(
+                    &frame,
+                    &ShadingOptions {
+                        mode: ShadingMode::Flat,
+                        ..scene.shading
+                    },
+                    16,
+                    16,
+                )
+                .unwrap();
             let expected = shading_core::color::encode_rgb8(scene.material.emissive, gamma);
             let got = image.get(8, 8);
             for k in 0..3 {
@@ -206,19 +264,19 @@ fn reused_targets_give_the_same_frames_and_pass_times_are_sane() {
         mode: ShadingMode::Phong,
         ..scene.shading
     };
-    let first = renderer.render(&frame, &options, 96, 64);
+    let first = renderer.render(&frame, &options, 96, 64).unwrap();
     let start = std::time::Instant::now();
-    let reused = renderer.render(&frame, &options, 96, 64);
+    let reused = renderer.render(&frame, &options, 96, 64).unwrap();
     let wall_ms = start.elapsed().as_secs_f64() * 1000.0;
     let pass_ms = renderer.last_pass_ms;
-    let other_size = renderer.render(&frame, &options, 50, 70);
-    let again = renderer.render(&frame, &options, 96, 64);
+    let other_size = renderer.render(&frame, &options, 50, 70).unwrap();
+    let again = renderer.render(&frame, &options, 96, 64).unwrap();
     assert_eq!(first, reused, "the same frame twice into the same targets");
     assert_eq!(first, again, "the same frame after a size change and back");
     // A fresh renderer (fresh targets) gives the frame of the other size exactly too.
     let mut fresh = OffscreenRenderer::new(gpu().expect("the adapter found above"));
     fresh.set_mesh(&prepared.render_mesh);
-    assert_eq!(other_size, fresh.render(&frame, &options, 50, 70));
+    assert_eq!(other_size, fresh.render(&frame, &options, 50, 70).unwrap());
     assert!(
         first.pixels.iter().any(|&c| c > 100),
         "the sphere was drawn"
@@ -236,4 +294,36 @@ fn reused_targets_give_the_same_frames_and_pass_times_are_sane() {
             "the adapter has timestamps but none was read"
         ),
     }
+}
+
+/// A failed read-back is an error, not a black picture; the renderer works again after it.
+#[test]
+fn a_failed_read_back_is_an_error_and_the_next_frame_renders() {
+    let Some(context) = gpu() else { return };
+    let mut renderer = OffscreenRenderer::new(context);
+    let scene = scene("sphere.toml");
+    let prepared = PreparedMesh::new(&scene).unwrap();
+    renderer.set_mesh(&prepared.render_mesh);
+    let lighting = scene.lighting();
+    let frame = FrameDescription::from_scene(&scene, &lighting);
+    renderer.fail_next_read_back();
+    let error = renderer
+        .render(&frame, &scene.shading, 64, 64)
+        .expect_err("the injected failure is reported");
+    assert!(
+        error.to_string().contains("reading the frame back failed"),
+        "{error}"
+    );
+    let image = renderer.render(&frame, &scene.shading, 64, 64).unwrap();
+    assert!(
+        image.pixels.iter().any(|&c| c > 100),
+        "the sphere was drawn"
+    );
+    let limit = renderer.context.max_texture_side();
+    assert!(
+        renderer
+            .render(&frame, &scene.shading, limit + 1, 8)
+            .is_err(),
+        "a size beyond the device's limit is an error, not a smaller image"
+    );
 }

@@ -87,16 +87,24 @@ fn every_variant_validates_and_uniforms_match_the_rust_structs() {
 }
 
 #[test]
-fn interpolation_variants_differ_only_in_the_qualifier() {
-    let perspective = shader_source(ShadingMode::Phong, Interpolation::Perspective).unwrap();
-    let affine = shader_source(ShadingMode::Phong, Interpolation::Affine).unwrap();
-    assert!(
-        perspective.contains("@interpolate(perspective)")
-            && !perspective.contains("@interpolate(linear)")
-    );
-    assert!(affine.contains("@interpolate(linear)") && !affine.contains("INTERPOLATION"));
-    assert_eq!(
-        perspective.replace("perspective", "linear"),
-        affine.replace("perspective", "linear")
-    );
+fn interpolation_variants_differ_only_in_the_affine_flag_and_never_use_linear() {
+    for mode in [ShadingMode::Gouraud, ShadingMode::Phong] {
+        let perspective = shader_source(mode, Interpolation::Perspective).unwrap();
+        let affine = shader_source(mode, Interpolation::Affine).unwrap();
+        assert!(perspective.contains("affine_w(out.clip_position, false)"));
+        assert!(affine.contains("affine_w(out.clip_position, true)"));
+        // `@interpolate(linear)` is clipped wrongly by some drivers: no code line uses it.
+        for source in [&perspective, &affine] {
+            let code = source.lines().filter(|l| !l.trim_start().starts_with("//"));
+            assert!(code.clone().all(|l| !l.contains("@interpolate(linear)")));
+            assert!(
+                code.clone().all(|l| !l.contains("AFFINE")),
+                "placeholder left"
+            );
+        }
+        assert_eq!(
+            perspective.replace("false", "true"),
+            affine.replace("false", "true")
+        );
+    }
 }

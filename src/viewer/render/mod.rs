@@ -1,13 +1,13 @@
 //! What draws the panels: the GPU through egui paint callbacks ([`gpu`]), or the CPU
 //! rasterizer into textures ([`cpu`]); the fourth panel is always CPU work ([`image`]).
-//! A lost GPU device switches to the CPU for the rest of the run.
+//! A lost GPU device, or any GPU error egui's frame did not catch, switches the panels to
+//! the CPU for the rest of the run, and the status line says why.
 
 pub mod cpu;
 pub mod gpu;
 pub mod image;
 
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
 
 use eframe::egui_wgpu;
 use shading_core::render::PreparedMesh;
@@ -32,8 +32,8 @@ enum Kind {
 /// The panels' renderer, chosen at start.
 pub struct PanelRenderer {
     kind: Kind,
-    /// Set by wgpu when the device is lost.
-    device_lost: Arc<AtomicBool>,
+    /// Set by wgpu when the device is lost or an error escapes: why.
+    gpu_failure: Arc<Mutex<Option<String>>>,
     /// The CPU exports' backend.
     cpu_backend: Backend,
 }
@@ -42,14 +42,23 @@ impl PanelRenderer {
     /// The GPU of eframe's wgpu state where there is one; else the CPU, and why.
     #[must_use]
     pub fn new(render_state: Option<&egui_wgpu::RenderState>, cpu_requested: bool) -> Self {
-        let device_lost = Arc::new(AtomicBool::new(false));
+        let gpu_failure = Arc::new(Mutex::new(None::<String>));
         let kind = match render_state {
             Some(rs) => {
-                let flag = device_lost.clone();
+                let report = |slot: &Arc<Mutex<Option<String>>>, why: String| {
+                    eprintln!("shadelab: {why}; the panels fall back to the CPU rasterizer");
+                    if let Ok(mut s) = slot.lock() {
+                        s.get_or_insert(why);
+                    }
+                };
+                let slot = gpu_failure.clone();
                 rs.device.set_device_lost_callback(move |_reason, message| {
-                    eprintln!("shadelab: the GPU device was lost ({message}); the panels fall back to the CPU rasterizer");
-                    flag.store(true, Ordering::SeqCst);
+                    report(&slot, format!("the GPU device was lost ({message})"));
                 });
+                let slot = gpu_failure.clone();
+                rs.device.on_uncaptured_error(Arc::new(move |error| {
+                    report(&slot, format!("GPU error: {error}"));
+                }));
                 rs.renderer
                     .write()
                     .callback_resources
@@ -69,7 +78,7 @@ impl PanelRenderer {
         };
         Self {
             kind,
-            device_lost,
+            gpu_failure,
             cpu_backend: Backend::cpu(),
         }
     }
@@ -98,15 +107,16 @@ impl PanelRenderer {
         }
     }
 
-    /// Switches to the CPU if the device was lost; returns whether it just did.
-    pub fn check_device_lost(&mut self) -> bool {
-        if self.uses_gpu() && self.device_lost.load(Ordering::SeqCst) {
-            self.kind = Kind::Cpu {
-                reason: "the GPU device was lost".into(),
-            };
-            return true;
+    /// Switches to the CPU if the device was lost or failed; returns why, once.
+    pub fn check_gpu_failure(&mut self) -> Option<String> {
+        if !self.uses_gpu() {
+            return None;
         }
-        false
+        let why = self.gpu_failure.lock().ok()?.clone()?;
+        self.kind = Kind::Cpu {
+            reason: why.clone(),
+        };
+        Some(why)
     }
 
     /// The backend exports render with, its mesh set to `prepared`: an offscreen renderer

@@ -365,6 +365,9 @@ fn raster_triangle<P: Pipeline>(
                 let i = row + px_index as usize;
                 if z < depth[i] {
                     let w = match interpolation {
+                        // Screen-space linear: the barycentrics as they are. The WGSL
+                        // reaches the same value by dividing q * w by w per fragment
+                        // (shaders/interpolation.wgsl).
                         Interpolation::Affine => b,
                         Interpolation::Perspective => {
                             let pw = [b[0] * s.inv_w[0], b[1] * s.inv_w[1], b[2] * s.inv_w[2]];
