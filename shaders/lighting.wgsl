@@ -47,9 +47,25 @@ struct FrameUniforms {
     gamma_srgb: u32,           // 1: encode with sRGB, 0: write linear values
     terms: u32,                // the terms summed: emissive 1, ambient 2, diffuse 4, specular 8
     gate_specular: u32,        // 1: specular only where n.l > 0 (0: the deliberate mistake)
+    world_from_clip: mat4x4<f32>, // the inverse of clip_from_world (reference.wgsl's rays)
+    forward_in_world: vec3<f32>,  // the camera's unit viewing direction
+    near: f32,
+    far: f32,
+    _pad0: f32,
+    _pad1: f32,
+    _pad2: f32,
 }
 
 @group(0) @binding(0) var<uniform> u: FrameUniforms;
+
+// glam's normalize_or: a zero (or non-finite) vector becomes `fallback`.
+fn normalize_or(v: vec3<f32>, fallback: vec3<f32>) -> vec3<f32> {
+    let length_squared = dot(v, v);
+    if length_squared > 0.0 {
+        return v * inverseSqrt(length_squared);
+    }
+    return fallback;
+}
 
 // glam's normalize_or_zero: a zero (or non-finite) vector stays zero.
 fn normalize_or_zero(v: vec3<f32>) -> vec3<f32> {

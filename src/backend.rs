@@ -3,7 +3,7 @@
 //! rasterizer of shading-core. `shadelab render` and `compare`, the viewer's CPU panels and
 //! the viewer's exports all call it. It draws the scene in render space (a floating
 //! origin, [`Scene::in_render_space`]), as [`PreparedMesh::new`] builds the mesh. The
-//! analytic reference is always ray-cast on the CPU.
+//! analytic reference is ray-cast by whichever draws (`shaders/reference.wgsl` on the GPU).
 
 use anyhow::{Result, bail};
 use clap::ValueEnum;
@@ -107,8 +107,10 @@ impl Backend {
         height: u32,
     ) -> Result<Rgb8Image> {
         let scene = &scene.in_render_space();
+        let no_surface =
+            options.mode == ShadingMode::Reference && prepared.render_mesh.analytic.is_none();
         match &mut self.gpu {
-            Some(gpu) if options.mode != ShadingMode::Reference => {
+            Some(gpu) if !no_surface => {
                 let limit = gpu.context.max_texture_side();
                 if width > limit || height > limit {
                     bail!(

@@ -57,6 +57,14 @@ struct ViewCommand {
     /// Open lesson N of the Lessons menu (1 to 10).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=10))]
     lesson: Option<u32>,
+    /// Print the median and 90th-percentile frame times when the run ends (with
+    /// --exit-after-frames: a rerunnable measurement; the first tenth is warm-up).
+    #[arg(long)]
+    frame_stats: bool,
+    /// Turn the camera by this many degrees every frame, as a steady orbit drag would (to
+    /// measure frames in which every panel must be redrawn).
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+    orbit_each_frame: Option<f32>,
     /// `cpu` draws the panels with shading-core's rasterizer (on an OpenGL window).
     #[arg(long, value_enum, default_value_t = shadelab::backend::RendererChoice::Auto)]
     renderer: shadelab::backend::RendererChoice,
@@ -126,6 +134,8 @@ fn main() -> ExitCode {
                 force: v.force,
                 cpu: v.renderer == shadelab::backend::RendererChoice::Cpu,
                 lesson: v.lesson.map(|n| n as usize),
+                frame_stats: v.frame_stats,
+                orbit_each_frame_deg: v.orbit_each_frame,
             };
             shadelab::viewer::run(args).map(|()| String::new())
         }

@@ -104,7 +104,7 @@ pub static LESSONS: [Lesson; 10] = [
         toggles: LessonToggles::None,
         figures: None,
         scene_toml: include_str!("../../assets/scenes/lesson-03-silhouettes.toml"),
-        explanation: "Phong shading makes the inside of a coarse sphere look round, but the outline stays the polygon's: compare the orange silhouette edges with the exact outline in cyan. Raise stacks and slices and the two converge.",
+        explanation: "Phong shading makes the inside of a coarse sphere look round, but the outline stays the polygon's: compare the orange silhouette edges with the exact outline in cyan, and with the exact sphere in the fourth panel. Raise stacks and slices and the two converge.",
         setup: |s| {
             standard(s);
             s.overlays = Overlays {
@@ -112,6 +112,7 @@ pub static LESSONS: [Lesson; 10] = [
                 exact_outline: true,
                 ..Overlays::default()
             };
+            s.fourth_panel = FourthPanel::Reference;
         },
     },
     Lesson {

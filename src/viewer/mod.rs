@@ -61,6 +61,10 @@ pub struct ViewArgs {
     pub cpu: bool,
     /// Open this lesson of the Lessons menu (1-based).
     pub lesson: Option<usize>,
+    /// Print frame-time statistics when the run ends.
+    pub frame_stats: bool,
+    /// Turn the camera by this much every frame (a scripted orbit drag).
+    pub orbit_each_frame_deg: Option<f32>,
 }
 
 /// Starts the viewer. Tries wgpu first; if no adapter works, OpenGL with the CPU
@@ -100,13 +104,38 @@ pub fn run(args: ViewArgs) -> Result<()> {
     }
 }
 
-/// Frame timing for the status line.
+/// Frame timing for the status line, and for `--frame-stats`.
 #[derive(Default)]
 struct FrameStats {
     count: u64,
     last_frame: Option<Instant>,
     frame_ms: f32,
     ui_ms: f32,
+    /// Every frame-to-frame time (ms) and UI time, when statistics were asked for.
+    samples: Option<Vec<(f32, f32)>>,
+}
+
+impl FrameStats {
+    /// "frame time: median 41.2 ms, p90 45.0 ms (ui median 1.1 ms) over 90 frames" over
+    /// the samples after the first tenth (warm-up: the first frames lay out and upload).
+    fn summary(&self) -> Option<String> {
+        let samples = self.samples.as_ref()?;
+        let steady = &samples[samples.len() / 10..];
+        let quantile = |mut v: Vec<f32>, q: f32| {
+            v.sort_by(f32::total_cmp);
+            v.get(((v.len() as f32 - 1.0) * q).round() as usize)
+                .copied()
+        };
+        let frames: Vec<f32> = steady.iter().map(|s| s.0).collect();
+        let ui: Vec<f32> = steady.iter().map(|s| s.1).collect();
+        Some(format!(
+            "frame time: median {:.1} ms, p90 {:.1} ms (ui median {:.1} ms) over {} frames",
+            quantile(frames.clone(), 0.5)?,
+            quantile(frames, 0.9)?,
+            quantile(ui, 0.5)?,
+            steady.len()
+        ))
+    }
 }
 
 /// The windows over the panels.
@@ -128,6 +157,8 @@ pub struct ViewerApp {
     windows: Windows,
     script: Screenshotter,
     stats: FrameStats,
+    /// `--orbit-each-frame`: the camera turns by this much every frame (radians).
+    orbit_each_frame_rad: Option<f32>,
     applied_zoom: f32,
     /// Where a scripted run reports its failure.
     outcome: Arc<Mutex<Option<String>>>,
@@ -157,7 +188,11 @@ impl ViewerApp {
             layouts: Vec::new(),
             windows: Windows::default(),
             script,
-            stats: FrameStats::default(),
+            stats: FrameStats {
+                samples: args.frame_stats.then(Vec::new),
+                ..FrameStats::default()
+            },
+            orbit_each_frame_rad: args.orbit_each_frame_deg.map(f32::to_radians),
             applied_zoom: 0.0,
             outcome,
         };
@@ -327,12 +362,14 @@ impl ViewerApp {
         }
     }
 
-    /// Panel `i`'s pixels: a GPU paint callback for the shaded panels where there is a
-    /// GPU, else a CPU-drawn texture.
+    /// Panel `i`'s pixels: a GPU paint callback for the shaded panels and the analytic
+    /// reference where there is a GPU, else (and for the other teaching views) a CPU-drawn
+    /// texture.
     fn draw_panel(&mut self, ui: &egui::Ui, i: usize, viewport: egui::Rect, ppp: f32) {
         let painter = ui.painter_at(viewport);
         let scene = view::panel_scene(&self.state.settings, i, aspect_of(viewport));
-        if i < 3 && self.renderer.uses_gpu() {
+        let shaded = i < 3 || self.state.settings.fourth_panel == settings::FourthPanel::Reference;
+        if shaded && self.renderer.uses_gpu() {
             self.cpu_panels.clear(i);
             let callback = PanelCallback::new(
                 i,
@@ -442,6 +479,15 @@ impl eframe::App for ViewerApp {
         let started = Instant::now();
         if let Some(last) = self.stats.last_frame {
             self.stats.frame_ms = last.elapsed().as_secs_f32() * 1000.0;
+            let sample = (self.stats.frame_ms, self.stats.ui_ms);
+            if let Some(samples) = &mut self.stats.samples {
+                samples.push(sample);
+            }
+        }
+        if let Some(angle) = self.orbit_each_frame_rad {
+            input::edit_orbit(&mut self.state.settings.scene.camera, |o| {
+                o.orbit(angle, 0.0)
+            });
         }
         self.stats.last_frame = Some(started);
         self.stats.count += 1;
@@ -519,6 +565,11 @@ impl eframe::App for ViewerApp {
         self.state.sync(&before);
         for command in commands {
             self.run_command(&ctx, command);
+        }
+        if self.script.closes_now(self.stats.count)
+            && let Some(summary) = self.stats.summary()
+        {
+            println!("{summary}");
         }
         let scene = self.state.scene_to_save();
         if let Some(result) = self.script.update(

@@ -36,11 +36,17 @@ impl Screenshotter {
         }
     }
 
-    /// Whether this run is scripted (it then starts from the default settings and leaves
-    /// nothing behind).
+    /// Whether this run is scripted, a screenshot or a run of N frames (it then starts
+    /// from the default settings, so that it is reproducible, and leaves nothing behind).
     #[must_use]
     pub fn is_scripted(&self) -> bool {
-        self.path.is_some()
+        self.path.is_some() || self.exit_after_frames.is_some()
+    }
+
+    /// Whether this frame is the one a run that only exits after N frames closes on.
+    #[must_use]
+    pub fn closes_now(&self, frame_count: u64) -> bool {
+        self.path.is_none() && self.exit_after_frames == Some(frame_count)
     }
 
     /// Called once a frame, after the UI. Returns the outcome once the screenshot is

@@ -49,8 +49,8 @@ impl<'a> FrameDescription<'a> {
     #[must_use]
     pub fn uniforms(&self, options: &ShadingOptions, aspect: f32) -> FrameUniforms {
         FrameUniforms::new(
-            self.camera.clip_from_world(aspect),
-            self.camera.eye,
+            self.camera,
+            aspect,
             self.material,
             self.lighting,
             options.renormalize,
@@ -192,7 +192,8 @@ impl OffscreenRenderer {
         self.fail_next_read_back = true;
     }
 
-    /// Renders one frame of a rasterized mode and reads it back. A size beyond the
+    /// Renders one frame of a mode (the reference ray-casts the mesh's exact surface) and
+    /// reads it back. A size beyond the
     /// device's texture limit, a validation or out-of-memory error, a failed poll or a
     /// failed read-back is an error, never a black image.
     pub fn render(
@@ -204,6 +205,12 @@ impl OffscreenRenderer {
     ) -> Result<Rgb8Image, GpuError> {
         let limit = self.context.max_texture_side();
         let (width, height) = (width.max(1), height.max(1));
+        if options.mode == ShadingMode::Reference && !self.renderer.has_surface() {
+            return Err(GpuError::Render(
+                "the reference needs a mesh with an exact surface (the sphere kinds, the torus)"
+                    .into(),
+            ));
+        }
         if width > limit || height > limit {
             return Err(GpuError::Render(format!(
                 "{width}x{height} is larger than this GPU's limit of {limit} pixels a side"
@@ -277,9 +284,7 @@ impl OffscreenRenderer {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            if options.mode != ShadingMode::Reference {
-                self.renderer.draw(&mut pass, 0, key);
-            }
+            self.renderer.draw(&mut pass, 0, key);
         }
         if let Some(t) = &self.timer {
             encoder.resolve_query_set(&t.queries, 0..2, &t.resolved, 0);

@@ -11,7 +11,7 @@ use shading_core::shading::{Interpolation, ShadingMode, ShadingOptions};
 use wgpu::util::DeviceExt;
 
 use crate::shaders::shader_source;
-use crate::uniforms::FrameUniforms;
+use crate::uniforms::{FrameUniforms, SurfaceUniforms};
 
 /// What selects a pipeline.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -74,6 +74,11 @@ pub struct MeshRenderer {
     modules: HashMap<(ShadingMode, Interpolation), wgpu::ShaderModule>,
     pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
     mesh: Option<MeshBuffers>,
+    /// The reference pass's layout (frame uniforms, then the surface) and the mesh's exact
+    /// surface, where it has one.
+    surface_layout: wgpu::BindGroupLayout,
+    reference_layout: wgpu::PipelineLayout,
+    surface: Option<wgpu::BindGroup>,
     panels: Vec<Panel>,
     /// How many times the mesh was uploaded (for tests of "only on mesh change").
     pub mesh_uploads: u64,
@@ -107,6 +112,26 @@ impl MeshRenderer {
             bind_group_layouts: &[Some(&bind_group_layout)],
             immediate_size: 0,
         });
+        let surface_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("shadelab surface uniforms"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: wgpu::BufferSize::new(
+                        std::mem::size_of::<SurfaceUniforms>() as u64
+                    ),
+                },
+                count: None,
+            }],
+        });
+        let reference_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("shadelab reference"),
+            bind_group_layouts: &[Some(&bind_group_layout), Some(&surface_layout)],
+            immediate_size: 0,
+        });
         Self {
             bind_group_layout,
             pipeline_layout,
@@ -116,6 +141,9 @@ impl MeshRenderer {
             modules: HashMap::new(),
             pipelines: HashMap::new(),
             mesh: None,
+            surface_layout,
+            reference_layout,
+            surface: None,
             panels: Vec::new(),
             mesh_uploads: 0,
         }
@@ -186,7 +214,29 @@ impl MeshRenderer {
             ),
             flat_vertex_count: flat.len() as u32,
         });
+        self.surface = mesh.analytic.map(|surface| {
+            let uniforms = SurfaceUniforms::new(&surface);
+            let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("shadelab surface"),
+                contents: bytemuck::bytes_of(&uniforms),
+                usage: wgpu::BufferUsages::UNIFORM,
+            });
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("shadelab surface"),
+                layout: &self.surface_layout,
+                entries: &[wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: buffer.as_entire_binding(),
+                }],
+            })
+        });
         self.mesh_uploads += 1;
+    }
+
+    /// Whether the mesh has an exact surface, so that the reference can be drawn.
+    #[must_use]
+    pub fn has_surface(&self) -> bool {
+        self.surface.is_some()
     }
 
     #[must_use]
@@ -225,7 +275,7 @@ impl MeshRenderer {
 
     /// Creates the pipeline for `key` if it does not exist yet.
     pub fn prepare_pipeline(&mut self, device: &wgpu::Device, key: PipelineKey) {
-        if key.mode == ShadingMode::Reference || self.pipelines.contains_key(&key) {
+        if self.pipelines.contains_key(&key) {
             return;
         }
         let Some(source) = shader_source(key.mode, key.interpolation) else {
@@ -240,6 +290,18 @@ impl MeshRenderer {
                     source: wgpu::ShaderSource::Wgsl(source.into()),
                 })
             });
+        if key.mode == ShadingMode::Reference {
+            let pipeline = reference_pipeline(
+                device,
+                module,
+                &self.reference_layout,
+                self.color_format,
+                self.depth_format,
+                self.sample_count,
+            );
+            self.pipelines.insert(key, pipeline);
+            return;
+        }
         let smooth_attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
         let flat_attributes =
             wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3];
@@ -308,7 +370,13 @@ impl MeshRenderer {
         };
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, &panel.bind_group, &[]);
-        if key.mode == ShadingMode::Flat {
+        if key.mode == ShadingMode::Reference {
+            // One full-screen triangle; the fragment stage ray-casts the exact surface.
+            if let Some(surface) = &self.surface {
+                pass.set_bind_group(1, surface, &[]);
+                pass.draw(0..3, 0..1);
+            }
+        } else if key.mode == ShadingMode::Flat {
             pass.set_vertex_buffer(0, mesh.flat_vertices.slice(..));
             pass.draw(0..mesh.flat_vertex_count, 0..1);
         } else {
@@ -317,4 +385,50 @@ impl MeshRenderer {
             pass.draw_indexed(0..mesh.index_count, 0, 0..1);
         }
     }
+}
+
+/// The reference pass's pipeline: no vertex buffers (a full-screen triangle), depth
+/// neither tested nor written (it draws alone), no culling.
+fn reference_pipeline(
+    device: &wgpu::Device,
+    module: &wgpu::ShaderModule,
+    layout: &wgpu::PipelineLayout,
+    color_format: wgpu::TextureFormat,
+    depth_format: Option<wgpu::TextureFormat>,
+    sample_count: u32,
+) -> wgpu::RenderPipeline {
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("shadelab reference"),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: depth_format.map(|format| wgpu::DepthStencilState {
+            format,
+            depth_write_enabled: Some(false),
+            depth_compare: Some(wgpu::CompareFunction::Always),
+            stencil: wgpu::StencilState::default(),
+            bias: wgpu::DepthBiasState::default(),
+        }),
+        multisample: wgpu::MultisampleState {
+            count: sample_count,
+            ..Default::default()
+        },
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some("fs_main"),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format: color_format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
 }

@@ -9,6 +9,7 @@ pub const INTERPOLATION_WGSL: &str = include_str!("../../../shaders/interpolatio
 pub const FLAT_WGSL: &str = include_str!("../../../shaders/flat.wgsl");
 pub const GOURAUD_WGSL: &str = include_str!("../../../shaders/gouraud.wgsl");
 pub const PHONG_WGSL: &str = include_str!("../../../shaders/phong.wgsl");
+pub const REFERENCE_WGSL: &str = include_str!("../../../shaders/reference.wgsl");
 
 /// What replaces `AFFINE` in the WGSL. Both settings use the default perspective-correct
 /// `@interpolate`; affine divides `q * w` by `w` per fragment (see interpolation.wgsl).
@@ -20,15 +21,15 @@ pub fn affine_flag(interpolation: Interpolation) -> &'static str {
     }
 }
 
-/// The complete shader module source for a rasterized mode. `Reference` has no shader
-/// and returns `None`.
+/// The complete shader module source for a mode: a rasterized mode's, or the analytic
+/// reference's ray-caster (which interpolates nothing, so `interpolation` does not matter).
 #[must_use]
 pub fn shader_source(mode: ShadingMode, interpolation: Interpolation) -> Option<String> {
     let body = match mode {
         ShadingMode::Flat => FLAT_WGSL,
         ShadingMode::Gouraud => GOURAUD_WGSL,
         ShadingMode::Phong => PHONG_WGSL,
-        ShadingMode::Reference => return None,
+        ShadingMode::Reference => REFERENCE_WGSL,
     };
     let body = body.replace("AFFINE", affine_flag(interpolation));
     Some(format!(

@@ -4,9 +4,10 @@
 //! naga layout test in `tests/uniform_layout.rs` checks every offset against the WGSL.
 
 use bytemuck::{Pod, Zeroable};
+use shading_core::camera::Camera;
 use shading_core::color::Gamma;
-use shading_core::glam::Mat4;
 use shading_core::illumination::{IlluminationModel, LightKind, Lighting, Material};
+use shading_core::mesh::AnalyticSurface;
 
 /// As many lights as the GPU path evaluates (`MAX_LIGHTS` in the WGSL).
 pub const MAX_LIGHTS: usize = 8;
@@ -52,6 +53,56 @@ pub struct FrameUniforms {
     /// `TermMask::bits`.
     pub terms: u32,
     pub gate_specular: u32,
+    /// The inverse of `clip_from_world`: the reference pass turns pixels into rays with it.
+    pub world_from_clip: [[f32; 4]; 4],
+    /// The camera's unit viewing direction, and its near and far distances.
+    pub forward_in_world: [f32; 3],
+    pub near: f32,
+    pub far: f32,
+    pub _pad0: f32,
+    pub _pad1: f32,
+    pub _pad2: f32,
+}
+
+/// The exact surface the reference pass ray-casts (`shaders/reference.wgsl`), set with the
+/// mesh.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct SurfaceUniforms {
+    pub center: [f32; 3],
+    /// `SURFACE_SPHERE` (0) or `SURFACE_TORUS` (1).
+    pub kind: u32,
+    /// The sphere's radius, or the torus's major radius.
+    pub radius: f32,
+    /// The torus's tube radius (0 for a sphere).
+    pub minor_radius: f32,
+    pub _pad0: f32,
+    pub _pad1: f32,
+}
+
+impl SurfaceUniforms {
+    #[must_use]
+    pub fn new(surface: &AnalyticSurface) -> Self {
+        match *surface {
+            AnalyticSurface::Sphere { center, radius } => Self {
+                center: center.to_array(),
+                kind: 0,
+                radius,
+                ..Self::default()
+            },
+            AnalyticSurface::Torus {
+                center,
+                major_radius,
+                minor_radius,
+            } => Self {
+                center: center.to_array(),
+                kind: 1,
+                radius: major_radius,
+                minor_radius,
+                ..Self::default()
+            },
+        }
+    }
 }
 
 impl FrameUniforms {
@@ -59,13 +110,14 @@ impl FrameUniforms {
     /// warns); lights with zero diffuse and specular are skipped, as they add nothing.
     #[must_use]
     pub fn new(
-        clip_from_world: Mat4,
-        eye_in_world: shading_core::glam::Vec3,
+        camera: &Camera,
+        aspect: f32,
         material: &Material,
         lighting: &Lighting,
         renormalize: bool,
         gamma: Gamma,
     ) -> Self {
+        let clip_from_world = camera.clip_from_world(aspect);
         let mut lights = [LightUniform::default(); MAX_LIGHTS];
         let mut light_count = 0usize;
         for light in lighting
@@ -89,7 +141,7 @@ impl FrameUniforms {
         }
         Self {
             clip_from_world: clip_from_world.to_cols_array_2d(),
-            eye_in_world: eye_in_world.to_array(),
+            eye_in_world: camera.eye.to_array(),
             light_count: light_count as u32,
             ambient_light: lighting.ambient.to_array(),
             model: match lighting.model {
@@ -109,6 +161,13 @@ impl FrameUniforms {
             gamma_srgb: u32::from(gamma == Gamma::Srgb),
             terms: lighting.terms.bits(),
             gate_specular: u32::from(lighting.gate_specular),
+            world_from_clip: clip_from_world.inverse().to_cols_array_2d(),
+            forward_in_world: camera.forward().to_array(),
+            near: camera.near,
+            far: camera.far,
+            _pad0: 0.0,
+            _pad1: 0.0,
+            _pad2: 0.0,
         }
     }
 }

@@ -172,6 +172,55 @@ fn gpu_and_cpu_agree_on_every_scene_mode_interpolation_and_size() {
     );
 }
 
+/// The reference pass (the exact sphere or torus ray-cast per pixel on the GPU) equals
+/// shading-core's `render_reference` on every scene with an exact surface, at three sizes.
+#[test]
+fn the_gpu_reference_equals_the_cpu_reference() {
+    let Some(context) = gpu() else { return };
+    let adapter = context.adapter.clone();
+    let mut renderer = OffscreenRenderer::new(context);
+    let mut report = Vec::new();
+    let mut failures = Vec::new();
+    let mut tested = 0;
+    for (name, scene) in all_scenes() {
+        if PreparedMesh::new(&scene)
+            .unwrap()
+            .render_mesh
+            .analytic
+            .is_none()
+        {
+            continue;
+        }
+        tested += 1;
+        for size in [(240, 560), (SIZE, SIZE), (640, 240)] {
+            let options = ShadingOptions {
+                mode: ShadingMode::Reference,
+                ..scene.shading
+            };
+            let a = agreement(&mut renderer, &scene, &options, size);
+            let line = format!(
+                "{name} reference {}x{}: {:.2}% of {} covered, {:.2}% interior within 2",
+                size.0,
+                size.1,
+                100.0 * a.covered,
+                a.covered_pixels,
+                100.0 * a.interior
+            );
+            if a.covered < 0.995 || a.covered_pixels < 500 {
+                failures.push(line.clone());
+            }
+            report.push(line);
+        }
+    }
+    eprintln!("{}", report.join("\n"));
+    assert!(tested >= 5, "only {tested} scenes have an exact surface");
+    assert!(
+        failures.is_empty(),
+        "on {adapter}:\n{}",
+        failures.join("\n")
+    );
+}
+
 #[test]
 fn changing_a_setting_does_not_reupload_the_mesh() {
     let Some(context) = gpu() else { return };

@@ -6,10 +6,10 @@ use std::mem::{offset_of, size_of};
 use naga::valid::{Capabilities, ValidationFlags, Validator};
 use shading_core::shading::{Interpolation, ShadingMode};
 use shading_gpu::shaders::shader_source;
-use shading_gpu::uniforms::{FrameUniforms, LightUniform, MaterialUniform};
+use shading_gpu::uniforms::{FrameUniforms, LightUniform, MaterialUniform, SurfaceUniforms};
 
 fn module(mode: ShadingMode, interpolation: Interpolation) -> naga::Module {
-    let source = shader_source(mode, interpolation).expect("rasterized mode");
+    let source = shader_source(mode, interpolation).expect("every mode has a shader");
     let module = naga::front::wgsl::parse_str(&source)
         .unwrap_or_else(|e| panic!("{mode:?} {interpolation:?}: {}", e.emit_to_string(&source)));
     Validator::new(ValidationFlags::all(), Capabilities::all())
@@ -45,9 +45,22 @@ macro_rules! assert_layout {
 
 #[test]
 fn every_variant_validates_and_uniforms_match_the_rust_structs() {
-    for mode in ShadingMode::RASTERIZED {
+    for mode in [
+        ShadingMode::Flat,
+        ShadingMode::Gouraud,
+        ShadingMode::Phong,
+        ShadingMode::Reference,
+    ] {
         for interpolation in [Interpolation::Perspective, Interpolation::Affine] {
             let module = module(mode, interpolation);
+            if mode == ShadingMode::Reference {
+                assert_layout!(
+                    &module,
+                    "SurfaceUniforms",
+                    SurfaceUniforms,
+                    [center, kind, radius, minor_radius, _pad0, _pad1]
+                );
+            }
             assert_layout!(
                 &module,
                 "Light",
@@ -79,7 +92,14 @@ fn every_variant_validates_and_uniforms_match_the_rust_structs() {
                     renormalize,
                     gamma_srgb,
                     terms,
-                    gate_specular
+                    gate_specular,
+                    world_from_clip,
+                    forward_in_world,
+                    near,
+                    far,
+                    _pad0,
+                    _pad1,
+                    _pad2
                 ]
             );
         }
