@@ -10,6 +10,7 @@
 mod commands;
 mod controls;
 mod export;
+mod frame_stats;
 mod heatmap;
 mod input;
 mod lessons;
@@ -36,6 +37,7 @@ use shading_core::mesh::RenderMesh;
 
 use self::commands::Command;
 use self::export::{ExportSetup, export_comparison};
+use self::frame_stats::FrameStats;
 use self::input::PanelInput;
 use self::overlays::Projector;
 use self::render::PanelRenderer;
@@ -101,40 +103,6 @@ pub fn run(args: ViewArgs) -> Result<()> {
     match outcome.lock().ok().and_then(|mut o| o.take()) {
         Some(error) => Err(anyhow!(error)),
         None => Ok(()),
-    }
-}
-
-/// Frame timing for the status line, and for `--frame-stats`.
-#[derive(Default)]
-struct FrameStats {
-    count: u64,
-    last_frame: Option<Instant>,
-    frame_ms: f32,
-    ui_ms: f32,
-    /// Every frame-to-frame time (ms) and UI time, when statistics were asked for.
-    samples: Option<Vec<(f32, f32)>>,
-}
-
-impl FrameStats {
-    /// "frame time: median 41.2 ms, p90 45.0 ms (ui median 1.1 ms) over 90 frames" over
-    /// the samples after the first tenth (warm-up: the first frames lay out and upload).
-    fn summary(&self) -> Option<String> {
-        let samples = self.samples.as_ref()?;
-        let steady = &samples[samples.len() / 10..];
-        let quantile = |mut v: Vec<f32>, q: f32| {
-            v.sort_by(f32::total_cmp);
-            v.get(((v.len() as f32 - 1.0) * q).round() as usize)
-                .copied()
-        };
-        let frames: Vec<f32> = steady.iter().map(|s| s.0).collect();
-        let ui: Vec<f32> = steady.iter().map(|s| s.1).collect();
-        Some(format!(
-            "frame time: median {:.1} ms, p90 {:.1} ms (ui median {:.1} ms) over {} frames",
-            quantile(frames.clone(), 0.5)?,
-            quantile(frames, 0.9)?,
-            quantile(ui, 0.5)?,
-            steady.len()
-        ))
     }
 }
 
