@@ -92,41 +92,23 @@ impl MeshRenderer {
         depth_format: Option<wgpu::TextureFormat>,
         sample_count: u32,
     ) -> Self {
-        let bind_group_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("shadelab frame uniforms"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: wgpu::BufferSize::new(
-                        std::mem::size_of::<FrameUniforms>() as u64
-                    ),
-                },
-                count: None,
-            }],
-        });
+        let bind_group_layout = uniform_layout(
+            device,
+            "shadelab frame uniforms",
+            wgpu::ShaderStages::VERTEX_FRAGMENT,
+            std::mem::size_of::<FrameUniforms>(),
+        );
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("shadelab"),
             bind_group_layouts: &[Some(&bind_group_layout)],
             immediate_size: 0,
         });
-        let surface_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("shadelab surface uniforms"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: wgpu::BufferSize::new(
-                        std::mem::size_of::<SurfaceUniforms>() as u64
-                    ),
-                },
-                count: None,
-            }],
-        });
+        let surface_layout = uniform_layout(
+            device,
+            "shadelab surface uniforms",
+            wgpu::ShaderStages::FRAGMENT,
+            std::mem::size_of::<SurfaceUniforms>(),
+        );
         let reference_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("shadelab reference"),
             bind_group_layouts: &[Some(&bind_group_layout), Some(&surface_layout)],
@@ -385,6 +367,28 @@ impl MeshRenderer {
             pass.draw_indexed(0..mesh.index_count, 0, 0..1);
         }
     }
+}
+
+/// A bind group layout of one uniform buffer of `size` bytes at binding 0.
+fn uniform_layout(
+    device: &wgpu::Device,
+    label: &str,
+    visibility: wgpu::ShaderStages,
+    size: usize,
+) -> wgpu::BindGroupLayout {
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some(label),
+        entries: &[wgpu::BindGroupLayoutEntry {
+            binding: 0,
+            visibility,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: false,
+                min_binding_size: wgpu::BufferSize::new(size as u64),
+            },
+            count: None,
+        }],
+    })
 }
 
 /// The reference pass's pipeline: no vertex buffers (a full-screen triangle), depth

@@ -127,6 +127,22 @@ fn all_scenes() -> Vec<(String, Scene)> {
     scenes
 }
 
+/// Prints every case's line and fails with the lines of those that did not agree.
+fn report(adapter: &impl std::fmt::Display, cases: Vec<(String, bool)>) {
+    let lines: Vec<&str> = cases.iter().map(|(line, _)| line.as_str()).collect();
+    eprintln!("{}", lines.join("\n"));
+    let failures: Vec<&str> = cases
+        .iter()
+        .filter(|(_, ok)| !ok)
+        .map(|(line, _)| line.as_str())
+        .collect();
+    assert!(
+        failures.is_empty(),
+        "on {adapter}:\n{}",
+        failures.join("\n")
+    );
+}
+
 /// GPU = CPU on every scene, mode and interpolation, at a tall, a square and a wide size:
 /// at least 99.5% of the pixels the CPU covers within 2 codes, edges and silhouettes
 /// included, and the same of the interior pixels.
@@ -135,8 +151,7 @@ fn gpu_and_cpu_agree_on_every_scene_mode_interpolation_and_size() {
     let Some(context) = gpu() else { return };
     let adapter = context.adapter.clone();
     let mut renderer = OffscreenRenderer::new(context);
-    let mut report = Vec::new();
-    let mut failures = Vec::new();
+    let mut cases = Vec::new();
     for (name, scene) in all_scenes() {
         for mode in ShadingMode::RASTERIZED {
             for interpolation in [Interpolation::Perspective, Interpolation::Affine] {
@@ -156,20 +171,13 @@ fn gpu_and_cpu_agree_on_every_scene_mode_interpolation_and_size() {
                         100.0 * a.interior,
                         a.worst
                     );
-                    if a.covered < 0.995 || a.interior < 0.995 || a.covered_pixels < 500 {
-                        failures.push(line.clone());
-                    }
-                    report.push(line);
+                    let ok = a.covered >= 0.995 && a.interior >= 0.995 && a.covered_pixels >= 500;
+                    cases.push((line, ok));
                 }
             }
         }
     }
-    eprintln!("{}", report.join("\n"));
-    assert!(
-        failures.is_empty(),
-        "on {adapter}:\n{}",
-        failures.join("\n")
-    );
+    report(&adapter, cases);
 }
 
 /// The reference pass (the exact sphere or torus ray-cast per pixel on the GPU) equals
@@ -179,8 +187,7 @@ fn the_gpu_reference_equals_the_cpu_reference() {
     let Some(context) = gpu() else { return };
     let adapter = context.adapter.clone();
     let mut renderer = OffscreenRenderer::new(context);
-    let mut report = Vec::new();
-    let mut failures = Vec::new();
+    let mut cases = Vec::new();
     let mut tested = 0;
     for (name, scene) in all_scenes() {
         if PreparedMesh::new(&scene)
@@ -206,19 +213,12 @@ fn the_gpu_reference_equals_the_cpu_reference() {
                 a.covered_pixels,
                 100.0 * a.interior
             );
-            if a.covered < 0.995 || a.covered_pixels < 500 {
-                failures.push(line.clone());
-            }
-            report.push(line);
+            let ok = a.covered >= 0.995 && a.covered_pixels >= 500;
+            cases.push((line, ok));
         }
     }
-    eprintln!("{}", report.join("\n"));
     assert!(tested >= 5, "only {tested} scenes have an exact surface");
-    assert!(
-        failures.is_empty(),
-        "on {adapter}:\n{}",
-        failures.join("\n")
-    );
+    report(&adapter, cases);
 }
 
 #[test]
