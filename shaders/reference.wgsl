@@ -3,21 +3,9 @@
 // gives every pixel its NDC position; the fragment turns it into a ray through the pixel
 // centre, intersects the surface between the near and far planes, and shades the hit.
 // CPU twin: intersect() and render_reference() in crates/shading-core/src/reference.rs.
+// surface.wgsl (the surface's uniforms and exact normal) is joined in front.
 
-const SURFACE_SPHERE: u32 = 0u;
-const SURFACE_TORUS: u32 = 1u;
 const NO_HIT: f32 = -1.0;
-
-struct SurfaceUniforms {
-    center: vec3<f32>,
-    kind: u32,            // SURFACE_SPHERE or SURFACE_TORUS
-    radius: f32,          // the sphere's radius, or the torus's major radius
-    minor_radius: f32,    // the torus's tube radius
-    _pad0: f32,
-    _pad1: f32,
-}
-
-@group(1) @binding(0) var<uniform> surface: SurfaceUniforms;
 
 struct VertexOutput {
     @builtin(position) clip_position: vec4<f32>,
@@ -97,16 +85,6 @@ fn intersect(origin: vec3<f32>, dir: vec3<f32>, t_min: f32, t_max: f32) -> f32 {
         }
     }
     return NO_HIT;
-}
-
-// The exact outward unit normal at a surface point.
-fn normal_at(p: vec3<f32>) -> vec3<f32> {
-    let q = p - surface.center;
-    if surface.kind == SURFACE_SPHERE {
-        return normalize_or(q, vec3<f32>(0.0, 1.0, 0.0));
-    }
-    let ring = normalize_or(vec3<f32>(q.x, 0.0, q.z), vec3<f32>(1.0, 0.0, 0.0)) * surface.radius;
-    return normalize_or(q - ring, vec3<f32>(0.0, 1.0, 0.0));
 }
 
 @fragment

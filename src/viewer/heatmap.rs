@@ -1,28 +1,12 @@
 //! The error panel: per-pixel difference from the analytic reference as a heat map, with
 //! the interior RMSE (shading-core's metrics) to print beside it.
 
+pub use shading_core::heat::heat_color;
 use shading_core::image::Rgb8Image;
 use shading_core::metrics::{Comparison, compare};
 
 /// Differences at or above this many 8-bit codes get the hottest colour.
 pub const HEAT_MAX_CODES: f32 = 24.0;
-
-/// A perceptually ordered ramp (black, purple, orange, yellow, white) at `t` in [0, 1].
-#[must_use]
-pub fn heat_color(t: f32) -> [u8; 3] {
-    const STOPS: [[f32; 3]; 5] = [
-        [0.0, 0.0, 0.02],
-        [0.32, 0.07, 0.45],
-        [0.85, 0.26, 0.28],
-        [0.99, 0.70, 0.20],
-        [1.0, 1.0, 0.85],
-    ];
-    let t = t.clamp(0.0, 1.0) * (STOPS.len() - 1) as f32;
-    let i = (t.floor() as usize).min(STOPS.len() - 2);
-    let f = t - i as f32;
-    let c = |k: usize| ((STOPS[i][k] * (1.0 - f) + STOPS[i + 1][k] * f) * 255.0).round() as u8;
-    [c(0), c(1), c(2)]
-}
 
 /// The heat map of `test` against `reference`, and the comparison figures. Pixels covered
 /// by only one of the two are drawn in cyan (silhouette mismatch).

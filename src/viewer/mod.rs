@@ -34,6 +34,7 @@ use eframe::egui_wgpu;
 use shading_core::color::encode_rgb8;
 use shading_core::image::Rgb8Image;
 use shading_core::mesh::RenderMesh;
+use shading_gpu::PassKind;
 
 use self::commands::Command;
 use self::export::{ExportSetup, export_comparison};
@@ -125,6 +126,8 @@ pub struct ViewerApp {
     windows: Windows,
     script: Screenshotter,
     stats: FrameStats,
+    /// The normal-error panel's caption on the GPU path, and the mesh generation it is of.
+    normal_error_caption: Option<(u64, String)>,
     /// `--orbit-each-frame`: the camera turns by this much every frame (radians).
     orbit_each_frame_rad: Option<f32>,
     applied_zoom: f32,
@@ -160,6 +163,7 @@ impl ViewerApp {
                 samples: args.frame_stats.then(Vec::new),
                 ..FrameStats::default()
             },
+            normal_error_caption: None,
             orbit_each_frame_rad: args.orbit_each_frame_deg.map(f32::to_radians),
             applied_zoom: 0.0,
             outcome,
@@ -240,6 +244,23 @@ impl ViewerApp {
         self.windows.benchmark.progress()
     }
 
+    /// The normal-error panel's caption (its vertex statistics), once per mesh.
+    fn normal_error_caption(&mut self) -> String {
+        let generation = self.state.generation;
+        if self
+            .normal_error_caption
+            .as_ref()
+            .is_none_or(|(g, _)| *g != generation)
+        {
+            let caption = teaching::normal_error_caption(self.state.render_mesh());
+            self.normal_error_caption = Some((generation, caption));
+        }
+        self.normal_error_caption
+            .as_ref()
+            .map(|(_, c)| c.clone())
+            .unwrap_or_default()
+    }
+
     fn view(&self) -> ViewContext<'_> {
         ViewContext {
             settings: &self.state.settings,
@@ -280,7 +301,16 @@ impl ViewerApp {
         let ppp = ui.ctx().pixels_per_point();
         for i in 0..n {
             let layout = self.layouts[i].clone();
-            ui::panels::panel_label_ui(ui, &layout, self.cpu_panels.caption(i));
+            let caption = match self.cpu_panels.caption(i) {
+                Some(caption) => Some(caption.to_string()),
+                None if i == 3
+                    && self.state.settings.fourth_panel == settings::FourthPanel::NormalError =>
+                {
+                    Some(self.normal_error_caption())
+                }
+                None => None,
+            };
+            ui::panels::panel_label_ui(ui, &layout, caption.as_deref());
             let viewport = layout.viewport;
             if viewport.width() < 1.0 || viewport.height() < 1.0 {
                 continue;
@@ -330,19 +360,29 @@ impl ViewerApp {
         }
     }
 
-    /// Panel `i`'s pixels: a GPU paint callback for the shaded panels and the analytic
-    /// reference where there is a GPU, else (and for the other teaching views) a CPU-drawn
-    /// texture.
+    /// Panel `i`'s pixels: a GPU paint callback for the shaded panels, the analytic
+    /// reference and the normal-error view where there is a GPU, else (and for the other
+    /// teaching views) a CPU-drawn texture.
     fn draw_panel(&mut self, ui: &egui::Ui, i: usize, viewport: egui::Rect, ppp: f32) {
         let painter = ui.painter_at(viewport);
         let scene = view::panel_scene(&self.state.settings, i, aspect_of(viewport));
-        let shaded = i < 3 || self.state.settings.fourth_panel == settings::FourthPanel::Reference;
-        if shaded && self.renderer.uses_gpu() {
+        let fourth = self.state.settings.fourth_panel;
+        let pass = match (i, fourth) {
+            (0..=2, _) | (_, settings::FourthPanel::Reference) => Some(PassKind::Shade),
+            (_, settings::FourthPanel::NormalError) => Some(PassKind::NormalError),
+            _ => None,
+        };
+        if let Some(pass) = pass.filter(|_| self.renderer.uses_gpu()) {
             self.cpu_panels.clear(i);
+            if pass == PassKind::NormalError {
+                let [r, g, b] = shading_core::normal_error::NORMAL_ERROR_BACKGROUND;
+                painter.rect_filled(viewport, 0.0, Color32::from_rgb(r, g, b));
+            }
             let callback = PanelCallback::new(
                 i,
                 &scene,
                 aspect_of(viewport),
+                pass,
                 self.state.prepared.clone(),
                 self.state.generation,
             );

@@ -5,16 +5,17 @@
 
 use shading_core::camera::Camera;
 use shading_core::color::{Gamma, encode, saturate_rgb};
-use shading_core::glam::{Vec2, Vec3, Vec4};
+use shading_core::glam::Vec2;
 use shading_core::illumination::illuminate;
 use shading_core::image::Rgb8Image;
-use shading_core::mesh::{AnalyticSurface, Mesh, RenderMesh};
+use shading_core::mesh::{Mesh, RenderMesh};
 use shading_core::raster::scanline::ScreenPolygon;
-use shading_core::raster::{Framebuffer, NO_TRIANGLE, Pipeline, Varying, rasterize};
+use shading_core::raster::{Framebuffer, NO_TRIANGLE};
 use shading_core::scene::Scene;
 use shading_core::shading::ShadingOptions;
 
 use super::heatmap::heat_color;
+use shading_core::normal_error::{NORMAL_ERROR_MAX_DEG, render_normal_error, vertex_normal_errors};
 
 /// The horizontal and vertical derivative of the displayed intensity, as a heat map: where
 /// the slope of the shading changes abruptly (polygon edges under Gouraud), the colour
@@ -65,54 +66,8 @@ pub fn derivative_image(fb: &Framebuffer, gamma: Gamma) -> (Rgb8Image, String) {
     )
 }
 
-/// Varyings of the normal-error view: the interpolated position and normal.
-#[derive(Clone, Copy)]
-struct ErrorVarying {
-    position: Vec3,
-    normal: Vec3,
-}
-
-impl Varying for ErrorVarying {
-    fn weighted(a: &Self, b: &Self, c: &Self, w: [f32; 3]) -> Self {
-        Self {
-            position: Vec3::weighted(&a.position, &b.position, &c.position, w),
-            normal: Vec3::weighted(&a.normal, &b.normal, &c.normal, w),
-        }
-    }
-}
-
-/// Colours each pixel by the angle between the interpolated (renormalized) normal and the
-/// exact normal of the surface; 0 is black, `max_deg` and above white.
-struct NormalErrorShader<'a> {
-    mesh: &'a RenderMesh,
-    clip_from_world: shading_core::glam::Mat4,
-    surface: AnalyticSurface,
-    max_deg: f32,
-}
-
-impl Pipeline for NormalErrorShader<'_> {
-    type Varying = ErrorVarying;
-
-    fn vertex(&self, index: u32) -> (Vec4, ErrorVarying) {
-        let position = self.mesh.positions[index as usize];
-        let normal = self.mesh.normals[index as usize];
-        (
-            self.clip_from_world * position.extend(1.0),
-            ErrorVarying { position, normal },
-        )
-    }
-
-    fn fragment(&self, v: &ErrorVarying, _: u32, _: Vec2) -> Vec3 {
-        let n = v.normal.normalize_or_zero();
-        let exact = self.surface.normal_at(v.position);
-        let angle = n.cross(exact).length().atan2(n.dot(exact)).to_degrees();
-        let [r, g, b] = heat_color(angle / self.max_deg);
-        // Written as linear values; encoded with gamma "none" so the ramp shows as is.
-        Vec3::new(f32::from(r), f32::from(g), f32::from(b)) / 255.0
-    }
-}
-
-/// The normal-error view and a caption with the vertex normals' mean and max error.
+/// The normal-error view (shading-core's `render_normal_error`) and a caption with the
+/// vertex normals' mean and max error.
 #[must_use]
 pub fn normal_error_image(
     mesh: &RenderMesh,
@@ -121,36 +76,24 @@ pub fn normal_error_image(
     width: u32,
     height: u32,
 ) -> (Rgb8Image, String) {
-    let Some(surface) = mesh.analytic else {
-        return (
+    match render_normal_error(mesh, camera, options, width, height) {
+        Some(image) => (image, normal_error_caption(mesh)),
+        None => (
             Rgb8Image::new(width, height, [10, 10, 14]),
             "no exact surface to compare with".into(),
-        );
+        ),
+    }
+}
+
+/// "vertex normals: mean 0.312 deg, max 1.204 deg (white: 5 deg)".
+#[must_use]
+pub fn normal_error_caption(mesh: &RenderMesh) -> String {
+    let Some(surface) = mesh.analytic else {
+        return "no exact surface to compare with".into();
     };
-    let errors: Vec<f32> = mesh
-        .positions
-        .iter()
-        .zip(&mesh.normals)
-        .map(|(p, n)| {
-            let exact = surface.normal_at(*p);
-            n.cross(exact).length().atan2(n.dot(exact)).to_degrees()
-        })
-        .collect();
-    let mean = errors.iter().sum::<f32>() / errors.len().max(1) as f32;
-    let max = errors.iter().copied().fold(0.0f32, f32::max);
-    let max_deg = 5.0;
-    let shader = NormalErrorShader {
-        mesh,
-        clip_from_world: camera.clip_from_world(width as f32 / height.max(1) as f32),
-        surface,
-        max_deg,
-    };
-    let mut fb = Framebuffer::new(width, height);
-    rasterize(&mut fb, mesh, &shader, options);
-    let image = fb.to_rgb8(Gamma::None, Vec3::splat(10.0 / 255.0));
-    (
-        image,
-        format!("vertex normals: mean {mean:.3} deg, max {max:.3} deg (white: {max_deg} deg)"),
+    let (mean, max) = vertex_normal_errors(mesh, &surface);
+    format!(
+        "vertex normals: mean {mean:.3} deg, max {max:.3} deg (white: {NORMAL_ERROR_MAX_DEG} deg)"
     )
 }
 

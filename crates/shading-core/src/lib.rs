@@ -12,10 +12,12 @@
 pub mod camera;
 pub mod caption;
 pub mod color;
+pub mod heat;
 pub mod illumination;
 pub mod image;
 pub mod mesh;
 pub mod metrics;
+pub mod normal_error;
 pub mod normals;
 pub mod profile;
 pub mod raster;

@@ -10,6 +10,6 @@ pub mod uniforms;
 
 pub use context::{AdapterDescription, GpuContext, GpuError};
 pub use offscreen::{FrameDescription, OffscreenRenderer};
-pub use renderer::{MeshRenderer, PipelineKey};
+pub use renderer::{MeshRenderer, PassKind, PipelineKey};
 pub use uniforms::FrameUniforms;
 pub use wgpu;

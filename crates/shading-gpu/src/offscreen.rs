@@ -9,10 +9,11 @@ use shading_core::glam::Vec3;
 use shading_core::illumination::{Lighting, Material};
 use shading_core::image::Rgb8Image;
 use shading_core::mesh::RenderMesh;
+use shading_core::normal_error::NORMAL_ERROR_BACKGROUND;
 use shading_core::shading::{ShadingMode, ShadingOptions};
 
 use crate::context::{GpuContext, GpuError};
-use crate::renderer::{MeshRenderer, PipelineKey};
+use crate::renderer::{MeshRenderer, PassKind, PipelineKey};
 use crate::uniforms::FrameUniforms;
 
 /// The colour format of offscreen targets: the shaders write sRGB-encoded values into a
@@ -203,9 +204,53 @@ impl OffscreenRenderer {
         width: u32,
         height: u32,
     ) -> Result<Rgb8Image, GpuError> {
+        self.render_pass(
+            frame,
+            options,
+            PipelineKey::for_options(options),
+            width,
+            height,
+        )
+    }
+
+    /// The normal-error view of the mesh (see `shaders/normal_error.wgsl`), as shading-core's
+    /// `render_normal_error` draws it.
+    pub fn render_normal_error(
+        &mut self,
+        frame: &FrameDescription<'_>,
+        options: &ShadingOptions,
+        width: u32,
+        height: u32,
+    ) -> Result<Rgb8Image, GpuError> {
+        // The view's own background, written as display values like its ramp.
+        let background = NORMAL_ERROR_BACKGROUND.map(|c| f32::from(c) / 255.0);
+        let frame = FrameDescription {
+            gamma: Gamma::None,
+            background: Vec3::from_array(background),
+            ..*frame
+        };
+        self.render_pass(
+            &frame,
+            options,
+            PipelineKey::normal_error(options),
+            width,
+            height,
+        )
+    }
+
+    fn render_pass(
+        &mut self,
+        frame: &FrameDescription<'_>,
+        options: &ShadingOptions,
+        key: PipelineKey,
+        width: u32,
+        height: u32,
+    ) -> Result<Rgb8Image, GpuError> {
         let limit = self.context.max_texture_side();
         let (width, height) = (width.max(1), height.max(1));
-        if options.mode == ShadingMode::Reference && !self.renderer.has_surface() {
+        let needs_surface =
+            key.pass == PassKind::NormalError || options.mode == ShadingMode::Reference;
+        if needs_surface && !self.renderer.has_surface() {
             return Err(GpuError::Render(
                 "the reference needs a mesh with an exact surface (the sphere kinds, the torus)"
                     .into(),
@@ -219,7 +264,7 @@ impl OffscreenRenderer {
         let device = self.context.device.clone();
         let out_of_memory = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
-        self.encode_and_submit(frame, options, width, height);
+        self.encode_and_submit(frame, options, key, width, height);
         let read = self.read_back(width, height);
         let errors = [validation, out_of_memory]
             .map(|scope| pollster::block_on(scope.pop()).map(|e| e.to_string()));
@@ -234,12 +279,12 @@ impl OffscreenRenderer {
         &mut self,
         frame: &FrameDescription<'_>,
         options: &ShadingOptions,
+        key: PipelineKey,
         width: u32,
         height: u32,
     ) {
         let device = &self.context.device;
         let queue = &self.context.queue;
-        let key = PipelineKey::for_options(options);
         let uniforms = frame.uniforms(options, width as f32 / height as f32);
         self.renderer.ensure_panels(device, 1);
         self.renderer.write_panel(queue, 0, &uniforms);

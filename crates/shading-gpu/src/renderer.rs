@@ -10,13 +10,24 @@ use shading_core::mesh::RenderMesh;
 use shading_core::shading::{Interpolation, ShadingMode, ShadingOptions};
 use wgpu::util::DeviceExt;
 
-use crate::shaders::shader_source;
+use crate::shaders::{normal_error_source, shader_source};
 use crate::uniforms::{FrameUniforms, SurfaceUniforms};
+
+/// What a pass draws.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum PassKind {
+    /// The mesh shaded in its mode (the reference: the exact surface ray-cast).
+    #[default]
+    Shade,
+    /// The normal-error view: the interpolated normal's angle to the exact one.
+    NormalError,
+}
 
 /// What selects a pipeline.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct PipelineKey {
-    /// Flat, Gouraud or Phong (Reference is not rasterized).
+    pub pass: PassKind,
+    /// Flat, Gouraud, Phong or the reference (ignored by the normal-error view).
     pub mode: ShadingMode,
     pub interpolation: Interpolation,
     pub cull_back_faces: bool,
@@ -27,9 +38,20 @@ impl PipelineKey {
     #[must_use]
     pub fn for_options(options: &ShadingOptions) -> Self {
         Self {
+            pass: PassKind::Shade,
             mode: options.mode,
             interpolation: options.interpolation,
             cull_back_faces: options.cull_back_faces,
+        }
+    }
+
+    /// The normal-error view's pipeline, interpolating and culling as `options` say.
+    #[must_use]
+    pub fn normal_error(options: &ShadingOptions) -> Self {
+        Self {
+            pass: PassKind::NormalError,
+            mode: ShadingMode::Phong,
+            ..Self::for_options(options)
         }
     }
 }
@@ -71,7 +93,7 @@ pub struct MeshRenderer {
     color_format: wgpu::TextureFormat,
     depth_format: Option<wgpu::TextureFormat>,
     sample_count: u32,
-    modules: HashMap<(ShadingMode, Interpolation), wgpu::ShaderModule>,
+    modules: HashMap<(PassKind, ShadingMode, Interpolation), wgpu::ShaderModule>,
     pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
     mesh: Option<MeshBuffers>,
     /// The reference pass's layout (frame uniforms, then the surface) and the mesh's exact
@@ -260,19 +282,23 @@ impl MeshRenderer {
         if self.pipelines.contains_key(&key) {
             return;
         }
-        let Some(source) = shader_source(key.mode, key.interpolation) else {
+        let source = match key.pass {
+            PassKind::Shade => shader_source(key.mode, key.interpolation),
+            PassKind::NormalError => Some(normal_error_source(key.interpolation)),
+        };
+        let Some(source) = source else {
             return;
         };
         let module = self
             .modules
-            .entry((key.mode, key.interpolation))
+            .entry((key.pass, key.mode, key.interpolation))
             .or_insert_with(|| {
                 device.create_shader_module(wgpu::ShaderModuleDescriptor {
                     label: Some(key.mode.label()),
                     source: wgpu::ShaderSource::Wgsl(source.into()),
                 })
             });
-        if key.mode == ShadingMode::Reference {
+        if key.pass == PassKind::Shade && key.mode == ShadingMode::Reference {
             let pipeline = reference_pipeline(
                 device,
                 module,
@@ -287,7 +313,7 @@ impl MeshRenderer {
         let smooth_attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
         let flat_attributes =
             wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3];
-        let layout = if key.mode == ShadingMode::Flat {
+        let layout = if key.pass == PassKind::Shade && key.mode == ShadingMode::Flat {
             wgpu::VertexBufferLayout {
                 array_stride: std::mem::size_of::<FlatVertex>() as u64,
                 step_mode: wgpu::VertexStepMode::Vertex,
@@ -302,7 +328,11 @@ impl MeshRenderer {
         };
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(key.mode.label()),
-            layout: Some(&self.pipeline_layout),
+            // The normal-error view also reads the exact surface (group 1).
+            layout: Some(match key.pass {
+                PassKind::Shade => &self.pipeline_layout,
+                PassKind::NormalError => &self.reference_layout,
+            }),
             vertex: wgpu::VertexState {
                 module,
                 entry_point: Some("vs_main"),
@@ -352,7 +382,14 @@ impl MeshRenderer {
         };
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, &panel.bind_group, &[]);
-        if key.mode == ShadingMode::Reference {
+        if key.pass == PassKind::NormalError {
+            if let Some(surface) = &self.surface {
+                pass.set_bind_group(1, surface, &[]);
+                pass.set_vertex_buffer(0, mesh.smooth_vertices.slice(..));
+                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+            }
+        } else if key.mode == ShadingMode::Reference {
             // One full-screen triangle; the fragment stage ray-casts the exact surface.
             if let Some(surface) = &self.surface {
                 pass.set_bind_group(1, surface, &[]);

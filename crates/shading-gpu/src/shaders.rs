@@ -10,6 +10,9 @@ pub const FLAT_WGSL: &str = include_str!("../../../shaders/flat.wgsl");
 pub const GOURAUD_WGSL: &str = include_str!("../../../shaders/gouraud.wgsl");
 pub const PHONG_WGSL: &str = include_str!("../../../shaders/phong.wgsl");
 pub const REFERENCE_WGSL: &str = include_str!("../../../shaders/reference.wgsl");
+pub const SURFACE_WGSL: &str = include_str!("../../../shaders/surface.wgsl");
+pub const HEAT_WGSL: &str = include_str!("../../../shaders/heat.wgsl");
+pub const NORMAL_ERROR_WGSL: &str = include_str!("../../../shaders/normal_error.wgsl");
 
 /// What replaces `AFFINE` in the WGSL. Both settings use the default perspective-correct
 /// `@interpolate`; affine divides `q * w` by `w` per fragment (see interpolation.wgsl).
@@ -29,10 +32,21 @@ pub fn shader_source(mode: ShadingMode, interpolation: Interpolation) -> Option<
         ShadingMode::Flat => FLAT_WGSL,
         ShadingMode::Gouraud => GOURAUD_WGSL,
         ShadingMode::Phong => PHONG_WGSL,
-        ShadingMode::Reference => REFERENCE_WGSL,
+        ShadingMode::Reference => {
+            return Some(format!(
+                "{LIGHTING_WGSL}\n{COLOR_WGSL}\n{SURFACE_WGSL}\n{REFERENCE_WGSL}"
+            ));
+        }
     };
     let body = body.replace("AFFINE", affine_flag(interpolation));
     Some(format!(
         "{LIGHTING_WGSL}\n{COLOR_WGSL}\n{INTERPOLATION_WGSL}\n{body}"
     ))
+}
+
+/// The normal-error view's module: the interpolated normal against the exact surface's.
+#[must_use]
+pub fn normal_error_source(interpolation: Interpolation) -> String {
+    let body = NORMAL_ERROR_WGSL.replace("AFFINE", affine_flag(interpolation));
+    format!("{LIGHTING_WGSL}\n{INTERPOLATION_WGSL}\n{SURFACE_WGSL}\n{HEAT_WGSL}\n{body}")
 }

@@ -13,6 +13,7 @@
 
 use std::path::Path;
 
+use shading_core::normal_error::render_normal_error;
 use shading_core::raster::NO_TRIANGLE;
 use shading_core::render::{PreparedMesh, render_cpu};
 use shading_core::scene::Scene;
@@ -218,6 +219,61 @@ fn the_gpu_reference_equals_the_cpu_reference() {
         }
     }
     assert!(tested >= 5, "only {tested} scenes have an exact surface");
+    report(&adapter, cases);
+}
+
+/// The normal-error view on the GPU equals shading-core's `render_normal_error` on every
+/// scene with an exact surface, both interpolations, at three sizes.
+#[test]
+fn the_gpu_normal_error_view_equals_the_cpu_one() {
+    let Some(context) = gpu() else { return };
+    let adapter = context.adapter.clone();
+    let mut renderer = OffscreenRenderer::new(context);
+    let mut cases = Vec::new();
+    for (name, scene) in all_scenes() {
+        let prepared = PreparedMesh::new(&scene).unwrap();
+        if prepared.render_mesh.analytic.is_none() {
+            continue;
+        }
+        renderer.set_mesh(&prepared.render_mesh);
+        let render_scene = scene.in_render_space();
+        let lighting = render_scene.lighting();
+        let frame = FrameDescription::from_scene(&render_scene, &lighting);
+        for interpolation in [Interpolation::Perspective, Interpolation::Affine] {
+            let options = ShadingOptions {
+                interpolation,
+                ..scene.shading
+            };
+            for (w, h) in [(240, 560), (SIZE, SIZE), (640, 240)] {
+                let gpu = renderer
+                    .render_normal_error(&frame, &options, w, h)
+                    .unwrap();
+                let cpu = render_normal_error(
+                    &prepared.render_mesh,
+                    &render_scene.camera,
+                    &options,
+                    w,
+                    h,
+                )
+                .unwrap();
+                let background = shading_core::normal_error::NORMAL_ERROR_BACKGROUND;
+                let (mut ok, mut covered) = (0usize, 0usize);
+                for (g, c) in gpu.pixels.chunks_exact(3).zip(cpu.pixels.chunks_exact(3)) {
+                    if c == background {
+                        continue;
+                    }
+                    covered += 1;
+                    ok += usize::from((0..3).all(|k| g[k].abs_diff(c[k]) <= 2));
+                }
+                let fraction = ok as f64 / covered.max(1) as f64;
+                let line = format!(
+                    "{name} normal error {interpolation:?} {w}x{h}: {:.2}% of {covered} within 2",
+                    100.0 * fraction
+                );
+                cases.push((line, fraction >= 0.995 && covered >= 500));
+            }
+        }
+    }
     report(&adapter, cases);
 }
 

@@ -5,7 +5,7 @@ use std::mem::{offset_of, size_of};
 
 use naga::valid::{Capabilities, ValidationFlags, Validator};
 use shading_core::shading::{Interpolation, ShadingMode};
-use shading_gpu::shaders::shader_source;
+use shading_gpu::shaders::{normal_error_source, shader_source};
 use shading_gpu::uniforms::{FrameUniforms, LightUniform, MaterialUniform, SurfaceUniforms};
 
 fn module(mode: ShadingMode, interpolation: Interpolation) -> naga::Module {
@@ -103,6 +103,24 @@ fn every_variant_validates_and_uniforms_match_the_rust_structs() {
                 ]
             );
         }
+    }
+}
+
+#[test]
+fn the_normal_error_view_validates_in_both_interpolations() {
+    for interpolation in [Interpolation::Perspective, Interpolation::Affine] {
+        let source = normal_error_source(interpolation);
+        let module = naga::front::wgsl::parse_str(&source)
+            .unwrap_or_else(|e| panic!("{interpolation:?}: {}", e.emit_to_string(&source)));
+        Validator::new(ValidationFlags::all(), Capabilities::all())
+            .validate(&module)
+            .unwrap_or_else(|e| panic!("{interpolation:?}: {}", e.emit_to_string(&source)));
+        assert_layout!(
+            &module,
+            "SurfaceUniforms",
+            SurfaceUniforms,
+            [center, kind, radius, minor_radius, _pad0, _pad1]
+        );
     }
 }
 

@@ -10,7 +10,7 @@ use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, ScreenDescriptor
 use eframe::wgpu;
 use shading_core::render::PreparedMesh;
 use shading_core::scene::Scene;
-use shading_gpu::{FrameDescription, FrameUniforms, MeshRenderer, PipelineKey};
+use shading_gpu::{FrameDescription, FrameUniforms, MeshRenderer, PassKind, PipelineKey};
 
 /// Lives in egui-wgpu's callback resources for the whole run.
 pub struct ViewerGpu {
@@ -53,6 +53,7 @@ impl PanelCallback {
         panel: usize,
         scene: &Scene,
         aspect: f32,
+        pass: PassKind,
         mesh: Arc<PreparedMesh>,
         generation: u64,
     ) -> Self {
@@ -61,7 +62,10 @@ impl PanelCallback {
         let frame = FrameDescription::from_scene(&render_scene, &lighting);
         Self {
             panel,
-            key: PipelineKey::for_options(&render_scene.shading),
+            key: match pass {
+                PassKind::Shade => PipelineKey::for_options(&render_scene.shading),
+                PassKind::NormalError => PipelineKey::normal_error(&render_scene.shading),
+            },
             uniforms: frame.uniforms(&render_scene.shading, aspect),
             mesh,
             generation,
