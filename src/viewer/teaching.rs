@@ -1,7 +1,9 @@
-//! The lessons' CPU-drawn views for the fourth panel: the first derivative of a panel in
-//! false colour (Mach bands made visible on a projector), the angular error of the vertex
-//! normals against the exact surface, and the lecture's textbook scanline interpolation of
-//! a quad (rotatable by 90 degrees, with a marked surface point).
+//! The lessons' views for the fourth panel: the first derivative of a panel in false colour
+//! (Mach bands made visible on a projector; CPU work, on the float framebuffer), the angular
+//! error of the vertex normals against the exact surface (shading-core's
+//! `render_normal_error`; on the GPU `shaders/normal_error.wgsl` draws it), and the
+//! lecture's textbook scanline interpolation of a quad (rotatable by 90 degrees, with a
+//! marked surface point).
 
 use shading_core::camera::Camera;
 use shading_core::color::{Gamma, encode, saturate_rgb};
@@ -99,7 +101,8 @@ pub fn normal_error_caption(mesh: &RenderMesh) -> String {
 
 /// The lecture's scanline interpolation of the mesh's first polygon, with its Gouraud
 /// vertex shades, optionally rotated by 90 degrees about its centre on screen. A ring marks
-/// one surface point (rotated with the polygon); the caption gives its shade.
+/// one surface point (rotated with the polygon); the caption gives its shade. It stays on
+/// the CPU: it draws one polygon, cached until its inputs change.
 #[must_use]
 pub fn scanline_image(
     mesh: &Mesh,
