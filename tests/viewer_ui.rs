@@ -380,3 +380,57 @@ fn showing_a_scene_leaves_every_value_as_typed() {
     shown.source = loaded.source.clone();
     assert_eq!(shown, loaded);
 }
+
+/// A window resized to almost nothing, with every fourth panel, draws without a panic and
+/// keeps its state.
+#[test]
+fn a_tiny_window_with_any_fourth_panel_does_not_panic() {
+    use shadelab::viewer::settings::FourthPanel;
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(40.0, 30.0))
+        .build_eframe(|cc| ViewerApp::new(cc, ViewArgs::default(), Arc::new(Mutex::new(None))));
+    for fourth in [
+        FourthPanel::Reference,
+        FourthPanel::Error(1),
+        FourthPanel::Derivative(0),
+        FourthPanel::NormalError,
+        FourthPanel::Scanline { rotated: true },
+    ] {
+        harness.state_mut().state.settings.fourth_panel = fourth;
+        harness.run_steps(2);
+        assert_eq!(harness.state().state.settings.fourth_panel, fourth);
+        assert!(harness.state().state.error.is_none());
+    }
+}
+
+/// Every fourth panel draws a non-blank image of its panel's size (on the CPU path), and
+/// the error panel's measurement replaces its subtitle.
+#[test]
+fn every_fourth_panel_draws() {
+    use shadelab::viewer::settings::FourthPanel;
+    let mut harness = harness(None);
+    for fourth in [
+        FourthPanel::Reference,
+        FourthPanel::Error(1),
+        FourthPanel::Derivative(0),
+        FourthPanel::NormalError,
+        FourthPanel::Scanline { rotated: false },
+    ] {
+        harness.state_mut().state.settings.fourth_panel = fourth;
+        harness.run_steps(2);
+        let app = harness.state();
+        let image = app
+            .cpu_panel_pixels(3)
+            .unwrap_or_else(|| panic!("{fourth:?} drew nothing"));
+        let viewport = app.layouts()[3].viewport;
+        assert_eq!(image.width, viewport.width().round() as u32, "{fourth:?}");
+        let background = image.get(0, 0);
+        assert!(
+            image.pixels.chunks_exact(3).any(|p| p != background),
+            "{fourth:?} is blank"
+        );
+    }
+    harness.state_mut().state.settings.fourth_panel = FourthPanel::Error(1);
+    harness.run_steps(2);
+    harness.get_by_label_contains("RMSE");
+}
