@@ -2,7 +2,7 @@
 // clamped to [0, 1] before interpolation, as fixed-function OpenGL did.
 // CPU twin: GouraudShader in crates/shading-core/src/raster/shaders.rs.
 // AFFINE is replaced at load time by `false` (perspective-correct) or `true` (affine); see
-// `affine_w` in lighting.wgsl for how affine interpolation is made exact on every driver.
+// `affine_w` in interpolation.wgsl for how affine interpolation is made exact on every driver.
 
 struct VertexInput {
     @location(0) position_in_world: vec3<f32>,

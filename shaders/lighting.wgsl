@@ -58,7 +58,7 @@ struct FrameUniforms {
 
 @group(0) @binding(0) var<uniform> u: FrameUniforms;
 
-// glam's normalize_or: a zero (or non-finite) vector becomes `fallback`.
+// glam's normalize_or: a zero vector becomes `fallback`.
 fn normalize_or(v: vec3<f32>, fallback: vec3<f32>) -> vec3<f32> {
     let length_squared = dot(v, v);
     if length_squared > 0.0 {
@@ -67,7 +67,7 @@ fn normalize_or(v: vec3<f32>, fallback: vec3<f32>) -> vec3<f32> {
     return fallback;
 }
 
-// glam's normalize_or_zero: a zero (or non-finite) vector stays zero.
+// glam's normalize_or_zero: a zero vector stays zero.
 fn normalize_or_zero(v: vec3<f32>) -> vec3<f32> {
     let length_squared = dot(v, v);
     if length_squared > 0.0 {

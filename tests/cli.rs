@@ -400,5 +400,6 @@ fn a_failed_gpu_read_back_exits_with_one_line_and_writes_nothing() {
     let line = error_line(&o);
     assert_eq!(line.lines().count(), 1, "{}", stderr(&o));
     assert!(line.contains("reading the frame back failed"), "{line}");
+    assert!(!stderr(&o).contains("Caused by"), "{}", stderr(&o));
     assert!(!output.exists(), "no file is written");
 }

@@ -16,7 +16,7 @@ fn harness(path: Option<PathBuf>) -> Harness<'static, ViewerApp> {
     let mut harness = Harness::builder()
         .with_size(egui::vec2(1280.0, 800.0))
         .build_eframe(move |cc| {
-            // Scripted-screenshot args start from the default settings, whatever is stored.
+            // kittest has no storage: the viewer starts from the default settings.
             let args = ViewArgs {
                 path,
                 screenshot: None,
@@ -356,9 +356,10 @@ fn viewer_panels_equal_shadelab_render_near_and_far_from_the_origin() {
     }
 }
 
-/// Showing a scene never edits it: values outside the sliders' ranges (a light straight
-/// above the target and 50 units away, shininess 5000, a camera off the orbit's poles
-/// limit) stay as typed, to the last bit, until the user moves their control.
+/// Showing a scene never edits it: values outside the controls' ranges (a light straight
+/// above the target and 50 units away, shininess 5000, a scale of 0.01 and 50, a diffuse
+/// colour of intensity 17.3, a camera off the orbit's poles limit) stay as typed, to the
+/// last bit, until the user moves their control.
 #[test]
 fn showing_a_scene_leaves_every_value_as_typed() {
     use shading_core::glam::Vec3;
@@ -369,6 +370,8 @@ fn showing_a_scene_leaves_every_value_as_typed() {
         ..Default::default()
     });
     scene.material.shininess = 5000.0;
+    scene.mesh.scale = Vec3::new(0.01, 50.0, 1.0);
+    scene.material.diffuse = Vec3::new(17.3, 0.1, 0.123_456_7);
     scene.camera.eye = scene.camera.target + Vec3::new(0.0, 3.0, 0.001);
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("scene.toml");

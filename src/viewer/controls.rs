@@ -38,14 +38,21 @@ fn color_intensity_ui(ui: &mut Ui, label: &str, value: &mut Vec3, max_intensity:
         [1.0; 3]
     };
     let mut new_intensity = intensity;
-    ui.horizontal(|ui| {
-        ui.color_edit_button_rgb(&mut color)
-            .on_hover_text(format!("{label}: colour (linear RGB)"));
-        ui.add(slider(&mut new_intensity, 0.0..=max_intensity).text(label));
-    });
-    let rebuilt = Vec3::from_array(color) * new_intensity;
-    if (rebuilt - *value).abs().max_element() > 1e-6 {
-        *value = rebuilt;
+    let changed = ui
+        .horizontal(|ui| {
+            let picked = ui
+                .color_edit_button_rgb(&mut color)
+                .on_hover_text(format!("{label}: colour (linear RGB)"))
+                .changed();
+            let slid = ui
+                .add(slider(&mut new_intensity, 0.0..=max_intensity).text(label))
+                .changed();
+            picked || slid
+        })
+        .inner;
+    // Written only when edited: shown, the value keeps its last bits.
+    if changed {
+        *value = Vec3::from_array(color) * new_intensity;
     }
 }
 
@@ -140,6 +147,7 @@ pub fn mesh_ui(
                 egui::DragValue::new(value)
                     .speed(0.01)
                     .range(0.05..=20.0)
+                    .clamp_existing_to_range(false)
                     .prefix(format!("{axis} ")),
             );
         }

@@ -149,10 +149,11 @@ pub fn default_scene() -> Scene {
 }
 
 impl Settings {
-    /// Settings for a scene just opened: its camera, and its illumination model in every
-    /// panel.
+    /// Settings for a scene just opened: its camera, its illumination model in every
+    /// panel, and no lesson (a lesson sets itself again after this).
     pub fn adopt_scene(&mut self, scene: Scene) {
         self.home_camera = scene.camera;
+        self.lesson = None;
         for panel in &mut self.panels {
             panel.model = scene.lighting.model;
         }

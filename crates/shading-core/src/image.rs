@@ -34,7 +34,6 @@ impl Rgb8Image {
         self.pixels[i..i + 3].copy_from_slice(&rgb);
     }
 
-    /// Copies `other` into this image with its top-left corner at `(x0, y0)`, clipped.
     /// The brightest pixel's luma (Rec. 709 weights on the encoded values, 0 to 255).
     #[must_use]
     pub fn peak_luma(&self) -> f32 {
@@ -44,6 +43,7 @@ impl Rgb8Image {
             .fold(0.0, f32::max)
     }
 
+    /// Copies `other` into this image with its top-left corner at `(x0, y0)`, clipped.
     pub fn blit(&mut self, other: &Rgb8Image, x0: u32, y0: u32) {
         for y in 0..other.height.min(self.height.saturating_sub(y0)) {
             for x in 0..other.width.min(self.width.saturating_sub(x0)) {

@@ -55,6 +55,20 @@ struct Agreement {
     /// triangle), the fraction within 2 codes.
     interior: f64,
     worst: u8,
+    /// Pixels the CPU leaves as background but the GPU draws (more than 2 codes apart).
+    extra: usize,
+}
+
+impl Agreement {
+    /// At least 99.5% of the covered (and of the interior) pixels within 2 codes, and the
+    /// GPU drawing nothing where the CPU draws nothing beyond 0.5% of the covered count
+    /// (the silhouette's rounding).
+    fn agrees(&self) -> bool {
+        self.covered >= 0.995
+            && self.interior >= 0.995
+            && self.covered_pixels >= 500
+            && self.extra as f64 <= 0.005 * self.covered_pixels as f64
+    }
 }
 
 /// Renders `scene` (as written; both sides move it into render space, as every renderer
@@ -81,16 +95,17 @@ fn agreement(
             cpu_fb.triangle[(y * w + x) as usize]
         }
     };
-    let (mut covered_ok, mut covered, mut interior_ok, mut interior, mut worst) =
-        (0usize, 0usize, 0usize, 0usize, 0u8);
+    let (mut covered_ok, mut covered, mut interior_ok, mut interior, mut worst, mut extra) =
+        (0usize, 0usize, 0usize, 0usize, 0u8, 0usize);
     for y in 0..h {
         for x in 0..w {
             let t = id(x, y);
-            if t == NO_TRIANGLE {
-                continue;
-            }
             let (a, b) = (gpu.get(x as u32, y as u32), cpu.get(x as u32, y as u32));
             let diff = (0..3).map(|k| a[k].abs_diff(b[k])).max().unwrap_or(0);
+            if t == NO_TRIANGLE {
+                extra += usize::from(diff > 2);
+                continue;
+            }
             let close = usize::from(diff <= 2);
             covered += 1;
             covered_ok += close;
@@ -106,6 +121,7 @@ fn agreement(
         covered_pixels: covered,
         interior: interior_ok as f64 / interior.max(1) as f64,
         worst,
+        extra,
     }
 }
 
@@ -125,6 +141,16 @@ fn all_scenes() -> Vec<(String, Scene)> {
     close.camera.target = shading_core::glam::Vec3::ZERO;
     close.camera.near = 0.01;
     scenes.push(("floor seen from close".into(), close));
+    // A sphere 1e5 units from the origin: every renderer draws it in render space.
+    let mut far = scene("sphere.toml");
+    let shift = shading_core::glam::Vec3::new(1e5, 0.0, -3e4);
+    far.mesh.center += shift;
+    far.camera.eye += shift;
+    far.camera.target += shift;
+    for light in &mut far.lights {
+        light.position += shift;
+    }
+    scenes.push(("sphere 1e5 from the origin".into(), far));
     scenes
 }
 
@@ -164,16 +190,16 @@ fn gpu_and_cpu_agree_on_every_scene_mode_interpolation_and_size() {
                     };
                     let a = agreement(&mut renderer, &scene, &options, size);
                     let line = format!(
-                        "{name} {mode:?} {interpolation:?} {}x{}: {:.2}% of {} covered, {:.2}% interior within 2 (worst interior {})",
+                        "{name} {mode:?} {interpolation:?} {}x{}: {:.2}% of {} covered, {:.2}% interior within 2 (worst interior {}), {} extra",
                         size.0,
                         size.1,
                         100.0 * a.covered,
                         a.covered_pixels,
                         100.0 * a.interior,
-                        a.worst
+                        a.worst,
+                        a.extra
                     );
-                    let ok = a.covered >= 0.995 && a.interior >= 0.995 && a.covered_pixels >= 500;
-                    cases.push((line, ok));
+                    cases.push((line, a.agrees()));
                 }
             }
         }
@@ -207,15 +233,15 @@ fn the_gpu_reference_equals_the_cpu_reference() {
             };
             let a = agreement(&mut renderer, &scene, &options, size);
             let line = format!(
-                "{name} reference {}x{}: {:.2}% of {} covered, {:.2}% interior within 2",
+                "{name} reference {}x{}: {:.2}% of {} covered, {:.2}% interior within 2, {} extra",
                 size.0,
                 size.1,
                 100.0 * a.covered,
                 a.covered_pixels,
-                100.0 * a.interior
+                100.0 * a.interior,
+                a.extra
             );
-            let ok = a.covered >= 0.995 && a.covered_pixels >= 500;
-            cases.push((line, ok));
+            cases.push((line, a.agrees()));
         }
     }
     assert!(tested >= 5, "only {tested} scenes have an exact surface");
@@ -257,9 +283,10 @@ fn the_gpu_normal_error_view_equals_the_cpu_one() {
                 )
                 .unwrap();
                 let background = shading_core::normal_error::NORMAL_ERROR_BACKGROUND;
-                let (mut ok, mut covered) = (0usize, 0usize);
+                let (mut ok, mut covered, mut extra) = (0usize, 0usize, 0usize);
                 for (g, c) in gpu.pixels.chunks_exact(3).zip(cpu.pixels.chunks_exact(3)) {
                     if c == background {
+                        extra += usize::from(g != background);
                         continue;
                     }
                     covered += 1;
@@ -267,10 +294,11 @@ fn the_gpu_normal_error_view_equals_the_cpu_one() {
                 }
                 let fraction = ok as f64 / covered.max(1) as f64;
                 let line = format!(
-                    "{name} normal error {interpolation:?} {w}x{h}: {:.2}% of {covered} within 2",
+                    "{name} normal error {interpolation:?} {w}x{h}: {:.2}% of {covered} within 2, {extra} extra",
                     100.0 * fraction
                 );
-                cases.push((line, fraction >= 0.995 && covered >= 500));
+                let no_extra = extra as f64 <= 0.005 * covered as f64;
+                cases.push((line, fraction >= 0.995 && covered >= 500 && no_extra));
             }
         }
     }

@@ -1,5 +1,6 @@
-//! Panels drawn on the CPU into egui textures: the three shaded panels where there is no
-//! GPU, and the fourth panel always. Each is kept until its [`PanelKey`] changes.
+//! Panels drawn on the CPU into egui textures: every panel where there is no GPU, and the
+//! derivative, error and scanline views always. Each is kept until its [`PanelKey`]
+//! changes.
 
 use eframe::egui::{self, Color32, Rect};
 use shading_core::image::Rgb8Image;

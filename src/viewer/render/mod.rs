@@ -1,5 +1,7 @@
-//! What draws the panels: the GPU through egui paint callbacks ([`gpu`]), or the CPU
-//! rasterizer into textures ([`cpu`]); the fourth panel is always CPU work ([`image`]).
+//! What draws the panels: the GPU through egui paint callbacks ([`gpu`]: the three shaded
+//! panels, the reference and the normal-error view), or the CPU rasterizer into textures
+//! ([`cpu`], with [`image`]: everything where there is no GPU, and the derivative, error
+//! and scanline views always).
 //! A lost GPU device, or any GPU error egui's frame did not catch, switches the panels to
 //! the CPU for the rest of the run, and the status line says why.
 

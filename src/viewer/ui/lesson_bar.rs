@@ -54,31 +54,44 @@ fn toggles_ui(ui: &mut Ui, toggles: LessonToggles, settings: &mut Settings) {
             ui.horizontal_wrapped(|ui| {
                 let scene = &mut settings.scene;
                 let mut no_renormalize = !scene.shading.renormalize;
-                ui.checkbox(
-                    &mut no_renormalize,
-                    "no renormalization after interpolation",
-                );
-                scene.shading.renormalize = !no_renormalize;
+                if ui
+                    .checkbox(
+                        &mut no_renormalize,
+                        "no renormalization after interpolation",
+                    )
+                    .changed()
+                {
+                    scene.shading.renormalize = !no_renormalize;
+                }
                 let mut ungated = !scene.lighting.gate_specular;
-                ui.checkbox(&mut ungated, "specular not gated by n.l > 0");
-                scene.lighting.gate_specular = !ungated;
+                if ui
+                    .checkbox(&mut ungated, "specular not gated by n.l > 0")
+                    .changed()
+                {
+                    scene.lighting.gate_specular = !ungated;
+                }
                 let mut wrong_matrix = scene.mesh.normal_matrix == NormalMatrix::Model;
-                ui.checkbox(
-                    &mut wrong_matrix,
-                    "wrong normal matrix (M, not its inverse transpose)",
-                );
-                scene.mesh.normal_matrix = if wrong_matrix {
-                    NormalMatrix::Model
-                } else {
-                    NormalMatrix::InverseTranspose
-                };
+                if ui
+                    .checkbox(
+                        &mut wrong_matrix,
+                        "wrong normal matrix (M, not its inverse transpose)",
+                    )
+                    .changed()
+                {
+                    scene.mesh.normal_matrix = if wrong_matrix {
+                        NormalMatrix::Model
+                    } else {
+                        NormalMatrix::InverseTranspose
+                    };
+                }
                 let mut across = scene.mesh.crease_angle_deg >= 180.0;
-                ui.checkbox(&mut across, "averaging across hard edges");
-                scene.mesh.crease_angle_deg = if across {
-                    180.0
-                } else {
-                    scene.mesh.crease_angle_deg.min(40.0)
-                };
+                if ui
+                    .checkbox(&mut across, "averaging across hard edges")
+                    .changed()
+                {
+                    // Off: back to a crease angle that keeps the hard edges (40 degrees).
+                    scene.mesh.crease_angle_deg = if across { 180.0 } else { 40.0 };
+                }
                 ui.checkbox(&mut scene.mesh.flip_winding, "flipped winding");
             });
         }
@@ -88,14 +101,22 @@ fn toggles_ui(ui: &mut Ui, toggles: LessonToggles, settings: &mut Settings) {
                     settings.fourth_panel,
                     FourthPanel::Scanline { rotated: true }
                 );
-                ui.checkbox(
-                    &mut rotated,
-                    "rotate the quad by 90 degrees (scanline panel)",
-                );
-                settings.fourth_panel = FourthPanel::Scanline { rotated };
+                if ui
+                    .checkbox(
+                        &mut rotated,
+                        "rotate the quad by 90 degrees (scanline panel)",
+                    )
+                    .changed()
+                {
+                    settings.fourth_panel = FourthPanel::Scanline { rotated };
+                }
                 let mut flipped = settings.scene.mesh.diagonal == 1;
-                ui.checkbox(&mut flipped, "flip the quad's diagonal (triangles, GPU)");
-                settings.scene.mesh.diagonal = u32::from(flipped);
+                if ui
+                    .checkbox(&mut flipped, "flip the quad's diagonal (triangles, GPU)")
+                    .changed()
+                {
+                    settings.scene.mesh.diagonal = u32::from(flipped);
+                }
             });
         }
         LessonToggles::Terms => {
