@@ -21,6 +21,8 @@ use shading_core::shading::{Interpolation, ShadingMode, ShadingOptions};
 use shading_gpu::{FrameDescription, GpuContext, OffscreenRenderer};
 
 const SIZE: u32 = 256;
+/// A tall, a square and a wide target.
+const SIZES: [(u32, u32); 3] = [(240, 560), (SIZE, SIZE), (640, 240)];
 
 fn gpu() -> Option<GpuContext> {
     match GpuContext::new_headless() {
@@ -60,6 +62,18 @@ struct Agreement {
 }
 
 impl Agreement {
+    /// One report line: the case, then the figures.
+    fn line(&self, case: &str) -> String {
+        format!(
+            "{case}: {:.2}% of {} covered, {:.2}% interior within 2 (worst interior {}), {} extra",
+            100.0 * self.covered,
+            self.covered_pixels,
+            100.0 * self.interior,
+            self.worst,
+            self.extra
+        )
+    }
+
     /// At least 99.5% of the covered (and of the interior) pixels within 2 codes, and the
     /// GPU drawing nothing where the CPU draws nothing beyond 0.5% of the covered count
     /// (the silhouette's rounding).
@@ -182,24 +196,15 @@ fn gpu_and_cpu_agree_on_every_scene_mode_interpolation_and_size() {
     for (name, scene) in all_scenes() {
         for mode in ShadingMode::RASTERIZED {
             for interpolation in [Interpolation::Perspective, Interpolation::Affine] {
-                for size in [(240, 560), (SIZE, SIZE), (640, 240)] {
+                for size in SIZES {
                     let options = ShadingOptions {
                         mode,
                         interpolation,
                         ..scene.shading
                     };
                     let a = agreement(&mut renderer, &scene, &options, size);
-                    let line = format!(
-                        "{name} {mode:?} {interpolation:?} {}x{}: {:.2}% of {} covered, {:.2}% interior within 2 (worst interior {}), {} extra",
-                        size.0,
-                        size.1,
-                        100.0 * a.covered,
-                        a.covered_pixels,
-                        100.0 * a.interior,
-                        a.worst,
-                        a.extra
-                    );
-                    cases.push((line, a.agrees()));
+                    let case = format!("{name} {mode:?} {interpolation:?} {}x{}", size.0, size.1);
+                    cases.push((a.line(&case), a.agrees()));
                 }
             }
         }
@@ -226,22 +231,14 @@ fn the_gpu_reference_equals_the_cpu_reference() {
             continue;
         }
         tested += 1;
-        for size in [(240, 560), (SIZE, SIZE), (640, 240)] {
+        for size in SIZES {
             let options = ShadingOptions {
                 mode: ShadingMode::Reference,
                 ..scene.shading
             };
             let a = agreement(&mut renderer, &scene, &options, size);
-            let line = format!(
-                "{name} reference {}x{}: {:.2}% of {} covered, {:.2}% interior within 2, {} extra",
-                size.0,
-                size.1,
-                100.0 * a.covered,
-                a.covered_pixels,
-                100.0 * a.interior,
-                a.extra
-            );
-            cases.push((line, a.agrees()));
+            let case = format!("{name} reference {}x{}", size.0, size.1);
+            cases.push((a.line(&case), a.agrees()));
         }
     }
     assert!(tested >= 5, "only {tested} scenes have an exact surface");
@@ -270,7 +267,7 @@ fn the_gpu_normal_error_view_equals_the_cpu_one() {
                 interpolation,
                 ..scene.shading
             };
-            for (w, h) in [(240, 560), (SIZE, SIZE), (640, 240)] {
+            for (w, h) in SIZES {
                 let gpu = renderer
                     .render_normal_error(&frame, &options, w, h)
                     .unwrap();
