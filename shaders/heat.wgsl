@@ -12,11 +12,13 @@ fn heat_stop(i: i32) -> vec3<f32> {
     }
 }
 
-// The ramp at t in [0, 1] (clamped), rounded to 8-bit steps as the CPU does.
+// The ramp at t in [0, 1] (clamped), rounded to 8-bit steps as the CPU does: half away
+// from zero, as Rust's f32::round (WGSL's round() rounds half to even, and stop 3's
+// 0.70 * 255 is such a tie).
 fn heat_color(t: f32) -> vec3<f32> {
     let x = clamp(t, 0.0, 1.0) * 4.0;
     let i = min(i32(floor(x)), 3);
     let f = x - f32(i);
     let c = heat_stop(i) * (1.0 - f) + heat_stop(i + 1) * f;
-    return round(c * 255.0) / 255.0;
+    return floor(c * 255.0 + 0.5) / 255.0;
 }

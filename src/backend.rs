@@ -7,8 +7,11 @@
 
 use anyhow::{Result, bail};
 use clap::ValueEnum;
+use shading_core::derivative::{derivative_caption, derivative_view};
+use shading_core::error_map::error_heatmap;
 use shading_core::image::Rgb8Image;
-use shading_core::render::{PreparedMesh, render_cpu_rgb8};
+use shading_core::metrics::Comparison;
+use shading_core::render::{PreparedMesh, render_cpu, render_cpu_rgb8};
 use shading_core::scene::Scene;
 use shading_core::shading::{ShadingMode, ShadingOptions};
 use shading_gpu::{FrameDescription, GpuContext, OffscreenRenderer};
@@ -128,5 +131,72 @@ impl Backend {
                 Ok(render_cpu_rgb8(scene, prepared, options, width, height)?)
             }
         }
+    }
+
+    /// The GPU, where it can draw the teaching views (compute shaders; not on WebGL2).
+    fn teaching_gpu(&mut self) -> Option<&mut OffscreenRenderer> {
+        self.gpu.as_mut().filter(|gpu| gpu.has_compute())
+    }
+
+    /// The derivative view of the panel `options` draw (shading-core's `derivative_view`;
+    /// on the GPU `shaders/derivative.wgsl`) and its caption.
+    pub fn derivative(
+        &mut self,
+        scene: &Scene,
+        prepared: &PreparedMesh,
+        options: &ShadingOptions,
+        width: u32,
+        height: u32,
+    ) -> Result<(Rgb8Image, String)> {
+        let scene = &scene.in_render_space();
+        let no_surface =
+            options.mode == ShadingMode::Reference && prepared.render_mesh.analytic.is_none();
+        if let Some(gpu) = self.teaching_gpu().filter(|_| !no_surface) {
+            let lighting = scene.lighting();
+            let frame = FrameDescription::from_scene(scene, &lighting);
+            let view = gpu.render_derivative(&frame, options, width, height)?;
+            return Ok((view.image, derivative_caption(view.scale)));
+        }
+        let fb = render_cpu(scene, prepared, options, width, height)?;
+        let view = derivative_view(&fb, scene.lighting.gamma);
+        let caption = view.caption();
+        Ok((view.image, caption))
+    }
+
+    /// The error heat map of the panel `options` draw against the analytic reference
+    /// (shading-core's `ErrorMap` and `compare`; on the GPU `shaders/error_map.wgsl`).
+    pub fn error_map(
+        &mut self,
+        scene: &Scene,
+        prepared: &PreparedMesh,
+        options: &ShadingOptions,
+        width: u32,
+        height: u32,
+    ) -> Result<(Rgb8Image, Comparison)> {
+        let scene = &scene.in_render_space();
+        if prepared.render_mesh.analytic.is_none() {
+            bail!("the error map needs a mesh with an exact surface (the sphere kinds, the torus)");
+        }
+        if let Some(gpu) = self.teaching_gpu() {
+            let lighting = scene.lighting();
+            let frame = FrameDescription::from_scene(scene, &lighting);
+            let map = gpu.render_error_map(&frame, options, width, height)?;
+            return Ok((map.image, map.comparison));
+        }
+        let exact = ShadingOptions {
+            mode: ShadingMode::Reference,
+            ..*options
+        };
+        let test = render_cpu(scene, prepared, options, width, height)?;
+        let reference = render_cpu(scene, prepared, &exact, width, height)?;
+        let encode = |fb: &shading_core::raster::Framebuffer| {
+            fb.to_rgb8(scene.lighting.gamma, scene.image.background)
+        };
+        Ok(error_heatmap(
+            &encode(&test),
+            &test.coverage_mask(),
+            &encode(&reference),
+            &reference.coverage_mask(),
+        ))
     }
 }

@@ -11,7 +11,6 @@ mod commands;
 mod controls;
 mod export;
 mod frame_stats;
-mod heatmap;
 mod input;
 mod lessons;
 mod overlays;
@@ -42,9 +41,9 @@ use self::frame_stats::FrameStats;
 use self::input::PanelInput;
 use self::overlays::Projector;
 use self::render::PanelRenderer;
-use self::render::cpu::CpuPanels;
 use self::render::gpu::PanelCallback;
 use self::render::image::PanelKey;
+use self::render::texture::TexturePanels;
 use self::screenshot::Screenshotter;
 use self::settings::Settings;
 use self::state::ViewerState;
@@ -120,7 +119,7 @@ pub struct ViewerApp {
     /// The document: settings, prepared mesh, warnings, errors.
     pub state: ViewerState,
     renderer: PanelRenderer,
-    cpu_panels: CpuPanels,
+    texture_panels: TexturePanels,
     input: PanelInput,
     layouts: Vec<PanelLayout>,
     windows: Windows,
@@ -154,7 +153,7 @@ impl ViewerApp {
         let mut app = Self {
             state: ViewerState::new(settings),
             renderer: PanelRenderer::new(cc.wgpu_render_state.as_ref(), args.cpu),
-            cpu_panels: CpuPanels::default(),
+            texture_panels: TexturePanels::default(),
             input: PanelInput::default(),
             layouts: Vec::new(),
             windows: Windows::default(),
@@ -215,21 +214,21 @@ impl ViewerApp {
     /// How many CPU panel images were rendered (the reactive-repaint tests read it).
     #[must_use]
     pub fn cpu_renders(&self) -> u64 {
-        self.cpu_panels.renders
+        self.texture_panels.renders
     }
 
     /// The CPU-drawn panels' cache keys, for tests that check a change reached them.
     #[must_use]
     pub fn cpu_panel_keys(&self) -> Vec<Option<PanelKey>> {
         (0..4)
-            .map(|i| self.cpu_panels.panel(i).map(|(k, _)| k.clone()))
+            .map(|i| self.texture_panels.panel(i).map(|(k, _)| k.clone()))
             .collect()
     }
 
     /// Panel `i`'s pixels as drawn on the CPU, and the size it was laid out at.
     #[must_use]
     pub fn cpu_panel_pixels(&self, i: usize) -> Option<&Rgb8Image> {
-        self.cpu_panels.panel(i).map(|(_, image)| image)
+        self.texture_panels.panel(i).map(|(_, image)| image)
     }
 
     /// The panels as laid out in the last frame.
@@ -301,7 +300,7 @@ impl ViewerApp {
         let ppp = ui.ctx().pixels_per_point();
         for i in 0..n {
             let layout = self.layouts[i].clone();
-            let caption = match self.cpu_panels.caption(i) {
+            let caption = match self.texture_panels.caption(i) {
                 Some(caption) => Some(caption.to_string()),
                 None if i == 3
                     && self.state.settings.fourth_panel == settings::FourthPanel::NormalError =>
@@ -361,8 +360,9 @@ impl ViewerApp {
     }
 
     /// Panel `i`'s pixels: a GPU paint callback for the shaded panels, the analytic
-    /// reference and the normal-error view where there is a GPU, else (and for the other
-    /// teaching views) a CPU-drawn texture.
+    /// reference and the normal-error view where there is a GPU; else, and for the other
+    /// teaching views, a texture (the derivative and error views drawn by the GPU's compute
+    /// passes where it has them).
     fn draw_panel(&mut self, ui: &egui::Ui, i: usize, viewport: egui::Rect, ppp: f32) {
         let painter = ui.painter_at(viewport);
         let scene = view::panel_scene(&self.state.settings, i, aspect_of(viewport));
@@ -373,7 +373,7 @@ impl ViewerApp {
             _ => None,
         };
         if let Some(pass) = pass.filter(|_| self.renderer.uses_gpu()) {
-            self.cpu_panels.clear(i);
+            self.texture_panels.clear(i);
             if pass == PassKind::NormalError {
                 let [r, g, b] = shading_core::normal_error::NORMAL_ERROR_BACKGROUND;
                 painter.rect_filled(viewport, 0.0, Color32::from_rgb(r, g, b));
@@ -396,8 +396,19 @@ impl ViewerApp {
         let side = |v: f32| (v * ppp).round().clamp(1.0, export::MAX_EXPORT_SIDE as f32) as u32;
         let size = [side(viewport.width()), side(viewport.height())];
         let key = PanelKey::new(&self.view(), i, size);
-        self.cpu_panels
-            .paint(ui.ctx(), &painter, i, viewport, key, &self.state.prepared);
+        let gpu = self.renderer.uses_gpu().then(|| {
+            self.renderer
+                .export_backend(&self.state.prepared, self.state.generation)
+        });
+        self.texture_panels.paint(
+            ui.ctx(),
+            &painter,
+            i,
+            viewport,
+            key,
+            &self.state.prepared,
+            gpu,
+        );
     }
 
     fn run_command(&mut self, ctx: &egui::Context, command: Command) {

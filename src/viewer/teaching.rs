@@ -1,72 +1,21 @@
-//! The lessons' views for the fourth panel: the first derivative of a panel in false colour
-//! (Mach bands made visible on a projector; CPU work, on the float framebuffer), the angular
-//! error of the vertex normals against the exact surface (shading-core's
+//! The lessons' views for the fourth panel that are the app's own: the angular error of the
+//! vertex normals against the exact surface with its caption (shading-core's
 //! `render_normal_error`; on the GPU `shaders/normal_error.wgsl` draws it), and the
 //! lecture's textbook scanline interpolation of a quad (rotatable by 90 degrees, with a
-//! marked surface point).
+//! marked surface point). The derivative and error views are shading-core's `derivative`
+//! and `error_map` (shading-gpu's on a GPU).
 
 use shading_core::camera::Camera;
-use shading_core::color::{Gamma, encode, saturate_rgb};
+use shading_core::color::{encode, saturate_rgb};
 use shading_core::glam::Vec2;
 use shading_core::illumination::illuminate;
 use shading_core::image::Rgb8Image;
 use shading_core::mesh::{Mesh, RenderMesh};
 use shading_core::raster::scanline::ScreenPolygon;
-use shading_core::raster::{Framebuffer, NO_TRIANGLE};
 use shading_core::scene::Scene;
 use shading_core::shading::ShadingOptions;
 
-use super::heatmap::heat_color;
 use shading_core::normal_error::{NORMAL_ERROR_MAX_DEG, render_normal_error, vertex_normal_errors};
-
-/// The horizontal and vertical derivative of the displayed intensity, as a heat map: where
-/// the slope of the shading changes abruptly (polygon edges under Gouraud), the colour
-/// changes abruptly too.
-#[must_use]
-pub fn derivative_image(fb: &Framebuffer, gamma: Gamma) -> (Rgb8Image, String) {
-    let (w, h) = (fb.width as usize, fb.height as usize);
-    let luma = |i: usize| {
-        let c = fb.color[i];
-        0.2126 * encode(c.x, gamma) + 0.7152 * encode(c.y, gamma) + 0.0722 * encode(c.z, gamma)
-    };
-    let mut gradient = vec![0.0f32; w * h];
-    for y in 1..h.saturating_sub(1) {
-        for x in 1..w.saturating_sub(1) {
-            let i = y * w + x;
-            let neighbours = [i - 1, i + 1, i - w, i + w];
-            if neighbours
-                .iter()
-                .chain([&i])
-                .any(|&k| fb.triangle[k] == NO_TRIANGLE)
-            {
-                continue;
-            }
-            let gx = 0.5 * (luma(i + 1) - luma(i - 1));
-            let gy = 0.5 * (luma(i + w) - luma(i - w));
-            gradient[i] = (gx * gx + gy * gy).sqrt();
-        }
-    }
-    let mut sorted: Vec<f32> = gradient.iter().copied().filter(|g| *g > 0.0).collect();
-    sorted.sort_by(f32::total_cmp);
-    let scale = sorted
-        .get(sorted.len() * 98 / 100)
-        .copied()
-        .unwrap_or(1.0)
-        .max(1e-6);
-    let mut image = Rgb8Image::new(fb.width, fb.height, [10, 10, 14]);
-    for (i, g) in gradient.iter().enumerate() {
-        if fb.triangle[i] != NO_TRIANGLE {
-            image.set((i % w) as u32, (i / w) as u32, heat_color(g / scale));
-        }
-    }
-    (
-        image,
-        format!(
-            "|gradient| of the displayed intensity, scale {:.4}/px",
-            scale
-        ),
-    )
-}
 
 /// The normal-error view (shading-core's `render_normal_error`) and a caption with the
 /// vertex normals' mean and max error.

@@ -12,6 +12,8 @@
 pub mod camera;
 pub mod caption;
 pub mod color;
+pub mod derivative;
+pub mod error_map;
 pub mod heat;
 pub mod illumination;
 pub mod image;

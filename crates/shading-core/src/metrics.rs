@@ -15,7 +15,9 @@ pub struct ErrorStats {
 }
 
 impl ErrorStats {
-    fn from_sums(pixels: usize, sum_sq: f64, max_err: u8) -> Self {
+    /// The figures of `pixels` pixels whose squared channel differences sum to `sum_sq`.
+    #[must_use]
+    pub fn from_sums(pixels: usize, sum_sq: f64, max_err: u8) -> Self {
         let rmse = if pixels == 0 {
             0.0
         } else {

@@ -2,14 +2,19 @@
 //! in `shaders/`. Given a render mesh and per-panel settings it draws into a render pass it
 //! is handed or into its own textures with read-back. It knows nothing of the app.
 
+mod compute;
 pub mod context;
+pub mod derivative;
+pub mod error_map;
 pub mod offscreen;
 pub mod renderer;
 pub mod shaders;
 pub mod uniforms;
 
 pub use context::{AdapterDescription, GpuContext, GpuError};
+pub use derivative::GpuDerivativeView;
+pub use error_map::GpuErrorMap;
 pub use offscreen::{FrameDescription, OffscreenRenderer};
-pub use renderer::{MeshRenderer, PassKind, PipelineKey};
+pub use renderer::{MeshRenderer, PassKind, PipelineKey, Target};
 pub use uniforms::FrameUniforms;
 pub use wgpu;

@@ -23,6 +23,20 @@ pub enum PassKind {
     NormalError,
 }
 
+/// The colour target a pipeline writes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Target {
+    /// The renderer's colour format (egui's surface, or the 8-bit offscreen target).
+    #[default]
+    Display,
+    /// [`FLOAT_TARGET_FORMAT`]: the encoded colour before 8-bit quantization, which the
+    /// derivative view differentiates.
+    Float,
+}
+
+/// The format of [`Target::Float`].
+pub const FLOAT_TARGET_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+
 /// What selects a pipeline.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct PipelineKey {
@@ -31,6 +45,7 @@ pub struct PipelineKey {
     pub mode: ShadingMode,
     pub interpolation: Interpolation,
     pub cull_back_faces: bool,
+    pub target: Target,
 }
 
 impl PipelineKey {
@@ -42,7 +57,14 @@ impl PipelineKey {
             mode: options.mode,
             interpolation: options.interpolation,
             cull_back_faces: options.cull_back_faces,
+            target: Target::Display,
         }
+    }
+
+    /// This pipeline writing into `target`.
+    #[must_use]
+    pub fn into_target(self, target: Target) -> Self {
+        Self { target, ..self }
     }
 
     /// The normal-error view's pipeline, interpolating and culling as `options` say.
@@ -298,14 +320,18 @@ impl MeshRenderer {
                     source: wgpu::ShaderSource::Wgsl(source.into()),
                 })
             });
+        let (color_format, depth_format, sample_count) = match key.target {
+            Target::Display => (self.color_format, self.depth_format, self.sample_count),
+            Target::Float => (FLOAT_TARGET_FORMAT, Some(crate::offscreen::DEPTH_FORMAT), 1),
+        };
         if key.pass == PassKind::Shade && key.mode == ShadingMode::Reference {
             let pipeline = reference_pipeline(
                 device,
                 module,
                 &self.reference_layout,
-                self.color_format,
-                self.depth_format,
-                self.sample_count,
+                color_format,
+                depth_format,
+                sample_count,
             );
             self.pipelines.insert(key, pipeline);
             return;
@@ -345,7 +371,7 @@ impl MeshRenderer {
                 cull_mode: key.cull_back_faces.then_some(wgpu::Face::Back),
                 ..Default::default()
             },
-            depth_stencil: self.depth_format.map(|format| wgpu::DepthStencilState {
+            depth_stencil: depth_format.map(|format| wgpu::DepthStencilState {
                 format,
                 depth_write_enabled: Some(true),
                 depth_compare: Some(wgpu::CompareFunction::Less),
@@ -353,7 +379,7 @@ impl MeshRenderer {
                 bias: wgpu::DepthBiasState::default(),
             }),
             multisample: wgpu::MultisampleState {
-                count: self.sample_count,
+                count: sample_count,
                 ..Default::default()
             },
             fragment: Some(wgpu::FragmentState {
@@ -361,7 +387,7 @@ impl MeshRenderer {
                 entry_point: Some("fs_main"),
                 compilation_options: Default::default(),
                 targets: &[Some(wgpu::ColorTargetState {
-                    format: self.color_format,
+                    format: color_format,
                     blend: None,
                     write_mask: wgpu::ColorWrites::ALL,
                 })],

@@ -13,6 +13,8 @@ pub const REFERENCE_WGSL: &str = include_str!("../../../shaders/reference.wgsl")
 pub const SURFACE_WGSL: &str = include_str!("../../../shaders/surface.wgsl");
 pub const HEAT_WGSL: &str = include_str!("../../../shaders/heat.wgsl");
 pub const NORMAL_ERROR_WGSL: &str = include_str!("../../../shaders/normal_error.wgsl");
+pub const DERIVATIVE_WGSL: &str = include_str!("../../../shaders/derivative.wgsl");
+pub const ERROR_MAP_WGSL: &str = include_str!("../../../shaders/error_map.wgsl");
 
 /// What replaces `AFFINE` in the WGSL. Both settings use the default perspective-correct
 /// `@interpolate`; affine divides `q * w` by `w` per fragment (see interpolation.wgsl).
@@ -49,4 +51,16 @@ pub fn shader_source(mode: ShadingMode, interpolation: Interpolation) -> Option<
 pub fn normal_error_source(interpolation: Interpolation) -> String {
     let body = NORMAL_ERROR_WGSL.replace("AFFINE", affine_flag(interpolation));
     format!("{LIGHTING_WGSL}\n{INTERPOLATION_WGSL}\n{SURFACE_WGSL}\n{HEAT_WGSL}\n{body}")
+}
+
+/// The derivative view's compute passes.
+#[must_use]
+pub fn derivative_source() -> String {
+    format!("{HEAT_WGSL}\n{DERIVATIVE_WGSL}")
+}
+
+/// The error heat map's compute pass.
+#[must_use]
+pub fn error_map_source() -> String {
+    format!("{HEAT_WGSL}\n{ERROR_MAP_WGSL}")
 }

@@ -457,3 +457,192 @@ fn a_failed_read_back_is_an_error_and_the_next_frame_renders() {
         "a size beyond the device's limit is an error, not a smaller image"
     );
 }
+
+/// Of the pixels where `cpu` is not `background`, the fraction whose `gpu` colour is within
+/// 2 codes in every channel; the count; and the pixels only the GPU draws.
+fn image_agreement(
+    gpu: &shading_core::image::Rgb8Image,
+    cpu: &shading_core::image::Rgb8Image,
+    background: [u8; 3],
+) -> (f64, usize, usize) {
+    let (mut ok, mut covered, mut extra) = (0usize, 0usize, 0usize);
+    for (g, c) in gpu.pixels.chunks_exact(3).zip(cpu.pixels.chunks_exact(3)) {
+        if c == background {
+            extra += usize::from(g != background);
+            continue;
+        }
+        covered += 1;
+        ok += usize::from((0..3).all(|k| g[k].abs_diff(c[k]) <= 2));
+    }
+    (ok as f64 / covered.max(1) as f64, covered, extra)
+}
+
+/// The derivative view on the GPU (shaders/derivative.wgsl) against shading-core's
+/// `derivative_view` on every scene and mode at three sizes, in its two parts:
+/// - the scale: the GPU's equals shading-core's `histogram_scale` of the GPU's own
+///   gradients within one histogram bin (1.1%; a value on a bin edge may fall either way).
+///   It may differ more from the CPU's own scale: a percentile of Gouraud's few distinct
+///   gradients (one per triangle) jumps between them when a handful of pixels differ;
+/// - the colours: at least 99.5% of the covered pixels within 2 codes of the CPU's
+///   gradients coloured at the GPU's scale, and nothing drawn where the CPU draws nothing.
+#[test]
+fn the_gpu_derivative_view_equals_the_cpu_one() {
+    use shading_core::derivative::{
+        BINS_PER_OCTAVE, DERIVATIVE_BACKGROUND, HISTOGRAM_BINS, derivative_image, derivative_view,
+        gradient_bin, histogram_scale,
+    };
+    let Some(context) = gpu() else { return };
+    let adapter = context.adapter.clone();
+    let mut renderer = OffscreenRenderer::new(context);
+    let one_bin = 2f32.powf(1.0 / BINS_PER_OCTAVE as f32) * 1.0001;
+    let mut cases = Vec::new();
+    for (name, scene) in all_scenes() {
+        let prepared = PreparedMesh::new(&scene).unwrap();
+        renderer.set_mesh(&prepared.render_mesh);
+        let render_scene = scene.in_render_space();
+        let lighting = render_scene.lighting();
+        let frame = FrameDescription::from_scene(&render_scene, &lighting);
+        for mode in ShadingMode::RASTERIZED {
+            let options = ShadingOptions {
+                mode,
+                ..scene.shading
+            };
+            for (w, h) in SIZES {
+                let gpu = renderer.render_derivative(&frame, &options, w, h).unwrap();
+                let fb = render_cpu(&scene, &prepared, &options, w, h).unwrap();
+                let cpu = derivative_view(&fb, scene.lighting.gamma);
+                let mut histogram = vec![0u32; HISTOGRAM_BINS as usize];
+                let positive: Vec<f32> =
+                    gpu.gradients.iter().copied().filter(|g| *g > 0.0).collect();
+                for g in &positive {
+                    histogram[gradient_bin(*g) as usize] += 1;
+                }
+                let expected_scale = histogram_scale(&histogram, positive.len() as u32);
+                let ratio = gpu.scale / expected_scale;
+                let at_gpu_scale =
+                    derivative_image(&cpu.gradients, &fb.coverage_mask(), w, h, gpu.scale);
+                let (fraction, covered, extra) =
+                    image_agreement(&gpu.image, &at_gpu_scale, DERIVATIVE_BACKGROUND);
+                let line = format!(
+                    "{name} derivative {mode:?} {w}x{h}: scale GPU {:.5} (its gradients' {:.5}, CPU {:.5}), {:.2}% of {covered} within 2, {extra} extra",
+                    gpu.scale,
+                    expected_scale,
+                    cpu.scale,
+                    100.0 * fraction
+                );
+                let scale_ok = ratio <= one_bin && ratio >= 1.0 / one_bin;
+                let no_extra = extra as f64 <= 0.005 * covered as f64;
+                cases.push((
+                    line,
+                    scale_ok && fraction >= 0.995 && no_extra && covered >= 500,
+                ));
+            }
+        }
+    }
+    report(&adapter, cases);
+}
+
+/// The error heat map on the GPU (shaders/error_map.wgsl) against shading-core's
+/// `ErrorMap`, compared on the per-pixel errors the colours stand for: where the CPU finds
+/// both covered, at least 99.5% of the GPU's errors within 2 codes of the CPU's, and at
+/// most 0.5% of the pixels covered differently; every colour the ramp of its own error;
+/// and the figures the GPU sums exactly those of `metrics::compare`'s rules applied to the
+/// GPU's own per-pixel errors (the reduction is exact, integer arithmetic).
+#[test]
+fn the_gpu_error_map_equals_the_cpu_one() {
+    use shading_core::error_map::{ErrorMap, PixelError};
+    use shading_core::metrics::{Comparison, ErrorStats, interior_mask};
+    let Some(context) = gpu() else { return };
+    let adapter = context.adapter.clone();
+    let mut renderer = OffscreenRenderer::new(context);
+    let mut cases = Vec::new();
+    for (name, scene) in all_scenes() {
+        let prepared = PreparedMesh::new(&scene).unwrap();
+        if prepared.render_mesh.analytic.is_none() {
+            continue;
+        }
+        renderer.set_mesh(&prepared.render_mesh);
+        let render_scene = scene.in_render_space();
+        let lighting = render_scene.lighting();
+        let frame = FrameDescription::from_scene(&render_scene, &lighting);
+        for mode in ShadingMode::RASTERIZED {
+            let options = ShadingOptions {
+                mode,
+                ..scene.shading
+            };
+            let exact = ShadingOptions {
+                mode: ShadingMode::Reference,
+                ..options
+            };
+            for (w, h) in SIZES {
+                let gpu = renderer.render_error_map(&frame, &options, w, h).unwrap();
+                let encode = |options: &ShadingOptions| {
+                    let fb = render_cpu(&scene, &prepared, options, w, h).unwrap();
+                    let image = fb.to_rgb8(scene.lighting.gamma, scene.image.background);
+                    (image, fb.coverage_mask())
+                };
+                let ((test, test_coverage), (reference, reference_coverage)) =
+                    (encode(&options), encode(&exact));
+                let cpu = ErrorMap::new(&test, &test_coverage, &reference, &reference_coverage);
+                let (mut both, mut close, mut differently) = (0usize, 0usize, 0usize);
+                for (g, c) in gpu.map.errors.iter().zip(&cpu.errors) {
+                    match (g, c) {
+                        (PixelError::Covered(a), PixelError::Covered(b)) => {
+                            both += 1;
+                            close += usize::from(a.abs_diff(*b) <= 2);
+                        }
+                        (a, b) if a != b => differently += 1,
+                        _ => {}
+                    }
+                }
+                let colours_ok = gpu.map.image() == gpu.image;
+                // metrics::compare's rules on the GPU's per-pixel data.
+                let covered: Vec<bool> = gpu
+                    .map
+                    .errors
+                    .iter()
+                    .map(|e| matches!(e, PixelError::Covered(_)))
+                    .collect();
+                let interior = interior_mask(&covered, w, h);
+                let mut sums = [(0usize, 0f64, 0u8); 2];
+                for (i, e) in gpu.map.errors.iter().enumerate() {
+                    if let PixelError::Covered(d) = e {
+                        let s = &mut sums[usize::from(!interior[i])];
+                        *s = (s.0 + 1, s.1 + f64::from(gpu.squared[i]), s.2.max(*d));
+                    }
+                }
+                let expected = Comparison {
+                    interior: ErrorStats::from_sums(sums[0].0, sums[0].1, sums[0].2),
+                    silhouette: ErrorStats::from_sums(sums[1].0, sums[1].1, sums[1].2),
+                    coverage_mismatch: gpu
+                        .map
+                        .errors
+                        .iter()
+                        .filter(|e| **e == PixelError::Mismatch)
+                        .count(),
+                };
+                let cpu_figures = shading_core::metrics::compare(
+                    &test,
+                    &test_coverage,
+                    &reference,
+                    &reference_coverage,
+                );
+                let fraction = close as f64 / both.max(1) as f64;
+                let line = format!(
+                    "{name} error map {mode:?} {w}x{h}: {:.2}% of {both} within 2, {differently} covered differently, RMSE GPU {:.3} CPU {:.3}",
+                    100.0 * fraction,
+                    gpu.comparison.interior.rmse,
+                    cpu_figures.interior.rmse
+                );
+                let ok = fraction >= 0.995
+                    && both >= 500
+                    && differently as f64 <= 0.005 * both as f64
+                    && colours_ok
+                    && gpu.comparison == expected
+                    && (gpu.comparison.interior.rmse - cpu_figures.interior.rmse).abs() <= 0.5;
+                cases.push((line, ok));
+            }
+        }
+    }
+    report(&adapter, cases);
+}

@@ -146,3 +146,69 @@ fn interpolation_variants_differ_only_in_the_affine_flag_and_never_use_linear() 
         );
     }
 }
+
+#[test]
+fn the_teaching_views_compute_modules_validate() {
+    use shading_gpu::shaders::{derivative_source, error_map_source};
+    for (name, source) in [
+        ("derivative", derivative_source()),
+        ("error map", error_map_source()),
+    ] {
+        let module = naga::front::wgsl::parse_str(&source)
+            .unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(&source)));
+        Validator::new(ValidationFlags::all(), Capabilities::all())
+            .validate(&module)
+            .unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(&source)));
+        assert!(
+            module
+                .entry_points
+                .iter()
+                .all(|e| e.stage == naga::ShaderStage::Compute),
+            "{name}: compute passes only"
+        );
+    }
+}
+
+/// The value of the WGSL constant `name` (a literal).
+fn constant(module: &naga::Module, name: &str) -> f64 {
+    let (_, c) = module
+        .constants
+        .iter()
+        .find(|(_, c)| c.name.as_deref() == Some(name))
+        .unwrap_or_else(|| panic!("no constant {name}"));
+    match module.global_expressions[c.init] {
+        naga::Expression::Literal(naga::Literal::F32(v)) => f64::from(v),
+        naga::Expression::Literal(naga::Literal::U32(v)) => f64::from(v),
+        naga::Expression::Literal(naga::Literal::I32(v)) => f64::from(v),
+        ref e => panic!("{name} is not a literal: {e:?}"),
+    }
+}
+
+#[test]
+fn the_teaching_views_constants_are_shading_cores() {
+    use shading_core::derivative as d;
+    use shading_gpu::shaders::{derivative_source, error_map_source};
+    let derivative = naga::front::wgsl::parse_str(&derivative_source()).unwrap();
+    assert_eq!(
+        constant(&derivative, "BINS_PER_OCTAVE"),
+        f64::from(d::BINS_PER_OCTAVE)
+    );
+    assert_eq!(
+        constant(&derivative, "LOWEST_OCTAVE"),
+        f64::from(d::LOWEST_OCTAVE)
+    );
+    assert_eq!(
+        constant(&derivative, "HISTOGRAM_BINS"),
+        f64::from(d::HISTOGRAM_BINS)
+    );
+    assert_eq!(
+        constant(&derivative, "SCALE_PERCENTILE"),
+        f64::from(d::SCALE_PERCENTILE)
+    );
+    assert_eq!(constant(&derivative, "MIN_SCALE"), f64::from(d::MIN_SCALE));
+    let error_map = naga::front::wgsl::parse_str(&error_map_source()).unwrap();
+    assert_eq!(
+        constant(&error_map, "HEAT_MAX_CODES"),
+        f64::from(shading_core::error_map::HEAT_MAX_CODES)
+    );
+}

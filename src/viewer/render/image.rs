@@ -1,14 +1,15 @@
 //! The image of any panel at any size, from exactly what it depends on: the three shaded
-//! panels through [`Backend::render`] (the command line's path), the fourth panel's views
-//! on the CPU. The viewer's CPU panels and its exports both call [`panel_image`].
+//! panels through [`Backend::render`] (the command line's path), the derivative and error
+//! views through [`Backend::derivative`] and [`Backend::error_map`] (compute passes on a
+//! GPU, shading-core on the CPU), the normal-error and scanline views on the CPU. The
+//! viewer's texture panels and its exports both call [`panel_image`].
 
 use anyhow::Result;
+use shading_core::error_map::error_caption;
 use shading_core::image::Rgb8Image;
-use shading_core::render::{PreparedMesh, render_cpu};
+use shading_core::render::PreparedMesh;
 use shading_core::scene::Scene;
-use shading_core::shading::ShadingMode;
 
-use super::super::heatmap;
 use super::super::settings::FourthPanel;
 use super::super::teaching;
 use super::super::view::ViewContext;
@@ -74,8 +75,9 @@ pub struct PanelImage {
     pub caption: Option<String>,
 }
 
-/// Renders the panel `key` describes. `backend` draws the shaded panels (its mesh set to
-/// `prepared`); the derived views are CPU work.
+/// Renders the panel `key` describes. `backend` draws the shaded panels and the derivative
+/// and error views (its mesh set to `prepared`); the normal-error and scanline views here
+/// are CPU work (the viewer draws the normal-error view with a GPU pass where it can).
 pub fn panel_image(
     key: &PanelKey,
     prepared: &PreparedMesh,
@@ -83,35 +85,20 @@ pub fn panel_image(
 ) -> Result<PanelImage> {
     let [width, height] = key.size;
     let scene = &key.scene;
-    let encode = |fb: &shading_core::raster::Framebuffer, scene: &Scene| {
-        fb.to_rgb8(scene.lighting.gamma, scene.image.background)
-    };
     let (image, caption) = match key.view {
         PanelView::Shaded => (
             backend.render(scene, prepared, &scene.shading, width, height)?,
             None,
         ),
         PanelView::Derivative => {
-            let fb = render_cpu(scene, prepared, &scene.shading, width, height)?;
-            let (image, caption) = teaching::derivative_image(&fb, scene.lighting.gamma);
+            let (image, caption) =
+                backend.derivative(scene, prepared, &scene.shading, width, height)?;
             (image, Some(caption))
         }
         PanelView::Error => {
-            let test = render_cpu(scene, prepared, &scene.shading, width, height)?;
-            let mut exact = scene.clone();
-            exact.shading.mode = ShadingMode::Reference;
-            let reference = render_cpu(&exact, prepared, &exact.shading, width, height)?;
-            let (image, comparison) = heatmap::error_heatmap(
-                &encode(&test, scene),
-                &test.coverage_mask(),
-                &encode(&reference, &exact),
-                &reference.coverage_mask(),
-            );
-            let caption = format!(
-                "RMSE {:.2}, max {}, {} px outline",
-                comparison.interior.rmse, comparison.interior.max_err, comparison.coverage_mismatch
-            );
-            (image, Some(caption))
+            let (image, comparison) =
+                backend.error_map(scene, prepared, &scene.shading, width, height)?;
+            (image, Some(error_caption(&comparison)))
         }
         PanelView::NormalError => {
             let render_scene = scene.in_render_space();

@@ -1,13 +1,14 @@
 //! What draws the panels: the GPU through egui paint callbacks ([`gpu`]: the three shaded
-//! panels, the reference and the normal-error view), or the CPU rasterizer into textures
-//! ([`cpu`], with [`image`]: everything where there is no GPU, and the derivative, error
-//! and scanline views always).
+//! panels, the reference and the normal-error view), or images shown as textures
+//! ([`texture`], with [`image`]: everything where there is no GPU, drawn by the CPU
+//! rasterizer; the derivative and error views, drawn by shading-gpu's compute passes where
+//! the GPU has them; the scanline view, on the CPU).
 //! A lost GPU device, or any GPU error egui's frame did not catch, switches the panels to
 //! the CPU for the rest of the run, and the status line says why.
 
-pub mod cpu;
 pub mod gpu;
 pub mod image;
+pub mod texture;
 
 use std::sync::{Arc, Mutex};
 

@@ -1,12 +1,14 @@
-//! Panels drawn on the CPU into egui textures: every panel where there is no GPU, and the
-//! derivative, error and scanline views always. Each is kept until its [`PanelKey`]
-//! changes.
+//! Panels shown as egui textures: every panel where there is no GPU (drawn by the CPU
+//! rasterizer), the derivative and error views (by shading-gpu's compute passes where the
+//! viewer's GPU has them, read back once; else by the CPU), and the scanline view (CPU).
+//! Each is kept until its [`PanelKey`] changes: a teaching view whose inputs did not change
+//! is not redrawn.
 
 use eframe::egui::{self, Color32, Rect};
 use shading_core::image::Rgb8Image;
 use shading_core::render::PreparedMesh;
 
-use super::image::{PanelKey, panel_image};
+use super::image::{PanelKey, PanelView, panel_image};
 use crate::backend::Backend;
 
 /// One CPU-drawn panel.
@@ -18,14 +20,14 @@ struct CpuPanel {
 }
 
 /// The CPU-drawn panels, kept between frames.
-pub struct CpuPanels {
+pub struct TexturePanels {
     slots: [Option<CpuPanel>; 4],
     backend: Backend,
     /// How many panel images were rendered (the reactive-repaint tests read it).
     pub renders: u64,
 }
 
-impl Default for CpuPanels {
+impl Default for TexturePanels {
     fn default() -> Self {
         Self {
             slots: Default::default(),
@@ -35,9 +37,11 @@ impl Default for CpuPanels {
     }
 }
 
-impl CpuPanels {
-    /// Paints panel `i` into `viewport`, rendering it first if `key` changed. A failure is
-    /// written into the panel, never a crash.
+impl TexturePanels {
+    /// Paints panel `i` into `viewport`, rendering it first if `key` changed: the
+    /// derivative and error views with `gpu` where given, everything else with the CPU. A
+    /// failure is written into the panel, never a crash.
+    #[allow(clippy::too_many_arguments)]
     pub fn paint(
         &mut self,
         ctx: &egui::Context,
@@ -46,13 +50,18 @@ impl CpuPanels {
         viewport: Rect,
         key: PanelKey,
         prepared: &PreparedMesh,
+        gpu: Option<&mut Backend>,
     ) {
         let Some(slot) = self.slots.get_mut(i) else {
             return;
         };
         if slot.as_ref().is_none_or(|p| p.key != key) {
             self.renders += 1;
-            match panel_image(&key, prepared, &mut self.backend) {
+            let backend = match (key.view, gpu) {
+                (PanelView::Derivative | PanelView::Error, Some(gpu)) => gpu,
+                _ => &mut self.backend,
+            };
+            match panel_image(&key, prepared, backend) {
                 Ok(rendered) => {
                     let color = to_color_image(&rendered.image);
                     let texture = match slot.take() {

@@ -1,0 +1,139 @@
+//! The derivative view on the GPU: the panel drawn into a float target (the encoded colour
+//! before 8-bit quantization), then `shaders/derivative.wgsl`'s three compute passes
+//! (gradients and their histogram, the scale, the colours), read back as an image with its
+//! scale. The CPU twin is shading-core's `derivative_view`.
+
+use shading_core::derivative::HISTOGRAM_BINS;
+use shading_core::image::Rgb8Image;
+use shading_core::shading::ShadingOptions;
+
+use crate::compute::{
+    buffer_entry, compute_pipelines, storage_entry, texture_entry, texture_view_entry,
+    unpack_rgba8, words,
+};
+use crate::context::GpuError;
+use crate::offscreen::{ColorTarget, FrameDescription, OffscreenRenderer, StorageReadback};
+use crate::renderer::{FLOAT_TARGET_FORMAT, PipelineKey, Target};
+use crate::shaders::derivative_source;
+
+/// The derivative view as the GPU drew it.
+pub struct GpuDerivativeView {
+    pub image: Rgb8Image,
+    /// The gradient that the ramp's white stands for.
+    pub scale: f32,
+    /// Per pixel: the gradient magnitude, 0 where it is not computed.
+    pub gradients: Vec<f32>,
+}
+
+/// The view's compute pipelines and their bind group layout.
+pub(crate) struct DerivativePipelines {
+    layout: wgpu::BindGroupLayout,
+    gradients: wgpu::ComputePipeline,
+    scale: wgpu::ComputePipeline,
+    color: wgpu::ComputePipeline,
+}
+
+impl DerivativePipelines {
+    fn new(device: &wgpu::Device) -> Self {
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("shadelab derivative"),
+            entries: &[
+                texture_entry(0),
+                storage_entry(1),
+                storage_entry(2),
+                storage_entry(3),
+            ],
+        });
+        let [gradients, scale, color] = compute_pipelines(
+            device,
+            "shadelab derivative",
+            &derivative_source(),
+            &layout,
+            ["gradients_main", "scale_main", "color_main"],
+        );
+        Self {
+            layout,
+            gradients,
+            scale,
+            color,
+        }
+    }
+}
+
+impl OffscreenRenderer {
+    /// The derivative view of the panel that `options` draw (see shading-core's
+    /// `derivative_view`), at `width` x `height`.
+    pub fn render_derivative(
+        &mut self,
+        frame: &FrameDescription<'_>,
+        options: &ShadingOptions,
+        width: u32,
+        height: u32,
+    ) -> Result<GpuDerivativeView, GpuError> {
+        let (width, height) = (width.max(1), height.max(1));
+        self.check_teaching_view(
+            width,
+            height,
+            options.mode == shading_core::shading::ShadingMode::Reference,
+        )?;
+        let scopes = self.push_error_scopes();
+        let device = self.context.device.clone();
+        let pipelines = self
+            .derivative
+            .get_or_insert_with(|| DerivativePipelines::new(&device));
+        let layout = pipelines.layout.clone();
+        let source = ColorTarget::new(&device, FLOAT_TARGET_FORMAT, width, height);
+        let pixels = u64::from(width) * u64::from(height);
+        let gradients = StorageReadback::new(&device, "shadelab gradients", 4 * pixels);
+        let statistics = StorageReadback::new(
+            &device,
+            "shadelab gradient histogram",
+            4 * (2 + u64::from(HISTOGRAM_BINS)),
+        );
+        let colors = StorageReadback::new(&device, "shadelab derivative colours", 4 * pixels);
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("shadelab derivative"),
+            layout: &layout,
+            entries: &[
+                texture_view_entry(0, &source.view),
+                buffer_entry(1, &gradients.storage),
+                buffer_entry(2, &statistics.storage),
+                buffer_entry(3, &colors.storage),
+            ],
+        });
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("shadelab derivative"),
+        });
+        encoder.clear_buffer(&statistics.storage, 0, None);
+        let key = PipelineKey::for_options(options).into_target(Target::Float);
+        let aspect = width as f32 / height as f32;
+        self.encode_pass_into(&mut encoder, &source, frame, options, key, 0, aspect);
+        let Some(pipelines) = &self.derivative else {
+            unreachable!("made above");
+        };
+        let groups = (width.div_ceil(8), height.div_ceil(8));
+        {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("shadelab derivative"),
+                timestamp_writes: None,
+            });
+            pass.set_bind_group(0, &bind_group, &[]);
+            pass.set_pipeline(&pipelines.gradients);
+            pass.dispatch_workgroups(groups.0, groups.1, 1);
+            pass.set_pipeline(&pipelines.scale);
+            pass.dispatch_workgroups(1, 1, 1);
+            pass.set_pipeline(&pipelines.color);
+            pass.dispatch_workgroups(groups.0, groups.1, 1);
+        }
+        for buffer in [&gradients, &statistics, &colors] {
+            buffer.copy(&mut encoder);
+        }
+        let data = self.submit_and_read(scopes, encoder, &[&gradients, &statistics, &colors])?;
+        let statistics = words(&data[1]);
+        Ok(GpuDerivativeView {
+            image: unpack_rgba8(&words(&data[2]), width, height),
+            scale: f32::from_bits(statistics[1]),
+            gradients: bytemuck::pod_collect_to_vec(&data[0][..(4 * pixels) as usize]),
+        })
+    }
+}

@@ -1,0 +1,162 @@
+//! The error heat map on the GPU: the panel and the analytic reference drawn into two 8-bit
+//! targets, then `shaders/error_map.wgsl`'s compute pass (per-pixel error, colour, and the
+//! sums of shading-core's `compare`), read back with the figures. The CPU twins are
+//! shading-core's `ErrorMap` and `metrics::compare`.
+
+use shading_core::error_map::{ErrorMap, PixelError};
+use shading_core::image::Rgb8Image;
+use shading_core::metrics::{Comparison, ErrorStats};
+use shading_core::shading::{ShadingMode, ShadingOptions};
+
+use crate::compute::{
+    buffer_entry, compute_pipelines, storage_entry, texture_entry, texture_view_entry,
+    unpack_rgba8, words,
+};
+use crate::context::GpuError;
+use crate::offscreen::{
+    ColorTarget, FrameDescription, OFFSCREEN_FORMAT, OffscreenRenderer, StorageReadback,
+};
+use crate::renderer::PipelineKey;
+use crate::shaders::error_map_source;
+
+/// The error heat map as the GPU drew it.
+pub struct GpuErrorMap {
+    pub image: Rgb8Image,
+    /// The per-pixel errors the colours stand for.
+    pub map: ErrorMap,
+    /// Per pixel: the sum of the squared channel differences (0 unless covered in both).
+    pub squared: Vec<u32>,
+    /// The figures, summed on the GPU.
+    pub comparison: Comparison,
+}
+
+/// The pass's compute pipeline and its bind group layout.
+pub(crate) struct ErrorMapPipelines {
+    layout: wgpu::BindGroupLayout,
+    pipeline: wgpu::ComputePipeline,
+}
+
+impl ErrorMapPipelines {
+    fn new(device: &wgpu::Device) -> Self {
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("shadelab error map"),
+            entries: &[
+                texture_entry(0),
+                texture_entry(1),
+                storage_entry(2),
+                storage_entry(3),
+                storage_entry(4),
+            ],
+        });
+        let [pipeline] = compute_pipelines(
+            device,
+            "shadelab error map",
+            &error_map_source(),
+            &layout,
+            ["error_main"],
+        );
+        Self { layout, pipeline }
+    }
+}
+
+/// The sums' words, in `shaders/error_map.wgsl`'s order.
+const SUM_WORDS: usize = 9;
+
+impl OffscreenRenderer {
+    /// The error heat map of the panel `options` draw against the analytic reference (the
+    /// mesh must have an exact surface), at `width` x `height`.
+    pub fn render_error_map(
+        &mut self,
+        frame: &FrameDescription<'_>,
+        options: &ShadingOptions,
+        width: u32,
+        height: u32,
+    ) -> Result<GpuErrorMap, GpuError> {
+        let (width, height) = (width.max(1), height.max(1));
+        self.check_teaching_view(width, height, true)?;
+        let scopes = self.push_error_scopes();
+        let device = self.context.device.clone();
+        let layout = self
+            .error_map
+            .get_or_insert_with(|| ErrorMapPipelines::new(&device))
+            .layout
+            .clone();
+        let test = ColorTarget::new(&device, OFFSCREEN_FORMAT, width, height);
+        let reference = ColorTarget::new(&device, OFFSCREEN_FORMAT, width, height);
+        let pixels = u64::from(width) * u64::from(height);
+        let errors = StorageReadback::new(&device, "shadelab errors", 4 * pixels);
+        let colors = StorageReadback::new(&device, "shadelab error colours", 4 * pixels);
+        let sums = StorageReadback::new(&device, "shadelab error sums", 4 * SUM_WORDS as u64);
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("shadelab error map"),
+            layout: &layout,
+            entries: &[
+                texture_view_entry(0, &test.view),
+                texture_view_entry(1, &reference.view),
+                buffer_entry(2, &errors.storage),
+                buffer_entry(3, &colors.storage),
+                buffer_entry(4, &sums.storage),
+            ],
+        });
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("shadelab error map"),
+        });
+        encoder.clear_buffer(&sums.storage, 0, None);
+        let aspect = width as f32 / height as f32;
+        let exact = ShadingOptions {
+            mode: ShadingMode::Reference,
+            ..*options
+        };
+        for (panel, (target, options)) in [(&test, options), (&reference, &exact)]
+            .into_iter()
+            .enumerate()
+        {
+            let key = PipelineKey::for_options(options);
+            self.encode_pass_into(&mut encoder, target, frame, options, key, panel, aspect);
+        }
+        let Some(pipelines) = &self.error_map else {
+            unreachable!("made above");
+        };
+        {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("shadelab error map"),
+                timestamp_writes: None,
+            });
+            pass.set_bind_group(0, &bind_group, &[]);
+            pass.set_pipeline(&pipelines.pipeline);
+            pass.dispatch_workgroups(width.div_ceil(8), height.div_ceil(8), 1);
+        }
+        for buffer in [&errors, &colors, &sums] {
+            buffer.copy(&mut encoder);
+        }
+        let data = self.submit_and_read(scopes, encoder, &[&errors, &colors, &sums])?;
+        let per_pixel = words(&data[0]);
+        let per_pixel = &per_pixel[..pixels as usize];
+        let s = words(&data[2]);
+        let wide = |lo: usize| (f64::from(s[lo + 1]) * 4_294_967_296.0) + f64::from(s[lo]);
+        let comparison = Comparison {
+            interior: ErrorStats::from_sums(s[0] as usize, wide(1), s[3] as u8),
+            silhouette: ErrorStats::from_sums(s[4] as usize, wide(5), s[7] as u8),
+            coverage_mismatch: s[8] as usize,
+        };
+        Ok(GpuErrorMap {
+            image: unpack_rgba8(&words(&data[1]), width, height),
+            map: ErrorMap {
+                width,
+                height,
+                errors: per_pixel.iter().map(|w| pixel_error(*w)).collect(),
+            },
+            squared: per_pixel.iter().map(|w| (w >> 8) & 0x3_ffff).collect(),
+            comparison,
+        })
+    }
+}
+
+/// A pixel's error from its word: bits 0-7 the largest difference, 30 and 31 coverage.
+fn pixel_error(word: u32) -> PixelError {
+    match (word & (1 << 30) != 0, word & (1 << 31) != 0) {
+        (false, false) => PixelError::Background,
+        (true, true) => PixelError::Covered((word & 0xff) as u8),
+        _ => PixelError::Mismatch,
+    }
+}
