@@ -25,12 +25,56 @@ pub struct GpuDerivativeView {
     pub gradients: Vec<f32>,
 }
 
-/// The view's compute pipelines and their bind group layout.
+/// The view's compute pipelines and their bind group layout, and the targets of the last
+/// size (kept, as the offscreen renderer keeps its own).
 pub(crate) struct DerivativePipelines {
     layout: wgpu::BindGroupLayout,
     gradients: wgpu::ComputePipeline,
     scale: wgpu::ComputePipeline,
     color: wgpu::ComputePipeline,
+    targets: Option<DerivativeTargets>,
+}
+
+/// The float source target, the three buffers and their bind group, for one size.
+struct DerivativeTargets {
+    size: (u32, u32),
+    source: ColorTarget,
+    gradients: StorageReadback,
+    statistics: StorageReadback,
+    colors: StorageReadback,
+    bind_group: wgpu::BindGroup,
+}
+
+impl DerivativeTargets {
+    fn new(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, size: (u32, u32)) -> Self {
+        let source = ColorTarget::new(device, FLOAT_TARGET_FORMAT, size.0, size.1);
+        let pixels = u64::from(size.0) * u64::from(size.1);
+        let gradients = StorageReadback::new(device, "shadelab gradients", 4 * pixels);
+        let statistics = StorageReadback::new(
+            device,
+            "shadelab gradient histogram",
+            4 * (2 + u64::from(HISTOGRAM_BINS)),
+        );
+        let colors = StorageReadback::new(device, "shadelab derivative colours", 4 * pixels);
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("shadelab derivative"),
+            layout,
+            entries: &[
+                texture_view_entry(0, &source.view),
+                buffer_entry(1, &gradients.storage),
+                buffer_entry(2, &statistics.storage),
+                buffer_entry(3, &colors.storage),
+            ],
+        });
+        Self {
+            size,
+            source,
+            gradients,
+            statistics,
+            colors,
+            bind_group,
+        }
+    }
 }
 
 impl DerivativePipelines {
@@ -56,6 +100,7 @@ impl DerivativePipelines {
             gradients,
             scale,
             color,
+            targets: None,
         }
     }
 }
@@ -81,34 +126,27 @@ impl OffscreenRenderer {
         let pipelines = self
             .derivative
             .get_or_insert_with(|| DerivativePipelines::new(&device));
-        let layout = pipelines.layout.clone();
-        let source = ColorTarget::new(&device, FLOAT_TARGET_FORMAT, width, height);
-        let pixels = u64::from(width) * u64::from(height);
-        let gradients = StorageReadback::new(&device, "shadelab gradients", 4 * pixels);
-        let statistics = StorageReadback::new(
-            &device,
-            "shadelab gradient histogram",
-            4 * (2 + u64::from(HISTOGRAM_BINS)),
-        );
-        let colors = StorageReadback::new(&device, "shadelab derivative colours", 4 * pixels);
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("shadelab derivative"),
-            layout: &layout,
-            entries: &[
-                texture_view_entry(0, &source.view),
-                buffer_entry(1, &gradients.storage),
-                buffer_entry(2, &statistics.storage),
-                buffer_entry(3, &colors.storage),
-            ],
-        });
+        // Taken out while the panel is drawn into it, put back below.
+        let targets = match pipelines.targets.take() {
+            Some(t) if t.size == (width, height) => t,
+            _ => DerivativeTargets::new(&device, &pipelines.layout, (width, height)),
+        };
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("shadelab derivative"),
         });
-        encoder.clear_buffer(&statistics.storage, 0, None);
+        encoder.clear_buffer(&targets.statistics.storage, 0, None);
         let key = PipelineKey::for_options(options).into_target(Target::Float);
         let aspect = width as f32 / height as f32;
-        self.encode_pass_into(&mut encoder, &source, frame, options, key, 0, aspect);
-        let Some(pipelines) = &self.derivative else {
+        self.encode_pass_into(
+            &mut encoder,
+            &targets.source,
+            frame,
+            options,
+            key,
+            0,
+            aspect,
+        );
+        let Some(pipelines) = &mut self.derivative else {
             unreachable!("made above");
         };
         let groups = (width.div_ceil(8), height.div_ceil(8));
@@ -117,7 +155,7 @@ impl OffscreenRenderer {
                 label: Some("shadelab derivative"),
                 timestamp_writes: None,
             });
-            pass.set_bind_group(0, &bind_group, &[]);
+            pass.set_bind_group(0, &targets.bind_group, &[]);
             pass.set_pipeline(&pipelines.gradients);
             pass.dispatch_workgroups(groups.0, groups.1, 1);
             pass.set_pipeline(&pipelines.scale);
@@ -125,10 +163,16 @@ impl OffscreenRenderer {
             pass.set_pipeline(&pipelines.color);
             pass.dispatch_workgroups(groups.0, groups.1, 1);
         }
-        for buffer in [&gradients, &statistics, &colors] {
+        for buffer in [&targets.gradients, &targets.statistics, &targets.colors] {
             buffer.copy(&mut encoder);
         }
-        let data = self.submit_and_read(scopes, encoder, &[&gradients, &statistics, &colors])?;
+        let read = [&targets.gradients, &targets.statistics, &targets.colors];
+        let data = self.submit_and_read(scopes, encoder, &read);
+        if let Some(pipelines) = &mut self.derivative {
+            pipelines.targets = Some(targets);
+        }
+        let data = data?;
+        let pixels = u64::from(width) * u64::from(height);
         let statistics = words(&data[1]);
         Ok(GpuDerivativeView {
             image: unpack_rgba8(&words(&data[2]), width, height),

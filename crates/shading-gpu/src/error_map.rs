@@ -30,10 +30,54 @@ pub struct GpuErrorMap {
     pub comparison: Comparison,
 }
 
-/// The pass's compute pipeline and its bind group layout.
+/// The pass's compute pipeline and its bind group layout, and the targets of the last
+/// size.
 pub(crate) struct ErrorMapPipelines {
     layout: wgpu::BindGroupLayout,
     pipeline: wgpu::ComputePipeline,
+    targets: Option<ErrorMapTargets>,
+}
+
+/// The two source targets, the three buffers and their bind group, for one size.
+struct ErrorMapTargets {
+    size: (u32, u32),
+    test: ColorTarget,
+    reference: ColorTarget,
+    errors: StorageReadback,
+    colors: StorageReadback,
+    sums: StorageReadback,
+    bind_group: wgpu::BindGroup,
+}
+
+impl ErrorMapTargets {
+    fn new(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, size: (u32, u32)) -> Self {
+        let test = ColorTarget::new(device, OFFSCREEN_FORMAT, size.0, size.1);
+        let reference = ColorTarget::new(device, OFFSCREEN_FORMAT, size.0, size.1);
+        let pixels = u64::from(size.0) * u64::from(size.1);
+        let errors = StorageReadback::new(device, "shadelab errors", 4 * pixels);
+        let colors = StorageReadback::new(device, "shadelab error colours", 4 * pixels);
+        let sums = StorageReadback::new(device, "shadelab error sums", 4 * SUM_WORDS as u64);
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("shadelab error map"),
+            layout,
+            entries: &[
+                texture_view_entry(0, &test.view),
+                texture_view_entry(1, &reference.view),
+                buffer_entry(2, &errors.storage),
+                buffer_entry(3, &colors.storage),
+                buffer_entry(4, &sums.storage),
+            ],
+        });
+        Self {
+            size,
+            test,
+            reference,
+            errors,
+            colors,
+            sums,
+            bind_group,
+        }
+    }
 }
 
 impl ErrorMapPipelines {
@@ -55,7 +99,11 @@ impl ErrorMapPipelines {
             &layout,
             ["error_main"],
         );
-        Self { layout, pipeline }
+        Self {
+            layout,
+            pipeline,
+            targets: None,
+        }
     }
 }
 
@@ -76,38 +124,24 @@ impl OffscreenRenderer {
         self.check_teaching_view(width, height, true)?;
         let scopes = self.push_error_scopes();
         let device = self.context.device.clone();
-        let layout = self
+        let pipelines = self
             .error_map
-            .get_or_insert_with(|| ErrorMapPipelines::new(&device))
-            .layout
-            .clone();
-        let test = ColorTarget::new(&device, OFFSCREEN_FORMAT, width, height);
-        let reference = ColorTarget::new(&device, OFFSCREEN_FORMAT, width, height);
-        let pixels = u64::from(width) * u64::from(height);
-        let errors = StorageReadback::new(&device, "shadelab errors", 4 * pixels);
-        let colors = StorageReadback::new(&device, "shadelab error colours", 4 * pixels);
-        let sums = StorageReadback::new(&device, "shadelab error sums", 4 * SUM_WORDS as u64);
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("shadelab error map"),
-            layout: &layout,
-            entries: &[
-                texture_view_entry(0, &test.view),
-                texture_view_entry(1, &reference.view),
-                buffer_entry(2, &errors.storage),
-                buffer_entry(3, &colors.storage),
-                buffer_entry(4, &sums.storage),
-            ],
-        });
+            .get_or_insert_with(|| ErrorMapPipelines::new(&device));
+        // Taken out while the panels are drawn into it, put back below.
+        let targets = match pipelines.targets.take() {
+            Some(t) if t.size == (width, height) => t,
+            _ => ErrorMapTargets::new(&device, &pipelines.layout, (width, height)),
+        };
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("shadelab error map"),
         });
-        encoder.clear_buffer(&sums.storage, 0, None);
+        encoder.clear_buffer(&targets.sums.storage, 0, None);
         let aspect = width as f32 / height as f32;
         let exact = ShadingOptions {
             mode: ShadingMode::Reference,
             ..*options
         };
-        for (panel, (target, options)) in [(&test, options), (&reference, &exact)]
+        for (panel, (target, options)) in [(&targets.test, options), (&targets.reference, &exact)]
             .into_iter()
             .enumerate()
         {
@@ -122,14 +156,20 @@ impl OffscreenRenderer {
                 label: Some("shadelab error map"),
                 timestamp_writes: None,
             });
-            pass.set_bind_group(0, &bind_group, &[]);
+            pass.set_bind_group(0, &targets.bind_group, &[]);
             pass.set_pipeline(&pipelines.pipeline);
             pass.dispatch_workgroups(width.div_ceil(8), height.div_ceil(8), 1);
         }
-        for buffer in [&errors, &colors, &sums] {
+        for buffer in [&targets.errors, &targets.colors, &targets.sums] {
             buffer.copy(&mut encoder);
         }
-        let data = self.submit_and_read(scopes, encoder, &[&errors, &colors, &sums])?;
+        let read = [&targets.errors, &targets.colors, &targets.sums];
+        let data = self.submit_and_read(scopes, encoder, &read);
+        if let Some(pipelines) = &mut self.error_map {
+            pipelines.targets = Some(targets);
+        }
+        let data = data?;
+        let pixels = u64::from(width) * u64::from(height);
         let per_pixel = words(&data[0]);
         let per_pixel = &per_pixel[..pixels as usize];
         let s = words(&data[2]);

@@ -646,3 +646,37 @@ fn the_gpu_error_map_equals_the_cpu_one() {
     }
     report(&adapter, cases);
 }
+
+/// The teaching views keep their targets between calls of one size without mixing frames
+/// up (the same frame twice, another size in between, gives the same image), and a failed
+/// read-back is an error, after which the next frame is whole again.
+#[test]
+fn teaching_views_reuse_their_targets_and_report_failed_read_backs() {
+    let Some(context) = gpu() else { return };
+    let mut renderer = OffscreenRenderer::new(context);
+    let scene = scene("lesson-02-highlight.toml");
+    let prepared = PreparedMesh::new(&scene).unwrap();
+    renderer.set_mesh(&prepared.render_mesh);
+    let render_scene = scene.in_render_space();
+    let lighting = render_scene.lighting();
+    let frame = FrameDescription::from_scene(&render_scene, &lighting);
+    let options = scene.shading;
+    let first = renderer.render_error_map(&frame, &options, 120, 90).unwrap();
+    let other = renderer.render_error_map(&frame, &options, 64, 64).unwrap();
+    assert_eq!((other.image.width, other.image.height), (64, 64));
+    let again = renderer.render_error_map(&frame, &options, 120, 90).unwrap();
+    assert_eq!(first.image, again.image);
+    assert_eq!(first.comparison, again.comparison);
+    let derivative = renderer.render_derivative(&frame, &options, 120, 90).unwrap();
+    renderer.fail_next_read_back();
+    let failed = renderer.render_derivative(&frame, &options, 120, 90);
+    assert!(
+        matches!(&failed, Err(e) if e.to_string().contains("reading the view back failed")),
+        "a failed read-back must be an error"
+    );
+    renderer.fail_next_read_back();
+    assert!(renderer.render_error_map(&frame, &options, 120, 90).is_err());
+    let after = renderer.render_derivative(&frame, &options, 120, 90).unwrap();
+    assert_eq!(derivative.image, after.image);
+    assert_eq!(derivative.scale, after.scale);
+}
