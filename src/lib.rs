@@ -7,6 +7,7 @@ pub mod backend;
 pub mod bench;
 pub mod commands;
 pub mod compose;
+pub mod explain;
 pub mod palette;
 pub mod png_file;
 pub mod text;

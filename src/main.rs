@@ -19,6 +19,9 @@ enum Command {
     Render(RenderArgs),
     /// Render flat, Gouraud and Phong side by side, labelled, into one PNG.
     Compare(CompareArgs),
+    /// Explain one pixel: the illumination equation with its numbers filled in, for flat,
+    /// Gouraud and Phong (text, or one JSON object with --json).
+    Explain(shadelab::explain::ExplainArgs),
     /// Open the viewer (the default) on a scene (.toml) or a mesh (.obj).
     View(ViewCommand),
     /// Run time against error: every mode x tessellation x renderer, scored against the
@@ -142,6 +145,7 @@ fn main() -> ExitCode {
         Some(Command::Render(args)) => commands::render(&args),
         Some(Command::Bench(b)) => run_bench(&b),
         Some(Command::Compare(args)) => commands::compare(&args),
+        Some(Command::Explain(args)) => shadelab::explain::explain(&args),
     };
     match result {
         Ok(message) => {

@@ -287,7 +287,7 @@ fn help_lists_the_subcommands() {
     let o = shadelab(&["--help"]);
     assert!(o.status.success());
     let text = String::from_utf8_lossy(&o.stdout);
-    for command in ["render", "compare", "view"] {
+    for command in ["render", "compare", "view", "explain"] {
         assert!(text.contains(command), "{text}");
     }
 }
@@ -402,4 +402,109 @@ fn a_failed_gpu_read_back_exits_with_one_line_and_writes_nothing() {
     assert!(line.contains("reading the frame back failed"), "{line}");
     assert!(!stderr(&o).contains("Caused by"), "{}", stderr(&o));
     assert!(!output.exists(), "no file is written");
+}
+
+/// `shadelab explain --json` in its documented format, at pixels of both interpolations of
+/// the lost-highlight scene: each mode's `rgb8` is the pixel `shadelab render --renderer
+/// cpu --mode M` writes; flat's and Phong's terms sum to `linear`, Gouraud's weighted
+/// vertex colours do. The text form names the equation, and a bad pixel or file fails with
+/// one line naming the file.
+#[test]
+fn explain_prints_the_documented_json_and_matches_the_render() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = scene("lesson-02-highlight.toml");
+    let size = ["--width", "80", "--height", "60"];
+    let sum3 = |v: &serde_json::Value| -> [f64; 3] {
+        let mut s = [0.0; 3];
+        for (k, c) in s.iter_mut().enumerate() {
+            *c = ["emissive", "ambient", "diffuse", "specular"]
+                .iter()
+                .map(|t| v[t][k].as_f64().unwrap())
+                .sum();
+        }
+        s
+    };
+    let mut covered = 0;
+    for interpolation in ["perspective", "affine"] {
+        let mut images = std::collections::HashMap::new();
+        for mode in ["flat", "gouraud", "phong"] {
+            let png = out(&dir, &format!("{mode}-{interpolation}.png"));
+            let mut args = vec!["render", &path, "-o", png.to_str().unwrap(), "--force"];
+            args.extend(["--renderer", "cpu", "--mode", mode]);
+            args.extend(["--interpolation", interpolation]);
+            args.extend(size);
+            assert!(shadelab(&args).status.success());
+            images.insert(mode, read_rgb8(&png).unwrap());
+        }
+        for (x, y) in [(40, 30), (2, 2), (33, 21), (47, 36), (55, 28)] {
+            let (xs, ys) = (x.to_string(), y.to_string());
+            let mut args = vec!["explain", &path, "--pixel", &xs, &ys, "--json"];
+            args.extend(["--interpolation", interpolation]);
+            args.extend(size);
+            let o = shadelab(&args);
+            assert!(o.status.success(), "{}", stderr(&o));
+            let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+            assert_eq!(v["pixel"], serde_json::json!([x, y]));
+            for mode in ["flat", "gouraud", "phong"] {
+                let m = &v["modes"][mode];
+                let rgb8: Vec<u8> = m["rgb8"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|c| c.as_u64().unwrap() as u8)
+                    .collect();
+                assert_eq!(rgb8, images[mode].get(x, y), "{mode} ({x}, {y})");
+                if !m["covered"].as_bool().unwrap() {
+                    continue;
+                }
+                covered += 1;
+                for key in ["l", "n_dot_l", "spec_cos", "diffuse", "specular"] {
+                    assert!(!m["lights"][0][key].is_null(), "{mode}: lights[0].{key}");
+                }
+                let linear: Vec<f64> = (0..3).map(|k| m["linear"][k].as_f64().unwrap()).collect();
+                let sum = if mode == "gouraud" {
+                    let vertices = m["vertices"].as_array().unwrap();
+                    assert_eq!(vertices.len(), 3);
+                    let mut s = [0.0; 3];
+                    for vertex in vertices {
+                        assert!(vertex["index"].is_u64());
+                        let w = vertex["weight"].as_f64().unwrap();
+                        for (k, c) in s.iter_mut().enumerate() {
+                            *c += w * vertex["linear"][k].as_f64().unwrap();
+                        }
+                    }
+                    s
+                } else {
+                    sum3(&m["terms"])
+                };
+                for k in 0..3 {
+                    assert!(
+                        (sum[k] - linear[k]).abs() < 1e-4,
+                        "{mode} ({x}, {y}): {sum:?} vs {linear:?}"
+                    );
+                }
+            }
+        }
+    }
+    assert!(covered >= 20, "only {covered} covered cases");
+    let o = shadelab(&["explain", &path, "--pixel", "256", "256"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("I = I_E + k_A I_A"), "{text}");
+    assert!(
+        text.contains("Gouraud") && text.contains("weight"),
+        "{text}"
+    );
+    let o = shadelab(&["explain", &path, "--pixel", "9999", "0"]);
+    assert!(!o.status.success());
+    assert!(
+        error_line(&o).contains("lesson-02-highlight.toml") && error_line(&o).contains("outside"),
+        "{}",
+        stderr(&o)
+    );
+    let o = shadelab(&["explain", "/nonexistent.toml", "--pixel", "1", "1"]);
+    assert!(
+        !o.status.success() && error_line(&o).contains("/nonexistent.toml"),
+        "{}",
+        stderr(&o)
+    );
 }

@@ -282,6 +282,44 @@ pub fn specular_cosine(model: IlluminationModel, n: Vec3, l: Vec3, v: Vec3) -> f
     }
 }
 
+/// One light's diffuse and specular terms, `k_D I_D (n.l)` and `k_S I_S (v.r)^h` (or
+/// `(n.h)^h`), with the guards of [`illuminate_terms`], which sums them over the lights.
+/// `v` is the unit vector to the eye.
+#[must_use]
+#[inline]
+pub fn light_terms(
+    light: &Light,
+    point_in_world: Vec3,
+    n: Vec3,
+    v: Vec3,
+    material: &Material,
+    lighting: &Lighting,
+) -> (Vec3, Vec3) {
+    let skip = lighting.skip_unneeded_work;
+    if skip && light.is_dark() {
+        // A light with zero I_D and I_S adds exactly nothing.
+        return (Vec3::ZERO, Vec3::ZERO);
+    }
+    let l = light.l_in_world(point_in_world);
+    let n_dot_l = n.dot(l);
+    if n_dot_l <= 0.0 && lighting.gate_specular {
+        // Light behind the surface: no diffuse and no specular.
+        return (Vec3::ZERO, Vec3::ZERO);
+    }
+    let diffuse = material.diffuse * light.diffuse * n_dot_l.max(0.0);
+    if skip && (material.specular == Vec3::ZERO || light.specular == Vec3::ZERO) {
+        // k_S I_S = 0: the specular term is zero whatever the cosine.
+        return (diffuse, Vec3::ZERO);
+    }
+    let cosine = specular_cosine(lighting.model, n, l, v);
+    let mut specular = Vec3::ZERO;
+    if cosine > 0.0 {
+        let power = specular_power(cosine.min(1.0), material.shininess.max(0.0), skip);
+        specular = material.specular * light.specular * power;
+    }
+    (diffuse, specular)
+}
+
 /// Evaluates the equation at one point, each term apart.
 ///
 /// `n_in_world` is used as given (not renormalized here); `eye_in_world` is the camera
@@ -296,37 +334,16 @@ pub fn illuminate_terms(
 ) -> Terms {
     let n = n_in_world;
     let v = (eye_in_world - point_in_world).normalize_or_zero();
-    let emissive = material.emissive;
-    let ambient = material.ambient * lighting.ambient;
     let mut diffuse = Vec3::ZERO;
     let mut specular = Vec3::ZERO;
-    let skip = lighting.skip_unneeded_work;
-    let material_has_specular = material.specular != Vec3::ZERO;
     for light in &lighting.lights {
-        if skip && light.is_dark() {
-            // A light with zero I_D and I_S adds exactly nothing.
-            continue;
-        }
-        let l = light.l_in_world(point_in_world);
-        let n_dot_l = n.dot(l);
-        if n_dot_l <= 0.0 && lighting.gate_specular {
-            // Light behind the surface: no diffuse and no specular.
-            continue;
-        }
-        diffuse += material.diffuse * light.diffuse * n_dot_l.max(0.0);
-        if skip && (!material_has_specular || light.specular == Vec3::ZERO) {
-            // k_S I_S = 0: the specular term is zero whatever the cosine.
-            continue;
-        }
-        let cosine = specular_cosine(lighting.model, n, l, v);
-        if cosine > 0.0 {
-            let power = specular_power(cosine.min(1.0), material.shininess.max(0.0), skip);
-            specular += material.specular * light.specular * power;
-        }
+        let (d, s) = light_terms(light, point_in_world, n, v, material, lighting);
+        diffuse += d;
+        specular += s;
     }
     Terms {
-        emissive,
-        ambient,
+        emissive: material.emissive,
+        ambient: material.ambient * lighting.ambient,
         diffuse,
         specular,
     }

@@ -14,6 +14,7 @@ pub mod caption;
 pub mod color;
 pub mod derivative;
 pub mod error_map;
+pub mod explain;
 pub mod heat;
 pub mod illumination;
 pub mod image;

@@ -661,13 +661,19 @@ fn teaching_views_reuse_their_targets_and_report_failed_read_backs() {
     let lighting = render_scene.lighting();
     let frame = FrameDescription::from_scene(&render_scene, &lighting);
     let options = scene.shading;
-    let first = renderer.render_error_map(&frame, &options, 120, 90).unwrap();
+    let first = renderer
+        .render_error_map(&frame, &options, 120, 90)
+        .unwrap();
     let other = renderer.render_error_map(&frame, &options, 64, 64).unwrap();
     assert_eq!((other.image.width, other.image.height), (64, 64));
-    let again = renderer.render_error_map(&frame, &options, 120, 90).unwrap();
+    let again = renderer
+        .render_error_map(&frame, &options, 120, 90)
+        .unwrap();
     assert_eq!(first.image, again.image);
     assert_eq!(first.comparison, again.comparison);
-    let derivative = renderer.render_derivative(&frame, &options, 120, 90).unwrap();
+    let derivative = renderer
+        .render_derivative(&frame, &options, 120, 90)
+        .unwrap();
     renderer.fail_next_read_back();
     let failed = renderer.render_derivative(&frame, &options, 120, 90);
     assert!(
@@ -675,8 +681,14 @@ fn teaching_views_reuse_their_targets_and_report_failed_read_backs() {
         "a failed read-back must be an error"
     );
     renderer.fail_next_read_back();
-    assert!(renderer.render_error_map(&frame, &options, 120, 90).is_err());
-    let after = renderer.render_derivative(&frame, &options, 120, 90).unwrap();
+    assert!(
+        renderer
+            .render_error_map(&frame, &options, 120, 90)
+            .is_err()
+    );
+    let after = renderer
+        .render_derivative(&frame, &options, 120, 90)
+        .unwrap();
     assert_eq!(derivative.image, after.image);
     assert_eq!(derivative.scale, after.scale);
 }

@@ -1,0 +1,260 @@
+//! `shadelab explain SCENE --pixel X Y [--json]`: shading-core's explanation of one pixel
+//! in each mode, as the lecture's equation with the numbers filled in (text), or as one
+//! JSON object in the documented format (`--json`).
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Result, anyhow};
+use serde_json::{Value, json};
+use shading_core::explain::{Evaluation, ModeExplanation, PixelExplanation, explain_pixel};
+use shading_core::glam::Vec3;
+use shading_core::render::PreparedMesh;
+use shading_core::scene::Scene;
+use shading_core::shading::ShadingMode;
+
+use crate::commands::InterpolationArg;
+
+#[derive(clap::Args)]
+pub struct ExplainArgs {
+    /// The scene file (.toml).
+    pub scene: PathBuf,
+    /// The pixel: column X and row Y (row 0 at the top, centre at x + 0.5), as in the
+    /// scene's image.
+    #[arg(long, num_args = 2, value_names = ["X", "Y"], required = true)]
+    pub pixel: Vec<u32>,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// Override the scene's image width.
+    #[arg(long)]
+    pub width: Option<u32>,
+    /// Override the scene's image height.
+    #[arg(long)]
+    pub height: Option<u32>,
+    /// Override the scene's interpolation.
+    #[arg(long, value_enum)]
+    pub interpolation: Option<InterpolationArg>,
+}
+
+/// Runs `shadelab explain`; returns what to print.
+pub fn explain(args: &ExplainArgs) -> Result<String> {
+    let mut scene = Scene::load(&args.scene).map_err(|e| anyhow!("{e}"))?;
+    if let Some(w) = args.width {
+        scene.image.width = w;
+    }
+    if let Some(h) = args.height {
+        scene.image.height = h;
+    }
+    if let Some(i) = args.interpolation {
+        scene.shading.interpolation = i.into();
+    }
+    scene
+        .validate(&args.scene)
+        .map_err(|e| anyhow!("{e} (after command-line overrides)"))?;
+    let prepared = PreparedMesh::new(&scene).map_err(|e| anyhow!("{e}"))?;
+    let [x, y] = [args.pixel[0], args.pixel[1]];
+    let explained = explain_pixel(&scene, &prepared, x, y)
+        .map_err(|e| anyhow!("{}: {e}", args.scene.display()))?;
+    Ok(if args.json {
+        to_json(&explained).to_string()
+    } else {
+        to_text(&explained, &scene, &args.scene)
+    })
+}
+
+fn v3(v: Vec3) -> Value {
+    json!([v.x, v.y, v.z])
+}
+
+fn evaluation_json(e: Option<&Evaluation>) -> (Value, Value) {
+    let Some(e) = e else {
+        let zero = v3(Vec3::ZERO);
+        let terms = json!({"emissive": zero, "ambient": zero, "diffuse": zero, "specular": zero});
+        return (terms, json!([]));
+    };
+    let terms = json!({
+        "emissive": v3(e.terms.emissive),
+        "ambient": v3(e.terms.ambient),
+        "diffuse": v3(e.terms.diffuse),
+        "specular": v3(e.terms.specular),
+    });
+    let lights = e
+        .lights
+        .iter()
+        .map(|l| {
+            json!({
+                "l": v3(l.l),
+                "n_dot_l": l.n_dot_l,
+                "spec_cos": l.spec_cos,
+                "diffuse": v3(l.diffuse),
+                "specular": v3(l.specular),
+            })
+        })
+        .collect();
+    (terms, Value::Array(lights))
+}
+
+fn mode_json(m: &ModeExplanation) -> Value {
+    let (terms, lights) = evaluation_json(m.evaluation.as_ref());
+    let mut object = json!({
+        "covered": m.covered,
+        "rgb8": m.rgb8,
+        "linear": v3(m.linear),
+        "terms": terms,
+        "lights": lights,
+        "triangle": m.triangle,
+        "polygon": m.polygon,
+    });
+    if let Some(e) = &m.evaluation {
+        object["point_in_world"] = v3(e.point_in_world);
+        object["n_in_world"] = v3(e.n_in_world);
+        object["v"] = v3(e.v);
+    }
+    if m.mode == ShadingMode::Gouraud {
+        object["vertices"] = m
+            .vertices
+            .iter()
+            .map(|v| json!({"index": v.index, "linear": v3(v.linear), "weight": v.weight}))
+            .collect();
+    }
+    object
+}
+
+/// The binding format: `{"pixel": [x, y], "modes": {"flat": M, "gouraud": M, "phong": M}}`
+/// (plus `"size"`, and per mode `"triangle"`, `"polygon"`, `"point_in_world"`,
+/// `"n_in_world"` and `"v"`).
+#[must_use]
+pub fn to_json(explained: &PixelExplanation) -> Value {
+    let mut modes = serde_json::Map::new();
+    for m in &explained.modes {
+        modes.insert(m.mode.label().to_lowercase(), mode_json(m));
+    }
+    json!({"pixel": explained.pixel, "size": explained.size, "modes": modes})
+}
+
+fn fmt3(v: Vec3) -> String {
+    format!("({:.4}, {:.4}, {:.4})", v.x, v.y, v.z)
+}
+
+fn evaluation_text(out: &mut String, e: &Evaluation, scene: &Scene) {
+    let h = scene.material.shininess;
+    let spec_name = match scene.lighting.model {
+        shading_core::illumination::IlluminationModel::Phong => "v.r",
+        shading_core::illumination::IlluminationModel::BlinnPhong => "n.h",
+    };
+    out.push_str(&format!(
+        "    at p = {}, n = {}, v = {}\n",
+        fmt3(e.point_in_world),
+        fmt3(e.n_in_world),
+        fmt3(e.v)
+    ));
+    for (j, l) in e.lights.iter().enumerate() {
+        out.push_str(&format!(
+            "    light {}: l = {}, n.l = {:.4}, {spec_name} = {:.4}\n      k_D I_D max(n.l, 0) = {}\n      k_S I_S ({spec_name})^{h} = {}\n",
+            j + 1,
+            fmt3(l.l),
+            l.n_dot_l,
+            l.spec_cos,
+            fmt3(l.diffuse),
+            fmt3(l.specular),
+        ));
+    }
+    let t = &e.terms;
+    out.push_str(&format!(
+        "    I = I_E {} + k_A I_A {} + diffuse {} + specular {}\n      = {}\n",
+        fmt3(t.emissive),
+        fmt3(t.ambient),
+        fmt3(t.diffuse),
+        fmt3(t.specular),
+        fmt3(t.total())
+    ));
+}
+
+/// The explanation as text: the equation with its numbers, per mode.
+#[must_use]
+pub fn to_text(explained: &PixelExplanation, scene: &Scene, path: &Path) -> String {
+    let [x, y] = explained.pixel;
+    let [w, h] = explained.size;
+    let mut out = format!(
+        "pixel ({x}, {y}) of {}'s {w}x{h} image; {} model, {:?} interpolation\n",
+        path.display(),
+        scene.lighting.model.label(),
+        scene.shading.interpolation
+    );
+    out.push_str("I = I_E + k_A I_A + sum over lights [k_D I_D (n.l) + k_S I_S (v.r)^h]\n");
+    let specular_at = |mode: ShadingMode| {
+        explained
+            .modes
+            .iter()
+            .find(|m| m.mode == mode)
+            .and_then(|m| m.evaluation.as_ref())
+            .map(|e| e.terms.specular.max_element())
+    };
+    for m in &explained.modes {
+        out.push('\n');
+        let label = m.mode.label();
+        if !m.covered {
+            out.push_str(&format!("{label}: not covered (background {:?})\n", m.rgb8));
+            continue;
+        }
+        let (triangle, polygon) = (m.triangle.unwrap_or(0), m.polygon.unwrap_or(0));
+        match m.mode {
+            ShadingMode::Flat => out.push_str(&format!(
+                "{label}: polygon {polygon} (triangle {triangle}) is lit once, at its centroid with its face normal; every pixel of it gets this colour\n"
+            )),
+            ShadingMode::Gouraud => {
+                out.push_str(&format!(
+                    "{label}: triangle {triangle}; each vertex is lit and clamped, then the colours are interpolated\n"
+                ));
+                for v in &m.vertices {
+                    out.push_str(&format!(
+                        "    vertex {}: colour {}, weight {:.4} (its specular {:.4})\n",
+                        v.index,
+                        fmt3(v.linear),
+                        v.weight,
+                        v.evaluation.terms.specular.max_element()
+                    ));
+                }
+                out.push_str(&format!(
+                    "    sum of weight x colour = {}\n",
+                    fmt3(m.linear)
+                ));
+                let vertex_specular = m
+                    .vertices
+                    .iter()
+                    .map(|v| v.evaluation.terms.specular.max_element())
+                    .fold(0.0f32, f32::max);
+                if let Some(phong) = specular_at(ShadingMode::Phong)
+                    && phong > 0.05
+                    && vertex_specular < 0.5 * phong
+                {
+                    out.push_str(&format!(
+                        "    The highlight Phong finds here (specular {phong:.4}) is not at any vertex (largest vertex specular {vertex_specular:.4}): interpolating the vertex colours cannot bring it back.\n"
+                    ));
+                }
+            }
+            _ => out.push_str(&format!(
+                "{label}: triangle {triangle}; position and normal interpolated, the normal {}, lit at the pixel\n",
+                if scene.shading.renormalize {
+                    "renormalized"
+                } else {
+                    "not renormalized"
+                }
+            )),
+        }
+        if m.mode != ShadingMode::Gouraud
+            && let Some(e) = &m.evaluation
+        {
+            evaluation_text(&mut out, e, scene);
+        }
+        out.push_str(&format!(
+            "    clamped to [0, 1] and encoded ({}): rgb8 {:?}\n",
+            match scene.lighting.gamma {
+                shading_core::color::Gamma::Srgb => "sRGB",
+                shading_core::color::Gamma::None => "no gamma",
+            },
+            m.rgb8
+        ));
+    }
+    out
+}
