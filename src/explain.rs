@@ -133,7 +133,7 @@ pub fn to_json(explained: &PixelExplanation) -> Value {
 }
 
 fn fmt3(v: Vec3) -> String {
-    format!("({:.4}, {:.4}, {:.4})", v.x, v.y, v.z)
+    format!("({:.3}, {:.3}, {:.3})", v.x, v.y, v.z)
 }
 
 fn evaluation_text(out: &mut String, e: &Evaluation, scene: &Scene) {
@@ -143,14 +143,14 @@ fn evaluation_text(out: &mut String, e: &Evaluation, scene: &Scene) {
         shading_core::illumination::IlluminationModel::BlinnPhong => "n.h",
     };
     out.push_str(&format!(
-        "    at p = {}, n = {}, v = {}\n",
+        "  p  {}\n  n  {}\n  v  {}\n",
         fmt3(e.point_in_world),
         fmt3(e.n_in_world),
         fmt3(e.v)
     ));
     for (j, l) in e.lights.iter().enumerate() {
         out.push_str(&format!(
-            "    light {}: l = {}, n.l = {:.4}, {spec_name} = {:.4}\n      k_D I_D max(n.l, 0) = {}\n      k_S I_S ({spec_name})^{h} = {}\n",
+            "  light {}: l {}\n    n.l {:.4}   {spec_name} {:.4}\n    k_D I_D max(n.l, 0)  {}\n    k_S I_S ({spec_name})^{h}  {}\n",
             j + 1,
             fmt3(l.l),
             l.n_dot_l,
@@ -161,7 +161,7 @@ fn evaluation_text(out: &mut String, e: &Evaluation, scene: &Scene) {
     }
     let t = &e.terms;
     out.push_str(&format!(
-        "    I = I_E {} + k_A I_A {} + diffuse {} + specular {}\n      = {}\n",
+        "  I_E         {}\n  + k_A I_A   {}\n  + diffuse   {}\n  + specular  {}\n  = I         {}\n",
         fmt3(t.emissive),
         fmt3(t.ambient),
         fmt3(t.diffuse),
@@ -181,80 +181,86 @@ pub fn to_text(explained: &PixelExplanation, scene: &Scene, path: &Path) -> Stri
         scene.lighting.model.label(),
         scene.shading.interpolation
     );
-    out.push_str("I = I_E + k_A I_A + sum over lights [k_D I_D (n.l) + k_S I_S (v.r)^h]\n");
-    let specular_at = |mode: ShadingMode| {
-        explained
-            .modes
-            .iter()
-            .find(|m| m.mode == mode)
-            .and_then(|m| m.evaluation.as_ref())
-            .map(|e| e.terms.specular.max_element())
-    };
+    out.push_str(EQUATION);
+    out.push('\n');
     for m in &explained.modes {
         out.push('\n');
-        let label = m.mode.label();
-        if !m.covered {
-            out.push_str(&format!("{label}: not covered (background {:?})\n", m.rgb8));
-            continue;
-        }
-        let (triangle, polygon) = (m.triangle.unwrap_or(0), m.polygon.unwrap_or(0));
-        match m.mode {
-            ShadingMode::Flat => out.push_str(&format!(
-                "{label}: polygon {polygon} (triangle {triangle}) is lit once, at its centroid with its face normal; every pixel of it gets this colour\n"
-            )),
-            ShadingMode::Gouraud => {
-                out.push_str(&format!(
-                    "{label}: triangle {triangle}; each vertex is lit and clamped, then the colours are interpolated\n"
-                ));
-                for v in &m.vertices {
-                    out.push_str(&format!(
-                        "    vertex {}: colour {}, weight {:.4} (its specular {:.4})\n",
-                        v.index,
-                        fmt3(v.linear),
-                        v.weight,
-                        v.evaluation.terms.specular.max_element()
-                    ));
-                }
-                out.push_str(&format!(
-                    "    sum of weight x colour = {}\n",
-                    fmt3(m.linear)
-                ));
-                let vertex_specular = m
-                    .vertices
-                    .iter()
-                    .map(|v| v.evaluation.terms.specular.max_element())
-                    .fold(0.0f32, f32::max);
-                if let Some(phong) = specular_at(ShadingMode::Phong)
-                    && phong > 0.05
-                    && vertex_specular < 0.5 * phong
-                {
-                    out.push_str(&format!(
-                        "    The highlight Phong finds here (specular {phong:.4}) is not at any vertex (largest vertex specular {vertex_specular:.4}): interpolating the vertex colours cannot bring it back.\n"
-                    ));
-                }
-            }
-            _ => out.push_str(&format!(
-                "{label}: triangle {triangle}; position and normal interpolated, the normal {}, lit at the pixel\n",
-                if scene.shading.renormalize {
-                    "renormalized"
-                } else {
-                    "not renormalized"
-                }
-            )),
-        }
-        if m.mode != ShadingMode::Gouraud
-            && let Some(e) = &m.evaluation
-        {
-            evaluation_text(&mut out, e, scene);
-        }
-        out.push_str(&format!(
-            "    clamped to [0, 1] and encoded ({}): rgb8 {:?}\n",
-            match scene.lighting.gamma {
-                shading_core::color::Gamma::Srgb => "sRGB",
-                shading_core::color::Gamma::None => "no gamma",
-            },
-            m.rgb8
-        ));
+        out.push_str(&mode_text(m, explained, scene));
     }
+    out
+}
+
+/// The lecture's equation.
+pub const EQUATION: &str = "I = I_E + k_A I_A + sum over lights [k_D I_D (n.l) + k_S I_S (v.r)^h]";
+
+/// One mode's explanation as text (the viewer shows the three side by side).
+#[must_use]
+pub fn mode_text(m: &ModeExplanation, explained: &PixelExplanation, scene: &Scene) -> String {
+    let mut out = String::new();
+    let label = m.mode.label();
+    if !m.covered {
+        return format!("{label}: not covered (background {:?})\n", m.rgb8);
+    }
+    let (triangle, polygon) = (m.triangle.unwrap_or(0), m.polygon.unwrap_or(0));
+    match m.mode {
+        ShadingMode::Flat => out.push_str(&format!(
+            "{label}: polygon {polygon} (triangle {triangle})\n  lit once, at its centroid with its face\n  normal; every pixel of it gets this colour\n"
+        )),
+        ShadingMode::Gouraud => {
+            out.push_str(&format!(
+                "{label}: triangle {triangle}\n  each vertex is lit and clamped, then the\n  colours are interpolated\n"
+            ));
+            for v in &m.vertices {
+                out.push_str(&format!(
+                    "  vertex {}: weight {:.4}\n    colour {}\n    its specular {:.4}\n",
+                    v.index,
+                    v.weight,
+                    fmt3(v.linear),
+                    v.evaluation.terms.specular.max_element()
+                ));
+            }
+            out.push_str(&format!("  sum of weight x colour\n  = I  {}\n", fmt3(m.linear)));
+            let vertex_specular = m
+                .vertices
+                .iter()
+                .map(|v| v.evaluation.terms.specular.max_element())
+                .fold(0.0f32, f32::max);
+            let phong = explained
+                .modes
+                .iter()
+                .find(|m| m.mode == ShadingMode::Phong)
+                .and_then(|m| m.evaluation.as_ref())
+                .map(|e| e.terms.specular.max_element());
+            if let Some(phong) = phong
+                && phong > 0.05
+                && vertex_specular < 0.5 * phong
+            {
+                out.push_str(&format!(
+                    "  The highlight Phong finds here (specular\n  {phong:.4}) is at no vertex (largest vertex\n  specular {vertex_specular:.4}): interpolating the\n  vertex colours cannot bring it back.\n"
+                ));
+            }
+        }
+        _ => out.push_str(&format!(
+            "{label}: triangle {triangle}\n  position and normal interpolated, the\n  normal {}, lit at the pixel\n",
+            if scene.shading.renormalize {
+                "renormalized"
+            } else {
+                "not renormalized"
+            }
+        )),
+    }
+    if m.mode != ShadingMode::Gouraud
+        && let Some(e) = &m.evaluation
+    {
+        evaluation_text(&mut out, e, scene);
+    }
+    out.push_str(&format!(
+        "  clamped to [0, 1], encoded ({}):\n  rgb8 {:?}\n",
+        match scene.lighting.gamma {
+            shading_core::color::Gamma::Srgb => "sRGB",
+            shading_core::color::Gamma::None => "no gamma",
+        },
+        m.rgb8
+    ));
     out
 }

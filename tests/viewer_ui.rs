@@ -437,3 +437,52 @@ fn every_fourth_panel_draws() {
     harness.run_steps(2);
     harness.get_by_label_contains("RMSE");
 }
+
+/// Alt + click on a panel pins that pixel: the explain window opens with the equation for
+/// every mode, its Phong pixel is the Phong panel's pixel there, exactly, and it is not
+/// recomputed while nothing changes; closing the window removes the pin.
+#[test]
+fn alt_click_explains_the_pixel_in_every_mode() {
+    let mut harness = harness(None);
+    let viewport = harness.state().layouts()[2].viewport;
+    let pos = viewport.center() + egui::vec2(7.0, -11.0);
+    let alt = egui::Modifiers::ALT;
+    harness.hover_at(pos);
+    harness.run_steps(1);
+    harness.event(egui::Event::ModifiersChanged(alt));
+    for pressed in [true, false] {
+        harness.event(egui::Event::PointerButton {
+            pos,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: alt,
+        });
+        harness.run_steps(1);
+    }
+    harness.event(egui::Event::ModifiersChanged(egui::Modifiers::NONE));
+    harness.run_steps(3);
+    harness.get_by_label("Explain this pixel");
+    let app = harness.state();
+    let explained = app.explained_pixel().expect("a pixel is pinned").clone();
+    let phong = &explained.modes[2];
+    assert!(phong.covered, "the pin is on the sphere");
+    let image = app.cpu_panel_pixels(2).unwrap();
+    assert_eq!([image.width, image.height], explained.size);
+    let [x, y] = explained.pixel;
+    assert_eq!(
+        phong.rgb8,
+        image.get(x, y),
+        "the explained pixel is the panel's"
+    );
+    assert!(
+        harness
+            .query_by_label_contains("each vertex is lit and clamped")
+            .is_some()
+    );
+    harness.run_steps(3);
+    assert_eq!(harness.state().explained_pixel(), Some(&explained));
+    harness.get_by_label("Close window").click();
+    harness.run_steps(2);
+    assert!(harness.state().explained_pixel().is_none());
+    assert!(harness.query_by_label("Explain this pixel").is_none());
+}

@@ -21,6 +21,9 @@ pub enum Command {
     OpenLesson(LessonId),
     CloseLesson,
     CloseProbe,
+    /// Explain the pixel of a panel (Alt + click).
+    PinExplain(super::windows::explain::Pin),
+    CloseExplain,
     ToggleHelp,
     CloseHelp,
     TogglePresentation,
@@ -134,7 +137,7 @@ pub static KEYMAP: [Shortcut; 9] = [
 ];
 
 /// The mouse gestures, for the help window.
-pub const GESTURES: [(&str, &str); 8] = [
+pub const GESTURES: [(&str, &str); 9] = [
     ("left drag", "orbit (all panels move together)"),
     ("right drag, shift + drag", "pan"),
     ("wheel", "zoom"),
@@ -150,6 +153,10 @@ pub const GESTURES: [(&str, &str); 8] = [
     (
         "Alt + hover",
         "n, l, v, r, h, n.l and each panel's colour at that point",
+    ),
+    (
+        "Alt + click",
+        "explain that pixel: the equation with its numbers, in every mode",
     ),
     (
         "Lessons menu",

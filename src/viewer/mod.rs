@@ -113,6 +113,7 @@ struct Windows {
     probe: windows::probe::ProbeWindow,
     figures: windows::figures::LessonFigures,
     benchmark: windows::benchmark::BenchmarkWindow,
+    explain: windows::explain::ExplainWindow,
 }
 
 pub struct ViewerApp {
@@ -231,6 +232,12 @@ impl ViewerApp {
         self.texture_panels.panel(i).map(|(_, image)| image)
     }
 
+    /// The pinned pixel's explanation as the explain window shows it, if a pixel is pinned.
+    #[must_use]
+    pub fn explained_pixel(&self) -> Option<&shading_core::explain::PixelExplanation> {
+        self.windows.explain.shown()
+    }
+
     /// The panels as laid out in the last frame.
     #[must_use]
     pub fn layouts(&self) -> &[PanelLayout] {
@@ -345,6 +352,17 @@ impl ViewerApp {
                 &self.state.prepared,
                 self.input.dragging_light,
             );
+            if let Some(pin) = &self.windows.explain.pin {
+                windows::explain::paint_pin(&painter, pin, viewport);
+            }
+            if response.clicked()
+                && ui.input(|input| input.modifiers.alt)
+                && let Some(pointer) = response.interact_pointer_pos()
+            {
+                commands.push(Command::PinExplain(windows::explain::pin_at(
+                    i, pointer, viewport,
+                )));
+            }
             if response.hovered()
                 && !response.dragged()
                 && ui.input(|input| input.modifiers.alt)
@@ -462,6 +480,8 @@ impl ViewerApp {
             Command::OpenLesson(id) => self.state.open_lesson(id),
             Command::CloseLesson => settings.lesson = None,
             Command::CloseProbe => settings.probe = None,
+            Command::PinExplain(pin) => self.windows.explain.pin = Some(pin),
+            Command::CloseExplain => self.windows.explain.pin = None,
             Command::ToggleHelp => self.windows.help_open = !self.windows.help_open,
             Command::CloseHelp => self.windows.help_open = false,
             Command::TogglePresentation => settings.presentation = !settings.presentation,
@@ -579,6 +599,7 @@ impl eframe::App for ViewerApp {
             layouts: &self.layouts,
         };
         self.windows.probe.show(&ctx, &view, &mut commands);
+        self.windows.explain.show(&ctx, &view, &mut commands);
         self.windows.benchmark.show(&ctx);
 
         self.state.sync(&before);

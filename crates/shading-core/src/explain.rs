@@ -45,6 +45,7 @@ pub struct LightPart {
 /// The equation evaluated at one point with one normal.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Evaluation {
+    /// The point (in the world, though the equation is evaluated in render space).
     pub point_in_world: Vec3,
     /// The normal the equation used.
     pub n_in_world: Vec3,
@@ -125,6 +126,7 @@ pub fn explain_pixel(
             height,
         });
     }
+    let world = scene;
     let scene = scene.in_render_space();
     let lighting = scene.lighting();
     let aspect = width as f32 / height.max(1) as f32;
@@ -137,7 +139,13 @@ pub fn explain_pixel(
                 mode,
                 ..scene.shading
             };
-            explain_mode(&scene, mesh, &uniforms, &options, [x, y, width, height])
+            let mut m = explain_mode(&scene, mesh, &uniforms, &options, [x, y, width, height]);
+            // Computed in render space (the floating origin); points reported in the world.
+            let evaluations = m.evaluation.iter_mut();
+            for e in evaluations.chain(m.vertices.iter_mut().map(|v| &mut v.evaluation)) {
+                e.point_in_world = world.point_in_world(e.point_in_world);
+            }
+            m
         })
         .collect();
     Ok(PixelExplanation {

@@ -2,6 +2,7 @@
 //! [`ViewContext`](super::view::ViewContext) of the viewer's state.
 
 pub mod benchmark;
+pub mod explain;
 pub mod figures;
 pub mod help;
 pub mod inspector;
