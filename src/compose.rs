@@ -71,3 +71,23 @@ pub fn compose(panels: &[LabelledPanel]) -> Rgb8Image {
     }
     out
 }
+
+/// Lays the panels out in rows of `columns` (each row as [`compose`]), 2 pixels apart; a
+/// shorter last row is padded with the gap colour.
+#[must_use]
+pub fn compose_grid(panels: &[LabelledPanel], columns: usize) -> Rgb8Image {
+    let rows: Vec<Rgb8Image> = panels.chunks(columns.max(1)).map(compose).collect();
+    if rows.len() == 1 {
+        return rows.into_iter().next().unwrap_or_else(|| compose(&[]));
+    }
+    let gap = 2;
+    let width = rows.iter().map(|r| r.width).max().unwrap_or(1);
+    let height = rows.iter().map(|r| r.height).sum::<u32>() + gap * (rows.len() as u32 - 1);
+    let mut out = Rgb8Image::new(width, height, GAP_COLOR);
+    let mut y = 0;
+    for row in &rows {
+        out.blit(row, 0, y);
+        y += row.height + gap;
+    }
+    out
+}

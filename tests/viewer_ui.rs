@@ -294,7 +294,11 @@ fn viewer_panels_equal_shadelab_render_near_and_far_from_the_origin() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("scene.toml");
         std::fs::write(&path, scene_at(offset).to_toml_string()).unwrap();
-        let harness = harness(Some(path));
+        let mut harness = harness(Some(path));
+        // One row, so that the panels are tall and the field-of-view rule is exercised.
+        harness.state_mut().state.settings.arrangement =
+            shadelab::viewer::settings::Arrangement::Row;
+        harness.run_steps(3);
         let app = harness.state();
         assert!(app.state.error.is_none(), "{:?}", app.state.error);
         assert_eq!(
@@ -485,4 +489,61 @@ fn alt_click_explains_the_pixel_in_every_mode() {
     harness.run_steps(2);
     assert!(harness.state().explained_pixel().is_none());
     assert!(harness.query_by_label("Explain this pixel").is_none());
+}
+
+/// Four panels in the default window are laid out in two rows of two (each panel's shorter
+/// side longer than in one row), no panel covers another, and an export has the same
+/// arrangement: two rows of two labelled panels, each the panel's size on screen.
+#[test]
+fn four_panels_take_a_grid_and_the_export_follows_it() {
+    use shadelab::viewer::settings::{Arrangement, FourthPanel};
+    let mut harness = harness(None);
+    harness.state_mut().state.settings.fourth_panel = FourthPanel::Reference;
+    harness.run_steps(3);
+    let layouts = harness.state().layouts().to_vec();
+    assert_eq!(layouts.len(), 4);
+    let rows: std::collections::BTreeSet<i64> = layouts
+        .iter()
+        .map(|l| l.viewport.top().round() as i64)
+        .collect();
+    assert_eq!(rows.len(), 2, "two rows: {layouts:?}");
+    for (i, a) in layouts.iter().enumerate() {
+        for b in &layouts[i + 1..] {
+            assert!(
+                !a.viewport.intersects(b.viewport.shrink(0.5)),
+                "{a:?} {b:?}"
+            );
+        }
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("grid.png");
+    harness
+        .state_mut()
+        .export_comparison(&path, 1)
+        .expect("export");
+    let image = read_rgb8(&path).unwrap();
+    let panel = harness.state().cpu_panel_pixels(0).unwrap().clone();
+    assert!(image.width >= 2 * panel.width && image.width < 3 * panel.width);
+    assert!(
+        image.height > 2 * panel.height,
+        "{}x{}",
+        image.width,
+        image.height
+    );
+    // One row when asked, also in the export.
+    harness.state_mut().state.settings.arrangement = Arrangement::Row;
+    harness.run_steps(3);
+    let one_row = harness.state().layouts().to_vec();
+    assert!(
+        one_row
+            .iter()
+            .all(|l| (l.viewport.top() - one_row[0].viewport.top()).abs() < 0.5)
+    );
+    let path = dir.path().join("row.png");
+    harness
+        .state_mut()
+        .export_comparison(&path, 1)
+        .expect("export");
+    let image = read_rgb8(&path).unwrap();
+    assert!(image.width > 4 * harness.state().cpu_panel_pixels(0).unwrap().width);
 }

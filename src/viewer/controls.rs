@@ -389,6 +389,17 @@ pub fn overlays_ui(ui: &mut Ui, overlays: &mut Overlays) {
     ui.checkbox(exact_outline, "exact outline (spheres)");
 }
 
+/// Panels in one row, two rows, or whichever keeps them squarer (exports follow).
+pub fn arrangement_ui(ui: &mut Ui, arrangement: &mut super::settings::Arrangement) {
+    ComboBox::from_label("arrangement")
+        .selected_text(arrangement.label())
+        .show_ui(ui, |ui| {
+            for a in super::settings::Arrangement::ALL {
+                ui.selectable_value(arrangement, a, a.label());
+            }
+        });
+}
+
 pub fn panels_ui(
     ui: &mut Ui,
     panels: &mut [PanelSettings; 3],

@@ -14,7 +14,7 @@ use super::render::image::{PanelImage, PanelKey, panel_image};
 use super::view::{ViewContext, aspect_of};
 use crate::atomic_file::write_atomically;
 use crate::backend::Backend;
-use crate::compose::{LabelledPanel, compose};
+use crate::compose::{LabelledPanel, compose_grid};
 use crate::png_file::{Embedded, encode_png};
 
 /// The largest exported panel side, in pixels.
@@ -118,7 +118,8 @@ pub fn export_comparison(
             image,
         });
     }
-    let image = compose(&panels);
+    // In the arrangement on screen: one row, or rows of as many panels as the first.
+    let image = compose_grid(&panels, super::view::columns_of(view.layouts));
     let mut scene = view.settings.scene.clone();
     scene.shading.mode = view.settings.panels[0].mode;
     let embedded = Embedded {

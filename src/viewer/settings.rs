@@ -107,6 +107,34 @@ pub struct Settings {
     pub probe: Option<Probe>,
     /// The lesson last opened from the Lessons menu (its explanation is shown).
     pub lesson: Option<LessonId>,
+    /// How the panels are arranged (exports use the same arrangement).
+    pub arrangement: Arrangement,
+}
+
+/// How the panels share the window.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Arrangement {
+    /// One row, or a grid of two rows where that makes each panel's shorter side (the one
+    /// the mesh is fitted to) at least 10% longer.
+    #[default]
+    Auto,
+    /// Side by side in one row.
+    Row,
+    /// Two rows.
+    Grid,
+}
+
+impl Arrangement {
+    pub const ALL: [Self; 3] = [Self::Auto, Self::Row, Self::Grid];
+
+    #[must_use]
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Auto => "auto",
+            Self::Row => "one row",
+            Self::Grid => "two rows",
+        }
+    }
 }
 
 impl Default for Settings {
@@ -130,6 +158,7 @@ impl Default for Settings {
                 },
             ],
             fourth_panel: FourthPanel::Hidden,
+            arrangement: Arrangement::Auto,
             overlays: Overlays::default(),
             side_panel_open: true,
             presentation: false,

@@ -8,7 +8,7 @@ use shading_core::render::PreparedMesh;
 use shading_core::scene::Scene;
 use shading_core::shading::{Interpolation, ShadingMode};
 
-use super::settings::{FourthPanel, Settings};
+use super::settings::{Arrangement, FourthPanel, Settings};
 
 /// The widest field of view a tall panel may widen to (degrees).
 pub const MAX_PANEL_FOV_Y_DEG: f32 = 170.0;
@@ -132,8 +132,39 @@ pub fn panel_caption_of(settings: &Settings, i: usize) -> PanelCaption {
     }
 }
 
-/// `n` panels side by side in `area`: each a label strip of `label_height` over its
-/// viewport, [`PANEL_GAP`] apart.
+/// The rows and columns `n` panels take in `area` (each panel a label strip of
+/// `label_height` over its viewport): one row, or two rows where that makes each viewport's
+/// shorter side at least 10% longer (with [`Arrangement::Auto`]).
+#[must_use]
+pub fn grid_of(
+    arrangement: Arrangement,
+    area: Rect,
+    n: usize,
+    label_height: f32,
+) -> (usize, usize) {
+    let n = n.max(1);
+    let shorter_side = |rows: usize| {
+        let columns = n.div_ceil(rows);
+        let w = (area.width() - PANEL_GAP * (columns as f32 - 1.0)) / columns as f32;
+        let h = (area.height() - PANEL_GAP * (rows as f32 - 1.0)) / rows as f32 - label_height;
+        w.min(h)
+    };
+    let rows = match arrangement {
+        Arrangement::Row => 1,
+        Arrangement::Grid => 2.min(n),
+        Arrangement::Auto => {
+            if n >= 2 && shorter_side(2) > 1.1 * shorter_side(1) {
+                2
+            } else {
+                1
+            }
+        }
+    };
+    (rows, n.div_ceil(rows))
+}
+
+/// `n` panels in `area`, in rows of [`grid_of`], left to right and top to bottom: each a
+/// label strip of `label_height` over its viewport, [`PANEL_GAP`] apart.
 #[must_use]
 pub fn layout_panels(
     settings: &Settings,
@@ -141,14 +172,19 @@ pub fn layout_panels(
     n: usize,
     label_height: f32,
 ) -> Vec<PanelLayout> {
-    let width = ((area.width() - PANEL_GAP * (n as f32 - 1.0)) / n as f32).max(0.0);
+    let (rows, columns) = grid_of(settings.arrangement, area, n, label_height);
+    let width = ((area.width() - PANEL_GAP * (columns as f32 - 1.0)) / columns as f32).max(0.0);
+    let height = ((area.height() - PANEL_GAP * (rows as f32 - 1.0)) / rows as f32).max(0.0);
     (0..n)
         .map(|i| {
-            let left = area.left() + i as f32 * (width + PANEL_GAP);
-            let label_rect = Rect::from_min_size(pos2(left, area.top()), vec2(width, label_height));
+            let (row, column) = (i / columns, i % columns);
+            let left = area.left() + column as f32 * (width + PANEL_GAP);
+            let top = area.top() + row as f32 * (height + PANEL_GAP);
+            let label_rect =
+                Rect::from_min_size(pos2(left, top), vec2(width, label_height.min(height)));
             let viewport = Rect::from_min_max(
                 pos2(left, label_rect.bottom()),
-                pos2(left + width, area.bottom()),
+                pos2(left + width, top + height),
             );
             PanelLayout {
                 caption: panel_caption_of(settings, i),
@@ -159,10 +195,49 @@ pub fn layout_panels(
         .collect()
 }
 
+/// How many panels the first row of `layouts` holds.
+#[must_use]
+pub fn columns_of(layouts: &[PanelLayout]) -> usize {
+    let top = layouts.first().map_or(0.0, |l| l.label_rect.top());
+    layouts
+        .iter()
+        .take_while(|l| (l.label_rect.top() - top).abs() < 0.5)
+        .count()
+        .max(1)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::viewer::settings::PanelSettings;
+
+    #[test]
+    fn auto_arrangement_picks_two_rows_only_where_panels_get_squarer() {
+        let area = Rect::from_min_size(pos2(0.0, 0.0), vec2(900.0, 720.0));
+        // Four panels: 222 px wide in a row, about 330 px in two rows.
+        assert_eq!(grid_of(Arrangement::Auto, area, 4, 40.0), (2, 2));
+        // Three panels in a wide, low area stay in a row.
+        let low = Rect::from_min_size(pos2(0.0, 0.0), vec2(1200.0, 420.0));
+        assert_eq!(grid_of(Arrangement::Auto, low, 3, 40.0), (1, 3));
+        assert_eq!(grid_of(Arrangement::Row, area, 4, 40.0), (1, 4));
+        assert_eq!(grid_of(Arrangement::Grid, low, 3, 40.0), (2, 2));
+        let mut settings = Settings {
+            fourth_panel: FourthPanel::Reference,
+            ..Settings::default()
+        };
+        settings.arrangement = Arrangement::Grid;
+        let layouts = layout_panels(&settings, area, 4, 40.0);
+        assert_eq!(columns_of(&layouts), 2);
+        // No two panels overlap, and all lie inside the area.
+        for (i, a) in layouts.iter().enumerate() {
+            let cell = a.label_rect.union(a.viewport);
+            assert!(area.contains_rect(cell), "{cell:?}");
+            for b in &layouts[i + 1..] {
+                assert!(!cell.intersects(b.label_rect.union(b.viewport).shrink(0.5)));
+            }
+        }
+        assert!(layouts[0].viewport.width() > 400.0 && layouts[3].viewport.top() > 360.0);
+    }
 
     #[test]
     fn tall_panels_widen_the_field_of_view_to_span_their_width() {

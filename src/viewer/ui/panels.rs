@@ -17,8 +17,8 @@ pub const SUBTITLE_COLOR: Color32 = Color32::from_gray(170);
 /// The scanline probe's line and end points.
 pub const PROBE_COLOR: Color32 = Color32::from_rgb(255, 230, 60);
 
-/// Paints what of `outer` the panel columns (label and viewport) do not cover: the margin
-/// around `inner` and the gaps between columns, as strips that meet only at their ends.
+/// Paints what of `outer` the panels (label and viewport) do not cover: the margin around
+/// `inner`, the gaps between rows and, in each row, between its panels and after its last.
 pub fn paint_gaps(painter: &egui::Painter, outer: Rect, inner: Rect, layouts: &[PanelLayout]) {
     let strip = |min: egui::Pos2, max: egui::Pos2| {
         let r = Rect::from_min_max(min, max);
@@ -28,14 +28,22 @@ pub fn paint_gaps(painter: &egui::Painter, outer: Rect, inner: Rect, layouts: &[
     };
     strip(outer.min, egui::pos2(outer.right(), inner.top()));
     strip(egui::pos2(outer.left(), inner.bottom()), outer.max);
-    let mut x = outer.left();
-    for layout in layouts {
-        let left = layout.label_rect.left();
-        strip(egui::pos2(x, inner.top()), egui::pos2(left, inner.bottom()));
-        x = layout.label_rect.right().max(left);
+    let columns = super::super::view::columns_of(layouts);
+    let mut y = inner.top();
+    for row in layouts.chunks(columns) {
+        let (top, bottom) = (row[0].label_rect.top(), row[0].viewport.bottom());
+        strip(egui::pos2(outer.left(), y), egui::pos2(outer.right(), top));
+        let mut x = outer.left();
+        for layout in row {
+            let left = layout.label_rect.left();
+            strip(egui::pos2(x, top), egui::pos2(left, bottom));
+            x = layout.label_rect.right().max(left);
+        }
+        strip(egui::pos2(x, top), egui::pos2(outer.right(), bottom));
+        y = bottom;
     }
     strip(
-        egui::pos2(x, inner.top()),
+        egui::pos2(outer.left(), y),
         egui::pos2(outer.right(), inner.bottom()),
     );
 }

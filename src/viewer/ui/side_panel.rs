@@ -77,6 +77,7 @@ pub fn side_panel_ui(
             &mut settings.fourth_panel,
             info.has_reference,
         );
+        controls::arrangement_ui(ui, &mut settings.arrangement);
     });
     header(ui, "View and files", false, &mut |ui| {
         controls::view_ui(ui, settings, commands);
