@@ -547,3 +547,43 @@ fn four_panels_take_a_grid_and_the_export_follows_it() {
     let image = read_rgb8(&path).unwrap();
     assert!(image.width > 4 * harness.state().cpu_panel_pixels(0).unwrap().width);
 }
+
+/// Every lesson, opened in the default window: no panel is covered by the docked probe,
+/// the lesson text or any window; lesson 1's probe sits between the panels and the lesson
+/// text.
+#[test]
+fn no_lesson_covers_its_panels() {
+    let mut harness = harness(None);
+    for number in 1..=10 {
+        let id = shadelab::viewer::lessons::by_number(number).unwrap();
+        harness.state_mut().state.open_lesson(id);
+        harness.run_steps(4);
+        let layouts = harness.state().layouts().to_vec();
+        assert!(layouts.len() >= 3, "lesson {number}");
+        let title = shadelab::viewer::lessons::lesson(id).heading();
+        let heading = harness.get_by_label(&title).rect();
+        if number == 1 {
+            assert!(
+                harness.query_by_label("Scanline probe").is_some(),
+                "lesson 1 has a probe"
+            );
+        }
+        for layout in &layouts {
+            let panel = layout.viewport.shrink(0.5);
+            assert!(
+                !panel.intersects(heading),
+                "lesson {number}: the lesson text covers {panel:?}"
+            );
+            if let Some(probe) = harness.query_by_label("Scanline probe") {
+                assert!(
+                    !panel.intersects(probe.rect()),
+                    "lesson {number}: the probe covers {panel:?}"
+                );
+                assert!(
+                    probe.rect().bottom() <= heading.top() + 0.5,
+                    "lesson {number}: probe above the text"
+                );
+            }
+        }
+    }
+}

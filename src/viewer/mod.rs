@@ -12,7 +12,7 @@ mod controls;
 mod export;
 mod frame_stats;
 mod input;
-mod lessons;
+pub mod lessons;
 mod overlays;
 mod render;
 mod screenshot;
@@ -110,7 +110,6 @@ pub fn run(args: ViewArgs) -> Result<()> {
 #[derive(Default)]
 struct Windows {
     help_open: bool,
-    probe: windows::probe::ProbeWindow,
     figures: windows::figures::LessonFigures,
     benchmark: windows::benchmark::BenchmarkWindow,
     explain: windows::explain::ExplainWindow,
@@ -124,6 +123,8 @@ pub struct ViewerApp {
     input: PanelInput,
     layouts: Vec<PanelLayout>,
     windows: Windows,
+    /// The docked scanline probe.
+    probe: ui::probe::ProbePanel,
     script: Screenshotter,
     stats: FrameStats,
     /// The normal-error panel's caption on the GPU path, and the mesh generation it is of.
@@ -158,6 +159,7 @@ impl ViewerApp {
             input: PanelInput::default(),
             layouts: Vec::new(),
             windows: Windows::default(),
+            probe: ui::probe::ProbePanel::default(),
             script,
             stats: FrameStats {
                 samples: args.frame_stats.then(Vec::new),
@@ -565,6 +567,15 @@ impl eframe::App for ViewerApp {
             &mut self.windows.figures,
             &mut commands,
         );
+        // Above the lesson text, under the panels, which shrink to make room. Its curves
+        // are of the panels as laid out in the last frame.
+        let view = ViewContext {
+            settings: &self.state.settings,
+            prepared: &self.state.prepared,
+            generation: self.state.generation,
+            layouts: &self.layouts,
+        };
+        self.probe.show(ui, &view, &mut commands);
         let settings = &self.state.settings;
         if settings.side_panel_open && !settings.presentation {
             let info = ui::side_panel::SidePanelInfo {
@@ -598,7 +609,6 @@ impl eframe::App for ViewerApp {
             generation: self.state.generation,
             layouts: &self.layouts,
         };
-        self.windows.probe.show(&ctx, &view, &mut commands);
         self.windows.explain.show(&ctx, &view, &mut commands);
         self.windows.benchmark.show(&ctx);
 

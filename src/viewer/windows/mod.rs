@@ -6,4 +6,3 @@ pub mod explain;
 pub mod figures;
 pub mod help;
 pub mod inspector;
-pub mod probe;

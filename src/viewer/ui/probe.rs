@@ -1,7 +1,8 @@
-//! The scanline probe window: intensity along the probe line for every visible panel and
-//! the analytic reference, with vertical markers where the line crosses polygon edges,
-//! and a second plot of the first difference (the discontinuities behind Mach bands).
-//! The values are those displayed (luma of the encoded pixels, before 8-bit rounding).
+//! The scanline probe, docked under the panels (it never covers them or the lesson text):
+//! intensity along the probe line for every visible panel and the analytic reference, with
+//! vertical markers where the line crosses polygon edges, and beside it a plot of the first
+//! difference (the discontinuities behind Mach bands). The values are those displayed (luma
+//! of the encoded pixels, before 8-bit rounding).
 
 use eframe::egui::{self, Color32};
 use egui_plot::{Legend, Line, Plot, PlotPoints, VLine};
@@ -33,9 +34,9 @@ struct ProbeData {
     crossings: Vec<f32>,
 }
 
-/// The probe window and its cache.
+/// The docked probe and its cache.
 #[derive(Default)]
-pub struct ProbeWindow {
+pub struct ProbePanel {
     cache: Option<ProbeData>,
 }
 
@@ -56,7 +57,7 @@ fn color32([r, g, b]: [u8; 3]) -> Color32 {
     Color32::from_rgb(r, g, b)
 }
 
-impl ProbeWindow {
+impl ProbePanel {
     fn data(&mut self, view: &ViewContext<'_>) -> Option<&ProbeData> {
         let probe = view.settings.probe?;
         let layout = view.layouts.first()?;
@@ -113,17 +114,11 @@ impl ProbeWindow {
         self.cache.as_ref()
     }
 
-    /// The probe window, while a probe is set; closing it removes the probe.
-    pub fn show(
-        &mut self,
-        ctx: &egui::Context,
-        view: &ViewContext<'_>,
-        commands: &mut Vec<Command>,
-    ) {
+    /// The probe's bottom panel, while a probe is set; "close" removes the probe.
+    pub fn show(&mut self, ui: &mut egui::Ui, view: &ViewContext<'_>, commands: &mut Vec<Command>) {
         if view.settings.probe.is_none() {
             return;
         }
-        let mut open = true;
         let Some(data) = self.data(view) else {
             return;
         };
@@ -161,31 +156,38 @@ impl ProbeWindow {
             .unwrap_or(1.0)
             .max(1.0);
         let y_limit = f64::from(robust) * 2.0;
-        egui::Window::new("Scanline probe")
-            .open(&mut open)
-            .default_pos(ctx.content_rect().left_bottom() + egui::vec2(10.0, -480.0)).default_size([520.0, 420.0]).show(ctx, |ui| {
-            ui.label("Ctrl + drag across a panel to move the probe. Dashed lines: polygon edges crossed.");
-            ui.label("Intensity along the probe (displayed luma, 0 to 255, before rounding)");
-            Plot::new("probe intensity").height(170.0).legend(Legend::default()).show(ui, |plot| {
-                for (name, color, dashed, values, _) in &curves {
-                    plot.line(styled(Line::new(name.clone(), PlotPoints::from(values.clone())), *color, *dashed));
-                }
-                for c in &crossings {
-                    plot.vline(VLine::new("edge", f64::from(*c)).color(Color32::from_gray(110)).style(egui_plot::LineStyle::dashed_loose()));
-                }
+        egui::Panel::bottom("probe")
+            .resizable(true)
+            .default_size(230.0)
+            .show(ui, |ui| {
+                ui.horizontal(|ui| {
+                    ui.strong("Scanline probe");
+                    if ui.small_button("close").clicked() {
+                        commands.push(Command::CloseProbe);
+                    }
+                    ui.label("Ctrl + drag across a panel to move it. Dashed lines: polygon edges crossed.");
+                });
+                let plot_height = (ui.available_height() - 22.0).max(60.0);
+                ui.columns(2, |columns| {
+                    columns[0].label("Intensity along the probe (displayed luma, 0 to 255, before rounding)");
+                    Plot::new("probe intensity").height(plot_height).legend(Legend::default()).show(&mut columns[0], |plot| {
+                        for (name, color, dashed, values, _) in &curves {
+                            plot.line(styled(Line::new(name.clone(), PlotPoints::from(values.clone())), *color, *dashed));
+                        }
+                        for c in &crossings {
+                            plot.vline(VLine::new("edge", f64::from(*c)).color(Color32::from_gray(110)).style(egui_plot::LineStyle::dashed_loose()));
+                        }
+                    });
+                    columns[1].label("First difference (a step is a kink in the intensity: Mach bands)");
+                    Plot::new("probe difference").height(plot_height).default_y_bounds(-y_limit, y_limit).legend(Legend::default()).show(&mut columns[1], |plot| {
+                        for (name, color, dashed, _, diffs) in &curves {
+                            plot.line(styled(Line::new(name.clone(), PlotPoints::from(diffs.clone())), *color, *dashed));
+                        }
+                        for c in &crossings {
+                            plot.vline(VLine::new("edge", f64::from(*c)).color(Color32::from_gray(110)).style(egui_plot::LineStyle::dashed_loose()));
+                        }
+                    });
+                });
             });
-            ui.label("First difference (a step here is a kink in the intensity: Mach bands)");
-            Plot::new("probe difference").height(150.0).default_y_bounds(-y_limit, y_limit).legend(Legend::default()).show(ui, |plot| {
-                for (name, color, dashed, _, diffs) in &curves {
-                    plot.line(styled(Line::new(name.clone(), PlotPoints::from(diffs.clone())), *color, *dashed));
-                }
-                for c in &crossings {
-                    plot.vline(VLine::new("edge", f64::from(*c)).color(Color32::from_gray(110)).style(egui_plot::LineStyle::dashed_loose()));
-                }
-            });
-        });
-        if !open {
-            commands.push(Command::CloseProbe);
-        }
     }
 }
