@@ -587,3 +587,111 @@ fn no_lesson_covers_its_panels() {
         }
     }
 }
+
+/// Presenting a lesson with "predict first": PageDown walks set up, predict, reveal, fix;
+/// the answer (lesson 1's derivative panel and probe) is hidden until the reveal step, the
+/// fix is applied at the last step (48 segments), and PageUp goes back, undoing the fix.
+#[test]
+fn lesson_steps_hide_the_answer_until_the_reveal_and_apply_the_fix() {
+    let mut harness = harness(None);
+    harness.state_mut().state.settings.predict_first = true;
+    let id = shadelab::viewer::lessons::by_number(1).unwrap();
+    harness.state_mut().state.open_lesson(id);
+    harness.run_steps(3);
+    let panels = |h: &Harness<'static, ViewerApp>| h.state().layouts().len();
+    let step = |h: &Harness<'static, ViewerApp>| h.state().state.settings.lesson_step;
+    assert_eq!((step(&harness), panels(&harness)), (0, 3));
+    assert!(
+        harness.query_by_label("Scanline probe").is_none(),
+        "the probe waits"
+    );
+    assert!(
+        harness
+            .query_by_label_contains("Step 1 of 4: Set up")
+            .is_some()
+    );
+    let triangles = harness.state().render_mesh().triangle_count();
+    for (expected_step, expected_panels) in [(1, 3), (2, 4), (3, 4), (3, 4)] {
+        harness.key_press(egui::Key::PageDown);
+        harness.run_steps(3);
+        assert_eq!(
+            (step(&harness), panels(&harness)),
+            (expected_step, expected_panels)
+        );
+    }
+    assert!(
+        harness.query_by_label("Scanline probe").is_some(),
+        "revealed"
+    );
+    assert_eq!(
+        harness.state().state.settings.scene.mesh.segments,
+        48,
+        "the fix"
+    );
+    assert!(harness.state().render_mesh().triangle_count() > triangles);
+    harness.key_press(egui::Key::PageUp);
+    harness.run_steps(3);
+    assert_eq!(step(&harness), 2);
+    assert_eq!(
+        harness.state().state.settings.scene.mesh.segments,
+        12,
+        "fix undone"
+    );
+    for _ in 0..3 {
+        harness.key_press(egui::Key::PageUp);
+        harness.run_steps(2);
+    }
+    assert_eq!((step(&harness), panels(&harness)), (0, 3));
+}
+
+/// Every lesson's fix changes what is shown and leaves a valid scene.
+#[test]
+fn every_lesson_has_a_fix_that_changes_the_view() {
+    let mut harness = harness(None);
+    for number in 1..=10 {
+        let id = shadelab::viewer::lessons::by_number(number).unwrap();
+        harness.state_mut().state.open_lesson(id);
+        harness.run_steps(2);
+        if number == 9 {
+            // Lesson 9's fix undoes the mistakes: make one first.
+            harness
+                .state_mut()
+                .state
+                .settings
+                .scene
+                .lighting
+                .gate_specular = false;
+        }
+        if number == 10 {
+            // Lesson 10's fix sums the terms again: show one alone first.
+            harness
+                .state_mut()
+                .state
+                .settings
+                .scene
+                .lighting
+                .terms
+                .diffuse = false;
+        }
+        let before = harness.state().state.settings.clone();
+        for _ in 0..3 {
+            harness.state_mut().state.step_lesson(true);
+        }
+        harness.run_steps(2);
+        let app = harness.state();
+        assert_eq!(app.state.settings.lesson_step, 3, "lesson {number}");
+        assert_eq!(
+            app.state.settings.lesson,
+            Some(id),
+            "lesson {number} stays open"
+        );
+        assert!(
+            app.state.error.is_none(),
+            "lesson {number}: {:?}",
+            app.state.error
+        );
+        let mut after = app.state.settings.clone();
+        after.lesson_step = before.lesson_step;
+        assert_ne!(after, before, "lesson {number}'s fix changes nothing");
+    }
+}

@@ -23,6 +23,9 @@ pub enum Command {
     CloseProbe,
     /// Explain the pixel of a panel (Alt + click).
     PinExplain(super::windows::explain::Pin),
+    /// The open lesson's next or previous step (PageDown, PageUp: what clickers send).
+    NextStep,
+    PreviousStep,
     CloseExplain,
     ToggleHelp,
     CloseHelp,
@@ -61,7 +64,7 @@ const fn shortcut(
 }
 
 /// Every keyboard shortcut.
-pub static KEYMAP: [Shortcut; 9] = [
+pub static KEYMAP: [Shortcut; 11] = [
     shortcut(
         Modifiers::COMMAND,
         Key::S,
@@ -125,6 +128,22 @@ pub static KEYMAP: [Shortcut; 9] = [
         false,
         "Tab",
         "side panel on or off",
+    ),
+    shortcut(
+        Modifiers::NONE,
+        Key::PageDown,
+        Command::NextStep,
+        false,
+        "PageDown",
+        "the open lesson's next step (set up, predict, reveal, fix)",
+    ),
+    shortcut(
+        Modifiers::NONE,
+        Key::PageUp,
+        Command::PreviousStep,
+        false,
+        "PageUp",
+        "the open lesson's previous step",
     ),
     shortcut(
         Modifiers::NONE,

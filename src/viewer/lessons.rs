@@ -5,7 +5,7 @@
 
 use shading_core::illumination::IlluminationModel;
 use shading_core::scene::{Scene, SceneError};
-use shading_core::shading::{Interpolation, ShadingMode};
+use shading_core::shading::{Interpolation, NormalWeighting, ShadingMode};
 
 pub use super::settings::LessonId;
 use super::settings::{FourthPanel, Overlays, PanelSettings, Probe, Settings};
@@ -41,6 +41,11 @@ pub struct Lesson {
     pub explanation: &'static str,
     /// Panels, overlays, probe: what the lesson shows besides the scene.
     pub setup: fn(&mut Settings),
+    /// What the teacher says at each step ([`super::settings::STEP_NAMES`]: set up,
+    /// predict, reveal, fix).
+    pub steps: [&'static str; 4],
+    /// The fix, applied at the last step.
+    pub fix: fn(&mut Settings),
 }
 
 fn panels(settings: &mut Settings, modes: [(ShadingMode, Option<Interpolation>); 3]) {
@@ -85,6 +90,13 @@ pub static LESSONS: [Lesson; 10] = [
             s.probe = horizontal_probe(0.5);
             s.fourth_panel = FourthPanel::Derivative(1);
         },
+        steps: [
+            "A 12-sided cylinder lit from the side, in flat, Gouraud and Phong shading.",
+            "Gouraud's intensity is continuous across every edge of the cylinder. Will you see the edges anyway, and where?",
+            "Yes: light and dark bands along every edge. The slope of the intensity changes there (the probe's first difference steps; the derivative panel), and the eye exaggerates changes of slope.",
+            "Finer tessellation (48 segments) makes each kink smaller; Phong shading removes most of them.",
+        ],
+        fix: |s| s.scene.mesh.segments = 48,
     },
     Lesson {
         id: LessonId::LostHighlight,
@@ -97,6 +109,13 @@ pub static LESSONS: [Lesson; 10] = [
             standard(s);
             s.fourth_panel = FourthPanel::Error(1);
         },
+        steps: [
+            "A coarse icosphere (80 triangles) with a tight highlight (h = 120).",
+            "The exact highlight falls inside one triangle, far from its vertices. What will Gouraud show there?",
+            "Almost nothing: Gouraud lights only the vertices, and none of them sees the highlight (the error panel shows the loss). Drag the light: Gouraud's highlight jumps from vertex to vertex.",
+            "Phong lights every pixel and finds it; more triangles (subdivision level 3) let Gouraud catch it too.",
+        ],
+        fix: |s| s.scene.mesh.subdivisions = 3,
     },
     Lesson {
         id: LessonId::Silhouettes,
@@ -113,6 +132,16 @@ pub static LESSONS: [Lesson; 10] = [
                 ..Overlays::default()
             };
             s.fourth_panel = FourthPanel::Reference;
+        },
+        steps: [
+            "A UV sphere of 6 stacks and 8 slices; silhouette edges in orange, the exact outline in cyan.",
+            "Phong shading makes the inside of the sphere look round. Will the outline look round too?",
+            "No: shading cannot move the outline, which stays the polygon's (compare with the exact sphere in the fourth panel).",
+            "Only more geometry helps: 24 stacks and 32 slices.",
+        ],
+        fix: |s| {
+            s.scene.mesh.stacks = 24;
+            s.scene.mesh.slices = 32;
         },
     },
     Lesson {
@@ -135,6 +164,17 @@ pub static LESSONS: [Lesson; 10] = [
                 wireframe: true,
                 ..Overlays::default()
             };
+        },
+        steps: [
+            "A floor of two big triangles at a grazing angle: the left panel interpolates perspective-correctly, the others affinely (linearly on the screen).",
+            "Interpolating linearly on the screen: will the colours stay where they belong on the floor?",
+            "No: affine interpolation slides the colours towards the viewer and shows the diagonal as a seam; the figure predicts the error from the depth ratio of each edge.",
+            "Perspective-correct interpolation (divide by depth) in every panel: the seam is gone.",
+        ],
+        fix: |s| {
+            for panel in &mut s.panels {
+                panel.interpolation = Some(Interpolation::Perspective);
+            }
         },
     },
     Lesson {
@@ -159,6 +199,17 @@ pub static LESSONS: [Lesson; 10] = [
             };
             s.fourth_panel = FourthPanel::Scanline { rotated: false };
         },
+        steps: [
+            "A quad whose four vertex shades form a saddle; the fourth panel interpolates it along scanlines, as on the lecture's slide.",
+            "Turn the quad by 90 degrees on the screen. Will the shade at the ringed point stay the same?",
+            "No: scanline interpolation depends on how the quad lies on the screen (tick 'rotate the quad'); split into triangles, it depends on the diagonal chosen.",
+            "Phong shading in every panel: the shading follows the surface's normals, not the screen.",
+        ],
+        fix: |s| {
+            for panel in &mut s.panels {
+                panel.mode = ShadingMode::Phong;
+            }
+        },
     },
     Lesson {
         id: LessonId::SharedVertices,
@@ -176,6 +227,13 @@ pub static LESSONS: [Lesson; 10] = [
             };
             s.probe = horizontal_probe(0.5);
         },
+        steps: [
+            "Three quads share an edge; the vertex in the middle of that edge belongs to the two right quads only.",
+            "Will the shading be continuous across the shared edge?",
+            "No: the left quad interpolates straight past the vertex, the right quads use its normal, so the shading steps across the edge (probe).",
+            "Weld the T-junction vertex into the left quad: the step disappears.",
+        ],
+        fix: |s| s.scene.mesh.weld = Some(true),
     },
     Lesson {
         id: LessonId::ErroneousMean,
@@ -193,6 +251,13 @@ pub static LESSONS: [Lesson; 10] = [
             };
             s.probe = horizontal_probe(0.5);
         },
+        steps: [
+            "A corrugated strip: at every fold the two faces are mirror images.",
+            "Average the face normals at each vertex. Which way will the vertex normals point?",
+            "Straight up (vertex-normal overlay): Gouraud and Phong shade the strip as if it were flat.",
+            "A crease angle below the fold angle (30 degrees) keeps each face's own normal at the folds.",
+        ],
+        fix: |s| s.scene.mesh.crease_angle_deg = 30.0,
     },
     Lesson {
         id: LessonId::NormalWeightings,
@@ -212,6 +277,13 @@ pub static LESSONS: [Lesson; 10] = [
             );
             s.fourth_panel = FourthPanel::NormalError;
         },
+        steps: [
+            "An irregular sphere: every vertex lies exactly on the sphere, the triangles are uneven; mean weighting.",
+            "Is the averaged normal at a vertex the sphere's normal there?",
+            "Not with mean, area or angle weighting: the normal-error panel shows each vertex's angle to the exact normal.",
+            "Max's weights (1999) are exact for a sphere: the normal-error panel goes dark at the vertices.",
+        ],
+        fix: |s| s.scene.mesh.normals = Some(NormalWeighting::Max),
     },
     Lesson {
         id: LessonId::Mistakes,
@@ -221,6 +293,15 @@ pub static LESSONS: [Lesson; 10] = [
         scene_toml: include_str!("../../assets/scenes/lesson-09-mistakes.toml"),
         explanation: "Turn on one mistake at a time (toggles below) and name what goes wrong: unnormalized normals dim the middle of each face, ungated specular paints highlights on the dark side, the model matrix tilts the normals of a stretched shape, averaging across hard edges rounds off the caps, flipped winding shows the inside.",
         setup: standard,
+        steps: [
+            "A stretched shape with hard edges, shaded correctly.",
+            "Turn on one mistake at a time (toggles below) and say what will go wrong before you look.",
+            "Unnormalized normals dim the middle of each face, ungated specular lights the dark side, the model matrix tilts the normals of a stretched shape, averaging across hard edges rounds off the caps, flipped winding shows the inside.",
+            "Every mistake undone: the scene as it was set up.",
+        ],
+        fix: |s| {
+            let _ = apply(s, LessonId::Mistakes);
+        },
     },
     Lesson {
         id: LessonId::Terms,
@@ -230,6 +311,13 @@ pub static LESSONS: [Lesson; 10] = [
         scene_toml: include_str!("../../assets/scenes/lesson-10-terms.toml"),
         explanation: "Show emissive, ambient, diffuse and specular alone, then summed, under each shading method (toggles below). The constant terms look the same everywhere; the diffuse term differs a little between methods; the specular term, a lot.",
         setup: standard,
+        steps: [
+            "One shape, the four terms of the equation summed.",
+            "Show one term at a time (toggles below). Which term will differ most between flat, Gouraud and Phong?",
+            "The specular term: it changes fastest across the surface, so where it is evaluated matters most. The constant terms look the same everywhere.",
+            "All terms summed again.",
+        ],
+        fix: |s| s.scene.lighting.terms = shading_core::illumination::TermMask::ALL,
     },
 ];
 
@@ -277,5 +365,6 @@ pub fn apply(settings: &mut Settings, id: LessonId) -> Result<(), SceneError> {
         }
     }
     settings.lesson = Some(id);
+    settings.lesson_step = 0;
     Ok(())
 }

@@ -484,6 +484,8 @@ impl ViewerApp {
             Command::CloseProbe => settings.probe = None,
             Command::PinExplain(pin) => self.windows.explain.pin = Some(pin),
             Command::CloseExplain => self.windows.explain.pin = None,
+            Command::NextStep => self.state.step_lesson(true),
+            Command::PreviousStep => self.state.step_lesson(false),
             Command::ToggleHelp => self.windows.help_open = !self.windows.help_open,
             Command::CloseHelp => self.windows.help_open = false,
             Command::TogglePresentation => settings.presentation = !settings.presentation,

@@ -109,7 +109,16 @@ pub struct Settings {
     pub lesson: Option<LessonId>,
     /// How the panels are arranged (exports use the same arrangement).
     pub arrangement: Arrangement,
+    /// The open lesson's step: 0 set up, 1 predict, 2 reveal, 3 fix.
+    pub lesson_step: usize,
+    /// Hide the lesson's answer (its fourth panel, probe and figure) until the reveal step.
+    pub predict_first: bool,
 }
+
+/// The lesson steps' names; the answer shows from [`REVEAL_STEP`], the fix is applied at
+/// the last.
+pub const STEP_NAMES: [&str; 4] = ["Set up", "Predict", "Reveal", "Fix"];
+pub const REVEAL_STEP: usize = 2;
 
 /// How the panels share the window.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -159,6 +168,8 @@ impl Default for Settings {
             ],
             fourth_panel: FourthPanel::Hidden,
             arrangement: Arrangement::Auto,
+            lesson_step: 0,
+            predict_first: false,
             overlays: Overlays::default(),
             side_panel_open: true,
             presentation: false,
@@ -178,6 +189,12 @@ pub fn default_scene() -> Scene {
 }
 
 impl Settings {
+    /// Whether the open lesson's answer is hidden: "predict first", before the reveal step.
+    #[must_use]
+    pub fn answer_hidden(&self) -> bool {
+        self.lesson.is_some() && self.predict_first && self.lesson_step < REVEAL_STEP
+    }
+
     /// Settings for a scene just opened: its camera, its illumination model in every
     /// panel, and no lesson (a lesson sets itself again after this).
     pub fn adopt_scene(&mut self, scene: Scene) {

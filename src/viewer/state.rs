@@ -140,6 +140,30 @@ impl ViewerState {
         }
     }
 
+    /// The open lesson's next (`forward`) or previous step. Stepping onto the last step
+    /// applies the lesson's fix; stepping back from it sets the lesson up again.
+    pub fn step_lesson(&mut self, forward: bool) {
+        let Some(id) = self.settings.lesson else {
+            return;
+        };
+        let step = self.settings.lesson_step;
+        let last = super::settings::STEP_NAMES.len() - 1;
+        if forward && step < last {
+            let before = self.settings.clone();
+            if step + 1 == last {
+                (lessons::lesson(id).fix)(&mut self.settings);
+                self.settings.lesson = Some(id);
+            }
+            self.settings.lesson_step = step + 1;
+            self.sync(&before);
+        } else if !forward && step > 0 {
+            if step == last {
+                self.open_lesson(id);
+            }
+            self.settings.lesson_step = step - 1;
+        }
+    }
+
     /// Back to the defaults (the UI options too).
     pub fn reset_defaults(&mut self) {
         self.settings = Settings::default();

@@ -59,6 +59,10 @@ pub fn aspect_of(rect: Rect) -> f32 {
 #[must_use]
 pub fn panel_count(settings: &Settings, has_reference: bool) -> usize {
     let fourth = settings.fourth_panel;
+    if settings.answer_hidden() {
+        // "Predict first": the lesson's measurement waits for the reveal step.
+        return 3;
+    }
     if fourth != FourthPanel::Hidden && (!fourth.needs_reference() || has_reference) {
         4
     } else {

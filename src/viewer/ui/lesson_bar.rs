@@ -1,5 +1,6 @@
-//! The lesson bar under the panels: the open lesson's title, its explanation, its
-//! one-click toggles and its measured figures.
+//! The lesson bar under the panels: the open lesson's title, its explanation, its steps for
+//! presenting (set up, predict, reveal, fix; PageDown and PageUp), its one-click toggles and
+//! its measured figures.
 
 use eframe::egui::{self, Ui};
 use shading_core::illumination::TermMask;
@@ -8,7 +9,7 @@ use shading_core::scene::NormalMatrix;
 
 use super::super::commands::Command;
 use super::super::lessons::{self, LessonToggles};
-use super::super::settings::{FourthPanel, Settings};
+use super::super::settings::{FourthPanel, STEP_NAMES, Settings};
 use super::super::view::ViewContext;
 use super::super::windows::figures::LessonFigures;
 
@@ -35,7 +36,11 @@ pub fn lesson_bar(
             }
         });
         ui.label(lesson.explanation);
+        steps_ui(ui, lesson, settings, commands);
         toggles_ui(ui, lesson.toggles, settings);
+        if settings.answer_hidden() {
+            return;
+        }
         let view = ViewContext {
             settings,
             prepared,
@@ -45,6 +50,47 @@ pub fn lesson_bar(
         figures.ui(ui, &view);
         ui.add_space(4.0);
     });
+}
+
+/// The lesson's steps for presenting: where we are, what to say, previous and next
+/// (PageUp, PageDown), and "predict first".
+fn steps_ui(
+    ui: &mut Ui,
+    lesson: &lessons::Lesson,
+    settings: &mut Settings,
+    commands: &mut Vec<Command>,
+) {
+    let step = settings.lesson_step.min(STEP_NAMES.len() - 1);
+    ui.horizontal_wrapped(|ui| {
+        if ui
+            .add_enabled(step > 0, egui::Button::new("< previous").small())
+            .on_hover_text("PageUp")
+            .clicked()
+        {
+            commands.push(Command::PreviousStep);
+        }
+        if ui
+            .add_enabled(
+                step + 1 < STEP_NAMES.len(),
+                egui::Button::new("next >").small(),
+            )
+            .on_hover_text("PageDown")
+            .clicked()
+        {
+            commands.push(Command::NextStep);
+        }
+        ui.strong(format!(
+            "Step {} of {}: {}.",
+            step + 1,
+            STEP_NAMES.len(),
+            STEP_NAMES[step]
+        ));
+        ui.label(lesson.steps[step]);
+    });
+    ui.checkbox(
+        &mut settings.predict_first,
+        "predict first: hide the answer (fourth panel, probe, figure) until the reveal step",
+    );
 }
 
 /// The one-click toggles of the lessons that have them.

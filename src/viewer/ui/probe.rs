@@ -116,7 +116,7 @@ impl ProbePanel {
 
     /// The probe's bottom panel, while a probe is set; "close" removes the probe.
     pub fn show(&mut self, ui: &mut egui::Ui, view: &ViewContext<'_>, commands: &mut Vec<Command>) {
-        if view.settings.probe.is_none() {
+        if view.settings.probe.is_none() || view.settings.answer_hidden() {
             return;
         }
         let Some(data) = self.data(view) else {
