@@ -422,6 +422,7 @@ fn every_fourth_panel_draws() {
         FourthPanel::Derivative(0),
         FourthPanel::NormalError,
         FourthPanel::Scanline { rotated: false },
+        FourthPanel::Difference(1, 2),
     ] {
         harness.state_mut().state.settings.fourth_panel = fourth;
         harness.run_steps(2);
@@ -694,4 +695,46 @@ fn every_lesson_has_a_fix_that_changes_the_view() {
         after.lesson_step = before.lesson_step;
         assert_ne!(after, before, "lesson {number}'s fix changes nothing");
     }
+}
+
+/// The A/B panel (Gouraud minus Phong) is shading-core's `DifferenceMap` of exactly the two
+/// panels on screen: its caption's figures are the map's summary of the Gouraud and Phong
+/// panels' pixels, and changing the shared range recolours it.
+#[test]
+fn the_difference_panel_is_the_difference_of_the_two_panels_shown() {
+    use shadelab::viewer::settings::FourthPanel;
+    use shading_core::difference::{DifferenceMap, difference_caption};
+    let mut harness = harness(None);
+    harness.state_mut().state.settings.fourth_panel = FourthPanel::Difference(1, 2);
+    harness.run_steps(3);
+    let app = harness.state();
+    let (a, b) = (
+        app.cpu_panel_pixels(1).unwrap(),
+        app.cpu_panel_pixels(2).unwrap(),
+    );
+    let shown = app.cpu_panel_pixels(3).unwrap().clone();
+    assert_eq!((a.width, a.height), (shown.width, shown.height));
+    let background = a.get(0, 0);
+    let coverage = |image: &shading_core::image::Rgb8Image| -> Vec<bool> {
+        image
+            .pixels
+            .chunks_exact(3)
+            .map(|p| p != background)
+            .collect()
+    };
+    let map = DifferenceMap::new(a, &coverage(a), b, &coverage(b));
+    let summary = map.summary();
+    assert!(
+        summary.pixels > 1000 && summary.rmse_codes > 0.1,
+        "{summary:?}"
+    );
+    let caption = difference_caption(&summary, 16.0);
+    harness.get_by_label(&caption);
+    harness.state_mut().state.settings.difference_range_codes = 4.0;
+    harness.run_steps(3);
+    assert_ne!(
+        harness.state().cpu_panel_pixels(3).unwrap(),
+        &shown,
+        "the range recolours"
+    );
 }

@@ -389,6 +389,16 @@ pub fn overlays_ui(ui: &mut Ui, overlays: &mut Overlays) {
     ui.checkbox(exact_outline, "exact outline (spheres)");
 }
 
+/// The difference panels' range, shared by all of them: codes at either end of the map.
+pub fn difference_range_ui(ui: &mut Ui, range_codes: &mut f32) {
+    ui.add(
+        egui::Slider::new(range_codes, 1.0..=128.0)
+            .logarithmic(true)
+            .clamping(egui::SliderClamping::Edits)
+            .text("difference range (codes)"),
+    );
+}
+
 /// Panels in one row, two rows, or whichever keeps them squarer (exports follow).
 pub fn arrangement_ui(ui: &mut Ui, arrangement: &mut super::settings::Arrangement) {
     ComboBox::from_label("arrangement")
@@ -453,6 +463,7 @@ pub fn panels_ui(
                 FourthPanel::Derivative(i) => format!("derivative of panel {}", *i + 1),
                 FourthPanel::NormalError => "normal error".to_string(),
                 FourthPanel::Scanline { .. } => "scanline (textbook)".to_string(),
+                FourthPanel::Difference(a, b) => format!("panel {} - panel {}", *a + 1, *b + 1),
             })
             .show_ui(ui, |ui| {
                 ui.selectable_value(fourth, FourthPanel::Hidden, "hidden");
@@ -486,6 +497,13 @@ pub fn panels_ui(
                     FourthPanel::Scanline { rotated: true },
                     "scanline, rotated 90 deg",
                 );
+                for (a, b) in [(1, 2), (2, 1), (0, 1), (0, 2)] {
+                    ui.selectable_value(
+                        fourth,
+                        FourthPanel::Difference(a, b),
+                        format!("difference: panel {} - panel {}", a + 1, b + 1),
+                    );
+                }
             });
     })
     .response

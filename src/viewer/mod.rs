@@ -354,6 +354,18 @@ impl ViewerApp {
                 &self.state.prepared,
                 self.input.dragging_light,
             );
+            if i == 3
+                && matches!(
+                    self.state.settings.fourth_panel,
+                    settings::FourthPanel::Difference(..)
+                )
+            {
+                ui::panels::paint_difference_legend(
+                    &painter,
+                    viewport,
+                    self.state.settings.difference_range_codes,
+                );
+            }
             if let Some(pin) = &self.windows.explain.pin {
                 windows::explain::paint_pin(&painter, pin, viewport);
             }

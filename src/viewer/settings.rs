@@ -67,6 +67,8 @@ pub enum FourthPanel {
     NormalError,
     /// The lecture's scanline interpolation of the first polygon, optionally rotated.
     Scanline { rotated: bool },
+    /// A/B: panel `a` minus panel `b` (0..3), signed, on a diverging map.
+    Difference(usize, usize),
 }
 
 impl FourthPanel {
@@ -113,7 +115,12 @@ pub struct Settings {
     pub lesson_step: usize,
     /// Hide the lesson's answer (its fourth panel, probe and figure) until the reveal step.
     pub predict_first: bool,
+    /// The difference panels' range: this many 8-bit codes at either end of the map.
+    pub difference_range_codes: f32,
 }
+
+/// The difference panels' range unless set.
+pub const DEFAULT_DIFFERENCE_RANGE_CODES: f32 = 16.0;
 
 /// The lesson steps' names; the answer shows from [`REVEAL_STEP`], the fix is applied at
 /// the last.
@@ -170,6 +177,7 @@ impl Default for Settings {
             arrangement: Arrangement::Auto,
             lesson_step: 0,
             predict_first: false,
+            difference_range_codes: DEFAULT_DIFFERENCE_RANGE_CODES,
             overlays: Overlays::default(),
             side_panel_open: true,
             presentation: false,

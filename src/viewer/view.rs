@@ -125,6 +125,14 @@ pub fn panel_caption_of(settings: &Settings, i: usize) -> PanelCaption {
             caption("Derivative", format!("of panel {}, false colour", k + 1))
         }
         FourthPanel::NormalError => caption("Normal error", "angle to the exact normal".into()),
+        FourthPanel::Difference(a, b) => caption(
+            "Difference",
+            format!(
+                "panel {} - panel {}: orange brighter, blue darker",
+                a + 1,
+                b + 1
+            ),
+        ),
         FourthPanel::Scanline { .. } => caption(
             "Scanline",
             "the lecture's edge-then-span interpolation".into(),

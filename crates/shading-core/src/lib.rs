@@ -13,6 +13,7 @@ pub mod camera;
 pub mod caption;
 pub mod color;
 pub mod derivative;
+pub mod difference;
 pub mod error_map;
 pub mod explain;
 pub mod heat;

@@ -5,9 +5,10 @@
 //! viewer's texture panels and its exports both call [`panel_image`].
 
 use anyhow::Result;
+use shading_core::difference::{DifferenceMap, difference_caption};
 use shading_core::error_map::error_caption;
 use shading_core::image::Rgb8Image;
-use shading_core::render::PreparedMesh;
+use shading_core::render::{PreparedMesh, render_cpu};
 use shading_core::scene::Scene;
 
 use super::super::settings::FourthPanel;
@@ -16,7 +17,7 @@ use super::super::view::ViewContext;
 use crate::backend::Backend;
 
 /// What a panel shows.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum PanelView {
     /// The scene shaded in its mode (the analytic reference included).
     Shaded,
@@ -28,6 +29,8 @@ pub enum PanelView {
     NormalError,
     /// The lecture's scanline interpolation of the first polygon.
     Scanline { rotated: bool },
+    /// The scene minus `PanelKey::other`, signed, this many codes at either end.
+    Difference { range_codes: f32 },
 }
 
 /// Everything a panel's image depends on, and nothing else: equal keys, equal images.
@@ -37,6 +40,8 @@ pub struct PanelKey {
     /// The scene the image is computed from, as written (for the derived views, the scene
     /// of the panel they derive from).
     pub scene: Scene,
+    /// The difference view's second scene (B of A - B).
+    pub other: Option<Scene>,
     /// The mesh generation (see `ViewerState::generation`).
     pub generation: u64,
     pub size: [u32; 2],
@@ -48,6 +53,7 @@ impl PanelKey {
     pub fn new(view: &ViewContext<'_>, i: usize, size: [u32; 2]) -> Self {
         let aspect = size[0] as f32 / size[1].max(1) as f32;
         let source = |k: usize| view.panel_scene(k.min(2), aspect);
+        let mut other = None;
         let (panel_view, scene) = match (i, view.settings.fourth_panel) {
             (0..=2, _) => (PanelView::Shaded, view.panel_scene(i, aspect)),
             (_, FourthPanel::Derivative(k)) => (PanelView::Derivative, source(k)),
@@ -56,6 +62,11 @@ impl PanelKey {
             (_, FourthPanel::Scanline { rotated }) => {
                 (PanelView::Scanline { rotated }, view.panel_scene(i, aspect))
             }
+            (_, FourthPanel::Difference(a, b)) => {
+                other = Some(source(b));
+                let range_codes = view.settings.difference_range_codes;
+                (PanelView::Difference { range_codes }, source(a))
+            }
             (_, FourthPanel::Reference | FourthPanel::Hidden) => {
                 (PanelView::Shaded, view.panel_scene(i, aspect))
             }
@@ -63,6 +74,7 @@ impl PanelKey {
         Self {
             view: panel_view,
             scene,
+            other,
             generation: view.generation,
             size,
         }
@@ -110,6 +122,18 @@ pub fn panel_image(
                 height,
             );
             (image, Some(caption))
+        }
+        PanelView::Difference { range_codes } => {
+            let other = key.other.as_ref().unwrap_or(scene);
+            let render = |scene: &Scene| -> Result<_> {
+                let fb = render_cpu(scene, prepared, &scene.shading, width, height)?;
+                let image = fb.to_rgb8(scene.lighting.gamma, scene.image.background);
+                Ok((image, fb.coverage_mask()))
+            };
+            let ((a, a_coverage), (b, b_coverage)) = (render(scene)?, render(other)?);
+            let map = DifferenceMap::new(&a, &a_coverage, &b, &b_coverage);
+            let caption = difference_caption(&map.summary(), range_codes);
+            (map.image(range_codes), Some(caption))
         }
         PanelView::Scanline { rotated } => {
             let (image, caption) = teaching::scanline_image(

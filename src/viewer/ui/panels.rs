@@ -100,3 +100,48 @@ pub fn paint_over_panel(
         overlays::draw_lights(painter, projector, &render_scene.lights, dragging_light);
     }
 }
+
+/// The difference panel's legend along its bottom: the diverging map from `-range` (A
+/// darker) to `+range` (A brighter) codes.
+pub fn paint_difference_legend(painter: &egui::Painter, viewport: Rect, range_codes: f32) {
+    let width = (viewport.width() * 0.8).min(320.0);
+    if width < 60.0 || viewport.height() < 60.0 {
+        return;
+    }
+    let bar = Rect::from_min_size(
+        egui::pos2(viewport.center().x - width * 0.5, viewport.bottom() - 34.0),
+        egui::vec2(width, 10.0),
+    );
+    let steps = 64;
+    for k in 0..steps {
+        let t = (k as f32 + 0.5) / steps as f32 * 2.0 - 1.0;
+        let [r, g, b] = shading_core::difference::diverging_color(t);
+        let x0 = bar.left() + width * k as f32 / steps as f32;
+        let cell = Rect::from_min_max(
+            egui::pos2(x0, bar.top()),
+            egui::pos2(x0 + width / steps as f32 + 0.5, bar.bottom()),
+        );
+        painter.rect_filled(cell, 0.0, Color32::from_rgb(r, g, b));
+    }
+    let font = egui::FontId::proportional(11.0);
+    let y = bar.bottom() + 2.0;
+    for (x, align, text) in [
+        (
+            bar.left(),
+            egui::Align2::LEFT_TOP,
+            format!("-{range_codes} darker"),
+        ),
+        (
+            bar.center().x,
+            egui::Align2::CENTER_TOP,
+            "0 codes".to_string(),
+        ),
+        (
+            bar.right(),
+            egui::Align2::RIGHT_TOP,
+            format!("+{range_codes} brighter"),
+        ),
+    ] {
+        painter.text(egui::pos2(x, y), align, text, font.clone(), SUBTITLE_COLOR);
+    }
+}

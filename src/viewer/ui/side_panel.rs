@@ -6,7 +6,7 @@ use shading_core::warning::MeshWarning;
 use super::super::commands::Command;
 use super::super::controls;
 use super::super::lessons::LESSONS;
-use super::super::settings::Settings;
+use super::super::settings::{FourthPanel, Settings};
 
 /// What the side panel shows besides the settings it edits.
 pub struct SidePanelInfo<'a> {
@@ -78,6 +78,9 @@ pub fn side_panel_ui(
             info.has_reference,
         );
         controls::arrangement_ui(ui, &mut settings.arrangement);
+        if matches!(settings.fourth_panel, FourthPanel::Difference(..)) {
+            controls::difference_range_ui(ui, &mut settings.difference_range_codes);
+        }
     });
     header(ui, "View and files", false, &mut |ui| {
         controls::view_ui(ui, settings, commands);
