@@ -26,6 +26,8 @@ pub enum Command {
     /// The open lesson's next or previous step (PageDown, PageUp: what clickers send).
     NextStep,
     PreviousStep,
+    /// The A/B panel's flicker: show the other of the two.
+    FlickerAb,
     CloseExplain,
     ToggleHelp,
     CloseHelp,
@@ -64,7 +66,7 @@ const fn shortcut(
 }
 
 /// Every keyboard shortcut.
-pub static KEYMAP: [Shortcut; 11] = [
+pub static KEYMAP: [Shortcut; 12] = [
     shortcut(
         Modifiers::COMMAND,
         Key::S,
@@ -128,6 +130,14 @@ pub static KEYMAP: [Shortcut; 11] = [
         false,
         "Tab",
         "side panel on or off",
+    ),
+    shortcut(
+        Modifiers::NONE,
+        Key::X,
+        Command::FlickerAb,
+        false,
+        "X",
+        "A/B panel: flicker between its two panels",
     ),
     shortcut(
         Modifiers::NONE,

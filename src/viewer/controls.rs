@@ -389,14 +389,39 @@ pub fn overlays_ui(ui: &mut Ui, overlays: &mut Overlays) {
     ui.checkbox(exact_outline, "exact outline (spheres)");
 }
 
-/// The difference panels' range, shared by all of them: codes at either end of the map.
-pub fn difference_range_ui(ui: &mut Ui, range_codes: &mut f32) {
-    ui.add(
-        egui::Slider::new(range_codes, 1.0..=128.0)
-            .logarithmic(true)
-            .clamping(egui::SliderClamping::Edits)
-            .text("difference range (codes)"),
-    );
+/// The A/B panel: difference (with its range, shared by every difference panel), wipe
+/// (with its split) or flicker (`X`).
+pub fn ab_ui(ui: &mut Ui, settings: &mut super::settings::Settings) {
+    use super::settings::AbShow;
+    ui.horizontal(|ui| {
+        ui.label("A/B");
+        ui.radio_value(&mut settings.ab_show, AbShow::Difference, "difference");
+        ui.radio_value(&mut settings.ab_show, AbShow::Wipe, "wipe");
+        ui.radio_value(&mut settings.ab_show, AbShow::Flicker, "flicker (X)");
+    });
+    match settings.ab_show {
+        AbShow::Difference => {
+            ui.add(
+                egui::Slider::new(&mut settings.difference_range_codes, 1.0..=128.0)
+                    .logarithmic(true)
+                    .clamping(egui::SliderClamping::Edits)
+                    .text("difference range (codes)"),
+            );
+        }
+        AbShow::Wipe => {
+            ui.add(
+                egui::Slider::new(&mut settings.ab_wipe, 0.0..=1.0)
+                    .clamping(egui::SliderClamping::Edits)
+                    .text("wipe: A left of the line"),
+            );
+        }
+        AbShow::Flicker => {
+            let shown = if settings.ab_flicker_b { "B" } else { "A" };
+            if ui.button(format!("showing {shown}: switch (X)")).clicked() {
+                settings.ab_flicker_b = !settings.ab_flicker_b;
+            }
+        }
+    }
 }
 
 /// Panels in one row, two rows, or whichever keeps them squarer (exports follow).

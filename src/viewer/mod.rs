@@ -359,6 +359,7 @@ impl ViewerApp {
                     self.state.settings.fourth_panel,
                     settings::FourthPanel::Difference(..)
                 )
+                && self.state.settings.ab_show == settings::AbShow::Difference
             {
                 ui::panels::paint_difference_legend(
                     &painter,
@@ -497,6 +498,10 @@ impl ViewerApp {
             Command::PinExplain(pin) => self.windows.explain.pin = Some(pin),
             Command::CloseExplain => self.windows.explain.pin = None,
             Command::NextStep => self.state.step_lesson(true),
+            Command::FlickerAb => {
+                settings.ab_show = settings::AbShow::Flicker;
+                settings.ab_flicker_b = !settings.ab_flicker_b;
+            }
             Command::PreviousStep => self.state.step_lesson(false),
             Command::ToggleHelp => self.windows.help_open = !self.windows.help_open,
             Command::CloseHelp => self.windows.help_open = false,

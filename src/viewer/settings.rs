@@ -117,6 +117,24 @@ pub struct Settings {
     pub predict_first: bool,
     /// The difference panels' range: this many 8-bit codes at either end of the map.
     pub difference_range_codes: f32,
+    /// What the A/B panel shows: the difference, a wipe, or one of the two (flicker).
+    pub ab_show: AbShow,
+    /// The wipe's split, 0 (all B) to 1 (all A) across the panel.
+    pub ab_wipe: f32,
+    /// Flicker: B is shown (else A); `X` toggles.
+    pub ab_flicker_b: bool,
+}
+
+/// What the A/B panel shows.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum AbShow {
+    /// A minus B on the diverging map.
+    #[default]
+    Difference,
+    /// A left of the split, B right of it.
+    Wipe,
+    /// A or B, toggled with `X`: the eye catches what changes.
+    Flicker,
 }
 
 /// The difference panels' range unless set.
@@ -178,6 +196,9 @@ impl Default for Settings {
             lesson_step: 0,
             predict_first: false,
             difference_range_codes: DEFAULT_DIFFERENCE_RANGE_CODES,
+            ab_show: AbShow::Difference,
+            ab_wipe: 0.5,
+            ab_flicker_b: false,
             overlays: Overlays::default(),
             side_panel_open: true,
             presentation: false,

@@ -8,7 +8,7 @@ use shading_core::render::PreparedMesh;
 use shading_core::scene::Scene;
 use shading_core::shading::{Interpolation, ShadingMode};
 
-use super::settings::{Arrangement, FourthPanel, Settings};
+use super::settings::{AbShow, Arrangement, FourthPanel, Settings};
 
 /// The widest field of view a tall panel may widen to (degrees).
 pub const MAX_PANEL_FOV_Y_DEG: f32 = 170.0;
@@ -125,14 +125,31 @@ pub fn panel_caption_of(settings: &Settings, i: usize) -> PanelCaption {
             caption("Derivative", format!("of panel {}, false colour", k + 1))
         }
         FourthPanel::NormalError => caption("Normal error", "angle to the exact normal".into()),
-        FourthPanel::Difference(a, b) => caption(
-            "Difference",
-            format!(
-                "panel {} - panel {}: orange brighter, blue darker",
-                a + 1,
-                b + 1
+        FourthPanel::Difference(a, b) => match settings.ab_show {
+            AbShow::Difference => caption(
+                "Difference",
+                format!(
+                    "panel {} - panel {}: orange brighter, blue darker",
+                    a + 1,
+                    b + 1
+                ),
             ),
-        ),
+            AbShow::Wipe => caption(
+                "Wipe",
+                format!("panel {} left of the line, panel {} right", a + 1, b + 1),
+            ),
+            AbShow::Flicker => {
+                let (shown, other) = if settings.ab_flicker_b {
+                    (b, a)
+                } else {
+                    (a, b)
+                };
+                caption(
+                    "Flicker",
+                    format!("showing panel {} (X: panel {})", shown + 1, other + 1),
+                )
+            }
+        },
         FourthPanel::Scanline { .. } => caption(
             "Scanline",
             "the lecture's edge-then-span interpolation".into(),

@@ -11,7 +11,7 @@ use shading_core::image::Rgb8Image;
 use shading_core::render::{PreparedMesh, render_cpu};
 use shading_core::scene::Scene;
 
-use super::super::settings::FourthPanel;
+use super::super::settings::{AbShow, FourthPanel};
 use super::super::teaching;
 use super::super::view::ViewContext;
 use crate::backend::Backend;
@@ -31,6 +31,8 @@ pub enum PanelView {
     Scanline { rotated: bool },
     /// The scene minus `PanelKey::other`, signed, this many codes at either end.
     Difference { range_codes: f32 },
+    /// The scene left of `split` (0 to 1 across), `PanelKey::other` right of it.
+    Wipe { split: f32 },
 }
 
 /// Everything a panel's image depends on, and nothing else: equal keys, equal images.
@@ -63,9 +65,28 @@ impl PanelKey {
                 (PanelView::Scanline { rotated }, view.panel_scene(i, aspect))
             }
             (_, FourthPanel::Difference(a, b)) => {
-                other = Some(source(b));
-                let range_codes = view.settings.difference_range_codes;
-                (PanelView::Difference { range_codes }, source(a))
+                let settings = view.settings;
+                match settings.ab_show {
+                    AbShow::Difference => {
+                        other = Some(source(b));
+                        let range_codes = settings.difference_range_codes;
+                        (PanelView::Difference { range_codes }, source(a))
+                    }
+                    AbShow::Wipe => {
+                        other = Some(source(b));
+                        (
+                            PanelView::Wipe {
+                                split: settings.ab_wipe,
+                            },
+                            source(a),
+                        )
+                    }
+                    // The panel shown as it is, at this panel's size.
+                    AbShow::Flicker => (
+                        PanelView::Shaded,
+                        source(if settings.ab_flicker_b { b } else { a }),
+                    ),
+                }
             }
             (_, FourthPanel::Reference | FourthPanel::Hidden) => {
                 (PanelView::Shaded, view.panel_scene(i, aspect))
@@ -135,6 +156,12 @@ pub fn panel_image(
             let caption = difference_caption(&map.summary(), range_codes);
             (map.image(range_codes), Some(caption))
         }
+        PanelView::Wipe { split } => {
+            let other = key.other.as_ref().unwrap_or(scene);
+            let a = backend.render(scene, prepared, &scene.shading, width, height)?;
+            let b = backend.render(other, prepared, &other.shading, width, height)?;
+            (wipe(&a, &b, split), None)
+        }
         PanelView::Scanline { rotated } => {
             let (image, caption) = teaching::scanline_image(
                 &prepared.mesh,
@@ -147,4 +174,21 @@ pub fn panel_image(
         }
     };
     Ok(PanelImage { image, caption })
+}
+
+/// `a` left of `split` (0 to 1 across), `b` right of it, a light line between.
+fn wipe(a: &Rgb8Image, b: &Rgb8Image, split: f32) -> Rgb8Image {
+    let column = (split.clamp(0.0, 1.0) * a.width as f32).round() as u32;
+    let mut out = b.clone();
+    for y in 0..a.height {
+        for x in 0..a.width {
+            if x < column {
+                out.set(x, y, a.get(x, y));
+            }
+            if x + 1 == column || x == column {
+                out.set(x, y, [235, 235, 235]);
+            }
+        }
+    }
+    out
 }

@@ -79,7 +79,7 @@ pub fn side_panel_ui(
         );
         controls::arrangement_ui(ui, &mut settings.arrangement);
         if matches!(settings.fourth_panel, FourthPanel::Difference(..)) {
-            controls::difference_range_ui(ui, &mut settings.difference_range_codes);
+            controls::ab_ui(ui, settings);
         }
     });
     header(ui, "View and files", false, &mut |ui| {
