@@ -738,3 +738,55 @@ fn the_difference_panel_is_the_difference_of_the_two_panels_shown() {
         "the range recolours"
     );
 }
+
+/// Lesson 10's grid shows every term under every mode (the specular term differs between
+/// flat and Phong, the ambient term does not), and lesson 8's shows the four weightings
+/// with Max's vertex normals exact on the irregular sphere (mean error below 0.01 degrees,
+/// the others above 1).
+#[test]
+fn the_grid_figures_show_the_terms_and_the_weightings_side_by_side() {
+    use shadelab::viewer::lessons::{by_number, lesson};
+    use shadelab::viewer::windows::figures::{Figures, terms_grid_figure, weightings_grid_figure};
+    use shading_core::render::PreparedMesh;
+    use shading_core::scene::Scene;
+    let scene_of = |n: usize| {
+        let l = lesson(by_number(n).unwrap());
+        Scene::from_toml_str(l.scene_toml, Path::new("lesson")).unwrap()
+    };
+    let terms = scene_of(10);
+    let Figures::Grid {
+        columns,
+        rows,
+        cells,
+        ..
+    } = terms_grid_figure(&terms, &PreparedMesh::new(&terms).unwrap())
+    else {
+        panic!("a grid")
+    };
+    assert_eq!((rows.len(), columns.len(), cells.len()), (3, 5, 15));
+    let at = |row: usize, column: usize| &cells[row * 5 + column];
+    assert_eq!(
+        at(0, 1),
+        at(2, 1),
+        "ambient alone: the same under flat and Phong"
+    );
+    assert_ne!(at(0, 3), at(2, 3), "specular alone differs");
+    let weightings = scene_of(8);
+    let Figures::Grid { columns, cells, .. } = weightings_grid_figure(&weightings) else {
+        panic!("a grid")
+    };
+    assert_eq!((columns.len(), cells.len()), (4, 8));
+    let mean_error = |c: &str| -> f32 {
+        c.split(": ")
+            .nth(1)
+            .unwrap()
+            .trim_end_matches(" deg")
+            .parse()
+            .unwrap()
+    };
+    assert!(mean_error(&columns[3]) < 0.01, "{columns:?}");
+    assert!(
+        columns[..3].iter().all(|c| mean_error(c) > 1.0),
+        "{columns:?}"
+    );
+}

@@ -29,6 +29,10 @@ pub enum FigureKind {
     Perspective,
     /// Each mode's peak intensity as the light swings.
     HighlightPeaks,
+    /// Every term of the equation alone, and their sum, under every shading mode.
+    TermsGrid,
+    /// Mean, area, angle and Max weighting side by side, shaded and as normal error.
+    WeightingsGrid,
 }
 
 pub struct Lesson {
@@ -263,7 +267,7 @@ pub static LESSONS: [Lesson; 10] = [
         id: LessonId::NormalWeightings,
         title: "Normal weightings compared",
         toggles: LessonToggles::None,
-        figures: None,
+        figures: Some(FigureKind::WeightingsGrid),
         scene_toml: include_str!("../../assets/scenes/lesson-08-normal-weightings.toml"),
         explanation: "An irregular sphere: every vertex lies exactly on the sphere, the triangles are uneven. Max's weights give the exact normal at every vertex; mean, area and angle weighting do not. Switch the weighting (Normals) and read the error panel.",
         setup: |s| {
@@ -307,7 +311,7 @@ pub static LESSONS: [Lesson; 10] = [
         id: LessonId::Terms,
         title: "The terms apart",
         toggles: LessonToggles::Terms,
-        figures: None,
+        figures: Some(FigureKind::TermsGrid),
         scene_toml: include_str!("../../assets/scenes/lesson-10-terms.toml"),
         explanation: "Show emissive, ambient, diffuse and specular alone, then summed, under each shading method (toggles below). The constant terms look the same everywhere; the diffuse term differs a little between methods; the specular term, a lot.",
         setup: standard,

@@ -1,15 +1,20 @@
-//! Measurements shown beside two lessons, computed on the CPU once per change: the
+//! Measurements shown beside four lessons, computed on the CPU once per change: the
 //! perspective lesson's worst depth ratio with the predicted and measured affine error,
-//! and the highlight lesson's peak intensity of each mode against the light's position.
+//! the highlight lesson's peak intensity of each mode against the light's position, the
+//! normal-weighting lesson's four weightings side by side (shaded, and as normal error),
+//! and the terms lesson's grid of every term under every shading mode.
 
 use eframe::egui::{self, Color32};
 use egui_plot::{Legend, Line, Plot, PlotPoints, VLine};
 use shading_core::glam::{Quat, Vec3};
+use shading_core::illumination::TermMask;
 use shading_core::illumination::illuminate;
+use shading_core::image::Rgb8Image;
 use shading_core::metrics::{affine_error_prediction, max_red_difference};
+use shading_core::normal_error::{render_normal_error, vertex_normal_errors};
 use shading_core::render::{PreparedMesh, render_cpu};
 use shading_core::scene::Scene;
-use shading_core::shading::{Interpolation, ShadingMode};
+use shading_core::shading::{Interpolation, NormalWeighting, ShadingMode};
 
 use super::super::lessons::{self, FigureKind};
 use super::super::view::ViewContext;
@@ -27,7 +32,18 @@ pub enum Figures {
         angles: Vec<f32>,
         curves: Vec<(ShadingMode, Vec<f32>)>,
     },
+    /// Small renders in rows and columns, each titled.
+    Grid {
+        title: String,
+        columns: Vec<String>,
+        rows: Vec<String>,
+        /// Row-major, `rows.len() * columns.len()`.
+        cells: Vec<Rgb8Image>,
+    },
 }
+
+/// A grid cell's side, in pixels.
+pub const GRID_CELL: u32 = 84;
 
 const SIZE: u32 = 128;
 
@@ -43,6 +59,8 @@ struct FiguresKey {
 #[derive(Default)]
 pub struct LessonFigures {
     cache: Option<(FiguresKey, Figures)>,
+    /// A grid figure's cells as textures, made once per figure.
+    textures: Vec<egui::TextureHandle>,
 }
 
 /// A CPU render, black where it fails (a figure is a side measurement, never a crash).
@@ -114,6 +132,120 @@ pub fn highlight_peaks_figure(scene: &Scene, prepared: &PreparedMesh) -> Figures
     Figures::Peaks { angles, curves }
 }
 
+/// Lesson 10's grid: each term of the equation alone, and their sum (columns), under
+/// flat, Gouraud and Phong (rows).
+#[must_use]
+pub fn terms_grid_figure(scene: &Scene, prepared: &PreparedMesh) -> Figures {
+    let none = TermMask {
+        emissive: false,
+        ambient: false,
+        diffuse: false,
+        specular: false,
+    };
+    let terms = [
+        (
+            "I_E",
+            TermMask {
+                emissive: true,
+                ..none
+            },
+        ),
+        (
+            "k_A I_A",
+            TermMask {
+                ambient: true,
+                ..none
+            },
+        ),
+        (
+            "diffuse",
+            TermMask {
+                diffuse: true,
+                ..none
+            },
+        ),
+        (
+            "specular",
+            TermMask {
+                specular: true,
+                ..none
+            },
+        ),
+        ("sum", TermMask::ALL),
+    ];
+    let mut cells = Vec::new();
+    for mode in ShadingMode::RASTERIZED {
+        for (_, mask) in terms {
+            let mut s = scene.clone();
+            s.shading.mode = mode;
+            s.lighting.terms = mask;
+            cells.push(cpu(&s, prepared, GRID_CELL).to_rgb8(s.lighting.gamma, s.image.background));
+        }
+    }
+    Figures::Grid {
+        title: "every term alone, and the sum, under each shading method".into(),
+        columns: terms.iter().map(|(name, _)| (*name).to_string()).collect(),
+        rows: ShadingMode::RASTERIZED
+            .iter()
+            .map(|m| m.label().to_string())
+            .collect(),
+        cells,
+    }
+}
+
+/// Lesson 8's grid: mean, area, angle and Max weighting (columns), Phong-shaded and as the
+/// normal-error view (rows), each titled with its vertex normals' mean error.
+#[must_use]
+pub fn weightings_grid_figure(scene: &Scene) -> Figures {
+    let weightings = [
+        (NormalWeighting::Mean, "mean"),
+        (NormalWeighting::Area, "area"),
+        (NormalWeighting::Angle, "angle"),
+        (NormalWeighting::Max, "Max"),
+    ];
+    let mut columns = Vec::new();
+    let (mut shaded, mut errors) = (Vec::new(), Vec::new());
+    for (weighting, name) in weightings {
+        let mut s = scene.clone();
+        s.mesh.normals = Some(weighting);
+        s.shading.mode = ShadingMode::Phong;
+        let blank = || Rgb8Image::new(GRID_CELL, GRID_CELL, [10, 10, 14]);
+        let Ok(prepared) = PreparedMesh::new(&s) else {
+            columns.push(name.to_string());
+            shaded.push(blank());
+            errors.push(blank());
+            continue;
+        };
+        let mean = prepared
+            .render_mesh
+            .analytic
+            .map(|surface| vertex_normal_errors(&prepared.render_mesh, &surface).0);
+        columns.push(match mean {
+            Some(mean) => format!("{name}: {mean:.2} deg"),
+            None => name.to_string(),
+        });
+        shaded.push(cpu(&s, &prepared, GRID_CELL).to_rgb8(s.lighting.gamma, s.image.background));
+        let render = s.in_render_space();
+        errors.push(
+            render_normal_error(
+                &prepared.render_mesh,
+                &render.camera,
+                &render.shading,
+                GRID_CELL,
+                GRID_CELL,
+            )
+            .unwrap_or_else(blank),
+        );
+    }
+    Figures::Grid {
+        title: "the four weightings side by side (vertex normals' mean angle to the exact normal)"
+            .into(),
+        columns,
+        rows: vec!["Phong".into(), "normal error".into()],
+        cells: shaded.into_iter().chain(errors).collect(),
+    }
+}
+
 impl LessonFigures {
     fn figures(&mut self, view: &ViewContext<'_>) -> Option<&Figures> {
         let kind = lessons::lesson(view.settings.lesson?).figures?;
@@ -126,7 +258,10 @@ impl LessonFigures {
             let figures = match kind {
                 FigureKind::Perspective => perspective_figure(&key.scene, view.prepared),
                 FigureKind::HighlightPeaks => highlight_peaks_figure(&key.scene, view.prepared),
+                FigureKind::TermsGrid => terms_grid_figure(&key.scene, view.prepared),
+                FigureKind::WeightingsGrid => weightings_grid_figure(&key.scene),
             };
+            self.textures.clear();
             self.cache = Some((key, figures));
         }
         self.cache.as_ref().map(|(_, f)| f)
@@ -134,7 +269,54 @@ impl LessonFigures {
 
     /// The figures of the open lesson, under its explanation.
     pub fn ui(&mut self, ui: &mut egui::Ui, view: &ViewContext<'_>) {
-        match self.figures(view) {
+        if let Some(Figures::Grid { cells, .. }) = self.figures(view).cloned()
+            && self.textures.len() != cells.len()
+        {
+            self.textures = cells
+                .iter()
+                .enumerate()
+                .map(|(i, image)| {
+                    let color = egui::ColorImage::from_rgb(
+                        [image.width as usize, image.height as usize],
+                        &image.pixels,
+                    );
+                    ui.ctx().load_texture(
+                        format!("lesson figure {i}"),
+                        color,
+                        egui::TextureOptions::LINEAR,
+                    )
+                })
+                .collect();
+        }
+        let textures = &self.textures;
+        match self.cache.as_ref().map(|(_, f)| f) {
+            Some(Figures::Grid {
+                title,
+                columns,
+                rows,
+                ..
+            }) => {
+                ui.label(title.as_str());
+                egui::Grid::new("lesson figure grid")
+                    .spacing([6.0, 4.0])
+                    .show(ui, |ui| {
+                        ui.label("");
+                        for c in columns {
+                            ui.label(egui::RichText::new(c.as_str()).small());
+                        }
+                        ui.end_row();
+                        for (r, row) in rows.iter().enumerate() {
+                            ui.label(row.as_str());
+                            for c in 0..columns.len() {
+                                if let Some(t) = textures.get(r * columns.len() + c) {
+                                    let side = GRID_CELL as f32;
+                                    ui.image((t.id(), egui::vec2(side, side)));
+                                }
+                            }
+                            ui.end_row();
+                        }
+                    });
+            }
             Some(Figures::Perspective {
                 worst_ratio,
                 predicted,
