@@ -74,6 +74,9 @@ pub struct SceneArgs {
     /// Overrides [shading] interpolation.
     #[arg(long, value_enum)]
     pub interpolation: Option<InterpolationArg>,
+    /// Use the scene's `[[views]]` entry of this name as the camera.
+    #[arg(long, value_name = "NAME")]
+    pub view: Option<String>,
 }
 
 #[derive(Args, Clone, Debug)]
@@ -112,6 +115,9 @@ fn load_scene(args: &SceneArgs) -> Result<(Scene, String)> {
     }
     if let Some(i) = args.interpolation {
         scene.shading.interpolation = i.into();
+    }
+    if let Some(name) = &args.view {
+        scene = scene.with_view(name).map_err(|e| anyhow!("{e}"))?;
     }
     let origin = args
         .scene

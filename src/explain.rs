@@ -34,6 +34,9 @@ pub struct ExplainArgs {
     /// Override the scene's interpolation.
     #[arg(long, value_enum)]
     pub interpolation: Option<InterpolationArg>,
+    /// Use the scene's `[[views]]` entry of this name as the camera.
+    #[arg(long, value_name = "NAME")]
+    pub view: Option<String>,
 }
 
 /// Runs `shadelab explain`; returns what to print.
@@ -47,6 +50,9 @@ pub fn explain(args: &ExplainArgs) -> Result<String> {
     }
     if let Some(i) = args.interpolation {
         scene.shading.interpolation = i.into();
+    }
+    if let Some(name) = &args.view {
+        scene = scene.with_view(name).map_err(|e| anyhow!("{e}"))?;
     }
     scene
         .validate(&args.scene)

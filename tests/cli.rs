@@ -508,3 +508,38 @@ fn explain_prints_the_documented_json_and_matches_the_render() {
         stderr(&o)
     );
 }
+
+/// `--view NAME` renders from the scene's `[[views]]` entry (and embeds it); an unknown
+/// name fails with one line that lists the scene's views.
+#[test]
+fn render_with_a_named_view() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = scene("lesson-04-perspective.toml");
+    let render = |view: Option<&str>, name: &str| {
+        let png = out(&dir, name);
+        let mut args = vec!["render", &path, "-o", png.to_str().unwrap()];
+        args.extend(["--renderer", "cpu", "--width", "64", "--height", "48"]);
+        if let Some(v) = view {
+            args.extend(["--view", v]);
+        }
+        (shadelab(&args), png)
+    };
+    let (o, plain) = render(None, "plain.png");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (o, top) = render(Some("top"), "top.png");
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_ne!(read_rgb8(&plain).unwrap(), read_rgb8(&top).unwrap());
+    let (embedded, _) = read_embedded(&top).unwrap();
+    assert_eq!(
+        embedded.camera.eye,
+        shading_core::glam::Vec3::new(0.0, 16.0, 0.01)
+    );
+    let (o, missing) = render(Some("front"), "front.png");
+    assert!(!o.status.success());
+    let line = error_line(&o);
+    assert!(
+        line.contains("front") && line.contains("grazing, top"),
+        "{line}"
+    );
+    assert!(!missing.exists(), "no file for a failed render");
+}

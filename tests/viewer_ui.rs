@@ -790,3 +790,59 @@ fn the_grid_figures_show_the_terms_and_the_weightings_side_by_side() {
         "{columns:?}"
     );
 }
+
+/// Named views in the viewer: 7 looks from the top at the same distance, V stores the
+/// camera as "view 1" in the scene (so saving writes it), a stored view can be jumped back
+/// to, 0 returns to the scene's camera, and a pasted `[[views]]` entry is added and shown.
+#[test]
+fn views_are_stored_jumped_to_and_pasted() {
+    use shading_core::glam::Vec3;
+    use shading_core::scene::NamedView;
+    let mut harness = harness(None);
+    let home = harness.state().state.settings.scene.camera;
+    let distance = home.eye.distance(home.target);
+    harness.key_press(egui::Key::Num7);
+    harness.run_steps(2);
+    let top = harness.state().state.settings.scene.camera;
+    assert!((top.eye.distance(top.target) - distance).abs() < 1e-4);
+    assert!(
+        top.eye.y - top.target.y > 0.99 * distance,
+        "from above: {top:?}"
+    );
+    harness.key_press(egui::Key::V);
+    harness.run_steps(2);
+    let views = &harness.state().state.scene_to_save().views;
+    assert_eq!(views.len(), 1);
+    assert_eq!((views[0].name.as_str(), views[0].eye), ("view 1", top.eye));
+    harness.key_press(egui::Key::Num0);
+    harness.run_steps(2);
+    assert_eq!(harness.state().state.settings.scene.camera, home);
+    harness.state_mut().state.go_to_view("view 1");
+    harness.run_steps(2);
+    assert_eq!(harness.state().state.settings.scene.camera.eye, top.eye);
+    let pasted = NamedView {
+        name: "pasted".into(),
+        eye: Vec3::new(4.0, 0.5, 0.0),
+        target: Vec3::ZERO,
+        up: None,
+        fov_y_deg: None,
+        near: None,
+        far: None,
+    };
+    harness
+        .state_mut()
+        .state
+        .paste_view(&pasted.to_toml_string());
+    assert_eq!(harness.state().state.settings.scene.camera.eye, pasted.eye);
+    assert_eq!(harness.state().state.scene_to_save().views.len(), 2);
+    harness.state_mut().state.paste_view("not toml [");
+    assert!(
+        harness
+            .state()
+            .state
+            .error
+            .as_deref()
+            .unwrap()
+            .contains("pasted view")
+    );
+}

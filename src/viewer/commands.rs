@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use eframe::egui::{self, Key, Modifiers};
 
 use super::lessons::LessonId;
+use super::settings::StandardView;
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Command {
@@ -28,6 +29,12 @@ pub enum Command {
     PreviousStep,
     /// The A/B panel's flicker: show the other of the two.
     FlickerAb,
+    StandardView(super::settings::StandardView),
+    GoToView(String),
+    /// Store the current camera as a named view (V).
+    StoreView,
+    /// Add a view pasted as a `[[views]]` TOML entry.
+    PasteView(String),
     CloseExplain,
     ToggleHelp,
     CloseHelp,
@@ -66,7 +73,7 @@ const fn shortcut(
 }
 
 /// Every keyboard shortcut.
-pub static KEYMAP: [Shortcut; 12] = [
+pub static KEYMAP: [Shortcut; 17] = [
     shortcut(
         Modifiers::COMMAND,
         Key::S,
@@ -130,6 +137,46 @@ pub static KEYMAP: [Shortcut; 12] = [
         false,
         "Tab",
         "side panel on or off",
+    ),
+    shortcut(
+        Modifiers::NONE,
+        Key::Num1,
+        Command::StandardView(StandardView::Front),
+        false,
+        "1, 3, 7",
+        "front, side, top view",
+    ),
+    shortcut(
+        Modifiers::NONE,
+        Key::Num3,
+        Command::StandardView(StandardView::Side),
+        false,
+        "",
+        "",
+    ),
+    shortcut(
+        Modifiers::NONE,
+        Key::Num7,
+        Command::StandardView(StandardView::Top),
+        false,
+        "",
+        "",
+    ),
+    shortcut(
+        Modifiers::NONE,
+        Key::Num0,
+        Command::StandardView(StandardView::Home),
+        false,
+        "0",
+        "the scene's own camera (the three-quarter view)",
+    ),
+    shortcut(
+        Modifiers::NONE,
+        Key::V,
+        Command::StoreView,
+        false,
+        "V",
+        "store the current camera as a named view (saved with the scene)",
     ),
     shortcut(
         Modifiers::NONE,

@@ -498,6 +498,12 @@ impl ViewerApp {
             Command::PinExplain(pin) => self.windows.explain.pin = Some(pin),
             Command::CloseExplain => self.windows.explain.pin = None,
             Command::NextStep => self.state.step_lesson(true),
+            Command::StandardView(view) => self.state.standard_view(view),
+            Command::GoToView(name) => self.state.go_to_view(&name),
+            Command::StoreView => {
+                self.state.store_view(None);
+            }
+            Command::PasteView(text) => self.state.paste_view(&text),
             Command::FlickerAb => {
                 settings.ab_show = settings::AbShow::Flicker;
                 settings.ab_flicker_b = !settings.ab_flicker_b;

@@ -125,6 +125,30 @@ pub struct Settings {
     pub ab_flicker_b: bool,
 }
 
+/// The views on keys: front, side, top (from the current distance to the target), and
+/// the scene's own camera (the default three-quarter view).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StandardView {
+    Front,
+    Side,
+    Top,
+    Home,
+}
+
+impl StandardView {
+    pub const ALL: [Self; 4] = [Self::Front, Self::Side, Self::Top, Self::Home];
+
+    #[must_use]
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Front => "front (1)",
+            Self::Side => "side (3)",
+            Self::Top => "top (7)",
+            Self::Home => "scene's (0)",
+        }
+    }
+}
+
 /// What the A/B panel shows.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum AbShow {

@@ -164,6 +164,77 @@ impl ViewerState {
         }
     }
 
+    /// The camera of a standard view: front, side and top keep the distance to the target;
+    /// "home" is the scene's own camera.
+    pub fn standard_view(&mut self, view: super::settings::StandardView) {
+        use super::settings::StandardView;
+        use shading_core::glam::Vec3;
+        let camera = &mut self.settings.scene.camera;
+        let distance = camera.eye.distance(camera.target);
+        let direction = match view {
+            StandardView::Home => {
+                *camera = self.settings.home_camera;
+                return;
+            }
+            StandardView::Front => Vec3::Z,
+            StandardView::Side => Vec3::X,
+            // A hair off the vertical, so that "up" stays defined.
+            StandardView::Top => Vec3::new(0.0, 1.0, 1e-3).normalize(),
+        };
+        camera.eye = camera.target + direction * distance;
+        camera.up = Vec3::Y;
+    }
+
+    /// Jumps to the scene's view `name`.
+    pub fn go_to_view(&mut self, name: &str) {
+        match self.settings.scene.with_view(name) {
+            Ok(scene) => self.settings.scene.camera = scene.camera,
+            Err(e) => self.error = Some(e.to_string()),
+        }
+    }
+
+    /// Stores the current camera as a new view of the scene ("view 1", "view 2", ...) and
+    /// returns its name; saving the scene writes it.
+    pub fn store_view(&mut self, name: Option<&str>) -> String {
+        let scene = &mut self.settings.scene;
+        let taken = |n: &str| scene.views.iter().any(|v| v.name == n);
+        let name = match name.map(str::trim).filter(|n| !n.is_empty() && !taken(n)) {
+            Some(n) => n.to_string(),
+            None => (1..)
+                .map(|k| format!("view {k}"))
+                .find(|n| !taken(n))
+                .unwrap_or_default(),
+        };
+        scene.views.push(shading_core::scene::NamedView::of_camera(
+            &name,
+            &scene.camera,
+        ));
+        self.status = Some(format!("stored the camera as view \"{name}\""));
+        name
+    }
+
+    /// Adds a view pasted as TOML (a `[[views]]` entry) and jumps to it.
+    pub fn paste_view(&mut self, text: &str) {
+        match shading_core::scene::NamedView::from_toml_str(text) {
+            Ok(view) => {
+                let name = view.name.clone();
+                let before = self.settings.clone();
+                self.settings.scene.views.retain(|v| v.name != name);
+                self.settings.scene.views.push(view);
+                self.go_to_view(&name);
+                if let Err(e) = self
+                    .settings
+                    .scene
+                    .validate(std::path::Path::new("pasted view"))
+                {
+                    self.settings = before;
+                    self.error = Some(format!("{e} (the view was not added)"));
+                }
+            }
+            Err(e) => self.error = Some(format!("pasted view: {e}")),
+        }
+    }
+
     /// Back to the defaults (the UI options too).
     pub fn reset_defaults(&mut self) {
         self.settings = Settings::default();

@@ -82,6 +82,9 @@ pub fn side_panel_ui(
             controls::ab_ui(ui, settings);
         }
     });
+    header(ui, "Views", false, &mut |ui| {
+        controls::views_ui(ui, settings, commands);
+    });
     header(ui, "View and files", false, &mut |ui| {
         controls::view_ui(ui, settings, commands);
     });

@@ -17,6 +17,7 @@
 
 mod mesh_spec;
 mod validate;
+mod views;
 
 use std::path::{Path, PathBuf};
 
@@ -31,6 +32,7 @@ use crate::mesh::obj::MeshError;
 use crate::shading::ShadingOptions;
 
 pub use mesh_spec::{MeshKind, MeshSpec, NormalMatrix};
+pub use views::NamedView;
 
 /// Largest image side accepted (pixels).
 pub const MAX_IMAGE_SIDE: u32 = 16_384;
@@ -56,6 +58,12 @@ pub enum SceneError {
     },
     #[error(transparent)]
     Mesh(#[from] MeshError),
+    #[error("{path}: no view named \"{name}\"; {known}")]
+    UnknownView {
+        path: PathBuf,
+        name: String,
+        known: String,
+    },
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -114,6 +122,9 @@ pub struct Scene {
     pub lighting: LightingSettings,
     pub lights: Vec<Light>,
     pub shading: ShadingOptions,
+    /// Named cameras (`[[views]]`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub views: Vec<NamedView>,
     /// Where the scene came from (relative mesh paths resolve against its folder).
     #[serde(skip)]
     pub source: Option<PathBuf>,
@@ -129,6 +140,7 @@ impl Default for Scene {
             lighting: LightingSettings::default(),
             lights: vec![Light::default()],
             shading: ShadingOptions::default(),
+            views: Vec::new(),
             source: None,
         }
     }

@@ -109,40 +109,26 @@ impl Scene {
                 "0 to 180",
             );
         }
-        let c = &self.camera;
-        if !finite(c.eye) || !finite(c.target) || !finite(c.up) {
-            return invalid(
-                "camera",
-                format!("eye {} target {} up {}", c.eye, c.target, c.up),
-                "finite vectors",
-            );
-        }
-        if c.eye.distance(c.target) <= 1e-6 * c.eye.length().max(1.0) {
-            return invalid(
-                "camera.target",
-                format!("{}", c.target),
-                "a point different from camera.eye",
-            );
-        }
-        if c.up.length() == 0.0 {
-            return invalid("camera.up", format!("{}", c.up), "a non-zero vector");
-        }
-        if !(1.0..=179.0).contains(&c.fov_y_deg) {
-            return invalid(
-                "camera.fov_y_deg",
-                c.fov_y_deg.to_string(),
-                "1 to 179 degrees",
-            );
-        }
-        if !(c.near.is_finite() && c.near > 0.0) {
-            return invalid("camera.near", c.near.to_string(), "a positive number");
-        }
-        if !(c.far.is_finite() && c.far > c.near && c.far / c.near <= 1e7) {
-            return invalid(
-                "camera.far",
-                c.far.to_string(),
-                "greater than near, with far/near at most 1e7",
-            );
+        validate_camera(&self.camera, path)?;
+        let mut names = std::collections::HashSet::new();
+        for view in &self.views {
+            if !names.insert(view.name.as_str()) {
+                return invalid("views", view.name.clone(), "one view of each name");
+            }
+            if let Err(SceneError::Invalid {
+                field,
+                value,
+                expected,
+                ..
+            }) = validate_camera(&view.camera(&self.camera), path)
+            {
+                return Err(SceneError::Invalid {
+                    path: path.to_path_buf(),
+                    field: "views",
+                    value: format!("\"{}\" ({field} = {value})", view.name),
+                    expected,
+                });
+            }
         }
         let mat = &self.material;
         for (field, value) in [
@@ -194,4 +180,52 @@ impl Scene {
         }
         Ok(())
     }
+}
+
+/// A camera's checks (its fields named `camera.*`).
+fn validate_camera(c: &crate::camera::Camera, path: &Path) -> Result<(), SceneError> {
+    let invalid = |field: &'static str, value: String, expected: &str| {
+        Err(SceneError::Invalid {
+            path: path.to_path_buf(),
+            field,
+            value,
+            expected: expected.to_string(),
+        })
+    };
+    let finite = |v: Vec3| v.is_finite();
+    if !finite(c.eye) || !finite(c.target) || !finite(c.up) {
+        return invalid(
+            "camera",
+            format!("eye {} target {} up {}", c.eye, c.target, c.up),
+            "finite vectors",
+        );
+    }
+    if c.eye.distance(c.target) <= 1e-6 * c.eye.length().max(1.0) {
+        return invalid(
+            "camera.target",
+            format!("{}", c.target),
+            "a point different from camera.eye",
+        );
+    }
+    if c.up.length() == 0.0 {
+        return invalid("camera.up", format!("{}", c.up), "a non-zero vector");
+    }
+    if !(1.0..=179.0).contains(&c.fov_y_deg) {
+        return invalid(
+            "camera.fov_y_deg",
+            c.fov_y_deg.to_string(),
+            "1 to 179 degrees",
+        );
+    }
+    if !(c.near.is_finite() && c.near > 0.0) {
+        return invalid("camera.near", c.near.to_string(), "a positive number");
+    }
+    if !(c.far.is_finite() && c.far > c.near && c.far / c.near <= 1e7) {
+        return invalid(
+            "camera.far",
+            c.far.to_string(),
+            "greater than near, with far/near at most 1e7",
+        );
+    }
+    Ok(())
 }
