@@ -98,7 +98,7 @@ pub struct CompareArgs {
 }
 
 /// Loads the scene (from its file or a PNG) and applies the overrides.
-fn load_scene(args: &SceneArgs) -> Result<(Scene, String)> {
+pub fn load_scene(args: &SceneArgs) -> Result<(Scene, String)> {
     let (mut scene, command) = match (&args.scene, &args.from_png) {
         (_, Some(png)) => read_embedded(png)?,
         (Some(path), None) => (
@@ -132,7 +132,7 @@ fn load_scene(args: &SceneArgs) -> Result<(Scene, String)> {
 
 /// The scene as embedded in a PNG: an OBJ path made absolute, so `--from-png` works from
 /// any folder.
-fn embeddable(scene: &Scene) -> Scene {
+pub fn embeddable(scene: &Scene) -> Scene {
     let mut embedded = scene.clone();
     if let (MeshKind::Obj, Some(path)) = (embedded.mesh.kind, &scene.mesh.path) {
         let full = scene.base_dir().join(path);
@@ -141,7 +141,7 @@ fn embeddable(scene: &Scene) -> Scene {
     embedded
 }
 
-fn prepare(scene: &Scene) -> Result<PreparedMesh> {
+pub fn prepare(scene: &Scene) -> Result<PreparedMesh> {
     let prepared = PreparedMesh::new(scene).map_err(|e| anyhow!("{e}"))?;
     let name = scene.mesh.path.as_deref().map_or_else(
         || scene.mesh.kind.name().to_string(),
@@ -160,7 +160,7 @@ fn prepare(scene: &Scene) -> Result<PreparedMesh> {
     Ok(prepared)
 }
 
-fn check_output(args: &SceneArgs) -> Result<()> {
+pub fn check_output(args: &SceneArgs) -> Result<()> {
     if !args.force && args.output.exists() {
         bail!(
             "{}: already exists (use --force to overwrite)",
@@ -184,6 +184,49 @@ fn write_png(
         description,
     };
     write_atomically(&args.output, &encode_png(image, &embedded)?, args.force)
+}
+
+/// The labelled panels of `shadelab compare`: flat, Gouraud and Phong (and the analytic
+/// reference), each at the scene's image size, drawn by `backend` (its mesh set).
+pub fn compare_panels(
+    scene: &Scene,
+    prepared: &PreparedMesh,
+    backend: &mut Backend,
+    with_reference: bool,
+) -> Result<Vec<LabelledPanel>> {
+    let mut modes = ShadingMode::RASTERIZED.to_vec();
+    if with_reference {
+        if prepared.render_mesh.analytic.is_none() {
+            bail!(
+                "--with-reference: mesh kind `{}` has no analytic surface",
+                scene.mesh.kind.name()
+            );
+        }
+        modes.push(ShadingMode::Reference);
+    }
+    let mut panels = Vec::new();
+    for mode in modes {
+        let options = ShadingOptions {
+            mode,
+            ..scene.shading
+        };
+        let image = backend
+            .render(
+                scene,
+                prepared,
+                &options,
+                scene.image.width,
+                scene.image.height,
+            )
+            .with_context(|| format!("rendering the {} panel", mode.label()))?;
+        let caption = panel_caption(&options, scene.lighting.model, false);
+        panels.push(LabelledPanel {
+            title: caption.title,
+            subtitle: caption.subtitle,
+            image,
+        });
+    }
+    Ok(panels)
 }
 
 /// `shadelab render`.
@@ -239,38 +282,7 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
     let prepared = prepare(&scene)?;
     let mut backend = Backend::new(args.scene.renderer)?;
     backend.set_mesh(&prepared);
-    let mut modes = ShadingMode::RASTERIZED.to_vec();
-    if args.with_reference {
-        if prepared.render_mesh.analytic.is_none() {
-            bail!(
-                "--with-reference: mesh kind `{}` has no analytic surface",
-                scene.mesh.kind.name()
-            );
-        }
-        modes.push(ShadingMode::Reference);
-    }
-    let mut panels = Vec::new();
-    for mode in modes {
-        let options = ShadingOptions {
-            mode,
-            ..scene.shading
-        };
-        let image = backend
-            .render(
-                &scene,
-                &prepared,
-                &options,
-                scene.image.width,
-                scene.image.height,
-            )
-            .with_context(|| format!("rendering the {} panel", mode.label()))?;
-        let caption = panel_caption(&options, scene.lighting.model, false);
-        panels.push(LabelledPanel {
-            title: caption.title,
-            subtitle: caption.subtitle,
-            image,
-        });
-    }
+    let panels = compare_panels(&scene, &prepared, &mut backend, args.with_reference)?;
     let image = compose(&panels);
     let description = format!(
         "flat, Gouraud and Phong side by side; {}",

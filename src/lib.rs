@@ -2,6 +2,7 @@
 //! Everything that knows about files, windows and input lives here; shading-core and
 //! shading-gpu know nothing of it.
 
+pub mod animate;
 pub mod atomic_file;
 pub mod backend;
 pub mod bench;

@@ -19,6 +19,9 @@ enum Command {
     Render(RenderArgs),
     /// Render flat, Gouraud and Phong side by side, labelled, into one PNG.
     Compare(CompareArgs),
+    /// An animation for slides: a sweep (orbit, light, tessellation, shininess) as an
+    /// animated PNG, numbered PNGs in a folder, or MP4/WebM through ffmpeg.
+    Animate(shadelab::animate::AnimateArgs),
     /// Explain one pixel: the illumination equation with its numbers filled in, for flat,
     /// Gouraud and Phong (text, or one JSON object with --json).
     Explain(shadelab::explain::ExplainArgs),
@@ -146,6 +149,7 @@ fn main() -> ExitCode {
         Some(Command::Bench(b)) => run_bench(&b),
         Some(Command::Compare(args)) => commands::compare(&args),
         Some(Command::Explain(args)) => shadelab::explain::explain(&args),
+        Some(Command::Animate(args)) => shadelab::animate::animate(&args),
     };
     match result {
         Ok(message) => {

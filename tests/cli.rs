@@ -543,3 +543,148 @@ fn render_with_a_named_view() {
     );
     assert!(!missing.exists(), "no file for a failed render");
 }
+
+/// The chunks of a PNG file, checked by hand (an independent decoder of the container):
+/// each chunk's CRC-32 verified; returns (type, data) pairs.
+fn png_chunks(bytes: &[u8]) -> Vec<(String, Vec<u8>)> {
+    fn crc32(data: &[u8]) -> u32 {
+        let mut crc = 0xffff_ffffu32;
+        for byte in data {
+            crc ^= u32::from(*byte);
+            for _ in 0..8 {
+                crc = if crc & 1 == 1 {
+                    (crc >> 1) ^ 0xedb8_8320
+                } else {
+                    crc >> 1
+                };
+            }
+        }
+        !crc
+    }
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "PNG signature");
+    let mut chunks = Vec::new();
+    let mut at = 8;
+    while at + 12 <= bytes.len() {
+        let len = u32::from_be_bytes(bytes[at..at + 4].try_into().unwrap()) as usize;
+        let kind = &bytes[at + 4..at + 8];
+        let data = &bytes[at + 8..at + 8 + len];
+        let crc = u32::from_be_bytes(bytes[at + 8 + len..at + 12 + len].try_into().unwrap());
+        assert_eq!(
+            crc,
+            crc32(&bytes[at + 4..at + 8 + len]),
+            "CRC of {:?}",
+            String::from_utf8_lossy(kind)
+        );
+        chunks.push((String::from_utf8_lossy(kind).into_owned(), data.to_vec()));
+        at += 12 + len;
+    }
+    assert_eq!(chunks.last().map(|c| c.0.as_str()), Some("IEND"));
+    chunks
+}
+
+/// `shadelab animate`: an orbit as an animated PNG has the frames asked for, in the `image`
+/// crate's APNG decoder and by a chunk-level reading (acTL, one fcTL per frame, CRCs), the
+/// frames change, and the scene and the sweep are embedded; a tessellation sweep into a
+/// folder writes one PNG per value with that value's scene; video without ffmpeg is one
+/// clear error and no file; an existing output is kept unless forced.
+#[test]
+fn animate_writes_apng_and_frames_and_refuses_what_it_cannot() {
+    use image::AnimationDecoder;
+    let dir = tempfile::tempdir().unwrap();
+    let apng = out(&dir, "orbit.png");
+    let path = scene("sphere.toml");
+    let args = |output: &Path, extra: &[&str]| {
+        let mut a = vec!["animate".to_string(), path.clone(), "-o".into()];
+        a.push(output.to_str().unwrap().into());
+        a.extend(["--width", "64", "--height", "48", "--renderer", "cpu"].map(String::from));
+        a.extend(extra.iter().map(|s| s.to_string()));
+        a
+    };
+    let run = |a: Vec<String>| shadelab(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    let o = run(args(
+        &apng,
+        &["--sweep", "orbit", "--frames", "6", "--fps", "12"],
+    ));
+    assert!(o.status.success(), "{}", stderr(&o));
+    let bytes = std::fs::read(&apng).unwrap();
+    let decoder = image::codecs::png::PngDecoder::new(std::io::Cursor::new(&bytes)).unwrap();
+    let frames: Vec<_> = decoder
+        .apng()
+        .unwrap()
+        .into_frames()
+        .collect::<Result<_, _>>()
+        .unwrap();
+    assert_eq!(frames.len(), 6);
+    assert!(
+        frames.windows(2).all(|w| w[0].buffer() != w[1].buffer()),
+        "every frame differs"
+    );
+    let chunks = png_chunks(&bytes);
+    let actl = chunks
+        .iter()
+        .find(|c| c.0 == "acTL")
+        .expect("an animation control chunk");
+    assert_eq!(u32::from_be_bytes(actl.1[..4].try_into().unwrap()), 6);
+    assert_eq!(chunks.iter().filter(|c| c.0 == "fcTL").count(), 6);
+    assert!(
+        chunks.iter().all(|c| c.0 != "PLTE"),
+        "truecolour, no palette"
+    );
+    let (embedded, command) = read_embedded(&apng).unwrap();
+    assert_eq!(command, "animate");
+    assert_eq!(
+        embedded.mesh,
+        shading_core::scene::Scene::load(Path::new(&path))
+            .unwrap()
+            .mesh
+    );
+    let text = String::from_utf8_lossy(&bytes);
+    assert!(
+        text.contains("--sweep orbit --frames 6"),
+        "the sweep is embedded"
+    );
+    // An existing output is kept.
+    let o = run(args(&apng, &["--sweep", "orbit", "--frames", "2"]));
+    assert!(!o.status.success() && error_line(&o).contains("already exists"));
+    assert_eq!(std::fs::read(&apng).unwrap(), bytes);
+    // A folder of numbered frames, one per tessellation value.
+    let folder = dir.path().join("frames");
+    let folder_arg = format!("{}/", folder.display());
+    let o = run(args(
+        Path::new(&folder_arg),
+        &["--sweep", "tessellation", "--from", "4", "--to", "6"],
+    ));
+    assert!(o.status.success(), "{}", stderr(&o));
+    for (k, stacks) in [(1, 4), (2, 5), (3, 6)] {
+        let frame = folder.join(format!("frame-{k:04}.png"));
+        let (s, _) = read_embedded(&frame).unwrap();
+        assert_eq!(
+            (s.mesh.stacks, s.mesh.slices),
+            (stacks, 2 * stacks),
+            "{}",
+            frame.display()
+        );
+    }
+    assert!(!folder.join("frame-0004.png").exists());
+    // Video: through ffmpeg where it is installed, else one error naming it.
+    let video = out(&dir, "orbit.mp4");
+    let o = run(args(&video, &["--sweep", "orbit", "--frames", "4"]));
+    let has_ffmpeg = std::process::Command::new("ffmpeg")
+        .arg("-version")
+        .output()
+        .is_ok();
+    if has_ffmpeg {
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(std::fs::metadata(&video).unwrap().len() > 0);
+    } else {
+        assert!(!o.status.success());
+        assert!(error_line(&o).contains("ffmpeg"), "{}", stderr(&o));
+        assert!(!video.exists(), "no partial file");
+    }
+    let o = run(args(&out(&dir, "x.gif"), &["--sweep", "orbit"]));
+    assert!(
+        !o.status.success() && error_line(&o).contains(".png"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -1,0 +1,491 @@
+//! `shadelab animate`: the artifacts that only show in motion, for slides. A sweep (orbit,
+//! light, tessellation, shininess) renders one labelled frame per value, each with a
+//! caption of the swept value, and writes them as a lossless animated PNG, as numbered
+//! PNGs in a folder, or through ffmpeg as MP4 or WebM. Every frame is rendered before
+//! anything is written, and each file is written atomically: an interrupted run leaves no
+//! partial file.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use anyhow::{Context, Result, bail};
+use clap::ValueEnum;
+use shading_core::glam::{Quat, Vec3};
+use shading_core::image::Rgb8Image;
+use shading_core::scene::{MeshKind, Scene};
+use shading_core::shading::{ShadingMode, ShadingOptions};
+
+use crate::atomic_file::write_atomically;
+use crate::backend::Backend;
+use crate::commands::{ModeArg, SceneArgs, compare_panels, embeddable, load_scene, prepare};
+use crate::compose::{LabelledPanel, compose};
+use crate::png_file::{COMMAND_KEYWORD, Embedded, SCENE_KEYWORD, encode_png};
+use crate::text::{draw_text, text_width};
+
+/// What changes from frame to frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Sweep {
+    /// The camera turns about its target (degrees; a full turn by default).
+    Orbit,
+    /// The first light swings about the vertical axis through the target (degrees).
+    Light,
+    /// The mesh's tessellation parameter, one frame per integer value.
+    Tessellation,
+    /// The shininess h, logarithmically.
+    Shininess,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Layout {
+    /// Flat, Gouraud and Phong side by side, labelled (as `shadelab compare`).
+    Compare,
+    /// One mode (`--mode`, or the scene's).
+    Single,
+}
+
+#[derive(clap::Args)]
+pub struct AnimateArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    #[arg(long, value_enum)]
+    pub sweep: Sweep,
+    /// Frames (orbit, light, shininess; the tessellation sweep has one per value).
+    #[arg(long, default_value_t = 60)]
+    pub frames: u32,
+    /// Frames per second of the animation.
+    #[arg(long, default_value_t = 30.0)]
+    pub fps: f32,
+    /// The sweep's first value (degrees, a tessellation value, or h).
+    #[arg(long, allow_hyphen_values = true)]
+    pub from: Option<f32>,
+    /// The sweep's last value.
+    #[arg(long, allow_hyphen_values = true)]
+    pub to: Option<f32>,
+    #[arg(long, value_enum, default_value_t = Layout::Compare)]
+    pub layout: Layout,
+    /// The mode of `--layout single`.
+    #[arg(long, value_enum)]
+    pub mode: Option<ModeArg>,
+    /// Add the analytic reference as a fourth panel (compare layout).
+    #[arg(long)]
+    pub with_reference: bool,
+}
+
+/// How the frames are written, from the output's name.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Output {
+    AnimatedPng(PathBuf),
+    Folder(PathBuf),
+    /// Through ffmpeg: MP4 (H.264, 4:4:4) or WebM (VP9, lossless).
+    Video(PathBuf),
+}
+
+impl Output {
+    /// `*.png` an animated PNG, a name ending in `/` or an existing folder numbered PNGs,
+    /// `*.mp4` and `*.webm` a video.
+    pub fn of(path: &Path) -> Result<Self> {
+        let text = path.to_string_lossy();
+        if text.ends_with('/') || path.is_dir() {
+            return Ok(Self::Folder(path.to_path_buf()));
+        }
+        match path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_lowercase)
+        {
+            Some(e) if e == "png" => Ok(Self::AnimatedPng(path.to_path_buf())),
+            Some(e) if e == "mp4" || e == "webm" => Ok(Self::Video(path.to_path_buf())),
+            _ => bail!(
+                "{}: give an output ending in .png (animated PNG), .mp4 or .webm (ffmpeg), or / (a folder of numbered PNGs)",
+                path.display()
+            ),
+        }
+    }
+}
+
+/// The swept values, one per frame.
+pub fn sweep_values(args: &AnimateArgs, scene: &Scene) -> Result<Vec<f32>> {
+    let n = args.frames.max(1);
+    let linear = |from: f32, to: f32, closed_loop: bool| -> Vec<f32> {
+        let steps = if closed_loop { n } else { (n - 1).max(1) };
+        (0..n)
+            .map(|k| from + (to - from) * k as f32 / steps as f32)
+            .collect()
+    };
+    Ok(match args.sweep {
+        Sweep::Orbit => {
+            let (from, to) = (args.from.unwrap_or(0.0), args.to.unwrap_or(360.0));
+            // A full turn loops: its last frame is not the first again.
+            linear(from, to, ((to - from).abs() - 360.0).abs() < 1e-3)
+        }
+        Sweep::Light => linear(args.from.unwrap_or(-90.0), args.to.unwrap_or(90.0), false),
+        Sweep::Shininess => {
+            let (from, to) = (args.from.unwrap_or(1.0), args.to.unwrap_or(1000.0));
+            if !(from > 0.0 && to > 0.0) {
+                bail!("--sweep shininess: --from and --to must be positive");
+            }
+            linear(from.ln(), to.ln(), false)
+                .into_iter()
+                .map(f32::exp)
+                .collect()
+        }
+        Sweep::Tessellation => {
+            let (low, high) = tessellation_range(scene.mesh.kind)?;
+            let from = args.from.map_or(low, |v| v.round() as u32);
+            let to = args.to.map_or(high, |v| v.round() as u32);
+            let (a, b) = (from.min(to), from.max(to));
+            let mut values: Vec<f32> = (a..=b).map(|v| v as f32).collect();
+            if from > to {
+                values.reverse();
+            }
+            values
+        }
+    })
+}
+
+/// The default range of a kind's tessellation parameter.
+fn tessellation_range(kind: MeshKind) -> Result<(u32, u32)> {
+    Ok(match kind {
+        MeshKind::Icosphere | MeshKind::IrregularSphere => (0, 5),
+        MeshKind::UvSphere => (3, 32),
+        MeshKind::Torus => (3, 32),
+        MeshKind::Cylinder => (3, 48),
+        other => bail!(
+            "--sweep tessellation: mesh kind `{}` has no tessellation parameter (the sphere kinds, the torus and the cylinder do)",
+            other.name()
+        ),
+    })
+}
+
+/// The scene at one swept value, and the caption that says it.
+pub fn frame_scene(base: &Scene, sweep: Sweep, value: f32) -> (Scene, String) {
+    let mut scene = base.clone();
+    let caption = match sweep {
+        Sweep::Orbit => {
+            let c = &mut scene.camera;
+            let turn = Quat::from_axis_angle(c.up.normalize_or(Vec3::Y), value.to_radians());
+            c.eye = c.target + turn * (c.eye - c.target);
+            format!("camera orbit {value:.1} deg")
+        }
+        Sweep::Light => {
+            let target = scene.camera.target;
+            if let Some(light) = scene.lights.first_mut() {
+                let turn = Quat::from_axis_angle(Vec3::Y, value.to_radians());
+                light.position = target + turn * (light.position - target);
+                light.direction = turn * light.direction;
+            }
+            format!("light 1 swung {value:.1} deg")
+        }
+        Sweep::Shininess => {
+            scene.material.shininess = value;
+            format!("shininess h = {value:.1}")
+        }
+        Sweep::Tessellation => {
+            let v = value.round() as u32;
+            let m = &mut scene.mesh;
+            match m.kind {
+                MeshKind::Icosphere | MeshKind::IrregularSphere => m.subdivisions = v,
+                MeshKind::UvSphere => {
+                    m.stacks = v;
+                    m.slices = 2 * v;
+                }
+                MeshKind::Torus => {
+                    m.minor_segments = v;
+                    m.major_segments = 2 * v;
+                }
+                _ => m.segments = v,
+            }
+            format!("tessellation {v}")
+        }
+    };
+    (scene, caption)
+}
+
+/// A caption strip under `image`.
+fn with_caption(image: &Rgb8Image, caption: &str) -> Rgb8Image {
+    let bar = (image.height / 14).clamp(18, 48);
+    let mut out = Rgb8Image::new(image.width, image.height + bar, [24, 24, 30]);
+    out.blit(image, 0, 0);
+    let size = bar as f32 * 0.62;
+    let x = (image.width as f32 - text_width(caption, size)) * 0.5;
+    draw_text(
+        &mut out,
+        caption,
+        x.max(2.0),
+        image.height as f32 + bar as f32 * 0.16,
+        size,
+        [225, 225, 225],
+    );
+    out
+}
+
+/// The rendered animation: the scene as loaded, each frame's scene and image, and the
+/// sweep's description (embedded in the output, so the animation can be made again).
+pub struct Rendered {
+    pub scene: Scene,
+    pub frames: Vec<(Scene, Rgb8Image)>,
+    pub sweep: String,
+}
+
+/// Renders every frame of the animation.
+pub fn render_frames(args: &AnimateArgs) -> Result<Rendered> {
+    let (mut scene, _) = load_scene(&args.scene)?;
+    if let Some(mode) = args.mode {
+        scene.shading.mode = mode.into();
+    }
+    let values = sweep_values(args, &scene)?;
+    let mut backend = Backend::new(args.scene.renderer)?;
+    let mut prepared = prepare(&scene)?;
+    backend.set_mesh(&prepared);
+    let mut built = scene.mesh.clone();
+    let mut frames = Vec::with_capacity(values.len());
+    let started = std::time::Instant::now();
+    for (k, value) in values.iter().enumerate() {
+        let (frame, caption) = frame_scene(&scene, args.sweep, *value);
+        if frame.mesh != built {
+            prepared = prepare(&frame)?;
+            backend.set_mesh(&prepared);
+            built = frame.mesh.clone();
+        }
+        let image = match args.layout {
+            Layout::Compare => compose(&compare_panels(
+                &frame,
+                &prepared,
+                &mut backend,
+                args.with_reference,
+            )?),
+            Layout::Single => {
+                let options = ShadingOptions { ..frame.shading };
+                let image = backend.render(
+                    &frame,
+                    &prepared,
+                    &options,
+                    frame.image.width,
+                    frame.image.height,
+                )?;
+                let caption =
+                    shading_core::caption::panel_caption(&options, frame.lighting.model, false);
+                compose(&[LabelledPanel {
+                    title: caption.title,
+                    subtitle: caption.subtitle,
+                    image,
+                }])
+            }
+        };
+        frames.push((frame, with_caption(&image, &caption)));
+        if (k + 1) % 10 == 0 || k + 1 == values.len() {
+            eprintln!(
+                "shadelab animate: frame {}/{} ({:.0} ms a frame)",
+                k + 1,
+                values.len(),
+                started.elapsed().as_secs_f64() * 1000.0 / (k + 1) as f64
+            );
+        }
+    }
+    let mode_note = if args.layout == Layout::Single {
+        format!(
+            " --layout single --mode {}",
+            scene.shading.mode.label().to_lowercase()
+        )
+    } else if args.with_reference {
+        " --with-reference".to_string()
+    } else {
+        String::new()
+    };
+    let sweep = format!(
+        "shadelab animate --sweep {} --frames {} --fps {} --from {} --to {}{mode_note}; {}",
+        format!("{:?}", args.sweep).to_lowercase(),
+        values.len(),
+        args.fps,
+        values.first().copied().unwrap_or(0.0),
+        values.last().copied().unwrap_or(0.0),
+        backend.description
+    );
+    if scene.shading.mode == ShadingMode::Reference && prepared.render_mesh.analytic.is_none() {
+        bail!("the reference mode needs an analytic surface");
+    }
+    Ok(Rendered {
+        scene,
+        frames,
+        sweep,
+    })
+}
+
+/// Encodes the frames as an animated PNG (lossless, 8-bit RGB: no palette), with the scene
+/// and the sweep embedded.
+pub fn encode_apng(frames: &[Rgb8Image], fps: f32, embedded: &Embedded) -> Result<Vec<u8>> {
+    let Some(first) = frames.first() else {
+        bail!("no frames");
+    };
+    let mut bytes = Vec::new();
+    {
+        let mut encoder = png::Encoder::new(&mut bytes, first.width, first.height);
+        encoder.set_color(png::ColorType::Rgb);
+        encoder.set_depth(png::BitDepth::Eight);
+        encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+        // fdeflate's fast mode: several times quicker than the default on 60 large frames.
+        encoder.set_compression(png::Compression::Fast);
+        encoder.set_animated(frames.len() as u32, 0)?;
+        // The delay as a fraction of a second: 1000 / (fps * 1000).
+        let denominator = (fps.clamp(0.1, 240.0) * 100.0).round() as u16;
+        encoder.set_frame_delay(100, denominator)?;
+        encoder.add_itxt_chunk(SCENE_KEYWORD.into(), embedded.scene_toml.clone())?;
+        encoder.add_itxt_chunk(COMMAND_KEYWORD.into(), embedded.command.clone())?;
+        encoder.add_itxt_chunk("Description".into(), embedded.description.clone())?;
+        let mut writer = encoder.write_header()?;
+        for frame in frames {
+            if (frame.width, frame.height) != (first.width, first.height) {
+                bail!("frames differ in size");
+            }
+            writer.write_image_data(&frame.pixels)?;
+        }
+        writer.finish()?;
+    }
+    Ok(bytes)
+}
+
+/// Whether `program` runs (`program -version`).
+fn has_program(program: &str) -> bool {
+    Command::new(program)
+        .arg("-version")
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+/// `shadelab animate`.
+pub fn animate(args: &AnimateArgs) -> Result<String> {
+    let output = Output::of(&args.scene.output)?;
+    let force = args.scene.force;
+    match &output {
+        Output::AnimatedPng(path) | Output::Video(path) if path.exists() && !force => {
+            bail!(
+                "{}: already exists (use --force to overwrite)",
+                path.display()
+            )
+        }
+        Output::Video(path) if !has_program("ffmpeg") => bail!(
+            "{}: writing video needs the program `ffmpeg`, which was not found (install it, e.g. `apt install ffmpeg`, or write an animated .png)",
+            path.display()
+        ),
+        _ => {}
+    }
+    let Rendered {
+        scene,
+        frames,
+        sweep,
+    } = render_frames(args)?;
+    let embedded = |frame_scene: &Scene| Embedded {
+        scene_toml: embeddable(frame_scene).to_toml_string(),
+        command: "animate".into(),
+        description: sweep.clone(),
+    };
+    let (width, height) = frames.first().map_or((0, 0), |(_, f)| (f.width, f.height));
+    match output {
+        Output::AnimatedPng(path) => {
+            let images: Vec<Rgb8Image> = frames.into_iter().map(|(_, f)| f).collect();
+            let bytes = encode_apng(&images, args.fps, &embedded(&scene))?;
+            write_atomically(&path, &bytes, force)?;
+            Ok(format!(
+                "wrote {} ({} frames, {width}x{height}, animated PNG)",
+                path.display(),
+                images.len()
+            ))
+        }
+        Output::Folder(dir) => {
+            std::fs::create_dir_all(&dir)
+                .with_context(|| format!("{}: cannot create the folder", dir.display()))?;
+            let names: Vec<PathBuf> = (1..=frames.len())
+                .map(|k| dir.join(format!("frame-{k:04}.png")))
+                .collect();
+            if !force && let Some(existing) = names.iter().find(|p| p.exists()) {
+                bail!(
+                    "{}: already exists (use --force to overwrite)",
+                    existing.display()
+                );
+            }
+            // Encoded before the first is written, so that a failure writes nothing.
+            let encoded: Vec<Vec<u8>> = frames
+                .iter()
+                .map(|(s, f)| encode_png(f, &embedded(s)))
+                .collect::<Result<_>>()?;
+            for (name, bytes) in names.iter().zip(&encoded) {
+                write_atomically(name, bytes, force)?;
+            }
+            Ok(format!(
+                "wrote {} frames ({width}x{height}) to {}",
+                names.len(),
+                dir.display()
+            ))
+        }
+        Output::Video(path) => write_video(&path, &frames, args.fps, force),
+    }
+}
+
+/// Runs ffmpeg on the frames in a temporary folder, into a temporary file beside `path`,
+/// then renames it into place.
+fn write_video(
+    path: &Path,
+    frames: &[(Scene, Rgb8Image)],
+    fps: f32,
+    force: bool,
+) -> Result<String> {
+    let dir = tempfile::Builder::new()
+        .prefix("shadelab-frames-")
+        .tempdir()
+        .context("cannot create a temporary folder")?;
+    for (k, (_, frame)) in frames.iter().enumerate() {
+        let bytes = encode_png(frame, &Embedded::default())?;
+        std::fs::write(dir.path().join(format!("frame-{:04}.png", k + 1)), bytes)?;
+    }
+    let parent = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let extension = path.extension().and_then(|e| e.to_str()).unwrap_or("mp4");
+    let partial = tempfile::Builder::new()
+        .prefix(".shadelab-video-")
+        .suffix(&format!(".{extension}"))
+        .tempfile_in(parent)
+        .with_context(|| format!("{}: cannot write beside it", path.display()))?;
+    let codec: &[&str] = if extension.eq_ignore_ascii_case("webm") {
+        &["-c:v", "libvpx-vp9", "-lossless", "1"]
+    } else {
+        // 4:4:4 and a low CRF: 4:2:0 chroma and heavy quantization would blur the very
+        // edges and bands the animation shows.
+        &["-c:v", "libx264", "-pix_fmt", "yuv444p", "-crf", "12"]
+    };
+    let status = Command::new("ffmpeg")
+        .args([
+            "-y",
+            "-loglevel",
+            "error",
+            "-framerate",
+            &fps.to_string(),
+            "-i",
+        ])
+        .arg(dir.path().join("frame-%04d.png"))
+        .args(codec)
+        .arg(partial.path())
+        .status()
+        .context("running ffmpeg")?;
+    if !status.success() {
+        bail!(
+            "{}: ffmpeg failed ({status}); nothing was written",
+            path.display()
+        );
+    }
+    if path.exists() && !force {
+        bail!(
+            "{}: already exists (use --force to overwrite)",
+            path.display()
+        );
+    }
+    partial
+        .persist(path)
+        .map_err(|e| anyhow::anyhow!("{}: {}", path.display(), e.error))?;
+    Ok(format!(
+        "wrote {} ({} frames, ffmpeg)",
+        path.display(),
+        frames.len()
+    ))
+}
