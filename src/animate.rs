@@ -18,8 +18,10 @@ use shading_core::shading::{ShadingMode, ShadingOptions};
 use crate::atomic_file::write_atomically;
 use crate::backend::Backend;
 use crate::commands::{ModeArg, SceneArgs, compare_panels, embeddable, load_scene, prepare};
-use crate::compose::{LabelledPanel, compose};
-use crate::png_file::{COMMAND_KEYWORD, Embedded, SCENE_KEYWORD, encode_png};
+use crate::compose::{LabelledPanel, compose, compose_alpha};
+use crate::png_file::{
+    COMMAND_KEYWORD, Embedded, SCENE_KEYWORD, encode_png, encode_png_with_alpha, with_alpha,
+};
 use crate::text::{draw_text, text_width};
 
 /// What changes from frame to frame.
@@ -219,11 +221,18 @@ fn with_caption(image: &Rgb8Image, caption: &str) -> Rgb8Image {
     out
 }
 
-/// The rendered animation: the scene as loaded, each frame's scene and image, and the
-/// sweep's description (embedded in the output, so the animation can be made again).
+/// One frame: its scene, its pixels, and (with `--transparent`) its alpha.
+pub struct Frame {
+    pub scene: Scene,
+    pub image: Rgb8Image,
+    pub alpha: Option<Vec<u8>>,
+}
+
+/// The rendered animation: the scene as loaded, the frames, and the sweep's description
+/// (embedded in the output, so the animation can be made again).
 pub struct Rendered {
     pub scene: Scene,
-    pub frames: Vec<(Scene, Rgb8Image)>,
+    pub frames: Vec<Frame>,
     pub sweep: String,
 }
 
@@ -247,16 +256,13 @@ pub fn render_frames(args: &AnimateArgs) -> Result<Rendered> {
             backend.set_mesh(&prepared);
             built = frame.mesh.clone();
         }
-        let image = match args.layout {
-            Layout::Compare => compose(&compare_panels(
-                &frame,
-                &prepared,
-                &mut backend,
-                args.with_reference,
-            )?),
+        let (panels, coverages) = match args.layout {
+            Layout::Compare => {
+                compare_panels(&frame, &prepared, &mut backend, args.with_reference)?
+            }
             Layout::Single => {
                 let options = ShadingOptions { ..frame.shading };
-                let image = backend.render(
+                let (image, coverage) = backend.render_with_coverage(
                     &frame,
                     &prepared,
                     &options,
@@ -265,14 +271,26 @@ pub fn render_frames(args: &AnimateArgs) -> Result<Rendered> {
                 )?;
                 let caption =
                     shading_core::caption::panel_caption(&options, frame.lighting.model, false);
-                compose(&[LabelledPanel {
+                let panel = LabelledPanel {
                     title: caption.title,
                     subtitle: caption.subtitle,
                     image,
-                }])
+                };
+                (vec![panel], vec![coverage])
             }
         };
-        frames.push((frame, with_caption(&image, &caption)));
+        let image = with_caption(&compose(&panels), &caption);
+        // The caption strip under the panels is opaque, like the label bars.
+        let alpha = args.scene.transparent.then(|| {
+            let mut alpha = compose_alpha(&panels, &coverages);
+            alpha.resize((image.width * image.height) as usize, 255);
+            alpha
+        });
+        frames.push(Frame {
+            scene: frame,
+            image,
+            alpha,
+        });
         if (k + 1) % 10 == 0 || k + 1 == values.len() {
             eprintln!(
                 "shadelab animate: frame {}/{} ({:.0} ms a frame)",
@@ -311,16 +329,21 @@ pub fn render_frames(args: &AnimateArgs) -> Result<Rendered> {
     })
 }
 
-/// Encodes the frames as an animated PNG (lossless, 8-bit RGB: no palette), with the scene
-/// and the sweep embedded.
-pub fn encode_apng(frames: &[Rgb8Image], fps: f32, embedded: &Embedded) -> Result<Vec<u8>> {
-    let Some(first) = frames.first() else {
+/// Encodes the frames as an animated PNG (lossless, 8-bit RGB or RGBA: no palette), with
+/// the scene and the sweep embedded.
+pub fn encode_apng(frames: &[Frame], fps: f32, embedded: &Embedded) -> Result<Vec<u8>> {
+    let Some(first) = frames.first().map(|f| &f.image) else {
         bail!("no frames");
     };
+    let rgba = frames.iter().all(|f| f.alpha.is_some());
     let mut bytes = Vec::new();
     {
         let mut encoder = png::Encoder::new(&mut bytes, first.width, first.height);
-        encoder.set_color(png::ColorType::Rgb);
+        encoder.set_color(if rgba {
+            png::ColorType::Rgba
+        } else {
+            png::ColorType::Rgb
+        });
         encoder.set_depth(png::BitDepth::Eight);
         encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
         // fdeflate's fast mode: several times quicker than the default on 60 large frames.
@@ -334,10 +357,14 @@ pub fn encode_apng(frames: &[Rgb8Image], fps: f32, embedded: &Embedded) -> Resul
         encoder.add_itxt_chunk("Description".into(), embedded.description.clone())?;
         let mut writer = encoder.write_header()?;
         for frame in frames {
-            if (frame.width, frame.height) != (first.width, first.height) {
+            let image = &frame.image;
+            if (image.width, image.height) != (first.width, first.height) {
                 bail!("frames differ in size");
             }
-            writer.write_image_data(&frame.pixels)?;
+            match (&frame.alpha, rgba) {
+                (Some(alpha), true) => writer.write_image_data(&with_alpha(image, alpha))?,
+                _ => writer.write_image_data(&image.pixels)?,
+            }
         }
         writer.finish()?;
     }
@@ -363,6 +390,10 @@ pub fn animate(args: &AnimateArgs) -> Result<String> {
                 path.display()
             )
         }
+        Output::Video(path) if args.scene.transparent => bail!(
+            "{}: --transparent needs an animated .png or a folder of PNGs (videos here have no alpha)",
+            path.display()
+        ),
         Output::Video(path) if !has_program("ffmpeg") => bail!(
             "{}: writing video needs the program `ffmpeg`, which was not found (install it, e.g. `apt install ffmpeg`, or write an animated .png)",
             path.display()
@@ -379,16 +410,17 @@ pub fn animate(args: &AnimateArgs) -> Result<String> {
         command: "animate".into(),
         description: sweep.clone(),
     };
-    let (width, height) = frames.first().map_or((0, 0), |(_, f)| (f.width, f.height));
+    let (width, height) = frames
+        .first()
+        .map_or((0, 0), |f| (f.image.width, f.image.height));
     match output {
         Output::AnimatedPng(path) => {
-            let images: Vec<Rgb8Image> = frames.into_iter().map(|(_, f)| f).collect();
-            let bytes = encode_apng(&images, args.fps, &embedded(&scene))?;
+            let bytes = encode_apng(&frames, args.fps, &embedded(&scene))?;
             write_atomically(&path, &bytes, force)?;
             Ok(format!(
                 "wrote {} ({} frames, {width}x{height}, animated PNG)",
                 path.display(),
-                images.len()
+                frames.len()
             ))
         }
         Output::Folder(dir) => {
@@ -406,7 +438,7 @@ pub fn animate(args: &AnimateArgs) -> Result<String> {
             // Encoded before the first is written, so that a failure writes nothing.
             let encoded: Vec<Vec<u8>> = frames
                 .iter()
-                .map(|(s, f)| encode_png(f, &embedded(s)))
+                .map(|f| encode_png_with_alpha(&f.image, f.alpha.as_deref(), &embedded(&f.scene)))
                 .collect::<Result<_>>()?;
             for (name, bytes) in names.iter().zip(&encoded) {
                 write_atomically(name, bytes, force)?;
@@ -423,18 +455,13 @@ pub fn animate(args: &AnimateArgs) -> Result<String> {
 
 /// Runs ffmpeg on the frames in a temporary folder, into a temporary file beside `path`,
 /// then renames it into place.
-fn write_video(
-    path: &Path,
-    frames: &[(Scene, Rgb8Image)],
-    fps: f32,
-    force: bool,
-) -> Result<String> {
+fn write_video(path: &Path, frames: &[Frame], fps: f32, force: bool) -> Result<String> {
     let dir = tempfile::Builder::new()
         .prefix("shadelab-frames-")
         .tempdir()
         .context("cannot create a temporary folder")?;
-    for (k, (_, frame)) in frames.iter().enumerate() {
-        let bytes = encode_png(frame, &Embedded::default())?;
+    for (k, frame) in frames.iter().enumerate() {
+        let bytes = encode_png(&frame.image, &Embedded::default())?;
         std::fs::write(dir.path().join(format!("frame-{:04}.png", k + 1)), bytes)?;
     }
     let parent = path

@@ -11,7 +11,7 @@ use shading_core::derivative::{derivative_caption, derivative_view};
 use shading_core::error_map::error_heatmap;
 use shading_core::image::Rgb8Image;
 use shading_core::metrics::Comparison;
-use shading_core::render::{PreparedMesh, render_cpu, render_cpu_rgb8};
+use shading_core::render::{PreparedMesh, render_cpu};
 use shading_core::scene::Scene;
 use shading_core::shading::{ShadingMode, ShadingOptions};
 use shading_gpu::{FrameDescription, GpuContext, OffscreenRenderer};
@@ -109,6 +109,21 @@ impl Backend {
         width: u32,
         height: u32,
     ) -> Result<Rgb8Image> {
+        self.render_with_coverage(scene, prepared, options, width, height)
+            .map(|(image, _)| image)
+    }
+
+    /// [`Backend::render`], and which pixels the mesh (or the exact surface) covers, as the
+    /// renderer that drew them says (for transparent output: no pixel of the background
+    /// is kept as opaque, none of the mesh is dropped).
+    pub fn render_with_coverage(
+        &mut self,
+        scene: &Scene,
+        prepared: &PreparedMesh,
+        options: &ShadingOptions,
+        width: u32,
+        height: u32,
+    ) -> Result<(Rgb8Image, Vec<bool>)> {
         let scene = &scene.in_render_space();
         let no_surface =
             options.mode == ShadingMode::Reference && prepared.render_mesh.analytic.is_none();
@@ -122,13 +137,15 @@ impl Backend {
                 }
                 let lighting = scene.lighting();
                 let frame = FrameDescription::from_scene(scene, &lighting);
-                Ok(gpu.render(&frame, options, width, height)?)
+                Ok(gpu.render_with_coverage(&frame, options, width, height)?)
             }
             _ => {
                 if let Some(gpu) = &mut self.gpu {
                     gpu.last_pass_ms = None;
                 }
-                Ok(render_cpu_rgb8(scene, prepared, options, width, height)?)
+                let fb = render_cpu(scene, prepared, options, width, height)?;
+                let image = fb.to_rgb8(scene.lighting.gamma, scene.image.background);
+                Ok((image, fb.coverage_mask()))
             }
         }
     }

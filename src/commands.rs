@@ -11,8 +11,8 @@ use shading_core::shading::{Interpolation, ShadingMode, ShadingOptions};
 
 use crate::atomic_file::write_atomically;
 use crate::backend::{Backend, RendererChoice};
-use crate::compose::{LabelledPanel, compose};
-use crate::png_file::{Embedded, encode_png, read_embedded};
+use crate::compose::{LabelledPanel, compose, compose_alpha};
+use crate::png_file::{Embedded, coverage_alpha, encode_png_with_alpha, read_embedded};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum ModeArg {
@@ -77,6 +77,10 @@ pub struct SceneArgs {
     /// Use the scene's `[[views]]` entry of this name as the camera.
     #[arg(long, value_name = "NAME")]
     pub view: Option<String>,
+    /// RGBA output: the background transparent, the mesh opaque (never blended into the
+    /// background at its silhouette), labels on their own opaque bars.
+    #[arg(long)]
+    pub transparent: bool,
 }
 
 #[derive(Args, Clone, Debug)]
@@ -170,10 +174,12 @@ pub fn check_output(args: &SceneArgs) -> Result<()> {
     Ok(())
 }
 
-/// Writes the output PNG of `render` or `compare`, with the scene embedded.
+/// Writes the output PNG of `render` or `compare`, with the scene embedded (RGBA where
+/// `alpha` is given).
 fn write_png(
     args: &SceneArgs,
     image: &shading_core::image::Rgb8Image,
+    alpha: Option<&[u8]>,
     scene: &Scene,
     command: &str,
     description: String,
@@ -183,17 +189,22 @@ fn write_png(
         command: command.into(),
         description,
     };
-    write_atomically(&args.output, &encode_png(image, &embedded)?, args.force)
+    write_atomically(
+        &args.output,
+        &encode_png_with_alpha(image, alpha, &embedded)?,
+        args.force,
+    )
 }
 
 /// The labelled panels of `shadelab compare`: flat, Gouraud and Phong (and the analytic
-/// reference), each at the scene's image size, drawn by `backend` (its mesh set).
+/// reference), each at the scene's image size, drawn by `backend` (its mesh set), and each
+/// panel's coverage.
 pub fn compare_panels(
     scene: &Scene,
     prepared: &PreparedMesh,
     backend: &mut Backend,
     with_reference: bool,
-) -> Result<Vec<LabelledPanel>> {
+) -> Result<(Vec<LabelledPanel>, Vec<Vec<bool>>)> {
     let mut modes = ShadingMode::RASTERIZED.to_vec();
     if with_reference {
         if prepared.render_mesh.analytic.is_none() {
@@ -205,13 +216,14 @@ pub fn compare_panels(
         modes.push(ShadingMode::Reference);
     }
     let mut panels = Vec::new();
+    let mut coverages = Vec::new();
     for mode in modes {
         let options = ShadingOptions {
             mode,
             ..scene.shading
         };
-        let image = backend
-            .render(
+        let (image, coverage) = backend
+            .render_with_coverage(
                 scene,
                 prepared,
                 &options,
@@ -225,8 +237,9 @@ pub fn compare_panels(
             subtitle: caption.subtitle,
             image,
         });
+        coverages.push(coverage);
     }
-    Ok(panels)
+    Ok((panels, coverages))
 }
 
 /// `shadelab render`.
@@ -252,7 +265,7 @@ pub fn render(args: &RenderArgs) -> Result<String> {
     }
     let mut backend = Backend::new(args.scene.renderer)?;
     backend.set_mesh(&prepared);
-    let image = backend.render(
+    let (image, coverage) = backend.render_with_coverage(
         &scene,
         &prepared,
         &scene.shading,
@@ -264,7 +277,15 @@ pub fn render(args: &RenderArgs) -> Result<String> {
         scene.shading.mode.label(),
         backend.description
     );
-    write_png(&args.scene, &image, &scene, "render", description)?;
+    let alpha = args.scene.transparent.then(|| coverage_alpha(&coverage));
+    write_png(
+        &args.scene,
+        &image,
+        alpha.as_deref(),
+        &scene,
+        "render",
+        description,
+    )?;
     Ok(format!(
         "wrote {} ({}x{}, {}, {})",
         args.scene.output.display(),
@@ -282,13 +303,24 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
     let prepared = prepare(&scene)?;
     let mut backend = Backend::new(args.scene.renderer)?;
     backend.set_mesh(&prepared);
-    let panels = compare_panels(&scene, &prepared, &mut backend, args.with_reference)?;
+    let (panels, coverages) = compare_panels(&scene, &prepared, &mut backend, args.with_reference)?;
     let image = compose(&panels);
     let description = format!(
         "flat, Gouraud and Phong side by side; {}",
         backend.description
     );
-    write_png(&args.scene, &image, &scene, "compare", description)?;
+    let alpha = args
+        .scene
+        .transparent
+        .then(|| compose_alpha(&panels, &coverages));
+    write_png(
+        &args.scene,
+        &image,
+        alpha.as_deref(),
+        &scene,
+        "compare",
+        description,
+    )?;
     Ok(format!(
         "wrote {} ({}x{}, {} panels, {})",
         args.scene.output.display(),

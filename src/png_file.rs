@@ -23,10 +23,23 @@ pub struct Embedded {
 
 /// Encodes `image` as PNG bytes with the embedded text.
 pub fn encode_png(image: &Rgb8Image, embedded: &Embedded) -> Result<Vec<u8>> {
+    encode_png_with_alpha(image, None, embedded)
+}
+
+/// [`encode_png`], as RGBA with `alpha` (one byte a pixel) where given.
+pub fn encode_png_with_alpha(
+    image: &Rgb8Image,
+    alpha: Option<&[u8]>,
+    embedded: &Embedded,
+) -> Result<Vec<u8>> {
     let mut bytes = Vec::new();
     {
         let mut encoder = png::Encoder::new(&mut bytes, image.width, image.height);
-        encoder.set_color(png::ColorType::Rgb);
+        encoder.set_color(if alpha.is_some() {
+            png::ColorType::Rgba
+        } else {
+            png::ColorType::Rgb
+        });
         encoder.set_depth(png::BitDepth::Eight);
         encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
         // A plot has no scene: it gets no scene chunk, so `--from-png` refuses it.
@@ -42,10 +55,30 @@ pub fn encode_png(image: &Rgb8Image, embedded: &Embedded) -> Result<Vec<u8>> {
             encoder.add_itxt_chunk("Description".into(), embedded.description.clone())?;
         }
         let mut writer = encoder.write_header()?;
-        writer.write_image_data(&image.pixels)?;
+        match alpha {
+            Some(alpha) => writer.write_image_data(&with_alpha(image, alpha))?,
+            None => writer.write_image_data(&image.pixels)?,
+        }
         writer.finish()?;
     }
     Ok(bytes)
+}
+
+/// RGBA bytes of `image` with `alpha`.
+#[must_use]
+pub fn with_alpha(image: &Rgb8Image, alpha: &[u8]) -> Vec<u8> {
+    image
+        .pixels
+        .chunks_exact(3)
+        .zip(alpha)
+        .flat_map(|(rgb, a)| [rgb[0], rgb[1], rgb[2], *a])
+        .collect()
+}
+
+/// Alpha from coverage: 255 where covered, 0 elsewhere.
+#[must_use]
+pub fn coverage_alpha(coverage: &[bool]) -> Vec<u8> {
+    coverage.iter().map(|c| if *c { 255 } else { 0 }).collect()
 }
 
 /// Reads the embedded scene (and the command that made the image) from a PNG.

@@ -688,3 +688,116 @@ fn animate_writes_apng_and_frames_and_refuses_what_it_cannot() {
         stderr(&o)
     );
 }
+
+/// `--transparent`: RGBA output whose background is alpha 0 and whose mesh is alpha 255,
+/// with every covered pixel exactly the opaque render's colour (nothing of the background
+/// blended into the silhouette), on both renderers; compare keeps its label bars opaque;
+/// animate writes RGBA frames; a transparent video is refused.
+#[test]
+fn transparent_output_has_alpha_from_coverage_and_no_halo() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = scene("sphere.toml");
+    let size = ["--width", "80", "--height", "60"];
+    let has_gpu = shading_gpu::GpuContext::new_headless().is_ok();
+    assert!(
+        has_gpu || std::env::var("SHADELAB_REQUIRE_GPU").as_deref() != Ok("1"),
+        "SHADELAB_REQUIRE_GPU=1 but no adapter"
+    );
+    if !has_gpu {
+        eprintln!("NOT RUN on the GPU: no adapter (the CPU case ran)");
+    }
+    for renderer in ["cpu", "gpu"]
+        .into_iter()
+        .filter(|r| *r == "cpu" || has_gpu)
+    {
+        let (opaque, clear) = (out(&dir, "opaque.png"), out(&dir, "clear.png"));
+        for (file, extra) in [(&opaque, None), (&clear, Some("--transparent"))] {
+            let mut args = vec!["render", &path, "-o", file.to_str().unwrap(), "--force"];
+            args.extend(["--renderer", renderer]);
+            args.extend(size);
+            args.extend(extra);
+            let o = shadelab(&args);
+            assert!(o.status.success(), "{}", stderr(&o));
+        }
+        let rgba = image::open(&clear).unwrap();
+        assert_eq!(rgba.color(), image::ColorType::Rgba8, "{renderer}");
+        let rgba = rgba.to_rgba8();
+        let rgb = read_rgb8(&opaque).unwrap();
+        let (mut covered, mut clear_px) = (0, 0);
+        for (x, y, p) in rgba.enumerate_pixels() {
+            match p.0[3] {
+                255 => {
+                    covered += 1;
+                    assert_eq!(p.0[..3], rgb.get(x, y), "{renderer} ({x}, {y}): no halo");
+                }
+                0 => clear_px += 1,
+                a => panic!("{renderer}: alpha {a} at ({x}, {y}): nothing is blended"),
+            }
+        }
+        assert!(
+            covered > 500 && clear_px > 500,
+            "{renderer}: {covered} covered, {clear_px} clear"
+        );
+        assert_eq!(rgba.get_pixel(0, 0).0[3], 0, "the corner is background");
+    }
+    let compare = out(&dir, "compare.png");
+    let mut args = vec![
+        "compare",
+        &path,
+        "-o",
+        compare.to_str().unwrap(),
+        "--transparent",
+    ];
+    args.extend(["--renderer", "cpu"]);
+    args.extend(size);
+    assert!(shadelab(&args).status.success());
+    let image = image::open(&compare).unwrap().to_rgba8();
+    assert!(
+        (0..image.width()).all(|x| image.get_pixel(x, 2).0[3] == 255 || (x % 82) >= 80),
+        "label bars opaque"
+    );
+    assert_eq!(
+        image.get_pixel(1, image.height() - 1).0[3],
+        0,
+        "the background is clear"
+    );
+    let anim = out(&dir, "anim.png");
+    let mut args = vec![
+        "animate",
+        &path,
+        "-o",
+        anim.to_str().unwrap(),
+        "--transparent",
+    ];
+    args.extend(["--sweep", "orbit", "--frames", "3", "--renderer", "cpu"]);
+    args.extend(size);
+    assert!(shadelab(&args).status.success());
+    let decoder = image::codecs::png::PngDecoder::new(std::io::BufReader::new(
+        std::fs::File::open(&anim).unwrap(),
+    ))
+    .unwrap();
+    use image::AnimationDecoder;
+    let frames: Vec<_> = decoder
+        .apng()
+        .unwrap()
+        .into_frames()
+        .collect::<Result<_, _>>()
+        .unwrap();
+    assert_eq!(frames.len(), 3);
+    assert!(frames[0].buffer().pixels().any(|p| p.0[3] == 0));
+    let video = out(&dir, "anim.mp4");
+    let mut args = vec![
+        "animate",
+        &path,
+        "-o",
+        video.to_str().unwrap(),
+        "--transparent",
+    ];
+    args.extend(["--sweep", "orbit", "--frames", "2"]);
+    let o = shadelab(&args);
+    assert!(
+        !o.status.success() && error_line(&o).contains("--transparent"),
+        "{}",
+        stderr(&o)
+    );
+}

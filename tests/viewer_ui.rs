@@ -846,3 +846,31 @@ fn views_are_stored_jumped_to_and_pasted() {
             .contains("pasted view")
     );
 }
+
+/// The export's transparent background: RGBA, the label bars and the mesh opaque, the
+/// panels' background clear, the mesh's pixels the opaque export's exactly.
+#[test]
+fn a_transparent_export_keeps_the_mesh_and_labels_and_clears_the_background() {
+    let mut harness = harness(None);
+    let dir = tempfile::tempdir().unwrap();
+    let (opaque, clear) = (dir.path().join("opaque.png"), dir.path().join("clear.png"));
+    harness.state_mut().export_comparison(&opaque, 1).unwrap();
+    harness.state_mut().state.settings.export_transparent = true;
+    harness.state_mut().export_comparison(&clear, 1).unwrap();
+    let rgb = read_rgb8(&opaque).unwrap();
+    let rgba = image::open(&clear).unwrap();
+    assert_eq!(rgba.color(), image::ColorType::Rgba8);
+    let rgba = rgba.to_rgba8();
+    assert_eq!((rgba.width(), rgba.height()), (rgb.width, rgb.height));
+    let (w, h) = (rgb.width, rgb.height);
+    assert_eq!(rgba.get_pixel(w / 6, 2).0[3], 255, "label bar");
+    assert_eq!(rgba.get_pixel(w / 6, h - 2).0[3], 0, "panel background");
+    let mut opaque_mesh = 0;
+    for (x, y, p) in rgba.enumerate_pixels() {
+        if p.0[3] == 255 {
+            assert_eq!(p.0[..3], rgb.get(x, y));
+            opaque_mesh += 1;
+        }
+    }
+    assert!(opaque_mesh > (w * h / 10) as usize);
+}

@@ -588,6 +588,10 @@ pub fn view_ui(ui: &mut Ui, settings: &mut Settings, commands: &mut Vec<Command>
             ui.radio_value(&mut settings.export_scale, scale, format!("{scale}x"));
         }
     });
+    ui.checkbox(
+        &mut settings.export_transparent,
+        "transparent background (RGBA; mesh and labels opaque)",
+    );
     let mut button = |ui: &mut Ui, label: &str, command: Command| {
         if ui.button(label).clicked() {
             commands.push(command);

@@ -14,8 +14,8 @@ use super::render::image::{PanelImage, PanelKey, panel_image};
 use super::view::{ViewContext, aspect_of};
 use crate::atomic_file::write_atomically;
 use crate::backend::Backend;
-use crate::compose::{LabelledPanel, compose_grid};
-use crate::png_file::{Embedded, encode_png};
+use crate::compose::{LabelledPanel, compose_grid, compose_grid_alpha};
+use crate::png_file::{Embedded, encode_png, encode_png_with_alpha};
 
 /// The largest exported panel side, in pixels.
 pub const MAX_EXPORT_SIDE: u32 = 8192;
@@ -83,6 +83,7 @@ pub fn export_comparison(
     }
     let ppp = setup.pixels_per_point.max(0.1);
     let mut panels = Vec::new();
+    let mut coverages = Vec::new();
     for (i, layout) in view.layouts.iter().enumerate() {
         let side = |v: f32| {
             ((v * ppp).round() as u32)
@@ -94,7 +95,11 @@ pub fn export_comparison(
             side(layout.viewport.height()),
         ];
         let key = PanelKey::new(view, i, size);
-        let PanelImage { mut image, caption } = panel_image(&key, view.prepared, backend)
+        let PanelImage {
+            mut image,
+            caption,
+            coverage,
+        } = panel_image(&key, view.prepared, backend)
             .with_context(|| format!("rendering panel {}", i + 1))?;
         // The overlays, as on screen, scaled to the exported size.
         let render_scene = view.panel_scene_on_screen(i).in_render_space();
@@ -111,7 +116,20 @@ pub fn export_comparison(
             &view.settings.overlays,
         );
         let to_pixels = size[0] as f32 / layout.viewport.width().max(1.0);
+        let unlined = image.clone();
         overlays::rasterize(&mut image, &lines, layout.viewport.min, to_pixels);
+        // Overlay lines are drawn, so they are opaque too.
+        let mut covered =
+            coverage.unwrap_or_else(|| vec![true; (image.width * image.height) as usize]);
+        for (i, (a, b)) in image
+            .pixels
+            .chunks_exact(3)
+            .zip(unlined.pixels.chunks_exact(3))
+            .enumerate()
+        {
+            covered[i] |= a != b;
+        }
+        coverages.push(covered);
         panels.push(LabelledPanel {
             title: layout.caption.title.clone(),
             subtitle: caption.unwrap_or_else(|| layout.caption.subtitle.clone()),
@@ -119,7 +137,12 @@ pub fn export_comparison(
         });
     }
     // In the arrangement on screen: one row, or rows of as many panels as the first.
-    let image = compose_grid(&panels, super::view::columns_of(view.layouts));
+    let columns = super::view::columns_of(view.layouts);
+    let image = compose_grid(&panels, columns);
+    let alpha = view
+        .settings
+        .export_transparent
+        .then(|| compose_grid_alpha(&panels, &coverages, columns));
     let mut scene = view.settings.scene.clone();
     scene.shading.mode = view.settings.panels[0].mode;
     let embedded = Embedded {
@@ -127,6 +150,10 @@ pub fn export_comparison(
         command: "compare".into(),
         description: format!("shadelab viewer export; {}", setup.renderer_line),
     };
-    write_atomically(path, &encode_png(&image, &embedded)?, false)?;
+    write_atomically(
+        path,
+        &encode_png_with_alpha(&image, alpha.as_deref(), &embedded)?,
+        false,
+    )?;
     Ok(format!("{}x{}", image.width, image.height))
 }

@@ -106,6 +106,8 @@ pub struct Settings {
     pub ui_scale: f32,
     /// Export resolution, as a multiple of the panels' size on screen.
     pub export_scale: u32,
+    /// Export with a transparent background (RGBA; the mesh and the labels opaque).
+    pub export_transparent: bool,
     pub probe: Option<Probe>,
     /// The lesson last opened from the Lessons menu (its explanation is shown).
     pub lesson: Option<LessonId>,
@@ -228,6 +230,7 @@ impl Default for Settings {
             presentation: false,
             ui_scale: 1.0,
             export_scale: 2,
+            export_transparent: false,
             probe: None,
             lesson: None,
         }

@@ -434,6 +434,19 @@ impl OffscreenRenderer {
         width: u32,
         height: u32,
     ) -> Result<Rgb8Image, GpuError> {
+        self.render_with_coverage(frame, options, width, height)
+            .map(|(image, _)| image)
+    }
+
+    /// [`OffscreenRenderer::render`], and which pixels the mesh (or the exact surface)
+    /// covers: the target is cleared to alpha 0 and the shaders write alpha 1.
+    pub fn render_with_coverage(
+        &mut self,
+        frame: &FrameDescription<'_>,
+        options: &ShadingOptions,
+        width: u32,
+        height: u32,
+    ) -> Result<(Rgb8Image, Vec<bool>), GpuError> {
         self.render_pass(
             frame,
             options,
@@ -466,6 +479,7 @@ impl OffscreenRenderer {
             width,
             height,
         )
+        .map(|(image, _)| image)
     }
 
     fn render_pass(
@@ -475,7 +489,7 @@ impl OffscreenRenderer {
         key: PipelineKey,
         width: u32,
         height: u32,
-    ) -> Result<Rgb8Image, GpuError> {
+    ) -> Result<(Rgb8Image, Vec<bool>), GpuError> {
         let limit = self.context.max_texture_side();
         let (width, height) = (width.max(1), height.max(1));
         let needs_surface =
@@ -536,7 +550,8 @@ impl OffscreenRenderer {
                     depth_slice: None,
                     resolve_target: None,
                     ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a: 1.0 }),
+                        // Alpha 0: the shaders write 1 where they draw (the coverage).
+                        load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a: 0.0 }),
                         store: wgpu::StoreOp::Store,
                     },
                 })],
@@ -587,7 +602,7 @@ impl OffscreenRenderer {
 
     /// Maps the read-back buffer (and the timestamps), waits for the GPU, and unpads the
     /// rows into an image.
-    fn read_back(&mut self, width: u32, height: u32) -> Result<Rgb8Image, GpuError> {
+    fn read_back(&mut self, width: u32, height: u32) -> Result<(Rgb8Image, Vec<bool>), GpuError> {
         let failed =
             |why: String| GpuError::Render(format!("reading the frame back failed: {why}"));
         let Some(targets) = &self.targets else {
@@ -636,24 +651,29 @@ impl OffscreenRenderer {
                 .get_mapped_range()
                 .map_err(|e| failed(e.to_string()))?;
             let mut pixels = Vec::with_capacity((width * height * 3) as usize);
+            let mut coverage = Vec::with_capacity((width * height) as usize);
             for row in data
                 .chunks_exact(targets.padded_row as usize)
                 .take(height as usize)
             {
                 for rgba in row[..(width * 4) as usize].chunks_exact(4) {
                     pixels.extend_from_slice(&rgba[..3]);
+                    coverage.push(rgba[3] > 127);
                 }
             }
-            Ok(pixels)
+            Ok((pixels, coverage))
         });
         if is_mapped {
             targets.readback.unmap();
         }
-        let pixels = result?;
-        Ok(Rgb8Image {
-            width,
-            height,
-            pixels,
-        })
+        let (pixels, coverage) = result?;
+        Ok((
+            Rgb8Image {
+                width,
+                height,
+                pixels,
+            },
+            coverage,
+        ))
     }
 }

@@ -106,6 +106,8 @@ impl PanelKey {
 pub struct PanelImage {
     pub image: Rgb8Image,
     pub caption: Option<String>,
+    /// Which pixels the mesh covers (the shaded panels; the teaching views cover all).
+    pub coverage: Option<Vec<bool>>,
 }
 
 /// Renders the panel `key` describes. `backend` draws the shaded panels and the derivative
@@ -118,11 +120,14 @@ pub fn panel_image(
 ) -> Result<PanelImage> {
     let [width, height] = key.size;
     let scene = &key.scene;
+    let mut coverage = None;
     let (image, caption) = match key.view {
-        PanelView::Shaded => (
-            backend.render(scene, prepared, &scene.shading, width, height)?,
-            None,
-        ),
+        PanelView::Shaded => {
+            let (image, covered) =
+                backend.render_with_coverage(scene, prepared, &scene.shading, width, height)?;
+            coverage = Some(covered);
+            (image, None)
+        }
         PanelView::Derivative => {
             let (image, caption) =
                 backend.derivative(scene, prepared, &scene.shading, width, height)?;
@@ -173,7 +178,11 @@ pub fn panel_image(
             (image, Some(caption).filter(|c| !c.is_empty()))
         }
     };
-    Ok(PanelImage { image, caption })
+    Ok(PanelImage {
+        image,
+        caption,
+        coverage,
+    })
 }
 
 /// `a` left of `split` (0 to 1 across), `b` right of it, a light line between.
