@@ -5,6 +5,7 @@
 //! anything is written, and each file is written atomically: an interrupted run leaves no
 //! partial file.
 
+use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -73,6 +74,35 @@ pub struct AnimateArgs {
     pub with_reference: bool,
 }
 
+/// What an animation sweeps and how (the command line's options without the files).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Animation {
+    pub sweep: Sweep,
+    pub frames: u32,
+    pub fps: f32,
+    pub from: Option<f32>,
+    pub to: Option<f32>,
+    pub layout: Layout,
+    pub with_reference: bool,
+    pub transparent: bool,
+}
+
+impl AnimateArgs {
+    #[must_use]
+    pub fn animation(&self) -> Animation {
+        Animation {
+            sweep: self.sweep,
+            frames: self.frames,
+            fps: self.fps,
+            from: self.from,
+            to: self.to,
+            layout: self.layout,
+            with_reference: self.with_reference,
+            transparent: self.scene.transparent,
+        }
+    }
+}
+
 /// How the frames are written, from the output's name.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Output {
@@ -106,7 +136,7 @@ impl Output {
 }
 
 /// The swept values, one per frame.
-pub fn sweep_values(args: &AnimateArgs, scene: &Scene) -> Result<Vec<f32>> {
+pub fn sweep_values(args: &Animation, scene: &Scene) -> Result<Vec<f32>> {
     let n = args.frames.max(1);
     let linear = |from: f32, to: f32, closed_loop: bool| -> Vec<f32> {
         let steps = if closed_loop { n } else { (n - 1).max(1) };
@@ -236,19 +266,20 @@ pub struct Rendered {
     pub sweep: String,
 }
 
-/// Renders every frame of the animation.
-pub fn render_frames(args: &AnimateArgs) -> Result<Rendered> {
-    let (mut scene, _) = load_scene(&args.scene)?;
-    if let Some(mode) = args.mode {
-        scene.shading.mode = mode.into();
-    }
+/// Renders every frame of the animation of `scene` with `backend`; `progress(done, total)`
+/// after each frame may stop it (an error then).
+pub fn render_frames(
+    scene: &Scene,
+    args: &Animation,
+    backend: &mut Backend,
+    progress: &mut dyn FnMut(usize, usize) -> ControlFlow<()>,
+) -> Result<Rendered> {
+    let scene = scene.clone();
     let values = sweep_values(args, &scene)?;
-    let mut backend = Backend::new(args.scene.renderer)?;
     let mut prepared = prepare(&scene)?;
     backend.set_mesh(&prepared);
     let mut built = scene.mesh.clone();
     let mut frames = Vec::with_capacity(values.len());
-    let started = std::time::Instant::now();
     for (k, value) in values.iter().enumerate() {
         let (frame, caption) = frame_scene(&scene, args.sweep, *value);
         if frame.mesh != built {
@@ -257,9 +288,7 @@ pub fn render_frames(args: &AnimateArgs) -> Result<Rendered> {
             built = frame.mesh.clone();
         }
         let (panels, coverages) = match args.layout {
-            Layout::Compare => {
-                compare_panels(&frame, &prepared, &mut backend, args.with_reference)?
-            }
+            Layout::Compare => compare_panels(&frame, &prepared, backend, args.with_reference)?,
             Layout::Single => {
                 let options = ShadingOptions { ..frame.shading };
                 let (image, coverage) = backend.render_with_coverage(
@@ -281,7 +310,7 @@ pub fn render_frames(args: &AnimateArgs) -> Result<Rendered> {
         };
         let image = with_caption(&compose(&panels), &caption);
         // The caption strip under the panels is opaque, like the label bars.
-        let alpha = args.scene.transparent.then(|| {
+        let alpha = args.transparent.then(|| {
             let mut alpha = compose_alpha(&panels, &coverages);
             alpha.resize((image.width * image.height) as usize, 255);
             alpha
@@ -291,12 +320,11 @@ pub fn render_frames(args: &AnimateArgs) -> Result<Rendered> {
             image,
             alpha,
         });
-        if (k + 1) % 10 == 0 || k + 1 == values.len() {
-            eprintln!(
-                "shadelab animate: frame {}/{} ({:.0} ms a frame)",
+        if progress(k + 1, values.len()).is_break() {
+            bail!(
+                "stopped after {} of {} frames; nothing was written",
                 k + 1,
-                values.len(),
-                started.elapsed().as_secs_f64() * 1000.0 / (k + 1) as f64
+                values.len()
             );
         }
     }
@@ -400,11 +428,26 @@ pub fn animate(args: &AnimateArgs) -> Result<String> {
         ),
         _ => {}
     }
+    let (mut scene, _) = load_scene(&args.scene)?;
+    if let Some(mode) = args.mode {
+        scene.shading.mode = mode.into();
+    }
+    let mut backend = Backend::new(args.scene.renderer)?;
+    let started = std::time::Instant::now();
+    let mut progress = |done: usize, total: usize| {
+        if done % 10 == 0 || done == total {
+            eprintln!(
+                "shadelab animate: frame {done}/{total} ({:.0} ms a frame)",
+                started.elapsed().as_secs_f64() * 1000.0 / done as f64
+            );
+        }
+        ControlFlow::Continue(())
+    };
     let Rendered {
         scene,
         frames,
         sweep,
-    } = render_frames(args)?;
+    } = render_frames(&scene, &args.animation(), &mut backend, &mut progress)?;
     let embedded = |frame_scene: &Scene| Embedded {
         scene_toml: embeddable(frame_scene).to_toml_string(),
         command: "animate".into(),

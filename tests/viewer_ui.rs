@@ -874,3 +874,58 @@ fn a_transparent_export_keeps_the_mesh_and_labels_and_clears_the_background() {
     }
     assert!(opaque_mesh > (w * h / 10) as usize);
 }
+
+/// Record: the window records the current scene as an animated PNG in the background, with
+/// progress, into a new file; Cancel stops a recording and writes nothing.
+#[test]
+fn record_writes_an_animation_in_the_background_and_cancel_writes_nothing() {
+    let mut harness = harness(None);
+    let dir = tempfile::tempdir().unwrap();
+    harness.state_mut().state.settings.scene.image.width = 48;
+    harness.state_mut().state.settings.scene.image.height = 40;
+    {
+        let app = harness.state_mut();
+        let record = app.record_window();
+        record.open = true;
+        record.folder = dir.path().to_path_buf();
+        record.animation.frames = 4;
+    }
+    harness.run_steps(2);
+    harness.get_by_label("Record").click();
+    let mut steps = 0;
+    while harness.state().recording().0.is_some() || harness.state().recording().1.is_none() {
+        harness.run_steps(1);
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        steps += 1;
+        assert!(steps < 3000, "the recording never finished");
+    }
+    let message = harness.state().recording().1.unwrap().to_string();
+    assert!(message.starts_with("wrote"), "{message}");
+    let files: Vec<_> = std::fs::read_dir(dir.path()).unwrap().flatten().collect();
+    assert_eq!(files.len(), 1, "one new file");
+    let (scene, command) = read_embedded(&files[0].path()).unwrap();
+    assert_eq!(command, "animate");
+    assert_eq!(scene.image.width, 48);
+    // Cancel: a long recording stopped at once leaves no file.
+    harness.state_mut().record_window().animation.frames = 240;
+    harness.state_mut().state.settings.scene.image.width = 512;
+    harness.state_mut().state.settings.scene.image.height = 512;
+    harness.run_steps(1);
+    harness.get_by_label("Record").click();
+    harness.run_steps(2);
+    harness.get_by_label("Cancel").click();
+    let mut steps = 0;
+    while harness.state().recording().0.is_some() {
+        harness.run_steps(1);
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        steps += 1;
+        assert!(steps < 3000, "cancel did not stop it");
+    }
+    let message = harness.state().recording().1.unwrap().to_string();
+    assert!(message.contains("stopped"), "{message}");
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        1,
+        "nothing new written"
+    );
+}

@@ -35,6 +35,8 @@ pub enum Command {
     StoreView,
     /// Add a view pasted as a `[[views]]` TOML entry.
     PasteView(String),
+    /// Open the Record window (an animation of the current scene).
+    OpenRecord,
     CloseExplain,
     ToggleHelp,
     CloseHelp,

@@ -597,7 +597,10 @@ pub fn view_ui(ui: &mut Ui, settings: &mut Settings, commands: &mut Vec<Command>
             commands.push(command);
         }
     };
-    ui.horizontal(|ui| button(ui, "Export PNG... (Ctrl+S)", Command::ExportPng));
+    ui.horizontal(|ui| {
+        button(ui, "Export PNG... (Ctrl+S)", Command::ExportPng);
+        button(ui, "Record animation...", Command::OpenRecord);
+    });
     ui.horizontal(|ui| {
         button(ui, "Open scene...", Command::OpenSceneDialog);
         button(ui, "Save scene...", Command::SaveSceneDialog);

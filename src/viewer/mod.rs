@@ -113,6 +113,7 @@ struct Windows {
     figures: windows::figures::LessonFigures,
     benchmark: windows::benchmark::BenchmarkWindow,
     explain: windows::explain::ExplainWindow,
+    pub record: windows::record::RecordWindow,
 }
 
 pub struct ViewerApp {
@@ -238,6 +239,21 @@ impl ViewerApp {
     #[must_use]
     pub fn explained_pixel(&self) -> Option<&shading_core::explain::PixelExplanation> {
         self.windows.explain.shown()
+    }
+
+    /// The Record window's progress (frames done, total) while it records, and its last
+    /// message.
+    #[must_use]
+    pub fn recording(&self) -> (Option<(usize, usize)>, Option<&str>) {
+        (
+            self.windows.record.progress(),
+            self.windows.record.message.as_deref(),
+        )
+    }
+
+    /// The Record window's options and state.
+    pub fn record_window(&mut self) -> &mut windows::record::RecordWindow {
+        &mut self.windows.record
     }
 
     /// The panels as laid out in the last frame.
@@ -500,6 +516,7 @@ impl ViewerApp {
             Command::NextStep => self.state.step_lesson(true),
             Command::StandardView(view) => self.state.standard_view(view),
             Command::GoToView(name) => self.state.go_to_view(&name),
+            Command::OpenRecord => self.windows.record.open = true,
             Command::StoreView => {
                 self.state.store_view(None);
             }
@@ -636,6 +653,8 @@ impl eframe::App for ViewerApp {
         };
         self.windows.explain.show(&ctx, &view, &mut commands);
         self.windows.benchmark.show(&ctx);
+        let scene = self.state.scene_to_save();
+        self.windows.record.show(&ctx, &scene);
 
         self.state.sync(&before);
         for command in commands {

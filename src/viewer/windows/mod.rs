@@ -6,3 +6,4 @@ pub mod explain;
 pub mod figures;
 pub mod help;
 pub mod inspector;
+pub mod record;
