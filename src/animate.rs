@@ -435,7 +435,7 @@ pub fn animate(args: &AnimateArgs) -> Result<String> {
     let mut backend = Backend::new(args.scene.renderer)?;
     let started = std::time::Instant::now();
     let mut progress = |done: usize, total: usize| {
-        if done % 10 == 0 || done == total {
+        if done.is_multiple_of(10) || done == total {
             eprintln!(
                 "shadelab animate: frame {done}/{total} ({:.0} ms a frame)",
                 started.elapsed().as_secs_f64() * 1000.0 / done as f64
