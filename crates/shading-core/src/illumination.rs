@@ -190,6 +190,45 @@ impl TermMask {
         specular: true,
     };
 
+    const NONE: Self = Self {
+        emissive: false,
+        ambient: false,
+        diffuse: false,
+        specular: false,
+    };
+
+    /// Each term alone, with the equation's name for it: I_E, k_A I_A, diffuse, specular.
+    pub const EACH: [(&'static str, Self); 4] = [
+        (
+            "I_E",
+            Self {
+                emissive: true,
+                ..Self::NONE
+            },
+        ),
+        (
+            "k_A I_A",
+            Self {
+                ambient: true,
+                ..Self::NONE
+            },
+        ),
+        (
+            "diffuse",
+            Self {
+                diffuse: true,
+                ..Self::NONE
+            },
+        ),
+        (
+            "specular",
+            Self {
+                specular: true,
+                ..Self::NONE
+            },
+        ),
+    ];
+
     /// The mask as bits (emissive 1, ambient 2, diffuse 4, specular 8), as the WGSL reads it.
     #[must_use]
     pub fn bits(self) -> u32 {

@@ -168,44 +168,11 @@ fn toggles_ui(ui: &mut Ui, toggles: LessonToggles, settings: &mut Settings) {
         LessonToggles::Terms => {
             ui.horizontal(|ui| {
                 let t = &mut settings.scene.lighting.terms;
-                let none = TermMask {
-                    emissive: false,
-                    ambient: false,
-                    diffuse: false,
-                    specular: false,
-                };
                 ui.label("show");
-                for (label, mask) in [
-                    ("all (the sum)", TermMask::ALL),
-                    (
-                        "I_E",
-                        TermMask {
-                            emissive: true,
-                            ..none
-                        },
-                    ),
-                    (
-                        "k_A I_A",
-                        TermMask {
-                            ambient: true,
-                            ..none
-                        },
-                    ),
-                    (
-                        "diffuse",
-                        TermMask {
-                            diffuse: true,
-                            ..none
-                        },
-                    ),
-                    (
-                        "specular",
-                        TermMask {
-                            specular: true,
-                            ..none
-                        },
-                    ),
-                ] {
+                for (label, mask) in [("all (the sum)", TermMask::ALL)]
+                    .into_iter()
+                    .chain(TermMask::EACH)
+                {
                     ui.radio_value(t, mask, label);
                 }
             });

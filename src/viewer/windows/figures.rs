@@ -136,46 +136,13 @@ pub fn highlight_peaks_figure(scene: &Scene, prepared: &PreparedMesh) -> Figures
 /// flat, Gouraud and Phong (rows).
 #[must_use]
 pub fn terms_grid_figure(scene: &Scene, prepared: &PreparedMesh) -> Figures {
-    let none = TermMask {
-        emissive: false,
-        ambient: false,
-        diffuse: false,
-        specular: false,
-    };
-    let terms = [
-        (
-            "I_E",
-            TermMask {
-                emissive: true,
-                ..none
-            },
-        ),
-        (
-            "k_A I_A",
-            TermMask {
-                ambient: true,
-                ..none
-            },
-        ),
-        (
-            "diffuse",
-            TermMask {
-                diffuse: true,
-                ..none
-            },
-        ),
-        (
-            "specular",
-            TermMask {
-                specular: true,
-                ..none
-            },
-        ),
-        ("sum", TermMask::ALL),
-    ];
+    let terms: Vec<(&str, TermMask)> = TermMask::EACH
+        .into_iter()
+        .chain([("sum", TermMask::ALL)])
+        .collect();
     let mut cells = Vec::new();
     for mode in ShadingMode::RASTERIZED {
-        for (_, mask) in terms {
+        for &(_, mask) in &terms {
             let mut s = scene.clone();
             s.shading.mode = mode;
             s.lighting.terms = mask;

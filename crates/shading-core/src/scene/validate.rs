@@ -10,14 +10,7 @@ use crate::illumination::LightKind;
 impl Scene {
     /// Checks every value's range; the error names the field and the file.
     pub fn validate(&self, path: &Path) -> Result<(), SceneError> {
-        let invalid = |field: &'static str, value: String, expected: &str| {
-            Err(SceneError::Invalid {
-                path: path.to_path_buf(),
-                field,
-                value,
-                expected: expected.to_string(),
-            })
-        };
+        let invalid = |field, value, expected: &str| invalid(path, field, value, expected);
         let image_side = format!("1 to {MAX_IMAGE_SIDE}");
         let finite = |v: Vec3| v.is_finite();
         let colour = |v: Vec3| v.is_finite() && v.min_element() >= 0.0;
@@ -184,14 +177,7 @@ impl Scene {
 
 /// A camera's checks (its fields named `camera.*`).
 fn validate_camera(c: &crate::camera::Camera, path: &Path) -> Result<(), SceneError> {
-    let invalid = |field: &'static str, value: String, expected: &str| {
-        Err(SceneError::Invalid {
-            path: path.to_path_buf(),
-            field,
-            value,
-            expected: expected.to_string(),
-        })
-    };
+    let invalid = |field, value, expected: &str| invalid(path, field, value, expected);
     let finite = |v: Vec3| v.is_finite();
     if !finite(c.eye) || !finite(c.target) || !finite(c.up) {
         return invalid(
@@ -228,4 +214,19 @@ fn validate_camera(c: &crate::camera::Camera, path: &Path) -> Result<(), SceneEr
         );
     }
     Ok(())
+}
+
+/// The error for `field = value`, which should be `expected`.
+fn invalid(
+    path: &Path,
+    field: &'static str,
+    value: String,
+    expected: &str,
+) -> Result<(), SceneError> {
+    Err(SceneError::Invalid {
+        path: path.to_path_buf(),
+        field,
+        value,
+        expected: expected.to_string(),
+    })
 }
