@@ -7,8 +7,10 @@
 //! panels; [`input`], [`ui`] and [`windows`] edit the settings and push [`commands`];
 //! this file orders the frame and runs the commands.
 
+mod accessors;
 mod commands;
 mod controls;
+mod dispatch;
 mod export;
 mod frame_stats;
 mod input;
@@ -31,8 +33,6 @@ use anyhow::{Result, anyhow};
 use eframe::egui::{self, Color32, Sense};
 use eframe::egui_wgpu;
 use shading_core::color::encode_rgb8;
-use shading_core::image::Rgb8Image;
-use shading_core::mesh::RenderMesh;
 use shading_gpu::PassKind;
 
 use self::commands::Command;
@@ -191,81 +191,6 @@ impl ViewerApp {
             *app.outcome.lock().unwrap_or_else(|e| e.into_inner()) = Some(error.clone());
         }
         app
-    }
-
-    /// Whether panels are drawn by the GPU.
-    #[must_use]
-    pub fn uses_gpu(&self) -> bool {
-        self.renderer.uses_gpu()
-    }
-
-    /// The line the status bar shows about the renderer.
-    #[must_use]
-    pub fn renderer_description(&self) -> String {
-        self.renderer.description()
-    }
-
-    #[must_use]
-    pub fn render_mesh(&self) -> &RenderMesh {
-        self.state.render_mesh()
-    }
-
-    /// Opens a scene or a mesh (see [`ViewerState::open_path`]).
-    pub fn open_path(&mut self, path: &Path) {
-        self.state.open_path(path);
-    }
-
-    /// How many CPU panel images were rendered (the reactive-repaint tests read it).
-    #[must_use]
-    pub fn cpu_renders(&self) -> u64 {
-        self.texture_panels.renders
-    }
-
-    /// The CPU-drawn panels' cache keys, for tests that check a change reached them.
-    #[must_use]
-    pub fn cpu_panel_keys(&self) -> Vec<Option<PanelKey>> {
-        (0..4)
-            .map(|i| self.texture_panels.panel(i).map(|(k, _)| k.clone()))
-            .collect()
-    }
-
-    /// Panel `i`'s pixels as drawn on the CPU, and the size it was laid out at.
-    #[must_use]
-    pub fn cpu_panel_pixels(&self, i: usize) -> Option<&Rgb8Image> {
-        self.texture_panels.panel(i).map(|(_, image)| image)
-    }
-
-    /// The pinned pixel's explanation as the explain window shows it, if a pixel is pinned.
-    #[must_use]
-    pub fn explained_pixel(&self) -> Option<&shading_core::explain::PixelExplanation> {
-        self.windows.explain.shown()
-    }
-
-    /// The Record window's progress (frames done, total) while it records, and its last
-    /// message.
-    #[must_use]
-    pub fn recording(&self) -> (Option<(usize, usize)>, Option<&str>) {
-        (
-            self.windows.record.progress(),
-            self.windows.record.message.as_deref(),
-        )
-    }
-
-    /// The Record window's options and state.
-    pub fn record_window(&mut self) -> &mut windows::record::RecordWindow {
-        &mut self.windows.record
-    }
-
-    /// The panels as laid out in the last frame.
-    #[must_use]
-    pub fn layouts(&self) -> &[PanelLayout] {
-        &self.layouts
-    }
-
-    /// The Benchmark window's configurations measured so far, and whether it is running.
-    #[must_use]
-    pub fn benchmark_progress(&self) -> (usize, bool) {
-        self.windows.benchmark.progress()
     }
 
     /// The normal-error panel's caption (its vertex statistics), once per mesh.
@@ -458,82 +383,6 @@ impl ViewerApp {
             &self.state.prepared,
             gpu,
         );
-    }
-
-    fn run_command(&mut self, ctx: &egui::Context, command: Command) {
-        let settings = &mut self.state.settings;
-        match command {
-            Command::OpenPath(path) => self.state.open_path(&path),
-            Command::OpenObjDialog => {
-                if let Some(path) = rfd::FileDialog::new()
-                    .add_filter("Wavefront OBJ", &["obj", "OBJ"])
-                    .pick_file()
-                {
-                    self.state.open_path(&path);
-                }
-            }
-            Command::OpenSceneDialog => {
-                if let Some(path) = rfd::FileDialog::new()
-                    .add_filter("shadelab scene", &["toml"])
-                    .pick_file()
-                {
-                    self.state.open_path(&path);
-                }
-            }
-            Command::SaveSceneDialog => {
-                if let Some(path) = rfd::FileDialog::new()
-                    .add_filter("shadelab scene", &["toml"])
-                    .set_file_name("lesson.toml")
-                    .save_file()
-                {
-                    // The dialog asked before replacing an existing file.
-                    let text = self.state.scene_to_save().to_toml_string();
-                    self.state.status = Some(
-                        match crate::atomic_file::write_atomically(&path, text.as_bytes(), true) {
-                            Ok(()) => format!("saved {}", path.display()),
-                            Err(e) => format!("{e:#}"),
-                        },
-                    );
-                }
-            }
-            Command::ExportPng => {
-                let path = export::fresh_export_path();
-                let scale = settings.export_scale;
-                self.state.status = Some(match self.export_comparison(&path, scale) {
-                    Ok(size) => format!("exported {} ({size})", path.display()),
-                    Err(e) => format!("export failed: {e:#}"),
-                });
-                ctx.request_repaint();
-            }
-            Command::ResetDefaults => self.state.reset_defaults(),
-            Command::FrameMesh => self.state.frame_mesh(),
-            Command::ResetCamera => self.state.reset_camera(),
-            Command::OpenLesson(id) => self.state.open_lesson(id),
-            Command::CloseLesson => settings.lesson = None,
-            Command::CloseProbe => settings.probe = None,
-            Command::PinExplain(pin) => self.windows.explain.pin = Some(pin),
-            Command::CloseExplain => self.windows.explain.pin = None,
-            Command::NextStep => self.state.step_lesson(true),
-            Command::StandardView(view) => self.state.standard_view(view),
-            Command::GoToView(name) => self.state.go_to_view(&name),
-            Command::OpenRecord => self.windows.record.open = true,
-            Command::StoreView => {
-                self.state.store_view(None);
-            }
-            Command::PasteView(text) => self.state.paste_view(&text),
-            Command::FlickerAb => {
-                settings.ab_show = settings::AbShow::Flicker;
-                settings.ab_flicker_b = !settings.ab_flicker_b;
-            }
-            Command::PreviousStep => self.state.step_lesson(false),
-            Command::ToggleHelp => self.windows.help_open = !self.windows.help_open,
-            Command::CloseHelp => self.windows.help_open = false,
-            Command::TogglePresentation => settings.presentation = !settings.presentation,
-            Command::ToggleWireframe => {
-                settings.overlays.wireframe = !settings.overlays.wireframe;
-            }
-            Command::ToggleSidePanel => settings.side_panel_open = !settings.side_panel_open,
-        }
     }
 }
 

@@ -7,12 +7,13 @@ use shading_core::derivative::HISTOGRAM_BINS;
 use shading_core::image::Rgb8Image;
 use shading_core::shading::ShadingOptions;
 
+use crate::compute::{ColorTarget, StorageReadback};
 use crate::compute::{
     buffer_entry, compute_pipelines, storage_entry, texture_entry, texture_view_entry,
     unpack_rgba8, words,
 };
 use crate::context::GpuError;
-use crate::offscreen::{ColorTarget, FrameDescription, OffscreenRenderer, StorageReadback};
+use crate::offscreen::{FrameDescription, OffscreenRenderer};
 use crate::renderer::{FLOAT_TARGET_FORMAT, PipelineKey, Target};
 use crate::shaders::derivative_source;
 

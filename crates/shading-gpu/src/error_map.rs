@@ -8,14 +8,13 @@ use shading_core::image::Rgb8Image;
 use shading_core::metrics::{Comparison, ErrorStats};
 use shading_core::shading::{ShadingMode, ShadingOptions};
 
+use crate::compute::{ColorTarget, StorageReadback};
 use crate::compute::{
     buffer_entry, compute_pipelines, storage_entry, texture_entry, texture_view_entry,
     unpack_rgba8, words,
 };
 use crate::context::GpuError;
-use crate::offscreen::{
-    ColorTarget, FrameDescription, OFFSCREEN_FORMAT, OffscreenRenderer, StorageReadback,
-};
+use crate::offscreen::{FrameDescription, OFFSCREEN_FORMAT, OffscreenRenderer};
 use crate::renderer::PipelineKey;
 use crate::shaders::error_map_source;
 

@@ -7,3 +7,4 @@ pub mod panels;
 pub mod probe;
 pub mod side_panel;
 pub mod status;
+pub mod views;

@@ -83,7 +83,7 @@ pub fn side_panel_ui(
         }
     });
     header(ui, "Views", false, &mut |ui| {
-        controls::views_ui(ui, settings, commands);
+        super::views::views_ui(ui, settings, commands);
     });
     header(ui, "View and files", false, &mut |ui| {
         controls::view_ui(ui, settings, commands);
