@@ -48,6 +48,46 @@ impl From<InterpolationArg> for Interpolation {
     }
 }
 
+/// What on the command line overrides a scene file (shared by every subcommand that reads
+/// one).
+#[derive(Args, Clone, Debug, Default)]
+pub struct SceneOverrides {
+    /// Image width in pixels (per panel for `compare`); overrides [image] width.
+    #[arg(long)]
+    pub width: Option<u32>,
+    /// Image height in pixels (per panel for `compare`); overrides [image] height.
+    #[arg(long)]
+    pub height: Option<u32>,
+    /// Overrides [shading] interpolation.
+    #[arg(long, value_enum)]
+    pub interpolation: Option<InterpolationArg>,
+    /// Use the scene's `[[views]]` entry of this name as the camera.
+    #[arg(long, value_name = "NAME")]
+    pub view: Option<String>,
+}
+
+impl SceneOverrides {
+    /// `scene` with the overrides applied, validated again (an error names `origin`).
+    pub fn apply(&self, mut scene: Scene, origin: &Path) -> Result<Scene> {
+        if let Some(w) = self.width {
+            scene.image.width = w;
+        }
+        if let Some(h) = self.height {
+            scene.image.height = h;
+        }
+        if let Some(i) = self.interpolation {
+            scene.shading.interpolation = i.into();
+        }
+        if let Some(name) = &self.view {
+            scene = scene.with_view(name).map_err(|e| anyhow!("{e}"))?;
+        }
+        scene
+            .validate(origin)
+            .map_err(|e| anyhow!("{e} (after command-line overrides)"))?;
+        Ok(scene)
+    }
+}
+
 /// Where the scene comes from, and what on the command line overrides it.
 #[derive(Args, Clone, Debug)]
 pub struct SceneArgs {
@@ -65,18 +105,8 @@ pub struct SceneArgs {
     pub force: bool,
     #[arg(long, value_enum, default_value_t = RendererChoice::Auto)]
     pub renderer: RendererChoice,
-    /// Image width in pixels (per panel for `compare`); overrides [image] width.
-    #[arg(long)]
-    pub width: Option<u32>,
-    /// Image height in pixels (per panel for `compare`); overrides [image] height.
-    #[arg(long)]
-    pub height: Option<u32>,
-    /// Overrides [shading] interpolation.
-    #[arg(long, value_enum)]
-    pub interpolation: Option<InterpolationArg>,
-    /// Use the scene's `[[views]]` entry of this name as the camera.
-    #[arg(long, value_name = "NAME")]
-    pub view: Option<String>,
+    #[command(flatten)]
+    pub overrides: SceneOverrides,
     /// RGBA output: the background transparent, the mesh opaque (never blended into the
     /// background at its silhouette), labels on their own opaque bars.
     #[arg(long)]
@@ -103,7 +133,7 @@ pub struct CompareArgs {
 
 /// Loads the scene (from its file or a PNG) and applies the overrides.
 pub fn load_scene(args: &SceneArgs) -> Result<(Scene, String)> {
-    let (mut scene, command) = match (&args.scene, &args.from_png) {
+    let (scene, command) = match (&args.scene, &args.from_png) {
         (_, Some(png)) => read_embedded(png)?,
         (Some(path), None) => (
             Scene::load(path).map_err(|e| anyhow!("{e}"))?,
@@ -111,26 +141,12 @@ pub fn load_scene(args: &SceneArgs) -> Result<(Scene, String)> {
         ),
         (None, None) => bail!("give a scene file or --from-png"),
     };
-    if let Some(w) = args.width {
-        scene.image.width = w;
-    }
-    if let Some(h) = args.height {
-        scene.image.height = h;
-    }
-    if let Some(i) = args.interpolation {
-        scene.shading.interpolation = i.into();
-    }
-    if let Some(name) = &args.view {
-        scene = scene.with_view(name).map_err(|e| anyhow!("{e}"))?;
-    }
     let origin = args
         .scene
         .as_deref()
         .or(args.from_png.as_deref())
         .unwrap_or(Path::new("scene"));
-    scene
-        .validate(origin)
-        .map_err(|e| anyhow!("{e} (after command-line overrides)"))?;
+    let scene = args.overrides.apply(scene, origin)?;
     Ok((scene, command))
 }
 

@@ -12,7 +12,7 @@ use shading_core::render::PreparedMesh;
 use shading_core::scene::Scene;
 use shading_core::shading::ShadingMode;
 
-use crate::commands::InterpolationArg;
+use crate::commands::SceneOverrides;
 
 #[derive(clap::Args)]
 pub struct ExplainArgs {
@@ -25,38 +25,14 @@ pub struct ExplainArgs {
     /// Print one JSON object instead of text.
     #[arg(long)]
     pub json: bool,
-    /// Override the scene's image width.
-    #[arg(long)]
-    pub width: Option<u32>,
-    /// Override the scene's image height.
-    #[arg(long)]
-    pub height: Option<u32>,
-    /// Override the scene's interpolation.
-    #[arg(long, value_enum)]
-    pub interpolation: Option<InterpolationArg>,
-    /// Use the scene's `[[views]]` entry of this name as the camera.
-    #[arg(long, value_name = "NAME")]
-    pub view: Option<String>,
+    #[command(flatten)]
+    pub overrides: SceneOverrides,
 }
 
 /// Runs `shadelab explain`; returns what to print.
 pub fn explain(args: &ExplainArgs) -> Result<String> {
-    let mut scene = Scene::load(&args.scene).map_err(|e| anyhow!("{e}"))?;
-    if let Some(w) = args.width {
-        scene.image.width = w;
-    }
-    if let Some(h) = args.height {
-        scene.image.height = h;
-    }
-    if let Some(i) = args.interpolation {
-        scene.shading.interpolation = i.into();
-    }
-    if let Some(name) = &args.view {
-        scene = scene.with_view(name).map_err(|e| anyhow!("{e}"))?;
-    }
-    scene
-        .validate(&args.scene)
-        .map_err(|e| anyhow!("{e} (after command-line overrides)"))?;
+    let scene = Scene::load(&args.scene).map_err(|e| anyhow!("{e}"))?;
+    let scene = args.overrides.apply(scene, &args.scene)?;
     let prepared = PreparedMesh::new(&scene).map_err(|e| anyhow!("{e}"))?;
     let [x, y] = [args.pixel[0], args.pixel[1]];
     let explained = explain_pixel(&scene, &prepared, x, y)
