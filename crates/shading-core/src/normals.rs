@@ -153,6 +153,9 @@ pub fn build_render_mesh(
             .flat_map(|p| mesh.polygon_corners(p).map(move |_| p))
             .map(|p| polygon_normals[p].as_dvec3())
             .collect(),
+        NormalWeighting::Analytic if mesh.analytic.is_some() || mesh.exact_normals => {
+            exact_corner_normals(mesh)
+        }
         NormalWeighting::Authored if mesh.authored_normals.is_some() => {
             let authored = mesh.authored_normals.as_deref().unwrap_or_default();
             (0..mesh.corner_positions.len())
@@ -164,13 +167,20 @@ pub fn build_render_mesh(
                 .collect()
         }
         _ => {
-            let weighting = if weighting == NormalWeighting::Authored {
-                warnings.push(MeshWarning::NormalsMissing {
-                    computed_with: NormalWeighting::Area,
-                });
-                NormalWeighting::Area
-            } else {
-                weighting
+            let weighting = match weighting {
+                NormalWeighting::Authored => {
+                    warnings.push(MeshWarning::NormalsMissing {
+                        computed_with: NormalWeighting::Area,
+                    });
+                    NormalWeighting::Area
+                }
+                NormalWeighting::Analytic => {
+                    warnings.push(MeshWarning::NoExactNormals {
+                        computed_with: NormalWeighting::Area,
+                    });
+                    NormalWeighting::Area
+                }
+                _ => weighting,
             };
             shared_corner_normals(mesh, weighting, crease_angle_deg, &polygon_normals)
         }
@@ -237,6 +247,20 @@ pub fn build_render_mesh(
         warnings.push(MeshWarning::VerticesWithoutNormal(fallbacks));
     }
     (render, warnings)
+}
+
+/// The exact surface normal at every polygon corner: the analytic surface's at the
+/// corner's position, or the mesh's exact authored normals (the teapot's patch normals).
+fn exact_corner_normals(mesh: &Mesh) -> Vec<DVec3> {
+    match (&mesh.analytic, &mesh.authored_normals) {
+        (Some(surface), _) => mesh
+            .corner_positions
+            .iter()
+            .map(|&v| surface.normal_at(mesh.positions[v as usize]).as_dvec3())
+            .collect(),
+        (None, Some(exact)) => exact.iter().map(|n| n.as_dvec3()).collect(),
+        (None, None) => vec![DVec3::ZERO; mesh.corner_positions.len()],
+    }
 }
 
 /// Corner normals under a sharing weighting: each corner sums the contributions of the

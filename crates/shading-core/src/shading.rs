@@ -101,16 +101,20 @@ pub enum NormalWeighting {
     Angle,
     /// Sine over the product of edge lengths (Max 1999).
     Max,
+    /// The exact normal of the surface the mesh samples (the sphere kinds, the torus, the
+    /// teapot's patches): no averaging at all, so only the coarse triangles remain wrong.
+    Analytic,
 }
 
 impl NormalWeighting {
-    pub const ALL: [Self; 6] = [
+    pub const ALL: [Self; 7] = [
         Self::Authored,
         Self::Face,
         Self::Mean,
         Self::Area,
         Self::Angle,
         Self::Max,
+        Self::Analytic,
     ];
 
     #[must_use]
@@ -122,6 +126,7 @@ impl NormalWeighting {
             Self::Area => "area",
             Self::Angle => "angle (Thurmer-Wuthrich)",
             Self::Max => "Max 1999",
+            Self::Analytic => "analytic (exact)",
         }
     }
 }

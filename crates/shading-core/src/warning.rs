@@ -10,6 +10,8 @@ use crate::shading::NormalWeighting;
 pub enum MeshWarning {
     /// Authored normals were asked for but the mesh has none.
     NormalsMissing { computed_with: NormalWeighting },
+    /// `normals = "analytic"` on a mesh without an exact surface.
+    NoExactNormals { computed_with: NormalWeighting },
     /// Vertices whose incident faces were all degenerate got a fallback normal.
     VerticesWithoutNormal(usize),
     /// Faces with no area (collinear or repeated corners) were dropped.
@@ -34,6 +36,11 @@ impl fmt::Display for MeshWarning {
             Self::NormalsMissing { computed_with } => {
                 write!(f, "normals missing: computed ({})", computed_with.label())
             }
+            Self::NoExactNormals { computed_with } => write!(
+                f,
+                "no exact normals (only the sphere kinds, the torus and the teapot have them): computed ({})",
+                computed_with.label()
+            ),
             Self::VerticesWithoutNormal(n) => {
                 write!(
                     f,

@@ -4,10 +4,13 @@
 //! - [`procedural`]: the built-in meshes (spheres, torus, the lecture's problem meshes).
 //! - [`obj`]: Wavefront OBJ loading through tobj, wrapped and validated.
 //! - [`render_mesh`]: what the rasterizers draw: split vertices with shading normals.
+//! - [`teapot`]: the Utah teapot from Newell's Bezier patches, at any tessellation.
 
 pub mod obj;
 pub mod procedural;
 pub mod render_mesh;
+pub mod teapot;
+mod teapot_data;
 
 use glam::{DVec3, Vec3};
 
@@ -67,6 +70,9 @@ pub struct Mesh {
     pub triangle_polygon: Vec<u32>,
     /// The analytic surface this mesh approximates, if any.
     pub analytic: Option<AnalyticSurface>,
+    /// The authored normals are the exact normals of the surface the mesh samples (the
+    /// teapot's patch normals), so `normals = "analytic"` may use them.
+    pub exact_normals: bool,
 }
 
 impl Mesh {

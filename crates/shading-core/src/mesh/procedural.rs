@@ -359,10 +359,6 @@ pub fn quad(diagonal: u32) -> Mesh {
     mesh
 }
 
-/// The Utah teapot (Martin Newell, 1975; public domain), as triangulated in the npm package
-/// `teapot`; see `assets/README.md`.
-pub const TEAPOT_OBJ: &str = include_str!("../../../../assets/teapot.obj");
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -6,8 +6,8 @@ use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
 use super::SceneError;
-use crate::mesh::obj::{ObjOptions, load_obj, parse_obj};
-use crate::mesh::{Mesh, procedural};
+use crate::mesh::obj::{ObjOptions, load_obj};
+use crate::mesh::{Mesh, procedural, teapot};
 use crate::shading::NormalWeighting;
 use crate::warning::MeshWarning;
 
@@ -101,9 +101,11 @@ pub struct MeshSpec {
     pub fold_width: f32,
     pub fold_height: f32,
     pub depth: f32,
+    /// teapot: segments per Bezier patch side (1 to 128).
+    pub tessellation: u32,
     /// t-junction: make the middle vertex a corner of the left polygon too. obj, teapot:
-    /// merge vertices at identical positions (default: true for the teapot, whose patch
-    /// borders are stored twice; false for obj).
+    /// merge vertices at identical positions (default: true for the teapot, whose patches
+    /// each have their own border; false for obj).
     pub weld: Option<bool>,
     /// quad: which diagonal splits it (0 or 1).
     pub diagonal: u32,
@@ -111,8 +113,9 @@ pub struct MeshSpec {
     pub path: Option<PathBuf>,
     /// obj, teapot: centre and scale into the unit sphere.
     pub fit_unit_sphere: bool,
-    /// authored | face | mean | area | angle | max. Default: area (authored for
-    /// t-junction and quad, whose lessons rely on their authored normals).
+    /// authored | face | mean | area | angle | max | analytic (the exact surface's; sphere
+    /// kinds, torus, teapot). Default: area (authored for t-junction and quad, whose
+    /// lessons rely on their authored normals).
     pub normals: Option<NormalWeighting>,
     /// Faces meeting at more than this angle do not share vertex normals (0 to 180).
     pub crease_angle_deg: f32,
@@ -160,6 +163,7 @@ impl Default for MeshSpec {
             fold_width: 0.5,
             fold_height: 0.35,
             depth: 2.0,
+            tessellation: teapot::DEFAULT_TESSELLATION,
             weld: None,
             diagonal: 0,
             path: None,
@@ -236,21 +240,11 @@ impl MeshSpec {
             }
             MeshKind::TJunction => procedural::t_junction(self.weld.unwrap_or(false)),
             MeshKind::Quad => procedural::quad(self.diagonal),
-            MeshKind::Teapot => {
-                let options = ObjOptions {
-                    fit_unit_sphere: self.fit_unit_sphere,
-                    ..ObjOptions::default()
-                };
-                let (mut mesh, warnings) = parse_obj(
-                    procedural::TEAPOT_OBJ.as_bytes(),
-                    Path::new("<built-in teapot>"),
-                    &options,
-                )?;
-                if self.weld.unwrap_or(true) {
-                    mesh.weld_identical_positions();
-                }
-                return Ok((mesh, warnings));
-            }
+            MeshKind::Teapot => teapot::teapot(
+                self.tessellation,
+                self.fit_unit_sphere,
+                self.weld.unwrap_or(true),
+            ),
             MeshKind::Obj => {
                 let Some(path) = &self.path else {
                     return Err(SceneError::Invalid {

@@ -29,7 +29,7 @@ impl Scene {
             );
         }
         let m = &self.mesh;
-        let ranges: [(&'static str, u32, u32, u32, &'static str); 9] = [
+        let ranges: [(&'static str, u32, u32, u32, &'static str); 10] = [
             ("mesh.subdivisions", m.subdivisions, 0, 8, "0 to 8"),
             ("mesh.stacks", m.stacks, 2, 1024, "2 to 1024"),
             ("mesh.slices", m.slices, 3, 2048, "3 to 2048"),
@@ -57,6 +57,7 @@ impl Scene {
             ),
             ("mesh.folds", m.folds, 2, 1024, "2 to 1024"),
             ("mesh.diagonal", m.diagonal, 0, 1, "0 or 1"),
+            ("mesh.tessellation", m.tessellation, 1, 128, "1 to 128"),
         ];
         for (field, value, lo, hi, expected) in ranges {
             if !(lo..=hi).contains(&value) {
