@@ -347,8 +347,8 @@ pub fn render_frames(
         values.last().copied().unwrap_or(0.0),
         backend.description
     );
-    if scene.shading.mode == ShadingMode::Reference && prepared.render_mesh.analytic.is_none() {
-        bail!("the reference mode needs an analytic surface");
+    if scene.shading.mode == ShadingMode::Reference && !prepared.has_reference() {
+        bail!("the reference mode needs an exact surface");
     }
     Ok(Rendered {
         scene,

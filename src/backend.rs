@@ -125,8 +125,7 @@ impl Backend {
         height: u32,
     ) -> Result<(Rgb8Image, Vec<bool>)> {
         let scene = &scene.in_render_space();
-        let no_surface =
-            options.mode == ShadingMode::Reference && prepared.render_mesh.analytic.is_none();
+        let no_surface = needs_cpu_reference(options, prepared);
         match &mut self.gpu {
             Some(gpu) if !no_surface => {
                 let limit = gpu.context.max_texture_side();
@@ -166,8 +165,7 @@ impl Backend {
         height: u32,
     ) -> Result<(Rgb8Image, String)> {
         let scene = &scene.in_render_space();
-        let no_surface =
-            options.mode == ShadingMode::Reference && prepared.render_mesh.analytic.is_none();
+        let no_surface = needs_cpu_reference(options, prepared);
         if let Some(gpu) = self.teaching_gpu().filter(|_| !no_surface) {
             let lighting = scene.lighting();
             let frame = FrameDescription::from_scene(scene, &lighting);
@@ -191,10 +189,15 @@ impl Backend {
         height: u32,
     ) -> Result<(Rgb8Image, Comparison)> {
         let scene = &scene.in_render_space();
-        if prepared.render_mesh.analytic.is_none() {
-            bail!("the error map needs a mesh with an exact surface (the sphere kinds, the torus)");
+        if !prepared.has_reference() {
+            bail!(
+                "the error map needs a mesh with an exact surface (the sphere kinds, the torus, the teapot)"
+            );
         }
-        if let Some(gpu) = self.teaching_gpu() {
+        if let Some(gpu) = self
+            .teaching_gpu()
+            .filter(|_| prepared.render_mesh.analytic.is_some())
+        {
             let lighting = scene.lighting();
             let frame = FrameDescription::from_scene(scene, &lighting);
             let map = gpu.render_error_map(&frame, options, width, height)?;
@@ -216,4 +219,10 @@ impl Backend {
             &reference.coverage_mask(),
         ))
     }
+}
+
+/// The reference of a mesh without an analytic surface (the teapot's patches) is drawn by
+/// the CPU rasterizer: the GPU's reference pass ray-casts analytic surfaces only.
+fn needs_cpu_reference(options: &ShadingOptions, prepared: &PreparedMesh) -> bool {
+    options.mode == ShadingMode::Reference && prepared.render_mesh.analytic.is_none()
 }

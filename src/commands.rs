@@ -223,9 +223,9 @@ pub fn compare_panels(
 ) -> Result<(Vec<LabelledPanel>, Vec<Vec<bool>>)> {
     let mut modes = ShadingMode::RASTERIZED.to_vec();
     if with_reference {
-        if prepared.render_mesh.analytic.is_none() {
+        if !prepared.has_reference() {
             bail!(
-                "--with-reference: mesh kind `{}` has no analytic surface",
+                "--with-reference: mesh kind `{}` has no exact surface",
                 scene.mesh.kind.name()
             );
         }
@@ -268,9 +268,9 @@ pub fn render(args: &RenderArgs) -> Result<String> {
     // Rendered with a floating origin (in `Backend::render`); the file embeds the scene as
     // written.
     let prepared = prepare(&scene)?;
-    if scene.shading.mode == ShadingMode::Reference && prepared.render_mesh.analytic.is_none() {
+    if scene.shading.mode == ShadingMode::Reference && !prepared.has_reference() {
         bail!(
-            "{}: the reference mode needs an analytic surface (uv-sphere, icosphere, irregular-sphere or torus), not `{}`",
+            "{}: the reference mode needs an exact surface (uv-sphere, icosphere, irregular-sphere, torus or teapot), not `{}`",
             args.scene
                 .scene
                 .as_deref()

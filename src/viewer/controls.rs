@@ -16,7 +16,7 @@ use shading_core::shading::{Interpolation, ShadingMode};
 use shading_core::warning::MeshWarning;
 
 use super::commands::Command;
-use super::settings::{FourthPanel, Overlays, PanelSettings, Settings};
+use super::settings::{ExactSurface, FourthPanel, Overlays, PanelSettings, Settings};
 
 /// The most lights the viewer offers (as many as the GPU path evaluates).
 pub const MAX_LIGHTS: usize = shading_gpu::uniforms::MAX_LIGHTS;
@@ -126,11 +126,22 @@ pub fn mesh_ui(
             });
         }
         MeshKind::Teapot => {
+            ui.add(
+                slider(&mut mesh.tessellation, 1..=64)
+                    .logarithmic(true)
+                    .text("segments per patch side"),
+            );
             let mut weld = mesh.weld.unwrap_or(true);
-            if ui.checkbox(&mut weld, "weld patch seams").changed() {
+            if ui
+                .checkbox(&mut weld, "share vertices across patch borders")
+                .changed()
+            {
                 mesh.weld = Some(weld);
             }
-            ui.weak("fixed triangulation (992 triangles)");
+            ui.weak(format!(
+                "Newell's 32 Bezier patches: {} quads",
+                32 * mesh.tessellation * mesh.tessellation
+            ));
         }
         MeshKind::Obj => {
             let name = mesh
@@ -435,11 +446,19 @@ pub fn arrangement_ui(ui: &mut Ui, arrangement: &mut super::settings::Arrangemen
         });
 }
 
+/// What the reference panel shows, by the kind of exact surface.
+fn reference_name(exact: ExactSurface) -> &'static str {
+    match exact {
+        ExactSurface::Patches => "reference (the Bezier patches)",
+        _ => "analytic reference",
+    }
+}
+
 pub fn panels_ui(
     ui: &mut Ui,
     panels: &mut [PanelSettings; 3],
     fourth: &mut FourthPanel,
-    has_reference: bool,
+    exact: ExactSurface,
 ) {
     for (i, panel) in panels.iter_mut().enumerate() {
         ui.horizontal(|ui| {
@@ -483,7 +502,7 @@ pub fn panels_ui(
         ComboBox::from_label("fourth panel")
             .selected_text(match fourth {
                 FourthPanel::Hidden => "hidden".to_string(),
-                FourthPanel::Reference => "analytic reference".to_string(),
+                FourthPanel::Reference => reference_name(exact).to_string(),
                 FourthPanel::Error(i) => format!("error of panel {}", *i + 1),
                 FourthPanel::Derivative(i) => format!("derivative of panel {}", *i + 1),
                 FourthPanel::NormalError => "normal error".to_string(),
@@ -492,8 +511,8 @@ pub fn panels_ui(
             })
             .show_ui(ui, |ui| {
                 ui.selectable_value(fourth, FourthPanel::Hidden, "hidden");
-                if has_reference {
-                    ui.selectable_value(fourth, FourthPanel::Reference, "analytic reference");
+                if FourthPanel::Reference.available(exact) {
+                    ui.selectable_value(fourth, FourthPanel::Reference, reference_name(exact));
                     for i in 0..3 {
                         ui.selectable_value(
                             fourth,
@@ -509,7 +528,7 @@ pub fn panels_ui(
                         format!("derivative of panel {} (exaggerate)", i + 1),
                     );
                 }
-                if has_reference {
+                if FourthPanel::NormalError.available(exact) {
                     ui.selectable_value(fourth, FourthPanel::NormalError, "normal error (degrees)");
                 }
                 ui.selectable_value(

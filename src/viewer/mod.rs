@@ -242,7 +242,7 @@ impl ViewerApp {
     /// The panels: layout, captions, input, pixels and what is drawn over them.
     fn panels_ui(&mut self, ui: &mut egui::Ui, commands: &mut Vec<Command>) {
         let area = ui.max_rect().shrink(view::PANEL_GAP);
-        let n = view::panel_count(&self.state.settings, self.state.has_reference());
+        let n = view::panel_count(&self.state.settings, self.state.exact_surface());
         let label_height =
             (ui.text_style_height(&egui::TextStyle::Heading) * 2.3).min(area.height() * 0.3);
         self.layouts = view::layout_panels(&self.state.settings, area, n, label_height);
@@ -341,8 +341,12 @@ impl ViewerApp {
         let painter = ui.painter_at(viewport);
         let scene = view::panel_scene(&self.state.settings, i, aspect_of(viewport));
         let fourth = self.state.settings.fourth_panel;
+        // The GPU's reference pass ray-casts analytic surfaces; the teapot's patches are
+        // drawn (finely tessellated) into a texture by the CPU rasterizer.
+        let analytic = self.state.exact_surface() == settings::ExactSurface::Analytic;
         let pass = match (i, fourth) {
-            (0..=2, _) | (_, settings::FourthPanel::Reference) => Some(PassKind::Shade),
+            (0..=2, _) => Some(PassKind::Shade),
+            (_, settings::FourthPanel::Reference) if analytic => Some(PassKind::Shade),
             (_, settings::FourthPanel::NormalError) => Some(PassKind::NormalError),
             _ => None,
         };
@@ -472,7 +476,7 @@ impl eframe::App for ViewerApp {
             let info = ui::side_panel::SidePanelInfo {
                 warnings: &self.state.prepared.warnings,
                 error: self.state.error.as_deref(),
-                has_reference: self.state.has_reference(),
+                exact_surface: self.state.exact_surface(),
             };
             let settings = &mut self.state.settings;
             let mut benchmark = false;

@@ -72,11 +72,27 @@ pub enum FourthPanel {
 }
 
 impl FourthPanel {
-    /// Whether this view needs an analytic surface.
+    /// Whether this view can be drawn for a mesh with `exact` surface: the reference and
+    /// the error map need one, the normal error an analytic one (its normal anywhere).
     #[must_use]
-    pub fn needs_reference(self) -> bool {
-        matches!(self, Self::Reference | Self::Error(_) | Self::NormalError)
+    pub fn available(self, exact: ExactSurface) -> bool {
+        match self {
+            Self::Reference | Self::Error(_) => exact != ExactSurface::None,
+            Self::NormalError => exact == ExactSurface::Analytic,
+            _ => true,
+        }
     }
+}
+
+/// The exact surface a mesh approximates, as far as the reference views care.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ExactSurface {
+    #[default]
+    None,
+    /// The teapot's Bezier patches (drawn as a fine tessellation).
+    Patches,
+    /// A sphere or torus, ray-cast.
+    Analytic,
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]

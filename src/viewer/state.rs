@@ -6,6 +6,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 use shading_core::mesh::RenderMesh;
+use shading_core::reference::PatchReference;
 use shading_core::render::{PreparedMesh, build_render_mesh_for};
 use shading_core::scene::{MeshKind, MeshSpec, Scene};
 use shading_core::warning::MeshWarning;
@@ -50,6 +51,7 @@ impl ViewerState {
                 mesh: Default::default(),
                 render_mesh: RenderMesh::default(),
                 warnings: Vec::new(),
+                patch_reference: Default::default(),
             }),
             generation: 0,
             load_warnings: Vec::new(),
@@ -76,10 +78,16 @@ impl ViewerState {
         &self.prepared.warnings
     }
 
-    /// Whether the mesh approximates an exact surface (so the reference views exist).
+    /// The exact surface the mesh approximates, which decides the reference views.
     #[must_use]
-    pub fn has_reference(&self) -> bool {
-        self.prepared.render_mesh.analytic.is_some()
+    pub fn exact_surface(&self) -> settings::ExactSurface {
+        if self.prepared.render_mesh.analytic.is_some() {
+            settings::ExactSurface::Analytic
+        } else if self.prepared.has_reference() {
+            settings::ExactSurface::Patches
+        } else {
+            settings::ExactSurface::None
+        }
     }
 
     /// The scene "Save scene" writes: exactly the one on screen.
@@ -318,10 +326,12 @@ impl ViewerState {
         let (render_mesh, normal_warnings) = build_render_mesh_for(&mesh, spec);
         let mut warnings = self.load_warnings.clone();
         warnings.extend(normal_warnings);
+        let patch_reference = PatchReference::for_spec(spec);
         self.install(PreparedMesh {
             mesh,
             render_mesh,
             warnings,
+            patch_reference,
         });
     }
 

@@ -8,7 +8,7 @@ use shading_core::render::PreparedMesh;
 use shading_core::scene::Scene;
 use shading_core::shading::{Interpolation, ShadingMode};
 
-use super::settings::{AbShow, Arrangement, FourthPanel, Settings};
+use super::settings::{AbShow, Arrangement, ExactSurface, FourthPanel, Settings};
 
 /// The widest field of view a tall panel may widen to (degrees).
 pub const MAX_PANEL_FOV_Y_DEG: f32 = 170.0;
@@ -57,13 +57,13 @@ pub fn aspect_of(rect: Rect) -> f32 {
 /// Panels shown: the three modes, and the fourth panel if it is on and the mesh has what
 /// it needs (an exact surface, for the reference views).
 #[must_use]
-pub fn panel_count(settings: &Settings, has_reference: bool) -> usize {
+pub fn panel_count(settings: &Settings, exact: ExactSurface) -> usize {
     let fourth = settings.fourth_panel;
     if settings.answer_hidden() {
         // "Predict first": the lesson's measurement waits for the reveal step.
         return 3;
     }
-    if fourth != FourthPanel::Hidden && (!fourth.needs_reference() || has_reference) {
+    if fourth != FourthPanel::Hidden && fourth.available(exact) {
         4
     } else {
         3

@@ -1,24 +1,186 @@
-//! The analytic ground truth: for meshes that approximate an exact surface (the sphere
-//! kinds and the torus), every pixel's ray is intersected with that surface and shaded
-//! with its exact normal by the same illumination model. The polygonal renders are
-//! measured against this.
+//! The ground truth the polygonal renders are measured against.
+//!
+//! - For meshes that approximate an analytic surface (the sphere kinds and the torus),
+//!   every pixel's ray is intersected with that surface and shaded with its exact normal by
+//!   the same illumination model ([`render_reference`]).
+//! - For the teapot, the surface is its Bezier patches: [`PatchReference`] ray-casts them.
+//!   A tessellation finds which patch each pixel sees and roughly where; Newton's method
+//!   then solves for the exact hit, which is shaded with the patch's exact normal.
 
-use glam::{Vec2, Vec3};
+use std::sync::{Arc, OnceLock};
+
+use glam::{DVec3, Vec2, Vec3};
 use rayon::prelude::*;
 use thiserror::Error;
 
 use crate::camera::Camera;
 use crate::color::saturate_rgb;
 use crate::illumination::{Lighting, Material, illuminate};
-use crate::mesh::AnalyticSurface;
-use crate::raster::Framebuffer;
+use crate::mesh::{AnalyticSurface, RenderMesh, teapot};
+use crate::normals::build_render_mesh;
+use crate::raster::{self, FrameUniforms, Framebuffer, NO_TRIANGLE};
+use crate::scene::{MeshKind, MeshSpec};
+use crate::shading::{Interpolation, NormalWeighting, ShadingMode, ShadingOptions};
 
 #[derive(Debug, Error, PartialEq, Eq)]
 pub enum ReferenceError {
     #[error(
-        "the reference mode needs an analytic surface (uv-sphere, icosphere, irregular-sphere or torus); mesh kind `{0}` has none"
+        "the reference mode needs an exact surface (uv-sphere, icosphere, irregular-sphere, torus or teapot); mesh kind `{0}` has none"
     )]
     NoAnalyticSurface(String),
+}
+
+/// Segments per patch side of the tessellation that finds which patch, and roughly where,
+/// each pixel of the teapot's reference sees. Newton's method then puts the point on the
+/// patch exactly, so this sets only the silhouette (off by under 1e-4 units, far below a
+/// pixel at any size the tool draws).
+pub const PATCH_VISIBILITY_TESSELLATION: u32 = 32;
+
+/// The teapot's reference surface: its patches, ray-cast per pixel. Built on first use
+/// (most frames never need it) and shared by clones.
+#[derive(Clone, Debug, Default)]
+pub struct PatchReference {
+    /// The scene's mesh settings; `None` for a mesh without patches.
+    spec: Option<MeshSpec>,
+    visibility: Arc<OnceLock<PatchVisibility>>,
+}
+
+/// The tessellation that finds each pixel's patch, with its triangles' patch parameters.
+#[derive(Debug)]
+struct PatchVisibility {
+    render_mesh: RenderMesh,
+    parameters: teapot::PatchParameters,
+    to_world: teapot::PatchToWorld,
+}
+
+impl PatchReference {
+    /// The reference of a scene's `[mesh]`: none unless it is the teapot.
+    #[must_use]
+    pub fn for_spec(spec: &MeshSpec) -> Self {
+        Self {
+            spec: (spec.kind == MeshKind::Teapot).then(|| spec.clone()),
+            visibility: Arc::default(),
+        }
+    }
+
+    #[must_use]
+    pub fn exists(&self) -> bool {
+        self.spec.is_some()
+    }
+
+    fn visibility(&self) -> Option<&PatchVisibility> {
+        let spec = self.spec.as_ref()?;
+        Some(self.visibility.get_or_init(|| {
+            // Unwelded: every triangle's corners are its own patch's.
+            let (mesh, parameters) =
+                teapot::tessellate(PATCH_VISIBILITY_TESSELLATION, spec.fit_unit_sphere, false);
+            let (mut render_mesh, _) = build_render_mesh(&mesh, NormalWeighting::Analytic, 180.0);
+            render_mesh.apply_scale(spec.scale, true);
+            PatchVisibility {
+                render_mesh,
+                parameters,
+                to_world: teapot::PatchToWorld::new(spec.fit_unit_sphere, spec.scale),
+            }
+        }))
+    }
+
+    /// Renders the patch surface: the visibility tessellation rasterized (with Phong
+    /// shading and exact vertex normals), then every covered pixel's ray intersected with
+    /// its triangle's patch by Newton's method from the interpolated `(u, v)`, and shaded
+    /// with the patch's exact normal there. A pixel whose hit lies just across a patch
+    /// border (Newton leaves the patch) keeps the tessellation's Phong value; `None` for a
+    /// mesh without patches.
+    #[must_use]
+    pub fn render(
+        &self,
+        camera: &Camera,
+        material: &Material,
+        lighting: &Lighting,
+        options: &ShadingOptions,
+        width: u32,
+        height: u32,
+    ) -> Option<Framebuffer> {
+        let visibility = self.visibility()?;
+        let aspect = width as f32 / height.max(1) as f32;
+        let uniforms = FrameUniforms::new(camera, aspect, material, lighting);
+        let phong = ShadingOptions {
+            mode: ShadingMode::Phong,
+            interpolation: Interpolation::Perspective,
+            renormalize: true,
+            ..*options
+        };
+        let mut framebuffer =
+            raster::render(&visibility.render_mesh, &uniforms, &phong, width, height);
+        let view_from_world = camera.view_from_world();
+        let (near, far) = (camera.near, camera.far);
+        let row_len = width as usize;
+        let mesh = &visibility.render_mesh;
+        framebuffer
+            .color
+            .par_chunks_mut(row_len.max(1))
+            .zip(framebuffer.depth.par_chunks_mut(row_len.max(1)))
+            .zip(framebuffer.triangle.par_chunks(row_len.max(1)))
+            .enumerate()
+            .for_each(|(y, ((color, depth), ids))| {
+                for x in 0..row_len {
+                    let t = ids[x];
+                    if t == NO_TRIANGLE {
+                        continue;
+                    }
+                    let (origin, dir) =
+                        camera.ray_through_pixel(x as f32 + 0.5, y as f32 + 0.5, width, height);
+                    let (origin, dir) = (origin.as_dvec3(), dir.as_dvec3());
+                    let corners =
+                        mesh.triangles[t as usize].map(|v| mesh.positions[v as usize].as_dvec3());
+                    let weights = ray_weights(origin, dir, corners);
+                    let (patch, u, v) = visibility.parameters.at(t as usize, weights);
+                    let Some((u, v, _)) =
+                        teapot::intersect_patch(patch, (u, v), origin, dir, &visibility.to_world)
+                    else {
+                        continue;
+                    };
+                    let point_in_world = visibility
+                        .to_world
+                        .point(teapot::patch_point(patch, u, v).position);
+                    let n_in_world = visibility
+                        .to_world
+                        .normal(teapot::patch_normal(patch, u, v));
+                    let point_in_world = point_in_world.as_vec3();
+                    color[x] = saturate_rgb(illuminate(
+                        point_in_world,
+                        n_in_world.as_vec3(),
+                        camera.eye,
+                        material,
+                        lighting,
+                    ));
+                    let z_in_view = -(view_from_world * point_in_world.extend(1.0)).z;
+                    depth[x] =
+                        (far * (z_in_view - near) / (z_in_view * (far - near))).clamp(0.0, 1.0);
+                }
+            });
+        Some(framebuffer)
+    }
+}
+
+/// The barycentric weights of where the ray meets the plane of the triangle `corners`
+/// (clamped into the triangle: the pixel centre may lie just outside it).
+fn ray_weights(origin: DVec3, dir: DVec3, corners: [DVec3; 3]) -> [f64; 3] {
+    let (e1, e2) = (corners[1] - corners[0], corners[2] - corners[0]);
+    let p = dir.cross(e2);
+    let det = e1.dot(p);
+    if det.abs() < 1e-300 {
+        return [1.0 / 3.0; 3];
+    }
+    let s = origin - corners[0];
+    let b1 = s.dot(p) / det;
+    let b2 = dir.dot(s.cross(e1)) / det;
+    let w = [1.0 - b1 - b2, b1, b2].map(|w| w.max(0.0));
+    let sum = w[0] + w[1] + w[2];
+    if sum > 0.0 {
+        w.map(|w| w / sum)
+    } else {
+        [1.0 / 3.0; 3]
+    }
 }
 
 /// The nearest intersection distance of the ray `origin + t dir` (`dir` unit) with the

@@ -8,7 +8,7 @@ use crate::image::Rgb8Image;
 use crate::mesh::{Mesh, RenderMesh};
 use crate::normals::build_render_mesh;
 use crate::raster::{self, FrameUniforms, Framebuffer};
-use crate::reference::{ReferenceError, render_reference};
+use crate::reference::{PatchReference, ReferenceError, render_reference};
 use crate::scene::{MeshSpec, NormalMatrix, Scene, SceneError};
 use crate::shading::{ShadingMode, ShadingOptions};
 use crate::warning::MeshWarning;
@@ -68,6 +68,8 @@ pub struct PreparedMesh {
     pub mesh: Mesh,
     pub render_mesh: RenderMesh,
     pub warnings: Vec<MeshWarning>,
+    /// The teapot's reference (its patches, finely tessellated), built on first use.
+    pub patch_reference: PatchReference,
 }
 
 impl PreparedMesh {
@@ -87,7 +89,14 @@ impl PreparedMesh {
             mesh,
             render_mesh,
             warnings: std::mem::take(warnings),
+            patch_reference: PatchReference::for_spec(&scene.mesh),
         }
+    }
+
+    /// Whether the reference views exist: the mesh has an analytic surface, or patches.
+    #[must_use]
+    pub fn has_reference(&self) -> bool {
+        self.render_mesh.analytic.is_some() || self.patch_reference.exists()
     }
 }
 
@@ -119,17 +128,29 @@ pub fn render_cpu(
     let aspect = width as f32 / height.max(1) as f32;
     match options.mode {
         ShadingMode::Reference => {
-            let surface = prepared.render_mesh.analytic.ok_or_else(|| {
-                ReferenceError::NoAnalyticSurface(scene.mesh.kind.name().to_string())
-            })?;
-            Ok(render_reference(
-                &surface,
-                &scene.camera,
-                &scene.material,
-                &lighting,
-                width,
-                height,
-            ))
+            if let Some(surface) = prepared.render_mesh.analytic {
+                return Ok(render_reference(
+                    &surface,
+                    &scene.camera,
+                    &scene.material,
+                    &lighting,
+                    width,
+                    height,
+                ));
+            }
+            prepared
+                .patch_reference
+                .render(
+                    &scene.camera,
+                    &scene.material,
+                    &lighting,
+                    options,
+                    width,
+                    height,
+                )
+                .ok_or_else(|| {
+                    ReferenceError::NoAnalyticSurface(scene.mesh.kind.name().to_string())
+                })
         }
         _ => {
             let uniforms = FrameUniforms::new(&scene.camera, aspect, &scene.material, &lighting);

@@ -67,11 +67,7 @@ impl ProbePanel {
         );
         let start = Vec2::new(probe.start[0] * w as f32, probe.start[1] * h as f32);
         let end = Vec2::new(probe.end[0] * w as f32, probe.end[1] * h as f32);
-        let panel_count = if view.prepared.render_mesh.analytic.is_some() {
-            4
-        } else {
-            3
-        };
+        let panel_count = if view.prepared.has_reference() { 4 } else { 3 };
         let aspect = w as f32 / h as f32;
         let key = ProbeKey {
             scenes: (0..panel_count)

@@ -1,5 +1,6 @@
 //! The side panel: the Lessons menu, the Benchmark button and the groups of controls.
 
+use crate::viewer::settings::ExactSurface;
 use eframe::egui::{self, Ui};
 use shading_core::warning::MeshWarning;
 
@@ -12,7 +13,7 @@ use super::super::settings::{FourthPanel, Settings};
 pub struct SidePanelInfo<'a> {
     pub warnings: &'a [MeshWarning],
     pub error: Option<&'a str>,
-    pub has_reference: bool,
+    pub exact_surface: ExactSurface,
 }
 
 /// The side panel. Returns whether the Benchmark button was pressed.
@@ -75,7 +76,7 @@ pub fn side_panel_ui(
             ui,
             &mut settings.panels,
             &mut settings.fourth_panel,
-            info.has_reference,
+            info.exact_surface,
         );
         controls::arrangement_ui(ui, &mut settings.arrangement);
         if matches!(settings.fourth_panel, FourthPanel::Difference(..)) {

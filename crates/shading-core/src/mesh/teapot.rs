@@ -135,6 +135,28 @@ pub fn unit_sphere_fit() -> (DVec3, f64) {
     })
 }
 
+/// Where a tessellation's triangles lie on the patches: for triangle `t` (of
+/// `Mesh::triangle_corners`), its patch and each corner's `(u, v)` there.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PatchParameters {
+    pub triangle_patch: Vec<u16>,
+    pub triangle_uv: Vec<[[f64; 2]; 3]>,
+}
+
+impl PatchParameters {
+    /// The patch and `(u, v)` at barycentric `weights` of triangle `t`.
+    #[must_use]
+    pub fn at(&self, t: usize, weights: [f64; 3]) -> (usize, f64, f64) {
+        let uv = &self.triangle_uv[t];
+        let (mut u, mut v) = (0.0, 0.0);
+        for k in 0..3 {
+            u += weights[k] * uv[k][0];
+            v += weights[k] * uv[k][1];
+        }
+        (usize::from(self.triangle_patch[t]), u, v)
+    }
+}
+
 /// The teapot tessellated at `tessellation` segments per patch side (clamped to
 /// [`TESSELLATION_RANGE`]): one quad per grid cell, vertices on the exact surface, shared
 /// across patch borders (the patches store each border twice), and every corner's authored
@@ -145,6 +167,12 @@ pub fn unit_sphere_fit() -> (DVec3, f64) {
 /// vertices" problem: smooth normals then stop at every patch border).
 #[must_use]
 pub fn teapot(tessellation: u32, fit_unit_sphere: bool, weld: bool) -> Mesh {
+    tessellate(tessellation, fit_unit_sphere, weld).0
+}
+
+/// [`teapot`], and where each of its triangles lies on the patches.
+#[must_use]
+pub fn tessellate(tessellation: u32, fit_unit_sphere: bool, weld: bool) -> (Mesh, PatchParameters) {
     let n = tessellation.clamp(*TESSELLATION_RANGE.start(), *TESSELLATION_RANGE.end());
     let (center, scale) = if fit_unit_sphere {
         unit_sphere_fit()
@@ -157,9 +185,11 @@ pub fn teapot(tessellation: u32, fit_unit_sphere: bool, weld: bool) -> Mesh {
     let mut polygon_offsets = vec![0u32];
     let mut corner_positions = Vec::new();
     let mut normals = Vec::new();
+    let mut corner_uv: Vec<[f64; 2]> = Vec::new();
+    let mut polygon_patch: Vec<u16> = Vec::new();
     for patch in 0..PATCH_COUNT {
         let t = |k: usize| k as f64 / f64::from(n);
-        // The grid of this patch: welded position indices and exact normals.
+        // The grid of this patch: welded position indices, exact normals, parameters.
         let mut grid = Vec::with_capacity(side * side);
         for i in 0..side {
             for j in 0..side {
@@ -171,7 +201,7 @@ pub fn teapot(tessellation: u32, fit_unit_sphere: bool, weld: bool) -> Mesh {
                     positions.push(position);
                     positions.len() as u32 - 1
                 });
-                grid.push((index, patch_normal(patch, u, v).as_vec3()));
+                grid.push((index, patch_normal(patch, u, v).as_vec3(), [u, v]));
             }
         }
         for i in 0..n as usize {
@@ -184,19 +214,22 @@ pub fn teapot(tessellation: u32, fit_unit_sphere: bool, weld: bool) -> Mesh {
                     grid[(i + 1) * side + j],
                 ];
                 let start = corner_positions.len();
-                for (k, &(index, normal)) in cell.iter().enumerate() {
+                for (k, &(index, normal, uv)) in cell.iter().enumerate() {
                     let repeats = (k > 0 && corner_positions[corner_positions.len() - 1] == index)
                         || (k == 3 && corner_positions[start] == index);
                     if !repeats {
                         corner_positions.push(index);
                         normals.push(normal);
+                        corner_uv.push(uv);
                     }
                 }
                 if corner_positions.len() - start < 3 {
                     corner_positions.truncate(start);
                     normals.truncate(start);
+                    corner_uv.truncate(start);
                 } else {
                     polygon_offsets.push(corner_positions.len() as u32);
+                    polygon_patch.push(patch as u16);
                 }
             }
         }
@@ -204,7 +237,100 @@ pub fn teapot(tessellation: u32, fit_unit_sphere: bool, weld: bool) -> Mesh {
     let mut mesh =
         Mesh::from_corner_list(positions, polygon_offsets, corner_positions, Some(normals));
     mesh.exact_normals = true;
-    mesh
+    let parameters = PatchParameters {
+        triangle_patch: mesh
+            .triangle_polygon
+            .iter()
+            .map(|&p| polygon_patch[p as usize])
+            .collect(),
+        triangle_uv: mesh
+            .triangle_corners
+            .iter()
+            .map(|corners| corners.map(|c| corner_uv[c as usize]))
+            .collect(),
+    };
+    (mesh, parameters)
+}
+
+/// Where the ray `origin + t dir` meets patch `patch`, by Newton's method on
+/// `p(u, v) - (origin + t dir) = 0` from the guess `(u, v)` (a tessellation's
+/// interpolated parameters), with the patch mapped by `to_world` (a point of the data's
+/// frame, y up, to the world). Returns `(u, v, t)` once the step is below 1e-12, or `None`
+/// if it does not converge or leaves the patch.
+#[must_use]
+pub fn intersect_patch(
+    patch: usize,
+    guess: (f64, f64),
+    origin: DVec3,
+    dir: DVec3,
+    to_world: &PatchToWorld,
+) -> Option<(f64, f64, f64)> {
+    let (mut u, mut v) = guess;
+    let mut t = (to_world.point(patch_point(patch, u, v).position) - origin).dot(dir)
+        / dir.length_squared();
+    for _ in 0..16 {
+        let p = patch_point(patch, u, v);
+        let residual = to_world.point(p.position) - (origin + t * dir);
+        let jacobian =
+            glam::DMat3::from_cols(to_world.vector(p.d_du), to_world.vector(p.d_dv), -dir);
+        if jacobian.determinant().abs() < 1e-300 {
+            return None;
+        }
+        let step = jacobian.inverse() * residual;
+        u -= step.x;
+        v -= step.y;
+        t -= step.z;
+        const SLACK: f64 = 1e-9;
+        if !(-SLACK..=1.0 + SLACK).contains(&u) || !(-SLACK..=1.0 + SLACK).contains(&v) {
+            return None;
+        }
+        if step.x.abs().max(step.y.abs()) < 1e-12 && step.z.abs() < 1e-12 * t.abs().max(1.0) {
+            return Some((u.clamp(0.0, 1.0), v.clamp(0.0, 1.0), t));
+        }
+    }
+    None
+}
+
+/// The map from the patches' frame (y up, unscaled) to the world: the unit-sphere fit,
+/// then the scene's per-axis `scale`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PatchToWorld {
+    pub center: DVec3,
+    pub fit_scale: f64,
+    pub scale: DVec3,
+}
+
+impl PatchToWorld {
+    #[must_use]
+    pub fn new(fit_unit_sphere: bool, scale: Vec3) -> Self {
+        let (center, fit_scale) = if fit_unit_sphere {
+            unit_sphere_fit()
+        } else {
+            (DVec3::ZERO, 1.0)
+        };
+        Self {
+            center,
+            fit_scale,
+            scale: scale.as_dvec3(),
+        }
+    }
+
+    #[must_use]
+    pub fn point(&self, p: DVec3) -> DVec3 {
+        self.scale * ((p - self.center) * self.fit_scale)
+    }
+
+    /// A tangent vector (a derivative of the patch).
+    #[must_use]
+    pub fn vector(&self, d: DVec3) -> DVec3 {
+        self.scale * (d * self.fit_scale)
+    }
+
+    /// A unit normal, by the inverse transpose.
+    #[must_use]
+    pub fn normal(&self, n: DVec3) -> DVec3 {
+        (n / self.scale).normalize_or(n)
+    }
 }
 
 #[cfg(test)]
@@ -357,5 +483,36 @@ mod tests {
             teapot(8, true, true).polygon_count(),
             teapot(8, true, true).polygon_count()
         );
+    }
+
+    #[test]
+    fn newton_puts_a_ray_hit_on_the_patch() {
+        let to_world = PatchToWorld::new(false, Vec3::ONE);
+        // A ray from the axis at height 1.2, out between the spout and the handle, meets the
+        // body where its radius is near 2.
+        let (origin, dir) = (
+            DVec3::new(0.0, 1.2, 0.0),
+            DVec3::new(1.0, 0.0, 1.0).normalize(),
+        );
+        let hits: Vec<(usize, f64, f64, f64)> = (4..12)
+            .filter_map(|patch| {
+                intersect_patch(patch, (0.5, 0.5), origin, dir, &to_world)
+                    .map(|(u, v, t)| (patch, u, v, t))
+            })
+            .collect();
+        assert!(!hits.is_empty());
+        for (patch, u, v, t) in hits {
+            let p = patch_point(patch, u, v).position;
+            assert!(p.distance(origin + t * dir) < 1e-9, "patch {patch}: {p}");
+            assert!(
+                (DVec3::new(p.x, 0.0, p.z).length() - 2.0).abs() < 0.05,
+                "{p}"
+            );
+        }
+        // A ray that misses the teapot finds nothing.
+        let up = DVec3::new(0.0, 1.0, 0.0);
+        assert!((0..PATCH_COUNT).all(|patch| {
+            intersect_patch(patch, (0.5, 0.5), DVec3::new(9.0, 0.0, 9.0), up, &to_world).is_none()
+        }));
     }
 }
