@@ -929,3 +929,39 @@ fn record_writes_an_animation_in_the_background_and_cancel_writes_nothing() {
         "nothing new written"
     );
 }
+
+/// The teapot from its patches in the viewer: its reference panel (the patch surface,
+/// ray-cast on the CPU) draws and covers what Phong covers, the normal-error view, which
+/// needs an analytic surface, is not shown, and the tessellation setting rebuilds the mesh.
+#[test]
+fn the_teapot_has_a_patch_reference_and_a_tessellation() {
+    use shadelab::viewer::settings::FourthPanel;
+    let teapot = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/teapot.toml");
+    let mut harness = harness(Some(teapot));
+    harness.state_mut().state.settings.fourth_panel = FourthPanel::Reference;
+    harness.run_steps(3);
+    assert_eq!(harness.state().layouts().len(), 4);
+    let app = harness.state();
+    let reference = app.cpu_panel_pixels(3).expect("the reference drew");
+    let background = reference.get(0, 0);
+    let covered = reference
+        .pixels
+        .chunks_exact(3)
+        .filter(|p| *p != background)
+        .count();
+    assert!(
+        covered * 10 > reference.pixels.len() / 3,
+        "{covered} pixels"
+    );
+
+    harness.state_mut().state.settings.fourth_panel = FourthPanel::NormalError;
+    harness.run_steps(2);
+    assert_eq!(harness.state().layouts().len(), 3, "no normal error on patches");
+
+    let before = harness.state().state.render_mesh().triangle_count();
+    harness.state_mut().state.settings.scene.mesh.tessellation = 4;
+    harness.run_steps(2);
+    let after = harness.state().state.render_mesh().triangle_count();
+    assert!(after * 3 < before, "{before} -> {after} triangles");
+    assert!(harness.state().state.error.is_none());
+}
