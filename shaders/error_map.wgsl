@@ -1,14 +1,15 @@
-// The error heat map, in one compute pass over the render and the reference (8-bit
-// targets, alpha 1 where covered, 0 elsewhere): per pixel the largest channel difference
-// in codes, coloured on the ramp (HEAT_MAX_CODES is white), cyan where exactly one of the
-// two is covered; and the sums of crates/shading-core/src/metrics.rs `compare`: interior
-// pixels (both covered with all 8 neighbours) apart from silhouette pixels.
+// The error map, in one compute pass over the render and the reference (8-bit targets,
+// alpha 1 where covered, 0 elsewhere): per pixel the largest channel difference in codes,
+// negative where the render's luma is below the reference's, on the diverging map
+// (ERROR_RANGE_CODES at its ends), grey where exactly one of the two is covered; and the
+// sums of crates/shading-core/src/metrics.rs `compare`: interior pixels (both covered with
+// all 8 neighbours) apart from silhouette pixels.
 // CPU twins: ErrorMap in crates/shading-core/src/error_map.rs, and `compare`.
-// heat.wgsl is joined in front.
+// diverging.wgsl is joined in front.
 
-const HEAT_MAX_CODES: f32 = 24.0;
+const ERROR_RANGE_CODES: f32 = 24.0;
 const BACKGROUND: vec3<f32> = vec3<f32>(12.0, 12.0, 16.0) / 255.0;
-const COVERAGE_MISMATCH: vec3<f32> = vec3<f32>(0.0, 220.0, 230.0) / 255.0;
+const COVERAGE_MISMATCH: vec3<f32> = vec3<f32>(150.0, 150.0, 150.0) / 255.0;
 
 // The sums, one word each; the sums of squared channel differences in two words (lo, hi),
 // as a frame of a million pixels can reach 2e11.
@@ -26,8 +27,8 @@ struct Sums {
 
 @group(0) @binding(0) var test_image: texture_2d<f32>;
 @group(0) @binding(1) var reference_image: texture_2d<f32>;
-// Per pixel: bits 0-7 the largest difference, 8-25 the sum of squares, 30 the render
-// covers it, 31 the reference covers it.
+// Per pixel: bits 0-7 the largest difference, 8-25 the sum of squares, 26 the render is
+// darker than the reference, 30 the render covers it, 31 the reference covers it.
 @group(0) @binding(2) var<storage, read_write> errors: array<u32>;
 @group(0) @binding(3) var<storage, read_write> pixels: array<u32>;
 @group(0) @binding(4) var<storage, read_write> sums: Sums;
@@ -48,6 +49,11 @@ fn add_wide(lo: u32, value: u32) {
     if before + value < before {
         atomicAdd(&sums.words[lo + 1u], 1u);
     }
+}
+
+// Rec. 709 luma times 10,000 in integers, exact: luma_weights_10000() on the CPU.
+fn luma_10000(c: vec4<u32>) -> u32 {
+    return 2126u * c.r + 7152u * c.g + 722u * c.b;
 }
 
 fn pack_rgba8(c: vec3<f32>) -> u32 {
@@ -82,8 +88,10 @@ fn error_main(@builtin(global_invocation_id) id: vec3<u32>) {
     let d = vec3<u32>(max(a.rgb, b.rgb) - min(a.rgb, b.rgb));
     let largest = max(d.r, max(d.g, d.b));
     let sq = d.r * d.r + d.g * d.g + d.b * d.b;
-    errors[i] = largest | (sq << 8u) | coverage_bits;
-    pixels[i] = pack_rgba8(heat_color(f32(largest) / HEAT_MAX_CODES));
+    let darker = luma_10000(a) < luma_10000(b);
+    errors[i] = largest | (sq << 8u) | select(0u, 1u << 26u, darker) | coverage_bits;
+    let signed = select(f32(largest), -f32(largest), darker);
+    pixels[i] = pack_rgba8(diverging_color(signed / ERROR_RANGE_CODES));
     var interior = true;
     for (var dy = -1; dy <= 1; dy++) {
         for (var dx = -1; dx <= 1; dx++) {

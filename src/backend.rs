@@ -178,7 +178,7 @@ impl Backend {
         Ok((view.image, caption))
     }
 
-    /// The error heat map of the panel `options` draw against the analytic reference
+    /// The error map of the panel `options` draw against the reference
     /// (shading-core's `ErrorMap` and `compare`; on the GPU `shaders/error_map.wgsl`).
     pub fn error_map(
         &mut self,

@@ -956,7 +956,11 @@ fn the_teapot_has_a_patch_reference_and_a_tessellation() {
 
     harness.state_mut().state.settings.fourth_panel = FourthPanel::NormalError;
     harness.run_steps(2);
-    assert_eq!(harness.state().layouts().len(), 3, "no normal error on patches");
+    assert_eq!(
+        harness.state().layouts().len(),
+        3,
+        "no normal error on patches"
+    );
 
     let before = harness.state().state.render_mesh().triangle_count();
     harness.state_mut().state.settings.scene.mesh.tessellation = 4;

@@ -295,18 +295,27 @@ impl ViewerApp {
                 &self.state.prepared,
                 self.input.dragging_light,
             );
-            if i == 3
-                && matches!(
-                    self.state.settings.fourth_panel,
+            let settings = &self.state.settings;
+            if i == 3 && !settings.answer_hidden() {
+                match settings.fourth_panel {
                     settings::FourthPanel::Difference(..)
-                )
-                && self.state.settings.ab_show == settings::AbShow::Difference
-            {
-                ui::panels::paint_difference_legend(
-                    &painter,
-                    viewport,
-                    self.state.settings.difference_range_codes,
-                );
+                        if settings.ab_show == settings::AbShow::Difference =>
+                    {
+                        ui::panels::paint_difference_legend(
+                            &painter,
+                            viewport,
+                            settings.difference_range_codes,
+                            "",
+                        );
+                    }
+                    settings::FourthPanel::Error(_) => ui::panels::paint_difference_legend(
+                        &painter,
+                        viewport,
+                        shading_core::error_map::ERROR_RANGE_CODES,
+                        " than the reference",
+                    ),
+                    _ => {}
+                }
             }
             if let Some(pin) = &self.windows.explain.pin {
                 windows::explain::paint_pin(&painter, pin, viewport);

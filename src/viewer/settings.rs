@@ -59,7 +59,8 @@ pub enum FourthPanel {
     Hidden,
     /// The analytic surface, ray-cast.
     Reference,
-    /// Per-pixel error of panel `n` (0..3) against the reference, as a heat map.
+    /// Per-pixel error of panel `n` (0..3) against the reference, signed (darker or
+    /// brighter), on the A/B difference's diverging map and legend.
     Error(usize),
     /// The derivative of panel `n`'s intensity in false colour ("exaggerate" Mach bands).
     Derivative(usize),

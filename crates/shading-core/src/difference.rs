@@ -35,6 +35,13 @@ pub fn diverging_color(t: f32) -> [u8; 3] {
     [c(0), c(1), c(2)]
 }
 
+/// Rec. 709 luma of an 8-bit pixel times 10,000, in integers: exact, so that renderers
+/// agree on which of two pixels is brighter (WGSL twin in `shaders/error_map.wgsl`).
+#[must_use]
+pub fn luma_weights_10000(rgb: [u8; 3]) -> u32 {
+    2126 * u32::from(rgb[0]) + 7152 * u32::from(rgb[1]) + 722 * u32::from(rgb[2])
+}
+
 /// The displayed intensity of an 8-bit pixel, in codes (Rec. 709 luma weights).
 #[must_use]
 pub fn luma_codes(rgb: [u8; 3]) -> f32 {

@@ -191,11 +191,15 @@ impl OffscreenRenderer {
     }
 }
 
-/// A pixel's error from its word: bits 0-7 the largest difference, 30 and 31 coverage.
+/// A pixel's error from its word: bits 0-7 the largest difference, 26 its sign (darker),
+/// 30 and 31 coverage.
 fn pixel_error(word: u32) -> PixelError {
     match (word & (1 << 30) != 0, word & (1 << 31) != 0) {
         (false, false) => PixelError::Background,
-        (true, true) => PixelError::Covered((word & 0xff) as u8),
+        (true, true) => {
+            let codes = (word & 0xff) as i16;
+            PixelError::Covered(if word & (1 << 26) != 0 { -codes } else { codes })
+        }
         _ => PixelError::Mismatch,
     }
 }

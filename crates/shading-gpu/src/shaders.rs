@@ -12,6 +12,7 @@ pub const PHONG_WGSL: &str = include_str!("../../../shaders/phong.wgsl");
 pub const REFERENCE_WGSL: &str = include_str!("../../../shaders/reference.wgsl");
 pub const SURFACE_WGSL: &str = include_str!("../../../shaders/surface.wgsl");
 pub const HEAT_WGSL: &str = include_str!("../../../shaders/heat.wgsl");
+pub const DIVERGING_WGSL: &str = include_str!("../../../shaders/diverging.wgsl");
 pub const NORMAL_ERROR_WGSL: &str = include_str!("../../../shaders/normal_error.wgsl");
 pub const DERIVATIVE_WGSL: &str = include_str!("../../../shaders/derivative.wgsl");
 pub const ERROR_MAP_WGSL: &str = include_str!("../../../shaders/error_map.wgsl");
@@ -62,5 +63,5 @@ pub fn derivative_source() -> String {
 /// The error heat map's compute pass.
 #[must_use]
 pub fn error_map_source() -> String {
-    format!("{HEAT_WGSL}\n{ERROR_MAP_WGSL}")
+    format!("{DIVERGING_WGSL}\n{ERROR_MAP_WGSL}")
 }

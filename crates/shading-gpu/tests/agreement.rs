@@ -542,10 +542,11 @@ fn the_gpu_derivative_view_equals_the_cpu_one() {
     report(&adapter, cases);
 }
 
-/// The error heat map on the GPU (shaders/error_map.wgsl) against shading-core's
-/// `ErrorMap`, compared on the per-pixel errors the colours stand for: where the CPU finds
-/// both covered, at least 99.5% of the GPU's errors within 2 codes of the CPU's, and at
-/// most 0.5% of the pixels covered differently; every colour the ramp of its own error;
+/// The error map on the GPU (shaders/error_map.wgsl) against shading-core's `ErrorMap`,
+/// compared on the per-pixel errors the colours stand for: where the CPU finds both
+/// covered, at least 99.5% of the GPU's errors within 2 codes of the CPU's in size and on
+/// the same side (darker or brighter) where larger than 2 codes, and at most 0.5% of the
+/// pixels covered differently; every colour the diverging map's of its own signed error;
 /// and the figures the GPU sums exactly those of `metrics::compare`'s rules applied to the
 /// GPU's own per-pixel errors (the reduction is exact, integer arithmetic).
 #[test]
@@ -589,7 +590,13 @@ fn the_gpu_error_map_equals_the_cpu_one() {
                     match (g, c) {
                         (PixelError::Covered(a), PixelError::Covered(b)) => {
                             both += 1;
-                            close += usize::from(a.abs_diff(*b) <= 2);
+                            // Sizes within 2 codes, and on the same side of the reference
+                            // unless the error is within 2 codes of none (a one-code change
+                            // of either image may flip a tiny error's sign).
+                            let sizes_close = a.unsigned_abs().abs_diff(b.unsigned_abs()) <= 2;
+                            let same_side =
+                                a.signum() == b.signum() || a.abs() <= 2 || b.abs() <= 2;
+                            close += usize::from(sizes_close && same_side);
                         }
                         (a, b) if a != b => differently += 1,
                         _ => {}
@@ -606,9 +613,9 @@ fn the_gpu_error_map_equals_the_cpu_one() {
                 let interior = interior_mask(&covered, w, h);
                 let mut sums = [(0usize, 0f64, 0u8); 2];
                 for (i, e) in gpu.map.errors.iter().enumerate() {
-                    if let PixelError::Covered(d) = e {
+                    if let Some(d) = e.codes() {
                         let s = &mut sums[usize::from(!interior[i])];
-                        *s = (s.0 + 1, s.1 + f64::from(gpu.squared[i]), s.2.max(*d));
+                        *s = (s.0 + 1, s.1 + f64::from(gpu.squared[i]), s.2.max(d));
                     }
                 }
                 let expected = Comparison {

@@ -208,7 +208,7 @@ fn the_teaching_views_constants_are_shading_cores() {
     assert_eq!(constant(&derivative, "MIN_SCALE"), f64::from(d::MIN_SCALE));
     let error_map = naga::front::wgsl::parse_str(&error_map_source()).unwrap();
     assert_eq!(
-        constant(&error_map, "HEAT_MAX_CODES"),
-        f64::from(shading_core::error_map::HEAT_MAX_CODES)
+        constant(&error_map, "ERROR_RANGE_CODES"),
+        f64::from(shading_core::error_map::ERROR_RANGE_CODES)
     );
 }

@@ -23,7 +23,7 @@ pub enum PanelView {
     Shaded,
     /// The derivative of the scene's intensity, false colour.
     Derivative,
-    /// The scene's error against the reference, as a heat map.
+    /// The scene's signed error against the reference, on the diverging map.
     Error,
     /// The vertex normals' angle to the exact surface.
     NormalError,

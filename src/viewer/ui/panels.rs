@@ -101,9 +101,15 @@ pub fn paint_over_panel(
     }
 }
 
-/// The difference panel's legend along its bottom: the diverging map from `-range` (A
-/// darker) to `+range` (A brighter) codes.
-pub fn paint_difference_legend(painter: &egui::Painter, viewport: Rect, range_codes: f32) {
+/// The difference and error panels' legend along the bottom: the diverging map from
+/// `-range` (darker) to `+range` (brighter) codes; `than` names what it is darker or
+/// brighter than (the reference, for the error map).
+pub fn paint_difference_legend(
+    painter: &egui::Painter,
+    viewport: Rect,
+    range_codes: f32,
+    than: &str,
+) {
     let width = (viewport.width() * 0.8).min(320.0);
     if width < 60.0 || viewport.height() < 60.0 {
         return;
@@ -125,22 +131,48 @@ pub fn paint_difference_legend(painter: &egui::Painter, viewport: Rect, range_co
     }
     let font = egui::FontId::proportional(11.0);
     let y = bar.bottom() + 2.0;
-    for (x, align, text) in [
+    // The fullest labels that fit under the bar without touching.
+    let variants = [
         (
-            bar.left(),
-            egui::Align2::LEFT_TOP,
+            format!("-{range_codes} darker{than}"),
+            "0 codes",
+            format!("+{range_codes} brighter{than}"),
+        ),
+        (
             format!("-{range_codes} darker"),
-        ),
-        (
-            bar.center().x,
-            egui::Align2::CENTER_TOP,
-            "0 codes".to_string(),
-        ),
-        (
-            bar.right(),
-            egui::Align2::RIGHT_TOP,
+            "0 codes",
             format!("+{range_codes} brighter"),
         ),
+        (
+            format!("-{range_codes} darker"),
+            "",
+            format!("+{range_codes} brighter"),
+        ),
+        (format!("-{range_codes}"), "0", format!("+{range_codes}")),
+    ];
+    let text_width = |text: &str| {
+        painter
+            .layout_no_wrap(text.to_string(), font.clone(), SUBTITLE_COLOR)
+            .size()
+            .x
+    };
+    let fits = |(left, middle, right): &(String, &str, String)| {
+        let (l, m, r) = (text_width(left), text_width(middle), text_width(right));
+        if middle.is_empty() {
+            l + r + 8.0 <= width
+        } else {
+            l.max(r) * 2.0 + m + 16.0 <= width
+        }
+    };
+    let (left, middle, right) = variants
+        .iter()
+        .find(|v| fits(v))
+        .unwrap_or(&variants[3])
+        .clone();
+    for (x, align, text) in [
+        (bar.left(), egui::Align2::LEFT_TOP, left),
+        (bar.center().x, egui::Align2::CENTER_TOP, middle.to_string()),
+        (bar.right(), egui::Align2::RIGHT_TOP, right),
     ] {
         painter.text(egui::pos2(x, y), align, text, font.clone(), SUBTITLE_COLOR);
     }
