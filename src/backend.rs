@@ -33,6 +33,8 @@ pub const INJECT_READ_BACK_FAILURE: &str = "SHADELAB_TEST_FAIL_GPU_READ_BACK";
 
 pub struct Backend {
     gpu: Option<OffscreenRenderer>,
+    /// The generation of the mesh on the GPU ([`Backend::use_mesh`]).
+    uploaded: Option<u64>,
     /// One line for the user: what renders, and why.
     pub description: String,
 }
@@ -55,6 +57,7 @@ impl Backend {
             Err(e) if choice == RendererChoice::Gpu => bail!("--renderer gpu: {e}"),
             Err(e) => Ok(Self {
                 gpu: None,
+                uploaded: None,
                 description: format!("CPU rasterizer ({e})"),
             }),
         }
@@ -65,6 +68,7 @@ impl Backend {
     pub fn cpu() -> Self {
         Self {
             gpu: None,
+            uploaded: None,
             description: "CPU rasterizer (shading-core)".into(),
         }
     }
@@ -75,6 +79,7 @@ impl Backend {
         let description = format!("GPU: {}", context.adapter);
         Self {
             gpu: Some(OffscreenRenderer::new(context)),
+            uploaded: None,
             description,
         }
     }
@@ -95,6 +100,16 @@ impl Backend {
     pub fn set_mesh(&mut self, prepared: &PreparedMesh) {
         if let Some(gpu) = &mut self.gpu {
             gpu.set_mesh(&prepared.render_mesh);
+        }
+        self.uploaded = None;
+    }
+
+    /// Uploads the mesh unless the one of this `generation` (a caller's count of its mesh
+    /// changes) is there already.
+    pub fn use_mesh(&mut self, prepared: &PreparedMesh, generation: u64) {
+        if self.uploaded != Some(generation) {
+            self.set_mesh(prepared);
+            self.uploaded = Some(generation);
         }
     }
 

@@ -144,3 +144,64 @@ fn the_viewer_shows_three_distinct_labelled_panels() {
     }
     println!("{stdout}");
 }
+
+/// Lesson 8 on the GPU: four panels, each drawing the irregular sphere's normal error with
+/// its own vertex normals (the renderer's per-panel mesh slots). Mean, area and angle
+/// weighting light up (errors of degrees); Max's panel stays dark (exact normals), which
+/// it could not if the panels shared one mesh.
+#[test]
+fn lesson_8_draws_four_weightings_with_their_own_meshes() {
+    if !has_xvfb() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let shot = dir.path().join("lesson8.png");
+    let output = Command::new("xvfb-run")
+        .args([
+            "-a",
+            "-s",
+            "-screen 0 1280x800x24",
+            env!("CARGO_BIN_EXE_shadelab"),
+            "view",
+            "--lesson",
+            "8",
+        ])
+        .arg("--screenshot")
+        .arg(&shot)
+        .args(["--exit-after-frames", "8"])
+        .env("XDG_RUNTIME_DIR", dir.path())
+        .env("HOME", dir.path())
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("run xvfb-run");
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        output.status.success(),
+        "viewer failed: {stdout}\n{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let image = read_rgb8(&shot).expect("the screenshot was written");
+    let panels = parse(&stdout);
+    let titles: Vec<&str> = panels.iter().map(|p| p.title.as_str()).collect();
+    assert_eq!(
+        titles,
+        [
+            "Error of mean normals",
+            "Error of area normals",
+            "Error of angle normals",
+            "Error of Max normals"
+        ]
+    );
+    // Pixels brighter than the dark end of the ramp: an error of a degree or more.
+    let bright = |panel: &Panel| {
+        region(&image, panel.viewport)
+            .iter()
+            .filter(|p| p.iter().map(|c| u32::from(*c)).sum::<u32>() > 150)
+            .count()
+    };
+    for panel in &panels[..3] {
+        assert!(bright(panel) > 2000, "{}: {}", panel.title, bright(panel));
+    }
+    assert!(bright(&panels[3]) < 50, "Max: {}", bright(&panels[3]));
+    println!("{stdout}");
+}

@@ -740,13 +740,11 @@ fn the_difference_panel_is_the_difference_of_the_two_panels_shown() {
 }
 
 /// Lesson 10's grid shows every term under every mode (the specular term differs between
-/// flat and Phong, the ambient term does not), and lesson 8's shows the four weightings
-/// with Max's vertex normals exact on the irregular sphere (mean error below 0.01 degrees,
-/// the others above 1).
+/// flat and Phong, the ambient term does not).
 #[test]
-fn the_grid_figures_show_the_terms_and_the_weightings_side_by_side() {
+fn the_terms_grid_shows_every_term_under_every_mode() {
     use shadelab::viewer::lessons::{by_number, lesson};
-    use shadelab::viewer::windows::figures::{Figures, terms_grid_figure, weightings_grid_figure};
+    use shadelab::viewer::windows::figures::{Figures, terms_grid_figure};
     use shading_core::render::PreparedMesh;
     use shading_core::scene::Scene;
     let scene_of = |n: usize| {
@@ -771,24 +769,65 @@ fn the_grid_figures_show_the_terms_and_the_weightings_side_by_side() {
         "ambient alone: the same under flat and Phong"
     );
     assert_ne!(at(0, 3), at(2, 3), "specular alone differs");
-    let weightings = scene_of(8);
-    let Figures::Grid { columns, cells, .. } = weightings_grid_figure(&weightings) else {
-        panic!("a grid")
-    };
-    assert_eq!((columns.len(), cells.len()), (4, 8));
-    let mean_error = |c: &str| -> f32 {
-        c.split(": ")
-            .nth(1)
-            .unwrap()
-            .trim_end_matches(" deg")
-            .parse()
-            .unwrap()
-    };
-    assert!(mean_error(&columns[3]) < 0.01, "{columns:?}");
-    assert!(
-        columns[..3].iter().all(|c| mean_error(c) > 1.0),
-        "{columns:?}"
+}
+
+/// Lesson 8 compares the four weightings in four panels, each titled with its normals and
+/// drawn with its own mesh: the normal-error views measure Max's vertex normals exact on
+/// the irregular sphere (mean below 0.01 degrees) and the others off by more than one; at
+/// the last step the four are Phong-shaded, and Max's differs from the mean's.
+#[test]
+fn lesson_8_shows_the_four_weightings_side_by_side() {
+    let mut harness = harness(None);
+    let id = shadelab::viewer::lessons::by_number(8).unwrap();
+    harness.state_mut().state.open_lesson(id);
+    harness.run_steps(4);
+    let app = harness.state();
+    let titles: Vec<String> = app
+        .layouts()
+        .iter()
+        .map(|l| l.caption.title.clone())
+        .collect();
+    assert_eq!(
+        titles,
+        [
+            "Error of mean normals",
+            "Error of area normals",
+            "Error of angle normals",
+            "Error of Max normals"
+        ]
     );
+    let mean_degrees = |i: usize| -> f64 {
+        let caption = app
+            .cpu_panel_caption(i)
+            .unwrap_or_else(|| panic!("panel {i}"));
+        caption
+            .split("mean ")
+            .nth(1)
+            .and_then(|rest| rest.split(" deg").next())
+            .and_then(|v| v.parse().ok())
+            .unwrap_or_else(|| panic!("{caption}"))
+    };
+    assert!(mean_degrees(3) < 0.01, "Max: {}", mean_degrees(3));
+    for i in 0..3 {
+        assert!(mean_degrees(i) > 1.0, "panel {i}: {}", mean_degrees(i));
+    }
+    for _ in 0..3 {
+        harness.state_mut().state.step_lesson(true);
+    }
+    harness.run_steps(4);
+    let app = harness.state();
+    assert!(
+        app.layouts()[3]
+            .caption
+            .title
+            .starts_with("Phong, Max normals")
+    );
+    let (mean, max) = (
+        app.cpu_panel_pixels(0).expect("mean panel"),
+        app.cpu_panel_pixels(3).expect("Max panel"),
+    );
+    assert_eq!((mean.width, mean.height), (max.width, max.height));
+    assert_ne!(mean.pixels, max.pixels, "the weightings shade differently");
 }
 
 /// Named views in the viewer: 7 looks from the top at the same distance, V stores the

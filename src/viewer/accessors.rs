@@ -53,6 +53,12 @@ impl ViewerApp {
         self.texture_panels.panel(i).map(|(_, image)| image)
     }
 
+    /// The caption the CPU drew under panel `i` (a teaching view's figures), if any.
+    #[must_use]
+    pub fn cpu_panel_caption(&self, i: usize) -> Option<&str> {
+        self.texture_panels.caption(i)
+    }
+
     /// The pinned pixel's explanation as the explain window shows it, if a pixel is pinned.
     #[must_use]
     pub fn explained_pixel(&self) -> Option<&shading_core::explain::PixelExplanation> {

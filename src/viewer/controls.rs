@@ -446,6 +446,62 @@ pub fn arrangement_ui(ui: &mut Ui, arrangement: &mut super::settings::Arrangemen
         });
 }
 
+/// One shaded panel's settings on one line: mode, illumination model, interpolation,
+/// normals, and (for meshes with an analytic surface) its normal-error view.
+fn panel_row(ui: &mut Ui, i: usize, panel: &mut PanelSettings, exact: ExactSurface) {
+    ui.horizontal_wrapped(|ui| {
+        ui.label(format!("panel {}", i + 1));
+        ComboBox::from_id_salt(("panel mode", i))
+            .selected_text(panel.mode.label())
+            .show_ui(ui, |ui| {
+                for mode in ShadingMode::RASTERIZED {
+                    ui.selectable_value(&mut panel.mode, mode, mode.label());
+                }
+            });
+        ComboBox::from_id_salt(("panel model", i))
+            .selected_text(panel.model.label())
+            .show_ui(ui, |ui| {
+                for model in IlluminationModel::ALL {
+                    ui.selectable_value(&mut panel.model, model, model.label());
+                }
+            });
+        ComboBox::from_id_salt(("panel interpolation", i))
+            .selected_text(match panel.interpolation {
+                None => "scene's",
+                Some(Interpolation::Perspective) => "perspective",
+                Some(Interpolation::Affine) => "affine",
+            })
+            .show_ui(ui, |ui| {
+                ui.selectable_value(&mut panel.interpolation, None, "scene's");
+                ui.selectable_value(
+                    &mut panel.interpolation,
+                    Some(Interpolation::Perspective),
+                    "perspective",
+                );
+                ui.selectable_value(
+                    &mut panel.interpolation,
+                    Some(Interpolation::Affine),
+                    "affine",
+                );
+            });
+        ComboBox::from_id_salt(("panel normals", i))
+            .selected_text(
+                panel
+                    .normals
+                    .map_or("scene's normals", NormalWeighting::title),
+            )
+            .show_ui(ui, |ui| {
+                ui.selectable_value(&mut panel.normals, None, "scene's normals");
+                for w in NormalWeighting::ALL {
+                    ui.selectable_value(&mut panel.normals, Some(w), w.label());
+                }
+            });
+        if exact == ExactSurface::Analytic {
+            ui.checkbox(&mut panel.normal_error, "normal error");
+        }
+    });
+}
+
 /// What the reference panel shows, by the kind of exact surface.
 fn reference_name(exact: ExactSurface) -> &'static str {
     match exact {
@@ -461,42 +517,10 @@ pub fn panels_ui(
     exact: ExactSurface,
 ) {
     for (i, panel) in panels.iter_mut().enumerate() {
-        ui.horizontal(|ui| {
-            ui.label(format!("panel {}", i + 1));
-            ComboBox::from_id_salt(("panel mode", i))
-                .selected_text(panel.mode.label())
-                .show_ui(ui, |ui| {
-                    for mode in ShadingMode::RASTERIZED {
-                        ui.selectable_value(&mut panel.mode, mode, mode.label());
-                    }
-                });
-            ComboBox::from_id_salt(("panel model", i))
-                .selected_text(panel.model.label())
-                .show_ui(ui, |ui| {
-                    for model in IlluminationModel::ALL {
-                        ui.selectable_value(&mut panel.model, model, model.label());
-                    }
-                });
-            ComboBox::from_id_salt(("panel interpolation", i))
-                .selected_text(match panel.interpolation {
-                    None => "scene's",
-                    Some(Interpolation::Perspective) => "perspective",
-                    Some(Interpolation::Affine) => "affine",
-                })
-                .show_ui(ui, |ui| {
-                    ui.selectable_value(&mut panel.interpolation, None, "scene's");
-                    ui.selectable_value(
-                        &mut panel.interpolation,
-                        Some(Interpolation::Perspective),
-                        "perspective",
-                    );
-                    ui.selectable_value(
-                        &mut panel.interpolation,
-                        Some(Interpolation::Affine),
-                        "affine",
-                    );
-                });
-        });
+        panel_row(ui, i, panel, exact);
+    }
+    if let FourthPanel::Panel(panel) = fourth {
+        panel_row(ui, 3, panel, exact);
     }
     ui.add_enabled_ui(true, |ui| {
         ComboBox::from_label("fourth panel")
@@ -508,6 +532,7 @@ pub fn panels_ui(
                 FourthPanel::NormalError => "normal error".to_string(),
                 FourthPanel::Scanline { .. } => "scanline (textbook)".to_string(),
                 FourthPanel::Difference(a, b) => format!("panel {} - panel {}", *a + 1, *b + 1),
+                FourthPanel::Panel(_) => "a fourth shaded panel".to_string(),
             })
             .show_ui(ui, |ui| {
                 ui.selectable_value(fourth, FourthPanel::Hidden, "hidden");
@@ -547,6 +572,13 @@ pub fn panels_ui(
                         FourthPanel::Difference(a, b),
                         format!("difference: panel {} - panel {}", a + 1, b + 1),
                     );
+                }
+                if !matches!(fourth, FourthPanel::Panel(_))
+                    && ui
+                        .selectable_label(false, "a fourth shaded panel (its own settings)")
+                        .clicked()
+                {
+                    *fourth = FourthPanel::Panel(PanelSettings::default());
                 }
             });
     })

@@ -99,10 +99,12 @@ pub fn export_comparison(
             mut image,
             caption,
             coverage,
-        } = panel_image(&key, view.prepared, backend)
+        } = panel_image(&key, view.meshes, backend)
             .with_context(|| format!("rendering panel {}", i + 1))?;
         // The overlays, as on screen, scaled to the exported size.
-        let render_scene = view.panel_scene_on_screen(i).in_render_space();
+        let panel_scene = view.panel_scene_on_screen(i);
+        let (panel_mesh, _) = view.meshes.for_scene(&panel_scene);
+        let render_scene = panel_scene.in_render_space();
         let projector = Projector {
             clip_from_world: render_scene
                 .camera
@@ -111,7 +113,7 @@ pub fn export_comparison(
         };
         let lines = overlays::segments(
             &projector,
-            &view.prepared.render_mesh,
+            &panel_mesh.render_mesh,
             render_scene.camera.eye,
             &view.settings.overlays,
         );

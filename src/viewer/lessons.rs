@@ -31,8 +31,6 @@ pub enum FigureKind {
     HighlightPeaks,
     /// Every term of the equation alone, and their sum, under every shading mode.
     TermsGrid,
-    /// Mean, area, angle and Max weighting side by side, shaded and as normal error.
-    WeightingsGrid,
 }
 
 pub struct Lesson {
@@ -59,6 +57,7 @@ fn panels(settings: &mut Settings, modes: [(ShadingMode, Option<Interpolation>);
             mode,
             model,
             interpolation,
+            ..PanelSettings::default()
         };
     }
 }
@@ -267,27 +266,39 @@ pub static LESSONS: [Lesson; 10] = [
         id: LessonId::NormalWeightings,
         title: "Normal weightings compared",
         toggles: LessonToggles::None,
-        figures: Some(FigureKind::WeightingsGrid),
+        figures: None,
         scene_toml: include_str!("../../assets/scenes/lesson-08-normal-weightings.toml"),
-        explanation: "An irregular sphere: every vertex lies exactly on the sphere, the triangles are uneven. Max's weights give the exact normal at every vertex; mean, area and angle weighting do not. Switch the weighting (Normals) and read the error panel.",
+        explanation: "An irregular sphere: every vertex lies exactly on the sphere, the triangles are uneven. Four panels average the face normals at each vertex four ways: mean, area, angle and Max (1999). Each panel shows its vertex normals' angle to the exact sphere normal (Panels: untick \"normal error\" to see that panel's shading). Max's weights give the exact normal at every vertex; the other three do not.",
         setup: |s| {
-            panels(
-                s,
-                [
-                    (ShadingMode::Phong, None),
-                    (ShadingMode::Phong, None),
-                    (ShadingMode::Phong, None),
-                ],
-            );
-            s.fourth_panel = FourthPanel::NormalError;
+            let model = s.scene.lighting.model;
+            let weighted = |normals| PanelSettings {
+                mode: ShadingMode::Phong,
+                model,
+                normals: Some(normals),
+                normal_error: true,
+                ..PanelSettings::default()
+            };
+            s.panels = [
+                weighted(NormalWeighting::Mean),
+                weighted(NormalWeighting::Area),
+                weighted(NormalWeighting::Angle),
+            ];
+            s.fourth_panel = FourthPanel::Panel(weighted(NormalWeighting::Max));
         },
         steps: [
-            "An irregular sphere: every vertex lies exactly on the sphere, the triangles are uneven; mean weighting.",
-            "Is the averaged normal at a vertex the sphere's normal there?",
-            "Not with mean, area or angle weighting: the normal-error panel shows each vertex's angle to the exact normal.",
-            "Max's weights (1999) are exact for a sphere: the normal-error panel goes dark at the vertices.",
+            "An irregular sphere, four panels: mean, area, angle and Max weighting of the same vertex normals.",
+            "Which weighting gives the sphere's exact normal at every vertex?",
+            "Only Max's: its normal-error panel is dark at every vertex; mean, area and angle are off by more than a degree.",
+            "The shading itself: the four panels Phong-shaded, Max's the one whose highlight is not dented.",
         ],
-        fix: |s| s.scene.mesh.normals = Some(NormalWeighting::Max),
+        fix: |s| {
+            for panel in &mut s.panels {
+                panel.normal_error = false;
+            }
+            if let FourthPanel::Panel(panel) = &mut s.fourth_panel {
+                panel.normal_error = false;
+            }
+        },
     },
     Lesson {
         id: LessonId::Mistakes,

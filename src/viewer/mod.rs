@@ -16,6 +16,7 @@ mod frame_stats;
 mod input;
 pub mod lessons;
 mod overlays;
+mod panel_meshes;
 mod render;
 mod screenshot;
 pub mod settings;
@@ -129,7 +130,8 @@ pub struct ViewerApp {
     script: Screenshotter,
     stats: FrameStats,
     /// The normal-error panel's caption on the GPU path, and the mesh generation it is of.
-    normal_error_caption: Option<(u64, String)>,
+    /// The normal-error captions drawn by the GPU, by mesh generation.
+    normal_error_captions: Vec<(u64, String)>,
     /// `--orbit-each-frame`: the camera turns by this much every frame (radians).
     orbit_each_frame_rad: Option<f32>,
     applied_zoom: f32,
@@ -166,7 +168,7 @@ impl ViewerApp {
                 samples: args.frame_stats.then(Vec::new),
                 ..FrameStats::default()
             },
-            normal_error_caption: None,
+            normal_error_captions: Vec::new(),
             orbit_each_frame_rad: args.orbit_each_frame_deg.map(f32::to_radians),
             applied_zoom: 0.0,
             outcome,
@@ -194,26 +196,31 @@ impl ViewerApp {
     }
 
     /// The normal-error panel's caption (its vertex statistics), once per mesh.
-    fn normal_error_caption(&mut self) -> String {
-        let generation = self.state.generation;
-        if self
-            .normal_error_caption
-            .as_ref()
-            .is_none_or(|(g, _)| *g != generation)
+    /// The caption of panel `i`'s normal-error view (of the normals it draws), computed
+    /// once per mesh.
+    fn normal_error_caption(&mut self, i: usize) -> String {
+        let scene = view::panel_scene(&self.state.settings, i, 1.0);
+        let (mesh, generation) = self.state.meshes.for_scene(&scene);
+        if let Some((_, caption)) = self
+            .normal_error_captions
+            .iter()
+            .find(|(g, _)| *g == generation)
         {
-            let caption = teaching::normal_error_caption(self.state.render_mesh());
-            self.normal_error_caption = Some((generation, caption));
+            return caption.clone();
         }
-        self.normal_error_caption
-            .as_ref()
-            .map(|(_, c)| c.clone())
-            .unwrap_or_default()
+        let caption = teaching::normal_error_caption(&mesh.render_mesh);
+        // A handful at most: one per weighting shown, of the current mesh.
+        self.normal_error_captions.truncate(7);
+        self.normal_error_captions
+            .insert(0, (generation, caption.clone()));
+        caption
     }
 
     fn view(&self) -> ViewContext<'_> {
         ViewContext {
             settings: &self.state.settings,
             prepared: &self.state.prepared,
+            meshes: &self.state.meshes,
             generation: self.state.generation,
             layouts: &self.layouts,
         }
@@ -230,6 +237,7 @@ impl ViewerApp {
         let view = ViewContext {
             settings: &self.state.settings,
             prepared: &self.state.prepared,
+            meshes: &self.state.meshes,
             generation: self.state.generation,
             layouts: &self.layouts,
         };
@@ -250,13 +258,12 @@ impl ViewerApp {
         let ppp = ui.ctx().pixels_per_point();
         for i in 0..n {
             let layout = self.layouts[i].clone();
+            let settings = &self.state.settings;
+            let normal_error = settings.shaded_panel(i).is_some_and(|p| p.normal_error)
+                || (i == 3 && settings.fourth_panel == settings::FourthPanel::NormalError);
             let caption = match self.texture_panels.caption(i) {
                 Some(caption) => Some(caption.to_string()),
-                None if i == 3
-                    && self.state.settings.fourth_panel == settings::FourthPanel::NormalError =>
-                {
-                    Some(self.normal_error_caption())
-                }
+                None if normal_error => Some(self.normal_error_caption(i)),
                 None => None,
             };
             ui::panels::panel_label_ui(ui, &layout, caption.as_deref());
@@ -287,12 +294,15 @@ impl ViewerApp {
             self.draw_panel(ui, i, viewport, ppp);
             let projector = projector(&self.state.settings);
             let painter = ui.painter_at(viewport);
+            // The overlays show the normals this panel draws (its own, if it has them).
+            let panel_scene = view::panel_scene(&self.state.settings, i, aspect_of(viewport));
+            let (panel_mesh, _) = self.state.meshes.for_scene(&panel_scene);
             ui::panels::paint_over_panel(
                 &painter,
                 i,
                 &projector,
                 &self.state.settings,
-                &self.state.prepared,
+                &panel_mesh,
                 self.input.dragging_light,
             );
             let settings = &self.state.settings;
@@ -354,7 +364,15 @@ impl ViewerApp {
         // drawn (finely tessellated) into a texture by the CPU rasterizer.
         let analytic = self.state.exact_surface() == settings::ExactSurface::Analytic;
         let pass = match (i, fourth) {
-            (0..=2, _) => Some(PassKind::Shade),
+            _ if self
+                .state
+                .settings
+                .shaded_panel(i)
+                .is_some_and(|p| p.normal_error) =>
+            {
+                Some(PassKind::NormalError)
+            }
+            (0..=2, _) | (_, settings::FourthPanel::Panel(_)) => Some(PassKind::Shade),
             (_, settings::FourthPanel::Reference) if analytic => Some(PassKind::Shade),
             (_, settings::FourthPanel::NormalError) => Some(PassKind::NormalError),
             _ => None,
@@ -365,13 +383,20 @@ impl ViewerApp {
                 let [r, g, b] = shading_core::normal_error::NORMAL_ERROR_BACKGROUND;
                 painter.rect_filled(viewport, 0.0, Color32::from_rgb(r, g, b));
             }
+            let (mesh, generation) = self.state.meshes.for_scene(&scene);
             let callback = PanelCallback::new(
                 i,
                 &scene,
                 aspect_of(viewport),
                 pass,
-                self.state.prepared.clone(),
-                self.state.generation,
+                mesh,
+                generation,
+                // The scene's mesh is shared; a panel with its own normals has its own.
+                if generation == self.state.generation {
+                    0
+                } else {
+                    i + 1
+                },
             );
             painter.add(egui_wgpu::Callback::new_paint_callback(viewport, callback));
             return;
@@ -393,7 +418,7 @@ impl ViewerApp {
             i,
             viewport,
             key,
-            &self.state.prepared,
+            &self.state.meshes,
             gpu,
         );
     }
@@ -466,8 +491,7 @@ impl eframe::App for ViewerApp {
         ui::lesson_bar::lesson_bar(
             ui,
             &mut self.state.settings,
-            &self.state.prepared,
-            self.state.generation,
+            &self.state.meshes,
             &mut self.windows.figures,
             &mut commands,
         );
@@ -476,6 +500,7 @@ impl eframe::App for ViewerApp {
         let view = ViewContext {
             settings: &self.state.settings,
             prepared: &self.state.prepared,
+            meshes: &self.state.meshes,
             generation: self.state.generation,
             layouts: &self.layouts,
         };
@@ -510,6 +535,7 @@ impl eframe::App for ViewerApp {
         let view = ViewContext {
             settings: &self.state.settings,
             prepared: &self.state.prepared,
+            meshes: &self.state.meshes,
             generation: self.state.generation,
             layouts: &self.layouts,
         };

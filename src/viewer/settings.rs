@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 use shading_core::camera::Camera;
 use shading_core::illumination::IlluminationModel;
 use shading_core::scene::Scene;
-use shading_core::shading::{Interpolation, ShadingMode};
+use shading_core::shading::{Interpolation, NormalWeighting, ShadingMode};
 
 /// A lesson's identity, as settings remember it (stable across reordering); the lessons
 /// themselves are in `lessons.rs`.
@@ -24,7 +24,7 @@ pub enum LessonId {
     Terms,
 }
 
-/// One of the three comparison panels.
+/// One of the comparison panels (the three, or a fourth shaded one).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct PanelSettings {
@@ -32,6 +32,12 @@ pub struct PanelSettings {
     pub model: IlluminationModel,
     /// This panel's interpolation, or the scene's when `None`.
     pub interpolation: Option<Interpolation>,
+    /// This panel's vertex normals, or the scene's when `None` (lesson 8 gives each panel
+    /// its own weighting).
+    pub normals: Option<NormalWeighting>,
+    /// Show this panel's normal-error view (its normals' angle to the exact surface)
+    /// instead of its shading.
+    pub normal_error: bool,
 }
 
 impl Default for PanelSettings {
@@ -40,6 +46,8 @@ impl Default for PanelSettings {
             mode: ShadingMode::Phong,
             model: IlluminationModel::Phong,
             interpolation: None,
+            normals: None,
+            normal_error: false,
         }
     }
 }
@@ -70,6 +78,8 @@ pub enum FourthPanel {
     Scanline { rotated: bool },
     /// A/B: panel `a` minus panel `b` (0..3), signed, on a diverging map.
     Difference(usize, usize),
+    /// A fourth shaded panel with its own settings (lesson 8: a fourth weighting).
+    Panel(PanelSettings),
 }
 
 impl FourthPanel {
@@ -80,6 +90,7 @@ impl FourthPanel {
         match self {
             Self::Reference | Self::Error(_) => exact != ExactSurface::None,
             Self::NormalError => exact == ExactSurface::Analytic,
+            Self::Panel(panel) => !panel.normal_error || exact == ExactSurface::Analytic,
             _ => true,
         }
     }
@@ -262,6 +273,21 @@ pub fn default_scene() -> Scene {
 }
 
 impl Settings {
+    /// The settings of shaded panel `i`: the three, and the fourth when it is one.
+    #[must_use]
+    pub fn shaded_panel(&self, i: usize) -> Option<PanelSettings> {
+        let panel = match (self.panels.get(i), self.fourth_panel) {
+            (Some(panel), _) => *panel,
+            (None, FourthPanel::Panel(panel)) if i == self.panels.len() => panel,
+            _ => return None,
+        };
+        // "Predict first": a panel's normal-error view is the answer, shown at the reveal.
+        Some(PanelSettings {
+            normal_error: panel.normal_error && !self.answer_hidden(),
+            ..panel
+        })
+    }
+
     /// Whether the open lesson's answer is hidden: "predict first", before the reveal step.
     #[must_use]
     pub fn answer_hidden(&self) -> bool {

@@ -12,6 +12,7 @@ use shading_core::scene::{MeshKind, MeshSpec, Scene};
 use shading_core::warning::MeshWarning;
 
 use super::lessons::{self, LessonId};
+use super::panel_meshes::PanelMeshes;
 use super::settings::{self, Settings};
 
 /// Settings and what is built from them.
@@ -22,6 +23,8 @@ pub struct ViewerState {
     pub prepared: Arc<PreparedMesh>,
     /// Counts the rebuilds of `prepared`: caches and GPU uploads compare it.
     pub generation: u64,
+    /// `prepared` and its variants for panels with their own normals.
+    pub meshes: PanelMeshes,
     /// What loading the mesh reported (kept while only the normals are rebuilt).
     load_warnings: Vec<MeshWarning>,
     /// The `[mesh]` that `prepared` was built from.
@@ -44,15 +47,17 @@ impl ViewerState {
         {
             settings = Settings::default();
         }
+        let prepared = Arc::new(PreparedMesh {
+            mesh: Default::default(),
+            render_mesh: RenderMesh::default(),
+            warnings: Vec::new(),
+            patch_reference: Default::default(),
+        });
         let mut state = Self {
             built_spec: settings.scene.mesh.clone(),
+            meshes: PanelMeshes::new(prepared.clone(), 0, settings.scene.mesh.clone()),
             settings,
-            prepared: Arc::new(PreparedMesh {
-                mesh: Default::default(),
-                render_mesh: RenderMesh::default(),
-                warnings: Vec::new(),
-                patch_reference: Default::default(),
-            }),
+            prepared,
             generation: 0,
             load_warnings: Vec::new(),
             error: None,
@@ -339,6 +344,11 @@ impl ViewerState {
         self.prepared = Arc::new(prepared);
         self.generation += 1;
         self.built_spec = self.settings.scene.mesh.clone();
+        self.meshes = PanelMeshes::new(
+            self.prepared.clone(),
+            self.generation,
+            self.built_spec.clone(),
+        );
     }
 }
 

@@ -8,6 +8,7 @@ use shading_core::render::PreparedMesh;
 use shading_core::scene::Scene;
 use shading_core::shading::{Interpolation, ShadingMode};
 
+use super::panel_meshes::PanelMeshes;
 use super::settings::{AbShow, Arrangement, ExactSurface, FourthPanel, Settings};
 
 /// The widest field of view a tall panel may widen to (degrees).
@@ -29,6 +30,8 @@ pub struct PanelLayout {
 pub struct ViewContext<'a> {
     pub settings: &'a Settings,
     pub prepared: &'a PreparedMesh,
+    /// The mesh each panel draws (`prepared`, or its normals' variant).
+    pub meshes: &'a PanelMeshes,
     pub generation: u64,
     pub layouts: &'a [PanelLayout],
 }
@@ -60,8 +63,13 @@ pub fn aspect_of(rect: Rect) -> f32 {
 pub fn panel_count(settings: &Settings, exact: ExactSurface) -> usize {
     let fourth = settings.fourth_panel;
     if settings.answer_hidden() {
-        // "Predict first": the lesson's measurement waits for the reveal step.
-        return 3;
+        // "Predict first": the lesson's measurement waits for the reveal step (a fourth
+        // shaded panel is not a measurement: it stays).
+        return if matches!(fourth, FourthPanel::Panel(_)) {
+            4
+        } else {
+            3
+        };
     }
     if fourth != FourthPanel::Hidden && fourth.available(exact) {
         4
@@ -91,12 +99,15 @@ pub fn panel_fov_y_deg(fov_y_deg: f32, aspect: f32) -> f32 {
 pub fn panel_scene(settings: &Settings, i: usize, aspect: f32) -> Scene {
     let mut scene = settings.scene.clone();
     scene.camera.fov_y_deg = panel_fov_y_deg(scene.camera.fov_y_deg, aspect);
-    match settings.panels.get(i) {
+    match settings.shaded_panel(i) {
         Some(panel) => {
             scene.shading.mode = panel.mode;
             scene.lighting.model = panel.model;
             if let Some(interpolation) = panel.interpolation {
                 scene.shading.interpolation = interpolation;
+            }
+            if let Some(normals) = panel.normals {
+                scene.mesh.normals = Some(normals);
             }
         }
         None => scene.shading.mode = ShadingMode::Reference,
@@ -111,13 +122,26 @@ pub fn panel_caption_of(settings: &Settings, i: usize) -> PanelCaption {
         title: title.to_string(),
         subtitle,
     };
-    if i < settings.panels.len() {
+    if let Some(panel) = settings.shaded_panel(i) {
         let scene = panel_scene(settings, i, 1.0);
         let any_affine = (0..settings.panels.len()).any(|k| {
             let s = panel_scene(settings, k, 1.0);
             s.shading.mode.is_smooth() && s.shading.interpolation == Interpolation::Affine
         });
-        return panel_caption(&scene.shading, scene.lighting.model, any_affine);
+        let mut words = panel_caption(&scene.shading, scene.lighting.model, any_affine);
+        // A panel with its own normals is titled with them (lesson 8's four weightings).
+        if let Some(normals) = panel.normals {
+            words.title = format!("{}, {}", words.title, normals.title());
+        }
+        if panel.normal_error {
+            // Titled with the normals it measures; the subtitle gives way to the figures.
+            let normals = scene.mesh.weighting().title();
+            return caption(
+                &format!("Error of {normals}"),
+                "angle to the exact normal".into(),
+            );
+        }
+        return words;
     }
     match settings.fourth_panel {
         FourthPanel::Error(k) => caption("Error", format!("panel {} vs exact", k + 1)),
@@ -154,7 +178,7 @@ pub fn panel_caption_of(settings: &Settings, i: usize) -> PanelCaption {
             "Scanline",
             "the lecture's edge-then-span interpolation".into(),
         ),
-        FourthPanel::Reference | FourthPanel::Hidden => {
+        FourthPanel::Reference | FourthPanel::Hidden | FourthPanel::Panel(_) => {
             let scene = panel_scene(settings, 3, 1.0);
             panel_caption(&scene.shading, scene.lighting.model, false)
         }
@@ -285,18 +309,28 @@ mod tests {
             mode: ShadingMode::Gouraud,
             model: shading_core::illumination::IlluminationModel::BlinnPhong,
             interpolation: Some(Interpolation::Affine),
+            normals: Some(shading_core::shading::NormalWeighting::Angle),
+            normal_error: false,
         };
         let scene = panel_scene(&settings, 1, 2.0);
         assert_eq!(scene.shading.mode, ShadingMode::Gouraud);
         assert_eq!(scene.shading.interpolation, Interpolation::Affine);
+        assert_eq!(
+            scene.mesh.normals,
+            Some(shading_core::shading::NormalWeighting::Angle)
+        );
         let mut back = scene.clone();
         back.shading = settings.scene.shading;
         back.lighting.model = settings.scene.lighting.model;
+        back.mesh.normals = settings.scene.mesh.normals;
         assert_eq!(back, settings.scene, "only the panel's options differ");
         assert_eq!(
             panel_scene(&settings, 3, 1.0).shading.mode,
             ShadingMode::Reference
         );
+        // A fourth shaded panel is a panel like the three.
+        settings.fourth_panel = FourthPanel::Panel(settings.panels[1]);
+        assert_eq!(panel_scene(&settings, 3, 2.0), scene);
     }
 
     #[test]

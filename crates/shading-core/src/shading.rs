@@ -129,4 +129,18 @@ impl NormalWeighting {
             Self::Analytic => "analytic (exact)",
         }
     }
+
+    /// A panel title's words for these normals: "Max normals".
+    #[must_use]
+    pub fn title(self) -> &'static str {
+        match self {
+            Self::Authored => "authored normals",
+            Self::Face => "face normals",
+            Self::Mean => "mean normals",
+            Self::Area => "area normals",
+            Self::Angle => "angle normals",
+            Self::Max => "Max normals",
+            Self::Analytic => "exact normals",
+        }
+    }
 }

@@ -102,11 +102,15 @@ struct MeshBuffers {
     index_count: u32,
     flat_vertices: wgpu::Buffer,
     flat_vertex_count: u32,
+    /// The mesh's exact surface for the reference and normal-error passes, if it has one.
+    surface: Option<wgpu::BindGroup>,
 }
 
 struct Panel {
     buffer: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
+    /// Which uploaded mesh the panel draws (see [`MeshRenderer::upload_mesh`]).
+    mesh_slot: usize,
 }
 
 pub struct MeshRenderer {
@@ -117,12 +121,12 @@ pub struct MeshRenderer {
     sample_count: u32,
     modules: HashMap<(PassKind, ShadingMode, Interpolation), wgpu::ShaderModule>,
     pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
-    mesh: Option<MeshBuffers>,
-    /// The reference pass's layout (frame uniforms, then the surface) and the mesh's exact
-    /// surface, where it has one.
+    /// Uploaded meshes: slot 0 is [`MeshRenderer::set_mesh`]'s, shared by every panel
+    /// unless a panel is given its own (panels whose normals differ).
+    meshes: Vec<Option<MeshBuffers>>,
+    /// The reference pass's layout (frame uniforms, then the surface).
     surface_layout: wgpu::BindGroupLayout,
     reference_layout: wgpu::PipelineLayout,
-    surface: Option<wgpu::BindGroup>,
     panels: Vec<Panel>,
     /// How many times the mesh was uploaded (for tests of "only on mesh change").
     pub mesh_uploads: u64,
@@ -166,18 +170,24 @@ impl MeshRenderer {
             sample_count,
             modules: HashMap::new(),
             pipelines: HashMap::new(),
-            mesh: None,
             surface_layout,
             reference_layout,
-            surface: None,
+            meshes: Vec::new(),
             panels: Vec::new(),
             mesh_uploads: 0,
         }
     }
 
-    /// Uploads a mesh: the indexed vertex buffer shared by Gouraud and Phong, and the flat
-    /// buffer of per-corner face data. Call only when the mesh or its normals change.
+    /// Uploads the mesh every panel draws (slot 0): the indexed vertex buffer shared by
+    /// Gouraud and Phong, and the flat buffer of per-corner face data. Call only when the
+    /// mesh or its normals change.
     pub fn set_mesh(&mut self, device: &wgpu::Device, mesh: &RenderMesh) {
+        self.upload_mesh(device, 0, mesh);
+    }
+
+    /// Uploads a mesh into `slot` (0 is the shared one); panels draw it after
+    /// [`MeshRenderer::use_mesh_slot`].
+    pub fn upload_mesh(&mut self, device: &wgpu::Device, slot: usize, mesh: &RenderMesh) {
         let smooth: Vec<SmoothVertex> = mesh
             .positions
             .iter()
@@ -225,22 +235,7 @@ impl MeshRenderer {
                 usage,
             })
         };
-        self.mesh = Some(MeshBuffers {
-            smooth_vertices: buffer(
-                "shadelab smooth vertices",
-                smooth_bytes,
-                wgpu::BufferUsages::VERTEX,
-            ),
-            indices: buffer("shadelab indices", index_bytes, wgpu::BufferUsages::INDEX),
-            index_count: indices.len() as u32,
-            flat_vertices: buffer(
-                "shadelab flat vertices",
-                flat_bytes,
-                wgpu::BufferUsages::VERTEX,
-            ),
-            flat_vertex_count: flat.len() as u32,
-        });
-        self.surface = mesh.analytic.map(|surface| {
+        let surface = mesh.analytic.map(|surface| {
             let uniforms = SurfaceUniforms::new(&surface);
             let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("shadelab surface"),
@@ -256,18 +251,48 @@ impl MeshRenderer {
                 }],
             })
         });
+        if self.meshes.len() <= slot {
+            self.meshes.resize_with(slot + 1, || None);
+        }
+        self.meshes[slot] = Some(MeshBuffers {
+            smooth_vertices: buffer(
+                "shadelab smooth vertices",
+                smooth_bytes,
+                wgpu::BufferUsages::VERTEX,
+            ),
+            indices: buffer("shadelab indices", index_bytes, wgpu::BufferUsages::INDEX),
+            index_count: indices.len() as u32,
+            flat_vertices: buffer(
+                "shadelab flat vertices",
+                flat_bytes,
+                wgpu::BufferUsages::VERTEX,
+            ),
+            flat_vertex_count: flat.len() as u32,
+            surface,
+        });
         self.mesh_uploads += 1;
     }
 
     /// Whether the mesh has an exact surface, so that the reference can be drawn.
     #[must_use]
     pub fn has_surface(&self) -> bool {
-        self.surface.is_some()
+        self.shared_mesh().is_some_and(|m| m.surface.is_some())
     }
 
     #[must_use]
     pub fn has_mesh(&self) -> bool {
-        self.mesh.is_some()
+        self.shared_mesh().is_some()
+    }
+
+    fn shared_mesh(&self) -> Option<&MeshBuffers> {
+        self.meshes.first()?.as_ref()
+    }
+
+    /// Makes `panel` draw the mesh in `slot` (0: the shared one).
+    pub fn use_mesh_slot(&mut self, panel: usize, slot: usize) {
+        if let Some(p) = self.panels.get_mut(panel) {
+            p.mesh_slot = slot;
+        }
     }
 
     /// Makes sure `count` panels have their own uniform buffer (one shared buffer would
@@ -288,7 +313,11 @@ impl MeshRenderer {
                     resource: buffer.as_entire_binding(),
                 }],
             });
-            self.panels.push(Panel { buffer, bind_group });
+            self.panels.push(Panel {
+                buffer,
+                bind_group,
+                mesh_slot: 0,
+            });
         }
     }
 
@@ -401,15 +430,17 @@ impl MeshRenderer {
     /// Draws the mesh for one panel. The pipeline must have been prepared and the
     /// panel's uniforms written; otherwise nothing is drawn.
     pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, panel: usize, key: PipelineKey) {
-        let (Some(mesh), Some(pipeline), Some(panel)) =
-            (&self.mesh, self.pipelines.get(&key), self.panels.get(panel))
-        else {
+        let Some(panel) = self.panels.get(panel) else {
+            return;
+        };
+        let mesh = self.meshes.get(panel.mesh_slot).and_then(Option::as_ref);
+        let (Some(mesh), Some(pipeline)) = (mesh, self.pipelines.get(&key)) else {
             return;
         };
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, &panel.bind_group, &[]);
         if key.pass == PassKind::NormalError {
-            if let Some(surface) = &self.surface {
+            if let Some(surface) = &mesh.surface {
                 pass.set_bind_group(1, surface, &[]);
                 pass.set_vertex_buffer(0, mesh.smooth_vertices.slice(..));
                 pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
@@ -417,7 +448,7 @@ impl MeshRenderer {
             }
         } else if key.mode == ShadingMode::Reference {
             // One full-screen triangle; the fragment stage ray-casts the exact surface.
-            if let Some(surface) = &self.surface {
+            if let Some(surface) = &mesh.surface {
                 pass.set_bind_group(1, surface, &[]);
                 pass.draw(0..3, 0..1);
             }

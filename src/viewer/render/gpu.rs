@@ -15,8 +15,9 @@ use shading_gpu::{FrameDescription, FrameUniforms, MeshRenderer, PassKind, Pipel
 /// Lives in egui-wgpu's callback resources for the whole run.
 pub struct ViewerGpu {
     pub renderer: MeshRenderer,
-    /// The mesh generation last uploaded.
-    pub generation: u64,
+    /// The mesh generation last uploaded into each of the renderer's mesh slots (0: the
+    /// scene's, shared; 1 to 4: panels with their own normals).
+    pub generations: Vec<u64>,
 }
 
 impl ViewerGpu {
@@ -30,7 +31,7 @@ impl ViewerGpu {
         );
         Self {
             renderer,
-            generation: u64::MAX,
+            generations: Vec::new(),
         }
     }
 }
@@ -42,6 +43,8 @@ pub struct PanelCallback {
     pub uniforms: FrameUniforms,
     pub mesh: Arc<PreparedMesh>,
     pub generation: u64,
+    /// The renderer's mesh slot this panel draws.
+    pub mesh_slot: usize,
 }
 
 impl PanelCallback {
@@ -56,6 +59,7 @@ impl PanelCallback {
         pass: PassKind,
         mesh: Arc<PreparedMesh>,
         generation: u64,
+        mesh_slot: usize,
     ) -> Self {
         let render_scene = scene.in_render_space();
         let lighting = render_scene.lighting();
@@ -69,6 +73,7 @@ impl PanelCallback {
             uniforms: frame.uniforms(&render_scene.shading, aspect),
             mesh,
             generation,
+            mesh_slot,
         }
     }
 }
@@ -83,11 +88,17 @@ impl CallbackTrait for PanelCallback {
         resources: &mut CallbackResources,
     ) -> Vec<wgpu::CommandBuffer> {
         if let Some(gpu) = resources.get_mut::<ViewerGpu>() {
-            if gpu.generation != self.generation {
-                gpu.renderer.set_mesh(device, &self.mesh.render_mesh);
-                gpu.generation = self.generation;
+            let slot = self.mesh_slot;
+            if gpu.generations.len() <= slot {
+                gpu.generations.resize(slot + 1, u64::MAX);
+            }
+            if gpu.generations[slot] != self.generation {
+                gpu.renderer
+                    .upload_mesh(device, slot, &self.mesh.render_mesh);
+                gpu.generations[slot] = self.generation;
             }
             gpu.renderer.ensure_panels(device, 4);
+            gpu.renderer.use_mesh_slot(self.panel, slot);
             gpu.renderer.write_panel(queue, self.panel, &self.uniforms);
             gpu.renderer.prepare_pipeline(device, self.key);
         }

@@ -8,9 +8,10 @@ use anyhow::Result;
 use shading_core::difference::{DifferenceMap, difference_caption};
 use shading_core::error_map::error_caption;
 use shading_core::image::Rgb8Image;
-use shading_core::render::{PreparedMesh, render_cpu};
+use shading_core::render::render_cpu;
 use shading_core::scene::Scene;
 
+use super::super::panel_meshes::PanelMeshes;
 use super::super::settings::{AbShow, FourthPanel};
 use super::super::teaching;
 use super::super::view::ViewContext;
@@ -57,6 +58,18 @@ impl PanelKey {
         let source = |k: usize| view.panel_scene(k.min(2), aspect);
         let mut other = None;
         let (panel_view, scene) = match (i, view.settings.fourth_panel) {
+            _ if view.settings.shaded_panel(i).is_some() => {
+                let normal_error = view
+                    .settings
+                    .shaded_panel(i)
+                    .is_some_and(|p| p.normal_error);
+                let shown = if normal_error {
+                    PanelView::NormalError
+                } else {
+                    PanelView::Shaded
+                };
+                (shown, view.panel_scene(i, aspect))
+            }
             (0..=2, _) => (PanelView::Shaded, view.panel_scene(i, aspect)),
             (_, FourthPanel::Derivative(k)) => (PanelView::Derivative, source(k)),
             (_, FourthPanel::Error(k)) => (PanelView::Error, source(k)),
@@ -88,7 +101,7 @@ impl PanelKey {
                     ),
                 }
             }
-            (_, FourthPanel::Reference | FourthPanel::Hidden) => {
+            (_, FourthPanel::Reference | FourthPanel::Hidden | FourthPanel::Panel(_)) => {
                 (PanelView::Shaded, view.panel_scene(i, aspect))
             }
         };
@@ -110,16 +123,20 @@ pub struct PanelImage {
     pub coverage: Option<Vec<bool>>,
 }
 
-/// Renders the panel `key` describes. `backend` draws the shaded panels and the derivative
-/// and error views (its mesh set to `prepared`); the normal-error and scanline views here
-/// are CPU work (the viewer draws the normal-error view with a GPU pass where it can).
+/// Renders the panel `key` describes, each scene with the mesh `meshes` gives it (its
+/// normals may be the panel's own). `backend` draws the shaded panels and the derivative
+/// and error views; the normal-error and scanline views here are CPU work (the viewer
+/// draws the normal-error view with a GPU pass where it can).
 pub fn panel_image(
     key: &PanelKey,
-    prepared: &PreparedMesh,
+    meshes: &PanelMeshes,
     backend: &mut Backend,
 ) -> Result<PanelImage> {
     let [width, height] = key.size;
     let scene = &key.scene;
+    let (prepared, generation) = meshes.for_scene(scene);
+    backend.use_mesh(&prepared, generation);
+    let prepared = &*prepared;
     let mut coverage = None;
     let (image, caption) = match key.view {
         PanelView::Shaded => {
@@ -152,7 +169,8 @@ pub fn panel_image(
         PanelView::Difference { range_codes } => {
             let other = key.other.as_ref().unwrap_or(scene);
             let render = |scene: &Scene| -> Result<_> {
-                let fb = render_cpu(scene, prepared, &scene.shading, width, height)?;
+                let (prepared, _) = meshes.for_scene(scene);
+                let fb = render_cpu(scene, &prepared, &scene.shading, width, height)?;
                 let image = fb.to_rgb8(scene.lighting.gamma, scene.image.background);
                 Ok((image, fb.coverage_mask()))
             };
@@ -164,7 +182,9 @@ pub fn panel_image(
         PanelView::Wipe { split } => {
             let other = key.other.as_ref().unwrap_or(scene);
             let a = backend.render(scene, prepared, &scene.shading, width, height)?;
-            let b = backend.render(other, prepared, &other.shading, width, height)?;
+            let (other_prepared, other_generation) = meshes.for_scene(other);
+            backend.use_mesh(&other_prepared, other_generation);
+            let b = backend.render(other, &other_prepared, &other.shading, width, height)?;
             (wipe(&a, &b, split), None)
         }
         PanelView::Scanline { rotated } => {

@@ -23,9 +23,8 @@ enum Kind {
     Gpu {
         adapter: AdapterDescription,
         render_state: egui_wgpu::RenderState,
-        /// The offscreen renderer on the same device, for exports, and the mesh generation
-        /// it holds.
-        export: Option<Box<(Backend, u64)>>,
+        /// The offscreen renderer on the same device, for exports.
+        export: Option<Box<Backend>>,
     },
     Cpu {
         reason: String,
@@ -131,18 +130,15 @@ impl PanelRenderer {
                 render_state,
                 export,
             } => {
-                let (backend, uploaded) = &mut **export.get_or_insert_with(|| {
+                let backend = &mut **export.get_or_insert_with(|| {
                     let context = GpuContext {
                         device: render_state.device.clone(),
                         queue: render_state.queue.clone(),
                         adapter: adapter.clone(),
                     };
-                    Box::new((Backend::with_context(context), u64::MAX))
+                    Box::new(Backend::with_context(context))
                 });
-                if *uploaded != generation {
-                    backend.set_mesh(prepared);
-                    *uploaded = generation;
-                }
+                backend.use_mesh(prepared, generation);
                 backend
             }
             Kind::Cpu { .. } => &mut self.cpu_backend,

@@ -6,8 +6,8 @@
 
 use eframe::egui::{self, Color32, Rect};
 use shading_core::image::Rgb8Image;
-use shading_core::render::PreparedMesh;
 
+use super::super::panel_meshes::PanelMeshes;
 use super::image::{PanelKey, PanelView, panel_image};
 use crate::backend::Backend;
 
@@ -49,7 +49,7 @@ impl TexturePanels {
         i: usize,
         viewport: Rect,
         key: PanelKey,
-        prepared: &PreparedMesh,
+        meshes: &PanelMeshes,
         gpu: Option<&mut Backend>,
     ) {
         let Some(slot) = self.slots.get_mut(i) else {
@@ -61,7 +61,7 @@ impl TexturePanels {
                 (PanelView::Derivative | PanelView::Error, Some(gpu)) => gpu,
                 _ => &mut self.backend,
             };
-            match panel_image(&key, prepared, backend) {
+            match panel_image(&key, meshes, backend) {
                 Ok(rendered) => {
                     let color = to_color_image(&rendered.image);
                     let texture = match slot.take() {

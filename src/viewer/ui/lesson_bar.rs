@@ -2,9 +2,9 @@
 //! presenting (set up, predict, reveal, fix; PageDown and PageUp), its one-click toggles and
 //! its measured figures.
 
+use super::super::panel_meshes::PanelMeshes;
 use eframe::egui::{self, Ui};
 use shading_core::illumination::TermMask;
-use shading_core::render::PreparedMesh;
 use shading_core::scene::NormalMatrix;
 
 use super::super::commands::Command;
@@ -18,8 +18,7 @@ use super::super::windows::figures::LessonFigures;
 pub fn lesson_bar(
     ui: &mut Ui,
     settings: &mut Settings,
-    prepared: &PreparedMesh,
-    generation: u64,
+    meshes: &PanelMeshes,
     figures: &mut LessonFigures,
     commands: &mut Vec<Command>,
 ) {
@@ -43,8 +42,9 @@ pub fn lesson_bar(
         }
         let view = ViewContext {
             settings,
-            prepared,
-            generation,
+            prepared: meshes.base(),
+            meshes,
+            generation: meshes.generation(),
             layouts: &[],
         };
         figures.ui(ui, &view);

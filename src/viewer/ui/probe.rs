@@ -81,12 +81,13 @@ impl ProbePanel {
             let mut curves = Vec::new();
             let mut crossings = Vec::new();
             for (i, scene) in key.scenes.iter().enumerate() {
-                let fb = render_cpu(scene, view.prepared, &scene.shading, w, h).ok()?;
+                let (prepared, _) = view.meshes.for_scene(scene);
+                let fb = render_cpu(scene, &prepared, &scene.shading, w, h).ok()?;
                 let mut p = profile_encoded(&fb, scene.lighting.gamma, start, end);
                 if i == 0 {
                     add_edge_crossings(
                         &mut p,
-                        &view.prepared.render_mesh,
+                        &prepared.render_mesh,
                         scene.in_render_space().camera.clip_from_world(aspect),
                         &fb,
                     );

@@ -94,7 +94,8 @@ impl ExplainWindow {
         };
         if self.cache.as_ref().is_none_or(|(k, _)| *k != key) {
             let [x, y] = key.pixel;
-            let explained = explain_pixel(&key.scene, view.prepared, x, y).ok()?;
+            let (prepared, _) = view.meshes.for_scene(&key.scene);
+            let explained = explain_pixel(&key.scene, &prepared, x, y).ok()?;
             self.computed += 1;
             self.cache = Some((key, explained));
         }

@@ -11,10 +11,9 @@ use shading_core::illumination::TermMask;
 use shading_core::illumination::illuminate;
 use shading_core::image::Rgb8Image;
 use shading_core::metrics::{affine_error_prediction, max_red_difference};
-use shading_core::normal_error::{render_normal_error, vertex_normal_errors};
 use shading_core::render::{PreparedMesh, render_cpu};
 use shading_core::scene::Scene;
-use shading_core::shading::{Interpolation, NormalWeighting, ShadingMode};
+use shading_core::shading::{Interpolation, ShadingMode};
 
 use super::super::lessons::{self, FigureKind};
 use super::super::view::ViewContext;
@@ -160,59 +159,6 @@ pub fn terms_grid_figure(scene: &Scene, prepared: &PreparedMesh) -> Figures {
     }
 }
 
-/// Lesson 8's grid: mean, area, angle and Max weighting (columns), Phong-shaded and as the
-/// normal-error view (rows), each titled with its vertex normals' mean error.
-#[must_use]
-pub fn weightings_grid_figure(scene: &Scene) -> Figures {
-    let weightings = [
-        (NormalWeighting::Mean, "mean"),
-        (NormalWeighting::Area, "area"),
-        (NormalWeighting::Angle, "angle"),
-        (NormalWeighting::Max, "Max"),
-    ];
-    let mut columns = Vec::new();
-    let (mut shaded, mut errors) = (Vec::new(), Vec::new());
-    for (weighting, name) in weightings {
-        let mut s = scene.clone();
-        s.mesh.normals = Some(weighting);
-        s.shading.mode = ShadingMode::Phong;
-        let blank = || Rgb8Image::new(GRID_CELL, GRID_CELL, [10, 10, 14]);
-        let Ok(prepared) = PreparedMesh::new(&s) else {
-            columns.push(name.to_string());
-            shaded.push(blank());
-            errors.push(blank());
-            continue;
-        };
-        let mean = prepared
-            .render_mesh
-            .analytic
-            .map(|surface| vertex_normal_errors(&prepared.render_mesh, &surface).0);
-        columns.push(match mean {
-            Some(mean) => format!("{name}: {mean:.2} deg"),
-            None => name.to_string(),
-        });
-        shaded.push(cpu(&s, &prepared, GRID_CELL).to_rgb8(s.lighting.gamma, s.image.background));
-        let render = s.in_render_space();
-        errors.push(
-            render_normal_error(
-                &prepared.render_mesh,
-                &render.camera,
-                &render.shading,
-                GRID_CELL,
-                GRID_CELL,
-            )
-            .unwrap_or_else(blank),
-        );
-    }
-    Figures::Grid {
-        title: "the four weightings side by side (vertex normals' mean angle to the exact normal)"
-            .into(),
-        columns,
-        rows: vec!["Phong".into(), "normal error".into()],
-        cells: shaded.into_iter().chain(errors).collect(),
-    }
-}
-
 impl LessonFigures {
     fn figures(&mut self, view: &ViewContext<'_>) -> Option<&Figures> {
         let kind = lessons::lesson(view.settings.lesson?).figures?;
@@ -226,7 +172,6 @@ impl LessonFigures {
                 FigureKind::Perspective => perspective_figure(&key.scene, view.prepared),
                 FigureKind::HighlightPeaks => highlight_peaks_figure(&key.scene, view.prepared),
                 FigureKind::TermsGrid => terms_grid_figure(&key.scene, view.prepared),
-                FigureKind::WeightingsGrid => weightings_grid_figure(&key.scene),
             };
             self.textures.clear();
             self.cache = Some((key, figures));

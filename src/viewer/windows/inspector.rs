@@ -19,7 +19,8 @@ pub fn inspector_text(
 ) -> Option<String> {
     let world_scene = view.panel_scene(panel, aspect_of(viewport));
     let scene = world_scene.in_render_space();
-    let mesh = &view.prepared.render_mesh;
+    let (prepared, _) = view.meshes.for_scene(&world_scene);
+    let mesh = &prepared.render_mesh;
     let (w, h) = (
         viewport.width().max(1.0) as u32,
         viewport.height().max(1.0) as u32,
