@@ -433,7 +433,7 @@ pub fn animate(args: &AnimateArgs) -> Result<String> {
         scene.shading.mode = mode.into();
     }
     let mut backend = Backend::new(args.scene.renderer)?;
-    let started = std::time::Instant::now();
+    let started = web_time::Instant::now();
     let mut progress = |done: usize, total: usize| {
         if done.is_multiple_of(10) || done == total {
             eprintln!(

@@ -5,6 +5,7 @@
 pub mod animate;
 pub mod atomic_file;
 pub mod backend;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod bench;
 pub mod commands;
 pub mod compose;

@@ -87,6 +87,7 @@ impl ViewerApp {
     }
 
     /// The Benchmark window's configurations measured so far, and whether it is running.
+    #[cfg(not(target_arch = "wasm32"))]
     #[must_use]
     pub fn benchmark_progress(&self) -> (usize, bool) {
         self.windows.benchmark.progress()

@@ -12,6 +12,8 @@ use super::settings::StandardView;
 #[derive(Clone, Debug, PartialEq)]
 pub enum Command {
     OpenPath(PathBuf),
+    /// A file handed over as bytes (dropped or picked in the browser).
+    OpenBytes(super::files::PickedFile),
     OpenObjDialog,
     OpenSceneDialog,
     SaveSceneDialog,
@@ -261,6 +263,7 @@ pub fn collect_shortcuts(ctx: &egui::Context, commands: &mut Vec<Command>) {
 }
 
 /// Files dropped on the window this frame: the first one is opened.
+#[cfg(not(target_arch = "wasm32"))]
 pub fn collect_dropped_files(ctx: &egui::Context, commands: &mut Vec<Command>) {
     let dropped = ctx.input(|i| i.raw.dropped_files.first().map(|f| f.path().to_path_buf()));
     if let Some(path) = dropped {

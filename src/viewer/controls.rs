@@ -608,7 +608,14 @@ pub fn view_ui(ui: &mut Ui, settings: &mut Settings, commands: &mut Vec<Command>
     };
     ui.horizontal(|ui| {
         button(ui, "Export PNG... (Ctrl+S)", Command::ExportPng);
-        button(ui, "Record animation...", Command::OpenRecord);
+        if cfg!(target_arch = "wasm32") {
+            ui.add_enabled(false, egui::Button::new("Record animation..."))
+                .on_disabled_hover_text(
+                    "not in the browser: recording renders on a thread (run shadelab animate)",
+                );
+        } else {
+            button(ui, "Record animation...", Command::OpenRecord);
+        }
     });
     ui.horizontal(|ui| {
         button(ui, "Open scene...", Command::OpenSceneDialog);

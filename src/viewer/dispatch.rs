@@ -4,52 +4,20 @@
 use eframe::egui;
 
 use super::commands::Command;
-use super::{ViewerApp, export, settings};
+use super::files::{self, FileKind};
+use super::{ViewerApp, settings};
 
 impl ViewerApp {
     pub(super) fn run_command(&mut self, ctx: &egui::Context, command: Command) {
         let settings = &mut self.state.settings;
         match command {
             Command::OpenPath(path) => self.state.open_path(&path),
-            Command::OpenObjDialog => {
-                if let Some(path) = rfd::FileDialog::new()
-                    .add_filter("Wavefront OBJ", &["obj", "OBJ"])
-                    .pick_file()
-                {
-                    self.state.open_path(&path);
-                }
-            }
-            Command::OpenSceneDialog => {
-                if let Some(path) = rfd::FileDialog::new()
-                    .add_filter("shadelab scene", &["toml"])
-                    .pick_file()
-                {
-                    self.state.open_path(&path);
-                }
-            }
-            Command::SaveSceneDialog => {
-                if let Some(path) = rfd::FileDialog::new()
-                    .add_filter("shadelab scene", &["toml"])
-                    .set_file_name("lesson.toml")
-                    .save_file()
-                {
-                    // The dialog asked before replacing an existing file.
-                    let text = self.state.scene_to_save().to_toml_string();
-                    self.state.status = Some(
-                        match crate::atomic_file::write_atomically(&path, text.as_bytes(), true) {
-                            Ok(()) => format!("saved {}", path.display()),
-                            Err(e) => format!("{e:#}"),
-                        },
-                    );
-                }
-            }
+            Command::OpenBytes(file) => self.state.open_bytes(&file.name, &file.bytes),
+            Command::OpenObjDialog => self.pick(FileKind::Obj, ctx),
+            Command::OpenSceneDialog => self.pick(FileKind::Scene, ctx),
+            Command::SaveSceneDialog => self.save_scene(),
             Command::ExportPng => {
-                let path = export::fresh_export_path();
-                let scale = settings.export_scale;
-                self.state.status = Some(match self.export_comparison(&path, scale) {
-                    Ok(size) => format!("exported {} ({size})", path.display()),
-                    Err(e) => format!("export failed: {e:#}"),
-                });
+                self.export_png();
                 ctx.request_repaint();
             }
             Command::ResetDefaults => self.state.reset_defaults(),
@@ -80,6 +48,67 @@ impl ViewerApp {
                 settings.overlays.wireframe = !settings.overlays.wireframe;
             }
             Command::ToggleSidePanel => settings.side_panel_open = !settings.side_panel_open,
+        }
+    }
+}
+
+impl ViewerApp {
+    /// Opens a file the user picks: at once on the desktop, on a later frame in the
+    /// browser (its picker is asynchronous).
+    fn pick(&mut self, kind: FileKind, ctx: &egui::Context) {
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let _ = ctx;
+            if let Some(path) = files::pick_path(kind) {
+                self.state.open_path(&path);
+            }
+        }
+        #[cfg(target_arch = "wasm32")]
+        files::pick_into(kind, &self.inbox, ctx);
+    }
+
+    /// Saves the scene on screen: a dialog and an atomic write on the desktop, a download
+    /// in the browser.
+    fn save_scene(&mut self) {
+        let text = self.state.scene_to_save().to_toml_string();
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Some(path) = files::save_path(FileKind::Scene, "lesson.toml") {
+            // The dialog asked before replacing an existing file.
+            self.state.status = Some(
+                match crate::atomic_file::write_atomically(&path, text.as_bytes(), true) {
+                    Ok(()) => format!("saved {}", path.display()),
+                    Err(e) => format!("{e:#}"),
+                },
+            );
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            files::download(FileKind::Scene, "lesson.toml", text.into_bytes());
+            self.state.status = Some("lesson.toml offered as a download".into());
+        }
+    }
+
+    /// Exports the comparison: a new file in the current folder on the desktop, a download
+    /// in the browser.
+    fn export_png(&mut self) {
+        let scale = self.state.settings.export_scale;
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let path = super::export::fresh_export_path();
+            self.state.status = Some(match self.export_comparison(&path, scale) {
+                Ok(size) => format!("exported {} ({size})", path.display()),
+                Err(e) => format!("export failed: {e:#}"),
+            });
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            self.state.status = Some(match self.export_comparison_png(scale) {
+                Ok((png, size)) => {
+                    files::download(FileKind::Png, "shadelab-compare.png", png);
+                    format!("shadelab-compare.png ({size}) offered as a download")
+                }
+                Err(e) => format!("export failed: {e:#}"),
+            });
         }
     }
 }

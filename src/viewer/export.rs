@@ -2,7 +2,9 @@
 //! offscreen at 1x, 2x or 4x of its size on screen, with the scene embedded, and the
 //! in-app screenshot's PNG. Files are never overwritten silently.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
+#[cfg(not(target_arch = "wasm32"))]
+use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
 use eframe::egui;
@@ -21,6 +23,7 @@ use crate::png_file::{Embedded, encode_png, encode_png_with_alpha};
 pub const MAX_EXPORT_SIDE: u32 = 8192;
 
 /// A file name in the current folder that does not exist yet.
+#[cfg(not(target_arch = "wasm32"))]
 #[must_use]
 pub fn fresh_export_path() -> PathBuf {
     let stamp = std::time::SystemTime::now()
@@ -78,6 +81,19 @@ pub fn export_comparison(
     path: &Path,
     scale: u32,
 ) -> Result<String> {
+    let (png, size) = export_comparison_png(view, backend, setup, scale)?;
+    write_atomically(path, &png, false)?;
+    Ok(size)
+}
+
+/// [`export_comparison`]'s PNG file as bytes (the browser offers it as a download), and
+/// the image size.
+pub fn export_comparison_png(
+    view: &ViewContext<'_>,
+    backend: &mut Backend,
+    setup: &ExportSetup<'_>,
+    scale: u32,
+) -> Result<(Vec<u8>, String)> {
     if view.layouts.is_empty() {
         bail!("nothing to export yet");
     }
@@ -152,10 +168,8 @@ pub fn export_comparison(
         command: "compare".into(),
         description: format!("shadelab viewer export; {}", setup.renderer_line),
     };
-    write_atomically(
-        path,
-        &encode_png_with_alpha(&image, alpha.as_deref(), &embedded)?,
-        false,
-    )?;
-    Ok(format!("{}x{}", image.width, image.height))
+    Ok((
+        encode_png_with_alpha(&image, alpha.as_deref(), &embedded)?,
+        format!("{}x{}", image.width, image.height),
+    ))
 }

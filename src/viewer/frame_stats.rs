@@ -1,7 +1,7 @@
 //! Frame timing: the status line's last frame and UI times, and for `--frame-stats` every
 //! frame's, summarized as a median and a 90th percentile after a warm-up.
 
-use std::time::Instant;
+use web_time::Instant;
 
 /// Frame timing for the status line, and for `--frame-stats`.
 #[derive(Default)]

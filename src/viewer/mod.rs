@@ -11,7 +11,9 @@ mod accessors;
 mod commands;
 mod controls;
 mod dispatch;
+pub mod examples;
 mod export;
+pub mod files;
 mod frame_stats;
 mod input;
 pub mod lessons;
@@ -24,13 +26,17 @@ pub mod state;
 mod teaching;
 mod ui;
 pub mod view;
+#[cfg(target_arch = "wasm32")]
+pub mod web;
 pub mod windows;
 
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
-use std::time::Instant;
+use web_time::Instant;
 
-use anyhow::{Result, anyhow};
+use anyhow::Result;
+#[cfg(not(target_arch = "wasm32"))]
+use anyhow::anyhow;
 use eframe::egui::{self, Color32, Sense};
 use eframe::egui_wgpu;
 use shading_core::color::encode_rgb8;
@@ -68,10 +74,13 @@ pub struct ViewArgs {
     pub frame_stats: bool,
     /// Turn the camera by this much every frame (a scripted orbit drag).
     pub orbit_each_frame_deg: Option<f32>,
+    /// Open this built-in example scene ([`examples::EXAMPLES`]; the browser's links).
+    pub example: Option<String>,
 }
 
 /// Starts the viewer. Tries wgpu first; if no adapter works, OpenGL with the CPU
 /// rasterizer.
+#[cfg(not(target_arch = "wasm32"))]
 pub fn run(args: ViewArgs) -> Result<()> {
     let outcome = Arc::new(Mutex::new(None::<String>));
     let options = |renderer| eframe::NativeOptions {
@@ -112,6 +121,7 @@ pub fn run(args: ViewArgs) -> Result<()> {
 struct Windows {
     help_open: bool,
     figures: windows::figures::LessonFigures,
+    #[cfg(not(target_arch = "wasm32"))]
     benchmark: windows::benchmark::BenchmarkWindow,
     explain: windows::explain::ExplainWindow,
     pub record: windows::record::RecordWindow,
@@ -129,7 +139,6 @@ pub struct ViewerApp {
     probe: ui::probe::ProbePanel,
     script: Screenshotter,
     stats: FrameStats,
-    /// The normal-error panel's caption on the GPU path, and the mesh generation it is of.
     /// The normal-error captions drawn by the GPU, by mesh generation.
     normal_error_captions: Vec<(u64, String)>,
     /// `--orbit-each-frame`: the camera turns by this much every frame (radians).
@@ -137,6 +146,8 @@ pub struct ViewerApp {
     applied_zoom: f32,
     /// Where a scripted run reports its failure.
     outcome: Arc<Mutex<Option<String>>>,
+    /// Files the browser handed over (its picker and drops are asynchronous).
+    inbox: files::Inbox,
 }
 
 impl ViewerApp {
@@ -172,6 +183,7 @@ impl ViewerApp {
             orbit_each_frame_rad: args.orbit_each_frame_deg.map(f32::to_radians),
             applied_zoom: 0.0,
             outcome,
+            inbox: files::Inbox::default(),
         };
         if let Some(n) = args.lesson {
             match lessons::by_number(n) {
@@ -186,6 +198,17 @@ impl ViewerApp {
         }
         if let Some(path) = &args.path {
             app.state.open_path(path);
+        }
+        if let Some(name) = &args.example {
+            match examples::example(name) {
+                Some((file, text)) => app.state.open_scene_text(&file, text),
+                None => {
+                    app.state.error = Some(format!(
+                        "scene={name}: the built-in scenes are {}",
+                        examples::EXAMPLES.map(|(n, _)| n).join(", ")
+                    ));
+                }
+            }
         }
         if app.script.is_scripted()
             && let Some(error) = &app.state.error
@@ -245,6 +268,26 @@ impl ViewerApp {
             .renderer
             .export_backend(&self.state.prepared, self.state.generation);
         export_comparison(&view, backend, &setup, path, scale)
+    }
+
+    /// [`ViewerApp::export_comparison`] as PNG bytes (the browser's download).
+    pub fn export_comparison_png(&mut self, scale: u32) -> Result<(Vec<u8>, String)> {
+        let renderer_line = self.renderer.description();
+        let setup = ExportSetup {
+            pixels_per_point: self.applied_zoom,
+            renderer_line: &renderer_line,
+        };
+        let view = ViewContext {
+            settings: &self.state.settings,
+            prepared: &self.state.prepared,
+            meshes: &self.state.meshes,
+            generation: self.state.generation,
+            layouts: &self.layouts,
+        };
+        let backend = self
+            .renderer
+            .export_backend(&self.state.prepared, self.state.generation);
+        export::export_comparison_png(&view, backend, &setup, scale)
     }
 
     /// The panels: layout, captions, input, pixels and what is drawn over them.
@@ -468,7 +511,12 @@ impl eframe::App for ViewerApp {
         let before = self.state.settings.clone();
         let mut commands = Vec::new();
         commands::collect_shortcuts(&ctx, &mut commands);
+        #[cfg(not(target_arch = "wasm32"))]
         commands::collect_dropped_files(&ctx, &mut commands);
+        #[cfg(target_arch = "wasm32")]
+        files::read_dropped(&ctx, &self.inbox);
+        // Files the browser handed over since the last frame (picked or dropped).
+        commands.extend(self.inbox.take().into_iter().map(Command::OpenBytes));
         let settings = &self.state.settings;
         let zoom = settings.ui_scale * if settings.presentation { 1.5 } else { 1.0 };
         if (zoom - self.applied_zoom).abs() > 1e-3 {
@@ -523,7 +571,12 @@ impl eframe::App for ViewerApp {
                             ui::side_panel::side_panel_ui(ui, settings, &info, &mut commands);
                     });
                 });
-            self.windows.benchmark.open |= benchmark;
+            #[cfg(not(target_arch = "wasm32"))]
+            {
+                self.windows.benchmark.open |= benchmark;
+            }
+            #[cfg(target_arch = "wasm32")]
+            let _ = benchmark;
         }
         egui::CentralPanel::default()
             // No fill: the window is cleared to the panels' background (see `clear_color`)
@@ -540,6 +593,7 @@ impl eframe::App for ViewerApp {
             layouts: &self.layouts,
         };
         self.windows.explain.show(&ctx, &view, &mut commands);
+        #[cfg(not(target_arch = "wasm32"))]
         self.windows.benchmark.show(&ctx);
         let scene = self.state.scene_to_save();
         self.windows.record.show(&ctx, &scene);
@@ -548,6 +602,8 @@ impl eframe::App for ViewerApp {
         for command in commands {
             self.run_command(&ctx, command);
         }
+        #[cfg(target_arch = "wasm32")]
+        web::publish_state(self, &renderer_line);
         if self.script.closes_now(self.stats.count)
             && let Some(summary) = self.stats.summary()
         {

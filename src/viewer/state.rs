@@ -33,6 +33,8 @@ pub struct ViewerState {
     pub error: Option<String>,
     /// The last thing done ("opened ..."), for the status line.
     pub status: Option<String>,
+    /// An OBJ opened from bytes (in the browser), by the name `[mesh] path` gives it.
+    memory_obj: Option<(std::path::PathBuf, Arc<[u8]>)>,
 }
 
 impl ViewerState {
@@ -62,6 +64,7 @@ impl ViewerState {
             load_warnings: Vec::new(),
             error: None,
             status: None,
+            memory_obj: None,
         };
         if !state.rebuild_mesh() {
             let error = state.error.clone();
@@ -136,6 +139,50 @@ impl ViewerState {
             if !is_scene {
                 self.frame_mesh();
             }
+        } else {
+            self.settings = previous;
+        }
+    }
+
+    /// Opens a file handed over as bytes (the browser has no paths): a scene (`.toml`) or
+    /// a mesh (anything else, read as OBJ), kept in memory for rebuilds.
+    pub fn open_bytes(&mut self, name: &str, bytes: &[u8]) {
+        if name.to_ascii_lowercase().ends_with(".toml") {
+            match std::str::from_utf8(bytes) {
+                Ok(text) => self.open_scene_text(name, text),
+                Err(_) => self.error = Some(format!("{name}: not a text file (UTF-8)")),
+            }
+            return;
+        }
+        let previous = (self.settings.clone(), self.memory_obj.clone());
+        self.memory_obj = Some((std::path::PathBuf::from(name), Arc::from(bytes)));
+        self.settings.scene.mesh = MeshSpec {
+            kind: MeshKind::Obj,
+            path: Some(std::path::PathBuf::from(name)),
+            ..previous.0.scene.mesh.clone()
+        };
+        if self.rebuild_mesh() {
+            self.status = Some(format!("opened {name}"));
+            self.frame_mesh();
+        } else {
+            (self.settings, self.memory_obj) = previous;
+        }
+    }
+
+    /// Opens a scene from its text (a built-in example, a file picked or dropped in the
+    /// browser): `name` is what the messages call it. On failure nothing changes but the
+    /// error, which names it.
+    pub fn open_scene_text(&mut self, name: &str, text: &str) {
+        let previous = self.settings.clone();
+        match Scene::from_toml_str(text, Path::new(name)) {
+            Ok(scene) => self.settings.adopt_scene(scene),
+            Err(e) => {
+                self.error = Some(e.to_string());
+                return;
+            }
+        }
+        if self.rebuild_mesh() {
+            self.status = Some(format!("opened {name}"));
         } else {
             self.settings = previous;
         }
@@ -304,9 +351,15 @@ impl ViewerState {
     /// mesh, restores its spec and records the error; returns whether it worked.
     fn rebuild_mesh(&mut self) -> bool {
         let scene = &self.settings.scene;
-        let built = scene
-            .validate(Path::new("scene"))
-            .and_then(|()| scene.in_render_space().mesh.build(&scene.base_dir()));
+        let spec = scene.in_render_space().mesh;
+        let built = scene.validate(Path::new("scene")).and_then(|()| {
+            match (&self.memory_obj, spec.kind, &spec.path) {
+                (Some((name, bytes)), MeshKind::Obj, Some(path)) if path == name => {
+                    spec.build_obj_from_bytes(name, bytes)
+                }
+                _ => spec.build(&scene.base_dir()),
+            }
+        });
         match built {
             Ok((mesh, warnings)) => {
                 self.load_warnings = warnings;

@@ -261,6 +261,8 @@ pub fn max_red_difference(a: &crate::raster::Framebuffer, b: &crate::raster::Fra
 }
 
 /// Mean FLIP error (LDR-FLIP, sRGB inputs) at nv-flip's default 67 pixels per degree.
+/// Native builds only (nv-flip is C++).
+#[cfg(not(target_arch = "wasm32"))]
 #[must_use]
 pub fn flip_mean(test: &Rgb8Image, reference: &Rgb8Image) -> f32 {
     if test.width == 0 || test.height == 0 {

@@ -124,6 +124,11 @@ impl PanelRenderer {
     /// The backend exports render with, its mesh set to `prepared`: an offscreen renderer
     /// on the viewer's own GPU device, or the CPU rasterizer.
     pub fn export_backend(&mut self, prepared: &PreparedMesh, generation: u64) -> &mut Backend {
+        // In the browser a GPU read-back cannot be waited for: exports and the teaching
+        // views take the CPU rasterizer there.
+        if cfg!(target_arch = "wasm32") {
+            return &mut self.cpu_backend;
+        }
         match &mut self.kind {
             Kind::Gpu {
                 adapter,

@@ -36,8 +36,11 @@ pub fn side_panel_ui(
             }
         });
         benchmark = ui
-            .button("Benchmark")
+            .add_enabled(!cfg!(target_arch = "wasm32"), egui::Button::new("Benchmark"))
             .on_hover_text("run time against error, measured live")
+            .on_disabled_hover_text(
+                "not in the browser: the benchmark times the native renderers on threads (run shadelab bench)",
+            )
             .clicked();
     });
     let header = |ui: &mut Ui, title: &str, open: bool, body: &mut dyn FnMut(&mut Ui)| {

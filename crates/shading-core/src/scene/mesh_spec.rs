@@ -6,7 +6,7 @@ use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
 use super::SceneError;
-use crate::mesh::obj::{ObjOptions, load_obj};
+use crate::mesh::obj::{ObjOptions, load_obj, parse_obj};
 use crate::mesh::{Mesh, procedural, teapot};
 use crate::shading::NormalWeighting;
 use crate::warning::MeshWarning;
@@ -191,6 +191,27 @@ impl MeshSpec {
     /// here; `scale` is applied to the render mesh (see [`crate::render::build_render_mesh_for`]).
     pub fn build(&self, base_dir: &Path) -> Result<(Mesh, Vec<MeshWarning>), SceneError> {
         let (mut mesh, warnings) = self.build_unflipped(base_dir)?;
+        if self.flip_winding {
+            mesh.flip_winding();
+        }
+        Ok((mesh, warnings))
+    }
+
+    /// [`MeshSpec::build`] for `kind = "obj"` from the file's bytes, already read (the
+    /// browser has no files); `name` names it in messages.
+    pub fn build_obj_from_bytes(
+        &self,
+        name: &Path,
+        bytes: &[u8],
+    ) -> Result<(Mesh, Vec<MeshWarning>), SceneError> {
+        let options = ObjOptions {
+            fit_unit_sphere: self.fit_unit_sphere,
+            ..ObjOptions::default()
+        };
+        let (mut mesh, warnings) = parse_obj(bytes, name, &options)?;
+        if self.weld.unwrap_or(false) {
+            mesh.weld_identical_positions();
+        }
         if self.flip_winding {
             mesh.flip_winding();
         }
