@@ -1,0 +1,226 @@
+// The viewer in a real browser: serves dist/ (built by `trunk build --release`) on
+// 127.0.0.1, opens it in headless Chromium through playwright-core (software WebGL via
+// SwiftShader), and checks what a student opening the link would see:
+//   - the page starts without a page error, and the viewer reports its state;
+//   - three shaded, labelled panels (Flat, Gouraud, Phong), each showing the mesh, each
+//     different from the others;
+//   - a key (W: wireframe) changes the picture;
+//   - `#lesson=1` opens lesson 1 with its fourth panel.
+// Screenshots go to $OUT (default target/web-test) so that a failure can be looked at.
+// Usage: node tests/web/browser_test.mjs DIST_DIR
+// Needs: npm's playwright-core (NODE_PATH may point at its node_modules) and Chromium at
+// $CHROMIUM (default /usr/bin/chromium).
+
+import http from 'node:http';
+import fs from 'node:fs';
+import path from 'node:path';
+import zlib from 'node:zlib';
+import { createRequire } from 'node:module';
+
+const require = createRequire(import.meta.url);
+const { chromium } = require('playwright-core');
+
+const dist = path.resolve(process.argv[2] ?? 'dist');
+const out = path.resolve(process.env.OUT ?? 'target/web-test');
+fs.mkdirSync(out, { recursive: true });
+
+const types = {
+  '.html': 'text/html; charset=utf-8',
+  '.js': 'text/javascript',
+  '.wasm': 'application/wasm',
+  '.css': 'text/css',
+  '.png': 'image/png',
+};
+const server = http.createServer((req, res) => {
+  const url = new URL(req.url, 'http://127.0.0.1');
+  const file = path.join(dist, url.pathname === '/' ? 'index.html' : url.pathname);
+  if (!file.startsWith(dist) || !fs.existsSync(file) || fs.statSync(file).isDirectory()) {
+    res.writeHead(url.pathname === '/favicon.ico' ? 204 : 404);
+    res.end();
+    return;
+  }
+  res.writeHead(200, { 'Content-Type': types[path.extname(file)] ?? 'application/octet-stream' });
+  fs.createReadStream(file).pipe(res);
+});
+await new Promise((resolve) => server.listen(0, '127.0.0.1', resolve));
+const base = `http://127.0.0.1:${server.address().port}`;
+
+// The PNG Paeth predictor.
+function paeth(a, b, c) {
+  const p = a + b - c, pa = Math.abs(p - a), pb = Math.abs(p - b), pc = Math.abs(p - c);
+  return pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
+}
+
+// A PNG decoder for Chromium's screenshots (8-bit RGB or RGBA, not interlaced).
+function decodePng(buffer) {
+  let offset = 8;
+  let width = 0, height = 0, channels = 0;
+  const idat = [];
+  while (offset < buffer.length) {
+    const length = buffer.readUInt32BE(offset);
+    const type = buffer.toString('ascii', offset + 4, offset + 8);
+    const data = buffer.subarray(offset + 8, offset + 8 + length);
+    if (type === 'IHDR') {
+      width = data.readUInt32BE(0);
+      height = data.readUInt32BE(4);
+      if (data[8] !== 8 || data[12] !== 0) throw new Error('unsupported PNG');
+      channels = { 2: 3, 6: 4 }[data[9]];
+    } else if (type === 'IDAT') {
+      idat.push(data);
+    }
+    offset += 12 + length;
+  }
+  const raw = zlib.inflateSync(Buffer.concat(idat));
+  const stride = width * channels;
+  const pixels = Buffer.alloc(height * stride);
+  for (let y = 0; y < height; y++) {
+    const filter = raw[y * (stride + 1)];
+    const line = raw.subarray(y * (stride + 1) + 1, (y + 1) * (stride + 1));
+    for (let x = 0; x < stride; x++) {
+      const a = x >= channels ? pixels[y * stride + x - channels] : 0;
+      const b = y > 0 ? pixels[(y - 1) * stride + x] : 0;
+      const c = x >= channels && y > 0 ? pixels[(y - 1) * stride + x - channels] : 0;
+      const predictor = [0, a, b, (a + b) >> 1, paeth(a, b, c)][filter];
+      pixels[y * stride + x] = (line[x] + predictor) & 0xff;
+    }
+  }
+  return { width, height, channels, pixels };
+}
+
+function region(image, r) {
+  const list = [];
+  for (let y = Math.round(r.y); y < Math.round(r.y + r.h) && y < image.height; y++) {
+    for (let x = Math.round(r.x); x < Math.round(r.x + r.w) && x < image.width; x++) {
+      const i = (y * image.width + x) * image.channels;
+      list.push([image.pixels[i], image.pixels[i + 1], image.pixels[i + 2]]);
+    }
+  }
+  return list;
+}
+
+const failures = [];
+function check(condition, message) {
+  console.log(`${condition ? 'ok  ' : 'FAIL'} ${message}`);
+  if (!condition) failures.push(message);
+}
+
+const browser = await chromium.launch({
+  executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
+  headless: true,
+  args: [
+    '--no-sandbox', '--disable-background-networking', '--disable-component-update',
+    '--disable-sync', '--no-first-run', '--disable-quic',
+    '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
+  ],
+});
+
+async function open(fragment, name) {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(`page error: ${e.message}`));
+  page.on('console', (m) => {
+    if (m.type() === 'error') errors.push(`console error: ${m.text()}`);
+  });
+  const started = Date.now();
+  await page.goto(`${base}/index.html${fragment}`);
+  let state = null;
+  try {
+    await page.waitForFunction(() => {
+      const s = document.getElementById('shadelab_state');
+      return s && JSON.parse(s.textContent).panels.length >= 3;
+    }, null, { timeout: 180000 });
+    state = JSON.parse(await page.textContent('#shadelab_state'));
+  } catch (e) {
+    const loading = await page.textContent('#loading').catch(() => '');
+    errors.push(`the viewer did not start: ${e.message} ${loading ?? ''}`);
+  }
+  console.log(`${name}: started in ${((Date.now() - started) / 1000).toFixed(1)} s`);
+  await page.screenshot({ path: path.join(out, `${name}.png`) });
+  return { page, errors, state };
+}
+
+const readState = async (page) => JSON.parse(await page.textContent('#shadelab_state'));
+const shot = async (page, name) => {
+  const file = path.join(out, `${name}.png`);
+  await page.screenshot({ path: file });
+  return decodePng(fs.readFileSync(file));
+};
+// egui repaints only on input: moving the pointer over a panel draws frames.
+const wiggle = async (page, panel, moves) => {
+  for (let k = 0; k < moves; k++) {
+    await page.mouse.move(panel.x + panel.w * (0.45 + 0.1 * (k % 2)), panel.y + 5);
+    await page.waitForTimeout(20);
+  }
+};
+const waitFrames = async (page, panel, n) => {
+  const start = (await readState(page)).frames;
+  for (let tries = 0; tries < 200; tries++) {
+    if ((await readState(page)).frames >= start + n) return;
+    await wiggle(page, panel, 2);
+  }
+};
+
+// The default page: three labelled, shaded, distinct panels.
+const first = await open('', 'default');
+check(first.state !== null, 'the viewer starts and reports its state');
+if (first.state) {
+  console.log(`renderer: ${first.state.renderer}`);
+  const titles = first.state.panels.map((p) => p.title);
+  check(JSON.stringify(titles) === JSON.stringify(['Flat', 'Gouraud', 'Phong']),
+    `three panels titled Flat, Gouraud, Phong (got ${JSON.stringify(titles)})`);
+  const image = await shot(first.page, 'default');
+  const contents = first.state.panels.map((p) => region(image, p));
+  first.state.panels.forEach((p, k) => {
+    const pixels = contents[k];
+    const background = pixels[0];
+    const lit = pixels.filter((c) => Math.abs(c[0] - background[0]) + Math.abs(c[1] - background[1]) + Math.abs(c[2] - background[2]) > 30).length;
+    check(lit * 10 > pixels.length, `${p.title}: the mesh covers ${lit} of ${pixels.length} pixels`);
+  });
+  for (let i = 0; i < contents.length; i++) {
+    for (let j = i + 1; j < contents.length; j++) {
+      const n = Math.min(contents[i].length, contents[j].length);
+      let differing = 0;
+      for (let k = 0; k < n; k++) {
+        const a = contents[i][k], b = contents[j][k];
+        if (a[0] !== b[0] || a[1] !== b[1] || a[2] !== b[2]) differing++;
+      }
+      check(differing > 500, `${titles[i]} and ${titles[j]} differ in ${differing} pixels`);
+    }
+  }
+  // Frame time: frames drawn while the pointer keeps moving (each move asks for one).
+  const t0 = Date.now();
+  const f0 = (await readState(first.page)).frames;
+  while (Date.now() - t0 < 8000) await wiggle(first.page, first.state.panels[0], 5);
+  const frames = (await readState(first.page)).frames - f0;
+  console.log(`frame time in headless Chromium (pointer moving): ${frames > 0 ? ((Date.now() - t0) / frames).toFixed(1) : 'n/a'} ms a frame over ${frames} frames`);
+
+  // A key changes the picture: W toggles the wireframe overlay.
+  const panel = first.state.panels[2];
+  await first.page.mouse.move(panel.x + panel.w / 2, panel.y + panel.h / 2);
+  await first.page.keyboard.press('w');
+  await waitFrames(first.page, panel, 3);
+  const after = await shot(first.page, 'default-after-w');
+  const before = region(image, panel), now = region(after, panel);
+  let changed = 0;
+  for (let k = 0; k < Math.min(before.length, now.length); k++) {
+    if (before[k][0] !== now[k][0] || before[k][1] !== now[k][1] || before[k][2] !== now[k][2]) changed++;
+  }
+  check(changed > 200, `the W key changes ${changed} pixels of the Phong panel`);
+}
+check(first.errors.length === 0, `no page errors (${first.errors.join(' | ')})`);
+await first.page.close();
+
+// A link to lesson 1.
+const lesson = await open('#lesson=1', 'lesson-1');
+if (lesson.state) {
+  check((lesson.state.lesson ?? '').startsWith('1.'), `#lesson=1 opens lesson 1 (got ${lesson.state.lesson})`);
+  check(lesson.state.panels.length === 4, `lesson 1 shows four panels (got ${lesson.state.panels.length})`);
+} else {
+  check(false, '#lesson=1: the viewer starts');
+}
+check(lesson.errors.length === 0, `no page errors in lesson 1 (${lesson.errors.join(' | ')})`);
+
+await browser.close();
+server.close();
+console.log(failures.length === 0 ? 'browser test: all passed' : `browser test: ${failures.length} failed`);
+process.exit(failures.length === 0 ? 0 : 1);
