@@ -204,7 +204,7 @@ fn bad_input_fails_with_one_line_naming_the_file() {
                 "--renderer",
                 "cpu",
             ],
-            "analytic",
+            "exact surface",
         ),
         (
             vec![
