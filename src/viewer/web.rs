@@ -86,7 +86,8 @@ pub fn start() {
 
 /// What the page shows, as JSON in the hidden element `#shadelab_state`, for scripts and
 /// browser tests (the canvas itself has no text to read): frames drawn, the renderer, the
-/// open lesson, the error line, and each panel's title and rectangle in CSS pixels. The
+/// open lesson, the error and status lines, the mesh kind and its triangle count, and
+/// each panel's title and rectangle in CSS pixels. The
 /// native viewer prints the same panel lines with `--screenshot`.
 pub fn publish_state(app: &ViewerApp, renderer_line: &str) {
     let Some(document) = web_sys::window().and_then(|w| w.document()) else {
@@ -124,6 +125,9 @@ pub fn publish_state(app: &ViewerApp, renderer_line: &str) {
         "renderer": renderer_line,
         "lesson": settings.lesson.map(|id| super::lessons::lesson(id).heading()),
         "error": app.state.error,
+        "status": app.state.status,
+        "mesh": settings.scene.mesh.kind.name(),
+        "triangles": app.state.render_mesh().triangle_count(),
         "panels": panels,
     });
     element.set_text_content(Some(&state.to_string()));

@@ -5,7 +5,9 @@
 //   - three shaded, labelled panels (Flat, Gouraud, Phong), each showing the mesh, each
 //     different from the others;
 //   - a key (W: wireframe) changes the picture;
-//   - `#lesson=1` opens lesson 1 with its fourth panel.
+//   - `#lesson=1` opens lesson 1 with its fourth panel, `#scene=teapot` the teapot;
+//   - an OBJ dropped on the page opens (the bunny's 3,674 triangles), and Export PNG
+//     (Ctrl+S) offers a PNG download of the panels with their labels.
 // Screenshots go to $OUT (default target/web-test) so that a failure can be looked at.
 // Usage: node tests/web/browser_test.mjs DIST_DIR
 // Needs: npm's playwright-core (NODE_PATH may point at its node_modules) and Chromium at
@@ -207,8 +209,56 @@ if (first.state) {
   }
   check(changed > 200, `the W key changes ${changed} pixels of the Phong panel`);
 }
+if (first.state) {
+  // Drop an OBJ on the canvas, as a student drags a file onto the page.
+  const obj = fs.readFileSync(path.resolve(path.dirname(new URL(import.meta.url).pathname), '../../assets/bunny.obj'), 'utf8');
+  await first.page.evaluate((text) => {
+    const canvas = document.getElementById('shadelab_canvas');
+    const data = new DataTransfer();
+    data.items.add(new File([text], 'bunny.obj', { type: 'text/plain' }));
+    for (const type of ['dragenter', 'dragover', 'drop']) {
+      canvas.dispatchEvent(new DragEvent(type, { dataTransfer: data, bubbles: true, cancelable: true }));
+    }
+  }, obj);
+  let dropped = null;
+  for (let tries = 0; tries < 100; tries++) {
+    await wiggle(first.page, first.state.panels[0], 2);
+    dropped = await readState(first.page);
+    if (dropped.mesh === 'obj') break;
+  }
+  check(dropped.mesh === 'obj' && dropped.triangles === 3674,
+    `a dropped OBJ opens (mesh ${dropped.mesh}, ${dropped.triangles} triangles, status ${dropped.status}, error ${dropped.error})`);
+  await shot(first.page, 'dropped-bunny');
+
+  // Export PNG: Ctrl+S offers the comparison as a download (rfd's download link).
+  await first.page.keyboard.press('Control+s');
+  await wiggle(first.page, first.state.panels[0], 4);
+  let downloaded = null;
+  try {
+    await first.page.waitForSelector('#rfd-output', { timeout: 120000 });
+    const [download] = await Promise.all([
+      first.page.waitForEvent('download', { timeout: 60000 }),
+      first.page.click('#rfd-output'),
+    ]);
+    const file = path.join(out, download.suggestedFilename());
+    await download.saveAs(file);
+    downloaded = { name: download.suggestedFilename(), png: decodePng(fs.readFileSync(file)) };
+  } catch (e) {
+    console.log(`export: ${e.message}`);
+  }
+  check(downloaded !== null && downloaded.name === 'shadelab-compare.png'
+      && downloaded.png.width > 600 && downloaded.png.height > 200,
+    `Export PNG downloads ${downloaded ? `${downloaded.name}, ${downloaded.png.width}x${downloaded.png.height}` : 'nothing'}`);
+}
 check(first.errors.length === 0, `no page errors (${first.errors.join(' | ')})`);
 await first.page.close();
+
+// A link to a built-in scene.
+const teapot = await open('#scene=teapot', 'scene-teapot');
+check(teapot.state !== null && teapot.state.mesh === 'teapot',
+  `#scene=teapot opens the teapot (got ${teapot.state?.mesh}, ${teapot.state?.triangles} triangles)`);
+check(teapot.errors.length === 0, `no page errors with the teapot (${teapot.errors.join(' | ')})`);
+await teapot.page.close();
 
 // A link to lesson 1.
 const lesson = await open('#lesson=1', 'lesson-1');
