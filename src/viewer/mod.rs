@@ -148,6 +148,9 @@ pub struct ViewerApp {
     outcome: Arc<Mutex<Option<String>>>,
     /// Files the browser handed over (its picker and drops are asynchronous).
     inbox: files::Inbox,
+    /// The page's link fragment last followed (`#lesson=4`), in the browser.
+    #[cfg(target_arch = "wasm32")]
+    link: Option<String>,
 }
 
 impl ViewerApp {
@@ -184,6 +187,8 @@ impl ViewerApp {
             applied_zoom: 0.0,
             outcome,
             inbox: files::Inbox::default(),
+            #[cfg(target_arch = "wasm32")]
+            link: None,
         };
         if let Some(n) = args.lesson {
             match lessons::by_number(n) {
@@ -486,10 +491,19 @@ impl eframe::App for ViewerApp {
         }
     }
 
+    /// In the browser the settings are saved every few seconds (on frames): a closed tab
+    /// gives the page no reliable last chance to save.
+    #[cfg(target_arch = "wasm32")]
+    fn auto_save_interval(&self) -> std::time::Duration {
+        std::time::Duration::from_secs(3)
+    }
+
     /// One frame: input and shortcuts give commands, the UI edits the settings, the panels
     /// and windows draw from them, the state rebuilds what changed, the commands run.
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let started = Instant::now();
+        #[cfg(target_arch = "wasm32")]
+        self.follow_link(&_frame.info().web_info.location.hash);
         if let Some(last) = self.stats.last_frame {
             self.stats.frame_ms = last.elapsed().as_secs_f32() * 1000.0;
             let sample = (self.stats.frame_ms, self.stats.ui_ms);

@@ -84,10 +84,32 @@ pub fn start() {
     });
 }
 
+impl ViewerApp {
+    /// Follows a change of the page's link fragment (a teacher's page linking `#lesson=2`
+    /// while the viewer is open): opens that lesson or scene. The fragment the page was
+    /// opened with was followed at start.
+    pub(super) fn follow_link(&mut self, fragment: &str) {
+        let Some(last) = self.link.replace(fragment.to_string()) else {
+            return;
+        };
+        if last == fragment {
+            return;
+        }
+        let args = args_from_fragment(fragment);
+        if let Some((file, text)) = args.example.as_deref().and_then(super::examples::example) {
+            self.state.open_scene_text(&file, text);
+        }
+        if let Some(id) = args.lesson.and_then(super::lessons::by_number) {
+            self.state.open_lesson(id);
+        }
+    }
+}
+
 /// What the page shows, as JSON in the hidden element `#shadelab_state`, for scripts and
 /// browser tests (the canvas itself has no text to read): frames drawn, the renderer, the
-/// open lesson, the error and status lines, the mesh kind and its triangle count, and
-/// each panel's title and rectangle in CSS pixels. The
+/// open lesson, the error and status lines, the mesh kind and its triangle count, the
+/// wireframe overlay, the explained pixel, and each panel's title and rectangle in CSS
+/// pixels. The
 /// native viewer prints the same panel lines with `--screenshot`.
 pub fn publish_state(app: &ViewerApp, renderer_line: &str) {
     let Some(document) = web_sys::window().and_then(|w| w.document()) else {
@@ -128,6 +150,8 @@ pub fn publish_state(app: &ViewerApp, renderer_line: &str) {
         "status": app.state.status,
         "mesh": settings.scene.mesh.kind.name(),
         "triangles": app.state.render_mesh().triangle_count(),
+        "wireframe": settings.overlays.wireframe,
+        "explained": app.windows.explain.shown().map(|e| e.pixel),
         "panels": panels,
     });
     element.set_text_content(Some(&state.to_string()));

@@ -7,7 +7,8 @@
 //   - a key (W: wireframe) changes the picture;
 //   - `#lesson=1` opens lesson 1 with its fourth panel, `#scene=teapot` the teapot;
 //   - an OBJ dropped on the page opens (the bunny's 3,674 triangles), and Export PNG
-//     (Ctrl+S) offers a PNG download of the panels with their labels.
+//     (Ctrl+S) offers a PNG download of the panels with their labels;
+//   - the settings survive a reload, and a new `#lesson=2` in the address opens lesson 2.
 // Screenshots go to $OUT (default target/web-test) so that a failure can be looked at.
 // Usage: node tests/web/browser_test.mjs DIST_DIR
 // Needs: npm's playwright-core (NODE_PATH may point at its node_modules) and Chromium at
@@ -208,6 +209,18 @@ if (first.state) {
     if (before[k][0] !== now[k][0] || before[k][1] !== now[k][1] || before[k][2] !== now[k][2]) changed++;
   }
   check(changed > 200, `the W key changes ${changed} pixels of the Phong panel`);
+
+  // Explain a pixel: Alt+click on a panel pins it and the explain window answers.
+  await first.page.keyboard.down('Alt');
+  await first.page.mouse.click(panel.x + panel.w / 2, panel.y + panel.h / 2);
+  await first.page.keyboard.up('Alt');
+  let explained = null;
+  for (let tries = 0; tries < 100 && !explained; tries++) {
+    await wiggle(first.page, first.state.panels[0], 2);
+    explained = (await readState(first.page)).explained;
+  }
+  check(Array.isArray(explained), `Alt+click explains a pixel (${JSON.stringify(explained)})`);
+  await shot(first.page, 'explained');
 }
 if (first.state) {
   // Drop an OBJ on the canvas, as a student drags a file onto the page.
@@ -249,6 +262,35 @@ if (first.state) {
   check(downloaded !== null && downloaded.name === 'shadelab-compare.png'
       && downloaded.png.width > 600 && downloaded.png.height > 200,
     `Export PNG downloads ${downloaded ? `${downloaded.name}, ${downloaded.png.width}x${downloaded.png.height}` : 'nothing'}`);
+}
+if (first.state) {
+  // Settings live in the browser's storage: the wireframe (W, above) survives a reload.
+  const t0 = Date.now();
+  while (Date.now() - t0 < 5000) await wiggle(first.page, first.state.panels[0], 5);
+  await first.page.reload();
+  let reloaded = null;
+  try {
+    await first.page.waitForFunction(() => {
+      const s = document.getElementById('shadelab_state');
+      return s && JSON.parse(s.textContent).panels.length >= 3;
+    }, null, { timeout: 120000 });
+    reloaded = await readState(first.page);
+  } catch (e) {
+    console.log(`reload: ${e.message}`);
+  }
+  check(reloaded !== null && reloaded.wireframe === true,
+    `the settings survive a reload (wireframe ${reloaded?.wireframe})`);
+
+  // A link followed while the viewer is open: the fragment changes, the lesson opens.
+  await first.page.evaluate(() => { window.location.hash = '#lesson=2'; });
+  let linked = null;
+  for (let tries = 0; tries < 100; tries++) {
+    await wiggle(first.page, { x: 400, y: 100, w: 400, h: 100 }, 2);
+    linked = await readState(first.page);
+    if ((linked.lesson ?? '').startsWith('2.')) break;
+  }
+  check((linked?.lesson ?? '').startsWith('2.'), `a new #lesson=2 opens lesson 2 (got ${linked?.lesson})`);
+  await shot(first.page, 'lesson-2-by-link');
 }
 check(first.errors.length === 0, `no page errors (${first.errors.join(' | ')})`);
 await first.page.close();
