@@ -432,7 +432,7 @@ pub fn animate(args: &AnimateArgs) -> Result<String> {
     if let Some(mode) = args.mode {
         scene.shading.mode = mode.into();
     }
-    let mut backend = Backend::new(args.scene.renderer)?;
+    let mut backend = Backend::new(args.scene.renderer)?.sharing_visibility();
     let started = web_time::Instant::now();
     let mut progress = |done: usize, total: usize| {
         if done.is_multiple_of(10) || done == total {

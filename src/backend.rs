@@ -11,7 +11,8 @@ use shading_core::derivative::{derivative_caption, derivative_view};
 use shading_core::error_map::error_heatmap;
 use shading_core::image::Rgb8Image;
 use shading_core::metrics::Comparison;
-use shading_core::render::{PreparedMesh, render_cpu};
+use shading_core::raster::Visibility;
+use shading_core::render::{PreparedMesh, render_cpu, render_cpu_shared};
 use shading_core::scene::Scene;
 use shading_core::shading::{ShadingMode, ShadingOptions};
 use shading_gpu::{FrameDescription, GpuContext, OffscreenRenderer};
@@ -37,6 +38,9 @@ pub struct Backend {
     uploaded: Option<u64>,
     /// One line for the user: what renders, and why.
     pub description: String,
+    /// The CPU rasterizer's last coverage pass, kept for the next panel of the same
+    /// geometry when sharing is on ([`Backend::share_visibility`]).
+    visibility: Option<Option<Visibility>>,
 }
 
 impl Backend {
@@ -56,9 +60,8 @@ impl Backend {
             }
             Err(e) if choice == RendererChoice::Gpu => bail!("--renderer gpu: {e}"),
             Err(e) => Ok(Self {
-                gpu: None,
-                uploaded: None,
                 description: format!("CPU rasterizer ({e})"),
+                ..Self::cpu()
             }),
         }
     }
@@ -70,6 +73,7 @@ impl Backend {
             gpu: None,
             uploaded: None,
             description: "CPU rasterizer (shading-core)".into(),
+            visibility: None,
         }
     }
 
@@ -81,7 +85,26 @@ impl Backend {
             gpu: Some(OffscreenRenderer::new(context)),
             uploaded: None,
             description,
+            visibility: None,
         }
+    }
+
+    /// With sharing on, the CPU rasterizer keeps each frame's coverage pass (triangle and
+    /// depth per pixel) and shades the next frame from it when the geometry is the same
+    /// (the same clip-space vertices, triangles, size and culling): the flat, Gouraud and
+    /// Phong panels of one view, or a panel whose lights or material changed. Off by
+    /// default, so that a benchmark's repeated frames each pay for their own; off, the
+    /// kept pass is dropped.
+    pub fn share_visibility(&mut self, on: bool) {
+        self.visibility = on.then_some(None);
+    }
+
+    /// This backend with [`Backend::share_visibility`] on: for callers that draw several
+    /// panels of one view, or a sequence of views.
+    #[must_use]
+    pub fn sharing_visibility(mut self) -> Self {
+        self.share_visibility(true);
+        self
     }
 
     #[must_use]
@@ -157,7 +180,10 @@ impl Backend {
                 if let Some(gpu) = &mut self.gpu {
                     gpu.last_pass_ms = None;
                 }
-                let fb = render_cpu(scene, prepared, options, width, height)?;
+                let fb = match &mut self.visibility {
+                    Some(kept) => render_cpu_shared(scene, prepared, options, width, height, kept)?,
+                    None => render_cpu(scene, prepared, options, width, height)?,
+                };
                 let image = fb.to_rgb8(scene.lighting.gamma, scene.image.background);
                 Ok((image, fb.coverage_mask()))
             }

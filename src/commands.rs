@@ -317,7 +317,7 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
     check_output(&args.scene)?;
     let (scene, _) = load_scene(&args.scene)?;
     let prepared = prepare(&scene)?;
-    let mut backend = Backend::new(args.scene.renderer)?;
+    let mut backend = Backend::new(args.scene.renderer)?.sharing_visibility();
     backend.set_mesh(&prepared);
     let (panels, coverages) = compare_panels(&scene, &prepared, &mut backend, args.with_reference)?;
     let image = compose(&panels);

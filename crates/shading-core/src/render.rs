@@ -7,7 +7,7 @@ use glam::Vec3;
 use crate::image::Rgb8Image;
 use crate::mesh::{Mesh, RenderMesh};
 use crate::normals::build_render_mesh;
-use crate::raster::{self, FrameUniforms, Framebuffer};
+use crate::raster::{self, FrameUniforms, Framebuffer, Visibility};
 use crate::reference::{PatchReference, ReferenceError, render_reference};
 use crate::scene::{MeshSpec, NormalMatrix, Scene, SceneError};
 use crate::shading::{ShadingMode, ShadingOptions};
@@ -123,6 +123,19 @@ pub fn render_cpu(
     width: u32,
     height: u32,
 ) -> Result<Framebuffer, ReferenceError> {
+    render_cpu_shared(scene, prepared, options, width, height, &mut None)
+}
+
+/// [`render_cpu`], rasterizing coverage only when `visibility` is not already that of
+/// this geometry (see [`raster::rasterize_shared`]), and leaving it there for the next.
+pub fn render_cpu_shared(
+    scene: &Scene,
+    prepared: &PreparedMesh,
+    options: &ShadingOptions,
+    width: u32,
+    height: u32,
+    visibility: &mut Option<Visibility>,
+) -> Result<Framebuffer, ReferenceError> {
     let scene = &scene.in_render_space();
     let lighting = scene.lighting();
     let aspect = width as f32 / height.max(1) as f32;
@@ -154,13 +167,15 @@ pub fn render_cpu(
         }
         _ => {
             let uniforms = FrameUniforms::new(&scene.camera, aspect, &scene.material, &lighting);
-            Ok(raster::render(
+            let mut framebuffer = Framebuffer::new(width, height);
+            raster::render_shared(
+                &mut framebuffer,
                 &prepared.render_mesh,
                 &uniforms,
                 options,
-                width,
-                height,
-            ))
+                visibility,
+            );
+            Ok(framebuffer)
         }
     }
 }

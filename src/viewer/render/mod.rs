@@ -81,7 +81,7 @@ impl PanelRenderer {
         Self {
             kind,
             gpu_failure,
-            cpu_backend: Backend::cpu(),
+            cpu_backend: Backend::cpu().sharing_visibility(),
         }
     }
 
@@ -141,7 +141,7 @@ impl PanelRenderer {
                         queue: render_state.queue.clone(),
                         adapter: adapter.clone(),
                     };
-                    Box::new(Backend::with_context(context))
+                    Box::new(Backend::with_context(context).sharing_visibility())
                 });
                 backend.use_mesh(prepared, generation);
                 backend

@@ -31,7 +31,7 @@ impl Default for TexturePanels {
     fn default() -> Self {
         Self {
             slots: Default::default(),
-            backend: Backend::cpu(),
+            backend: Backend::cpu().sharing_visibility(),
             renders: 0,
         }
     }

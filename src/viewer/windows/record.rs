@@ -76,7 +76,7 @@ pub fn record(
     path: &std::path::Path,
     progress: &mut dyn FnMut(usize, usize) -> ControlFlow<()>,
 ) -> anyhow::Result<String> {
-    let mut backend = Backend::new(RendererChoice::Auto)?;
+    let mut backend = Backend::new(RendererChoice::Auto)?.sharing_visibility();
     let Rendered {
         scene,
         frames,

@@ -1,7 +1,9 @@
 //! The CPU reference rasterizer, shaped like a small GPU pipeline: a vertex stage that
 //! produces a clip-space position and varyings, clipping against the near plane in
 //! homogeneous space, half-space edge functions with the top-left fill rule, a depth
-//! buffer, and a fragment stage. The shaders in [`shaders`] use the same names and formulas
+//! buffer found for the whole frame before any shading ([`visibility`]: a visibility
+//! buffer, which panels of one geometry share), and a fragment stage run once per visible
+//! pixel. The shaders in [`shaders`] use the same names and formulas
 //! as `shaders/*.wgsl`, so the two can be read side by side.
 //!
 //! [`scanline`] is the lecture's textbook polygon scanline interpolation, kept apart: it
@@ -11,10 +13,12 @@ pub mod framebuffer;
 pub mod pipeline;
 pub mod scanline;
 pub mod shaders;
+pub mod visibility;
 
 pub use framebuffer::{Framebuffer, NO_TRIANGLE};
-pub use pipeline::{Pipeline, Varying, rasterize};
+pub use pipeline::{Pipeline, Varying, rasterize, rasterize_shared};
 pub use shaders::{FlatShader, FrameUniforms, GouraudShader, PhongShader};
+pub use visibility::Visibility;
 
 use crate::mesh::RenderMesh;
 use crate::shading::{ShadingMode, ShadingOptions};
@@ -35,31 +39,48 @@ pub fn render(
     framebuffer
 }
 
-/// Renders into an existing (cleared) framebuffer.
+/// Renders into an existing framebuffer (every pixel is overwritten).
 pub fn render_into(
     framebuffer: &mut Framebuffer,
     mesh: &RenderMesh,
     uniforms: &FrameUniforms<'_>,
     options: &ShadingOptions,
 ) {
+    render_shared(framebuffer, mesh, uniforms, options, &mut None);
+}
+
+/// [`render_into`], shading from `visibility` when it is of the same geometry (see
+/// [`rasterize_shared`]): the flat, Gouraud and Phong panels of one view rasterize their
+/// coverage once.
+pub fn render_shared(
+    framebuffer: &mut Framebuffer,
+    mesh: &RenderMesh,
+    uniforms: &FrameUniforms<'_>,
+    options: &ShadingOptions,
+    visibility: &mut Option<Visibility>,
+) {
     match options.mode {
-        ShadingMode::Flat => {
-            rasterize(framebuffer, mesh, &FlatShader::new(mesh, uniforms), options)
-        }
-        ShadingMode::Gouraud => rasterize(
+        ShadingMode::Flat => rasterize_shared(
+            framebuffer,
+            mesh,
+            &FlatShader::new(mesh, uniforms),
+            options,
+            visibility,
+        ),
+        ShadingMode::Gouraud => rasterize_shared(
             framebuffer,
             mesh,
             &GouraudShader::new(mesh, uniforms),
             options,
+            visibility,
         ),
-        ShadingMode::Phong => {
-            rasterize(
-                framebuffer,
-                mesh,
-                &PhongShader::new(mesh, uniforms, options.renormalize),
-                options,
-            );
-        }
+        ShadingMode::Phong => rasterize_shared(
+            framebuffer,
+            mesh,
+            &PhongShader::new(mesh, uniforms, options.renormalize),
+            options,
+            visibility,
+        ),
         ShadingMode::Reference => {}
     }
 }

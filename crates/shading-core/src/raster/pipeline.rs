@@ -9,7 +9,7 @@ use glam::{Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
 use super::framebuffer::Framebuffer;
-use crate::color::saturate_rgb;
+use super::visibility::Visibility;
 use crate::mesh::RenderMesh;
 use crate::shading::{Interpolation, ShadingOptions};
 
@@ -19,8 +19,6 @@ const SUBPIXEL: f32 = (1 << SUBPIXEL_BITS) as f32;
 /// Triangles are clipped to a guard band this many times the viewport (in NDC units), so
 /// that fixed-point edge functions cannot overflow.
 pub const GUARD_BAND: f32 = 8.0;
-/// Rows per parallel band.
-const BAND_ROWS: u32 = 16;
 
 /// Values carried from the vertex stage to the fragment stage, blended by weights.
 pub trait Varying: Copy + Send + Sync {
@@ -58,107 +56,163 @@ pub trait Pipeline: Sync {
 }
 
 #[derive(Clone, Copy)]
-struct ClipVertex<V> {
-    clip: Vec4,
-    varying: V,
+pub(super) struct ClipVertex<V> {
+    pub clip: Vec4,
+    pub varying: V,
 }
 
-/// A triangle after clipping and the perspective divide, ready to rasterize.
-#[derive(Clone, Copy)]
-struct ScreenTriangle<V> {
+/// A triangle after clipping and the perspective divide, ready to rasterize: geometry
+/// only. Its varyings are the mesh triangle's three vertices' (after `swapped`), or, for a
+/// triangle the clipper cut (`fan` > 0), those of corners 0, `fan` and `fan + 1` of the
+/// clipped polygon, which the shading pass recomputes (clipping is rare).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct TriangleSetup {
     /// Snapped screen positions in 1/256 pixel.
-    x: [i64; 3],
-    y: [i64; 3],
+    pub x: [i64; 3],
+    pub y: [i64; 3],
     /// NDC depth.
-    z: [f32; 3],
+    pub z: [f32; 3],
     /// 1/w of each vertex, for perspective-correct weights.
-    inv_w: [f32; 3],
-    varying: [V; 3],
-    /// Twice the signed area in fixed point (positive after setup).
-    area: i64,
-    triangle: u32,
+    pub inv_w: [f32; 3],
+    /// The inverse of twice the area in fixed point (positive after setup).
+    pub inv_area: f32,
+    /// The render-mesh triangle.
+    pub triangle: u32,
+    /// Corners 1 and 2 were exchanged to make the area positive.
+    pub swapped: bool,
+    /// 0 for an unclipped triangle; else its place in the clipped polygon's fan.
+    pub fan: u8,
     /// Pixel bounds, inclusive.
-    min_x: u32,
-    max_x: u32,
-    min_y: u32,
-    max_y: u32,
+    pub min_x: u32,
+    pub max_x: u32,
+    pub min_y: u32,
+    pub max_y: u32,
 }
 
-/// Runs `pipeline` over every triangle of `mesh` into `framebuffer`.
+impl TriangleSetup {
+    /// The three edge functions at the centre of pixel (`x`, `y`), each with the top-left
+    /// rule's bias applied: the pixel is covered when all three are `>= 0`. Edge k is
+    /// opposite vertex k. Exact (integers): the coverage pass and the shading pass get the
+    /// same values.
+    #[inline]
+    pub fn edges_at(&self, x: u32, y: u32) -> [i64; 3] {
+        let step = SUBPIXEL as i64;
+        let (px, py) = (
+            i64::from(x) * step + step / 2,
+            i64::from(y) * step + step / 2,
+        );
+        let [x0, x1, x2] = self.x;
+        let [y0, y1, y2] = self.y;
+        [
+            edge(x1, y1, x2, y2, px, py),
+            edge(x2, y2, x0, y0, px, py),
+            edge(x0, y0, x1, y1, px, py),
+        ]
+    }
+
+    /// The top-left rule's bias of each edge: 0 for a top or left edge, -1 otherwise, so
+    /// that `e + bias >= 0` excludes pixel centres exactly on the other edges.
+    #[inline]
+    pub fn biases(&self) -> [i64; 3] {
+        let [x0, x1, x2] = self.x;
+        let [y0, y1, y2] = self.y;
+        let bias = |ax, ay, bx, by| if is_top_left(ax, ay, bx, by) { 0 } else { -1 };
+        [
+            bias(x1, y1, x2, y2),
+            bias(x2, y2, x0, y0),
+            bias(x0, y0, x1, y1),
+        ]
+    }
+
+    /// Screen-space (affine) barycentric weights from the edge functions.
+    #[inline]
+    pub fn weights(&self, e: [i64; 3]) -> [f32; 3] {
+        [
+            e[0] as f32 * self.inv_area,
+            e[1] as f32 * self.inv_area,
+            e[2] as f32 * self.inv_area,
+        ]
+    }
+
+    /// NDC depth at the screen-space weights `b`.
+    #[inline]
+    pub fn depth(&self, b: [f32; 3]) -> f32 {
+        b[0] * self.z[0] + b[1] * self.z[1] + b[2] * self.z[2]
+    }
+
+    /// The weights the varyings are blended with: `b` as it is for affine
+    /// (screen-linear) interpolation, divided by w and renormalized for perspective-
+    /// correct interpolation.
+    #[inline]
+    pub fn varying_weights(&self, b: [f32; 3], interpolation: Interpolation) -> [f32; 3] {
+        match interpolation {
+            // Screen-space linear: the barycentrics as they are. The WGSL reaches the
+            // same value by dividing q * w by w per fragment (shaders/interpolation.wgsl).
+            Interpolation::Affine => b,
+            Interpolation::Perspective => {
+                let pw = [
+                    b[0] * self.inv_w[0],
+                    b[1] * self.inv_w[1],
+                    b[2] * self.inv_w[2],
+                ];
+                let sum = pw[0] + pw[1] + pw[2];
+                [pw[0] / sum, pw[1] / sum, pw[2] / sum]
+            }
+        }
+    }
+}
+
+/// Runs `pipeline` over every triangle of `mesh` into `framebuffer` (which it overwrites:
+/// every pixel gets the nearest fragment or is cleared). Coverage and depth come first,
+/// for the whole frame ([`Visibility`]), then the fragment stage runs once per visible
+/// pixel: the image is the one a depth-tested forward renderer draws, without shading
+/// the fragments that a nearer one hides.
 pub fn rasterize<P: Pipeline>(
     framebuffer: &mut Framebuffer,
     mesh: &RenderMesh,
     pipeline: &P,
     options: &ShadingOptions,
 ) {
+    rasterize_shared(framebuffer, mesh, pipeline, options, &mut None);
+}
+
+/// [`rasterize`], reusing `visibility` when it is of the same geometry (the same clip-space
+/// vertices, triangles, size and culling: panels that differ only in shading), and
+/// leaving this frame's visibility there for the next panel.
+pub fn rasterize_shared<P: Pipeline>(
+    framebuffer: &mut Framebuffer,
+    mesh: &RenderMesh,
+    pipeline: &P,
+    options: &ShadingOptions,
+    visibility: &mut Option<Visibility>,
+) {
     let (width, height) = (framebuffer.width, framebuffer.height);
-    if width == 0 || height == 0 {
-        return;
-    }
     // Vertex stage, once per vertex (as a GPU with a post-transform cache would).
-    let vertices: Vec<ClipVertex<P::Varying>> = (0..mesh.vertex_count() as u32)
+    let (clip, varyings): (Vec<Vec4>, Vec<P::Varying>) = (0..mesh.vertex_count() as u32)
         .into_par_iter()
-        .map(|i| {
-            let (clip, varying) = pipeline.vertex(i);
-            ClipVertex { clip, varying }
-        })
-        .collect();
-
-    // Primitive assembly, clipping and setup, per triangle.
-    let screen: Vec<ScreenTriangle<P::Varying>> = mesh
-        .triangles
-        .par_iter()
-        .enumerate()
-        .flat_map_iter(|(t, tri)| {
-            let input = tri.map(|i| vertices[i as usize]);
-            let mut out = Vec::new();
-            let polygon = clip_polygon(&input, options.interpolation == Interpolation::Affine);
-            for k in 1..polygon.len().saturating_sub(1) {
-                let corners = [polygon[0], polygon[k], polygon[k + 1]];
-                if let Some(s) = setup(&corners, t as u32, width, height, options.cull_back_faces) {
-                    out.push(s);
-                }
-            }
-            out
-        })
-        .collect();
-
-    // Bin triangles into bands of rows, then rasterize the bands in parallel. Within a
-    // band triangles keep their submission order, so the result does not depend on the
-    // number of threads.
-    let bands = height.div_ceil(BAND_ROWS) as usize;
-    let mut binned: Vec<Vec<u32>> = vec![Vec::new(); bands];
-    for (i, s) in screen.iter().enumerate() {
-        for band in (s.min_y / BAND_ROWS)..=(s.max_y / BAND_ROWS) {
-            binned[band as usize].push(i as u32);
-        }
+        .map(|i| pipeline.vertex(i))
+        .unzip();
+    let reusable = visibility
+        .as_ref()
+        .is_some_and(|v| v.is_of(mesh, &clip, width, height, options.cull_back_faces));
+    if !reusable {
+        *visibility = Some(Visibility::new(
+            mesh,
+            clip,
+            width,
+            height,
+            options.cull_back_faces,
+        ));
     }
-    let row_len = width as usize;
-    let band_len = row_len * BAND_ROWS as usize;
-    framebuffer
-        .color
-        .par_chunks_mut(band_len)
-        .zip(framebuffer.depth.par_chunks_mut(band_len))
-        .zip(framebuffer.triangle.par_chunks_mut(band_len))
-        .enumerate()
-        .for_each(|(band, ((color, depth), ids))| {
-            let y0 = band as u32 * BAND_ROWS;
-            let y1 = (y0 + BAND_ROWS).min(height) - 1;
-            for &i in &binned[band] {
-                let s = &screen[i as usize];
-                raster_triangle(
-                    s,
-                    pipeline,
-                    options.interpolation,
-                    width,
-                    y0,
-                    y1,
-                    color,
-                    depth,
-                    ids,
-                );
-            }
-        });
+    if let Some(visibility) = visibility {
+        visibility.shade(
+            framebuffer,
+            mesh,
+            pipeline,
+            &varyings,
+            options.interpolation,
+        );
+    }
 }
 
 /// Clips a triangle against the near and far planes (`0 <= z <= w`) and the guard band
@@ -170,7 +224,10 @@ pub fn rasterize<P: Pipeline>(
 /// interpolation they use the parameter along the projected edge instead, so that the
 /// clipped triangle interpolates exactly as the unclipped one would on screen (the Vulkan
 /// rule for `NoPerspective` outputs, which lavapipe follows).
-fn clip_polygon<V: Varying>(triangle: &[ClipVertex<V>; 3], affine: bool) -> Vec<ClipVertex<V>> {
+pub(super) fn clip_polygon<V: Varying>(
+    triangle: &[ClipVertex<V>; 3],
+    affine: bool,
+) -> Vec<ClipVertex<V>> {
     let planes: [fn(Vec4) -> f32; 6] = [
         |c| c.z,
         |c| c.w - c.z,
@@ -231,14 +288,17 @@ fn screen_parameter(a: Vec4, b: Vec4, p: Vec4) -> Option<f32> {
     t.is_finite().then_some(t)
 }
 
-/// Perspective divide, viewport transform, snapping, culling and bounds.
-fn setup<V: Varying>(
+/// Perspective divide, viewport transform, snapping, culling and bounds of `corners`,
+/// which are corners 0, `fan` and `fan + 1` of mesh triangle `triangle` after clipping
+/// (`fan` is 0 when it was not clipped).
+pub(super) fn setup<V>(
     corners: &[ClipVertex<V>; 3],
     triangle: u32,
+    fan: u8,
     width: u32,
     height: u32,
     cull_back_faces: bool,
-) -> Option<ScreenTriangle<V>> {
+) -> Option<TriangleSetup> {
     let mut x = [0i64; 3];
     let mut y = [0i64; 3];
     let mut z = [0f32; 3];
@@ -256,7 +316,6 @@ fn setup<V: Varying>(
         z[k] = ndc.z;
         inv_w[k] = w;
     }
-    let mut varying = corners.map(|c| c.varying);
     // Screen y points down, so counter-clockwise in NDC has negative area here.
     let mut area = edge(x[0], y[0], x[1], y[1], x[2], y[2]);
     if area == 0 {
@@ -266,12 +325,12 @@ fn setup<V: Varying>(
     if cull_back_faces && !front_facing {
         return None;
     }
-    if area < 0 {
+    let swapped = area < 0;
+    if swapped {
         x.swap(1, 2);
         y.swap(1, 2);
         z.swap(1, 2);
         inv_w.swap(1, 2);
-        varying.swap(1, 2);
         area = -area;
     }
     let to_pixel_min = |v: i64| {
@@ -287,14 +346,15 @@ fn setup<V: Varying>(
     if min_x > max_x || min_y > max_y {
         return None;
     }
-    Some(ScreenTriangle {
+    Some(TriangleSetup {
         x,
         y,
         z,
         inv_w,
-        varying,
-        area,
+        inv_area: 1.0 / area as f32,
         triangle,
+        swapped,
+        fan,
         min_x: min_x as u32,
         max_x: max_x as u32,
         min_y: min_y as u32,
@@ -305,7 +365,7 @@ fn setup<V: Varying>(
 /// The edge function of `a -> b` at `p`: positive on the interior side of a triangle
 /// with positive area (screen coordinates, y down).
 #[inline]
-fn edge(ax: i64, ay: i64, bx: i64, by: i64, px: i64, py: i64) -> i64 {
+pub(super) fn edge(ax: i64, ay: i64, bx: i64, by: i64, px: i64, py: i64) -> i64 {
     (bx - ax) * (py - ay) - (by - ay) * (px - ax)
 }
 
@@ -314,78 +374,4 @@ fn edge(ax: i64, ay: i64, bx: i64, by: i64, px: i64, py: i64) -> i64 {
 #[inline]
 fn is_top_left(ax: i64, ay: i64, bx: i64, by: i64) -> bool {
     (ay == by && bx > ax) || by < ay
-}
-
-#[allow(clippy::too_many_arguments)]
-fn raster_triangle<P: Pipeline>(
-    s: &ScreenTriangle<P::Varying>,
-    pipeline: &P,
-    interpolation: Interpolation,
-    width: u32,
-    band_y0: u32,
-    band_y1: u32,
-    color: &mut [Vec3],
-    depth: &mut [f32],
-    ids: &mut [u32],
-) {
-    let y_start = s.min_y.max(band_y0);
-    let y_end = s.max_y.min(band_y1);
-    if y_start > y_end {
-        return;
-    }
-    let [x0, x1, x2] = s.x;
-    let [y0, y1, y2] = s.y;
-    // Edge k is opposite vertex k; the bias excludes non-top-left edges at exactly 0.
-    let bias = |ax, ay, bx, by| if is_top_left(ax, ay, bx, by) { 0 } else { -1 };
-    let bias0 = bias(x1, y1, x2, y2);
-    let bias1 = bias(x2, y2, x0, y0);
-    let bias2 = bias(x0, y0, x1, y1);
-    let step = SUBPIXEL as i64;
-    let half = step / 2;
-    let inv_area = 1.0 / s.area as f32;
-    let px0 = s.min_x as i64 * step + half;
-    // Per-pixel increments of each edge function along x.
-    let dx0 = -(y2 - y1) * step;
-    let dx1 = -(y0 - y2) * step;
-    let dx2 = -(y1 - y0) * step;
-    for py_index in y_start..=y_end {
-        let py = py_index as i64 * step + half;
-        let mut e0 = edge(x1, y1, x2, y2, px0, py);
-        let mut e1 = edge(x2, y2, x0, y0, px0, py);
-        let mut e2 = edge(x0, y0, x1, y1, px0, py);
-        let row = ((py_index - band_y0) * width) as usize;
-        for px_index in s.min_x..=s.max_x {
-            if (e0 + bias0) >= 0 && (e1 + bias1) >= 0 && (e2 + bias2) >= 0 {
-                let b = [
-                    e0 as f32 * inv_area,
-                    e1 as f32 * inv_area,
-                    e2 as f32 * inv_area,
-                ];
-                let z = b[0] * s.z[0] + b[1] * s.z[1] + b[2] * s.z[2];
-                let i = row + px_index as usize;
-                if z < depth[i] {
-                    let w = match interpolation {
-                        // Screen-space linear: the barycentrics as they are. The WGSL
-                        // reaches the same value by dividing q * w by w per fragment
-                        // (shaders/interpolation.wgsl).
-                        Interpolation::Affine => b,
-                        Interpolation::Perspective => {
-                            let pw = [b[0] * s.inv_w[0], b[1] * s.inv_w[1], b[2] * s.inv_w[2]];
-                            let sum = pw[0] + pw[1] + pw[2];
-                            [pw[0] / sum, pw[1] / sum, pw[2] / sum]
-                        }
-                    };
-                    let varying =
-                        P::Varying::weighted(&s.varying[0], &s.varying[1], &s.varying[2], w);
-                    depth[i] = z;
-                    let frag_coord = Vec2::new(px_index as f32 + 0.5, py_index as f32 + 0.5);
-                    color[i] = saturate_rgb(pipeline.fragment(&varying, s.triangle, frag_coord));
-                    ids[i] = s.triangle;
-                }
-            }
-            e0 += dx0;
-            e1 += dx1;
-            e2 += dx2;
-        }
-    }
 }

@@ -1,0 +1,521 @@
+//! The visibility buffer: which triangle is nearest at each pixel, found once for the
+//! whole frame, and the shading of each visible pixel from it (deferred shading).
+//!
+//! The coverage pass rasterizes geometry only: edge functions, the top-left rule and the
+//! depth test, writing a triangle index and a depth per pixel. The shading pass then runs
+//! the fragment stage once per covered pixel, recomputing that triangle's exact (integer)
+//! edge functions at the pixel for its weights. The image is bit for bit the one a
+//! depth-tested forward renderer draws (the same winner at every pixel: the nearest, the
+//! first submitted on a tie; the same weights), but no fragment hidden by a nearer one is
+//! shaded, and panels that differ only in shading (flat, Gouraud and Phong of one mesh from
+//! one camera) share one coverage pass.
+
+use glam::{Vec2, Vec3, Vec4};
+use rayon::prelude::*;
+
+use super::framebuffer::{Framebuffer, NO_TRIANGLE};
+use super::pipeline::{ClipVertex, Pipeline, TriangleSetup, Varying, clip_polygon, setup};
+use crate::color::saturate_rgb;
+use crate::mesh::RenderMesh;
+use crate::shading::Interpolation;
+
+/// Rows per parallel band of the coverage pass.
+const BAND_ROWS: u32 = 16;
+
+/// Coverage and depth of one frame's geometry, and what they were computed from.
+pub struct Visibility {
+    pub width: u32,
+    pub height: u32,
+    /// The triangles after clipping and setup, in submission order.
+    setups: Vec<TriangleSetup>,
+    /// Indices into `setups` of the triangles the clipper cut, ascending.
+    clipped: Vec<u32>,
+    /// Per pixel, row by row: the index into `setups` of the nearest triangle, or
+    /// [`NO_TRIANGLE`].
+    nearest: Vec<u32>,
+    /// Per pixel: NDC depth of the nearest triangle (1 where there is none).
+    depth: Vec<f32>,
+    /// What the geometry was computed from: clip-space vertices, triangles, culling.
+    clip: Vec<Vec4>,
+    triangles: Vec<[u32; 3]>,
+    cull_back_faces: bool,
+}
+
+impl Visibility {
+    /// Clips, sets up and rasterizes the triangles of `mesh` with the clip-space vertex
+    /// positions `clip` (the vertex stage's) into a `width` x `height` frame.
+    #[must_use]
+    pub fn new(
+        mesh: &RenderMesh,
+        clip: Vec<Vec4>,
+        width: u32,
+        height: u32,
+        cull_back_faces: bool,
+    ) -> Self {
+        let setups: Vec<TriangleSetup> = if width == 0 || height == 0 {
+            Vec::new()
+        } else {
+            mesh.triangles
+                .par_iter()
+                .enumerate()
+                .flat_map_iter(|(t, tri)| {
+                    let input = tri.map(|i| ClipVertex {
+                        clip: clip[i as usize],
+                        varying: (),
+                    });
+                    let polygon = clip_polygon(&input, false);
+                    let cut = !inside_without_clipping(&input, &polygon);
+                    (1..polygon.len().saturating_sub(1)).filter_map(move |k| {
+                        let corners = [polygon[0], polygon[k], polygon[k + 1]];
+                        let fan = if cut { k as u8 } else { 0 };
+                        setup(&corners, t as u32, fan, width, height, cull_back_faces)
+                    })
+                })
+                .collect()
+        };
+        let clipped = (0..setups.len() as u32)
+            .filter(|&i| setups[i as usize].fan > 0)
+            .collect();
+        let (nearest, depth) = cover(&setups, width, height);
+        Self {
+            width,
+            height,
+            setups,
+            clipped,
+            nearest,
+            depth,
+            clip,
+            triangles: mesh.triangles.clone(),
+            cull_back_faces,
+        }
+    }
+
+    /// Whether this is the visibility of `mesh` with these clip-space vertices, at this
+    /// size, with this culling: then any pipeline with these vertices may shade from it.
+    #[must_use]
+    pub fn is_of(
+        &self,
+        mesh: &RenderMesh,
+        clip: &[Vec4],
+        width: u32,
+        height: u32,
+        cull_back_faces: bool,
+    ) -> bool {
+        self.width == width
+            && self.height == height
+            && self.cull_back_faces == cull_back_faces
+            && self.clip == clip
+            && self.triangles == mesh.triangles
+    }
+
+    /// Runs the fragment stage of `pipeline` once per covered pixel into `framebuffer`
+    /// (every pixel is written: uncovered ones are cleared). `varyings` are the vertex
+    /// stage's, one per vertex of `mesh`, whose clip-space positions this visibility was
+    /// built from.
+    pub fn shade<P: Pipeline>(
+        &self,
+        framebuffer: &mut Framebuffer,
+        mesh: &RenderMesh,
+        pipeline: &P,
+        varyings: &[P::Varying],
+        interpolation: Interpolation,
+    ) {
+        assert_eq!(
+            (framebuffer.width, framebuffer.height),
+            (self.width, self.height),
+            "the framebuffer is the size of the visibility it is shaded from"
+        );
+        let width = self.width as usize;
+        if width == 0 || self.height == 0 {
+            return;
+        }
+        let affine = interpolation == Interpolation::Affine;
+        // Corner varyings of the clipped triangles: the clipper run again, with varyings.
+        let clipped: Vec<[P::Varying; 3]> = self
+            .clipped
+            .par_iter()
+            .map(|&i| {
+                let s = &self.setups[i as usize];
+                let input = mesh.triangles[s.triangle as usize].map(|v| ClipVertex {
+                    clip: self.clip[v as usize],
+                    varying: varyings[v as usize],
+                });
+                let polygon = clip_polygon(&input, affine);
+                let k = usize::from(s.fan);
+                ordered(
+                    [polygon[0], polygon[k], polygon[k + 1]].map(|c| c.varying),
+                    s,
+                )
+            })
+            .collect();
+        let corners_of = |index: u32| -> [P::Varying; 3] {
+            let s = &self.setups[index as usize];
+            if s.fan > 0 {
+                let slot = self.clipped.partition_point(|&c| c < index);
+                clipped[slot]
+            } else {
+                let tri = mesh.triangles[s.triangle as usize];
+                ordered(tri.map(|v| varyings[v as usize]), s)
+            }
+        };
+        framebuffer
+            .color
+            .par_chunks_mut(width)
+            .zip(framebuffer.depth.par_chunks_mut(width))
+            .zip(framebuffer.triangle.par_chunks_mut(width))
+            .zip(self.nearest.par_chunks(width))
+            .zip(self.depth.par_chunks(width))
+            .enumerate()
+            .for_each(|(y, ((((color, depth), ids), nearest), nearest_depth))| {
+                let mut current: Option<(u32, [P::Varying; 3])> = None;
+                for x in 0..width {
+                    let index = nearest[x];
+                    if index == NO_TRIANGLE {
+                        color[x] = Vec3::ZERO;
+                        depth[x] = 1.0;
+                        ids[x] = NO_TRIANGLE;
+                        continue;
+                    }
+                    let corners = match current {
+                        Some((i, corners)) if i == index => corners,
+                        _ => {
+                            let corners = corners_of(index);
+                            current = Some((index, corners));
+                            corners
+                        }
+                    };
+                    let s = &self.setups[index as usize];
+                    let b = s.weights(s.edges_at(x as u32, y as u32));
+                    let w = s.varying_weights(b, interpolation);
+                    let varying = P::Varying::weighted(&corners[0], &corners[1], &corners[2], w);
+                    let frag_coord = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+                    color[x] = saturate_rgb(pipeline.fragment(&varying, s.triangle, frag_coord));
+                    depth[x] = nearest_depth[x];
+                    ids[x] = s.triangle;
+                }
+            });
+    }
+}
+
+/// Whether the clipper left the triangle as it was (every corner inside the clip volume).
+fn inside_without_clipping(input: &[ClipVertex<()>; 3], polygon: &[ClipVertex<()>]) -> bool {
+    polygon.len() == 3 && polygon.iter().zip(input).all(|(p, i)| p.clip == i.clip)
+}
+
+/// Corner varyings in the order the setup put the corners in.
+fn ordered<V>(mut corners: [V; 3], s: &TriangleSetup) -> [V; 3] {
+    if s.swapped {
+        corners.swap(1, 2);
+    }
+    corners
+}
+
+/// The coverage pass: triangles binned into bands of rows, bands rasterized in parallel.
+/// Within a band triangles keep their submission order, so the result does not depend on
+/// the number of threads.
+fn cover(setups: &[TriangleSetup], width: u32, height: u32) -> (Vec<u32>, Vec<f32>) {
+    let pixels = width as usize * height as usize;
+    let mut nearest = vec![NO_TRIANGLE; pixels];
+    let mut depth = vec![1.0f32; pixels];
+    if pixels == 0 {
+        return (nearest, depth);
+    }
+    let bands = height.div_ceil(BAND_ROWS) as usize;
+    let mut binned: Vec<Vec<u32>> = vec![Vec::new(); bands];
+    for (i, s) in setups.iter().enumerate() {
+        for band in (s.min_y / BAND_ROWS)..=(s.max_y / BAND_ROWS) {
+            binned[band as usize].push(i as u32);
+        }
+    }
+    let band_len = width as usize * BAND_ROWS as usize;
+    nearest
+        .par_chunks_mut(band_len)
+        .zip(depth.par_chunks_mut(band_len))
+        .enumerate()
+        .for_each(|(band, (nearest, depth))| {
+            let y0 = band as u32 * BAND_ROWS;
+            let y1 = (y0 + BAND_ROWS).min(height) - 1;
+            for &i in &binned[band] {
+                cover_triangle(&setups[i as usize], i, width, [y0, y1], nearest, depth);
+            }
+        });
+    (nearest, depth)
+}
+
+/// Depth-tests the pixels of triangle `s` (setup index `index`) in rows `band[0]..=band[1]`.
+fn cover_triangle(
+    s: &TriangleSetup,
+    index: u32,
+    width: u32,
+    [band_y0, band_y1]: [u32; 2],
+    nearest: &mut [u32],
+    depth: &mut [f32],
+) {
+    let y_start = s.min_y.max(band_y0);
+    let y_end = s.max_y.min(band_y1);
+    if y_start > y_end {
+        return;
+    }
+    let bias = s.biases();
+    let step = 1i64 << super::pipeline::SUBPIXEL_BITS;
+    // Per-pixel increments of each edge function along x.
+    let [y0, y1, y2] = s.y;
+    let dx = [-(y2 - y1) * step, -(y0 - y2) * step, -(y1 - y0) * step];
+    for py in y_start..=y_end {
+        let mut e = s.edges_at(s.min_x, py);
+        let row = ((py - band_y0) * width) as usize;
+        for px in s.min_x..=s.max_x {
+            if e[0] + bias[0] >= 0 && e[1] + bias[1] >= 0 && e[2] + bias[2] >= 0 {
+                let z = s.depth(s.weights(e));
+                let i = row + px as usize;
+                if z < depth[i] {
+                    depth[i] = z;
+                    nearest[i] = index;
+                }
+            }
+            e[0] += dx[0];
+            e[1] += dx[1];
+            e[2] += dx[2];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The deferred path against the forward renderer it replaced: the same pipeline
+    //! stages, but each fragment shaded as soon as it passes the depth test. Equal
+    //! framebuffers, bit for bit, prove that the visibility buffer changes no image.
+
+    use super::*;
+    use crate::raster::{FlatShader, FrameUniforms, GouraudShader, PhongShader, rasterize};
+    use crate::render::PreparedMesh;
+    use crate::scene::Scene;
+    use crate::shading::ShadingOptions;
+
+    /// The forward renderer: per triangle, per covered pixel, depth test then shade.
+    fn forward<P: Pipeline>(
+        mesh: &RenderMesh,
+        pipeline: &P,
+        options: &ShadingOptions,
+        width: u32,
+        height: u32,
+    ) -> Framebuffer {
+        let mut fb = Framebuffer::new(width, height);
+        let vertices: Vec<ClipVertex<P::Varying>> = (0..mesh.vertex_count() as u32)
+            .map(|i| {
+                let (clip, varying) = pipeline.vertex(i);
+                ClipVertex { clip, varying }
+            })
+            .collect();
+        let affine = options.interpolation == Interpolation::Affine;
+        for (t, tri) in mesh.triangles.iter().enumerate() {
+            let input = tri.map(|i| vertices[i as usize]);
+            let polygon = clip_polygon(&input, affine);
+            for k in 1..polygon.len().saturating_sub(1) {
+                let corners = [polygon[0], polygon[k], polygon[k + 1]];
+                let Some(s) = setup(
+                    &corners,
+                    t as u32,
+                    0,
+                    width,
+                    height,
+                    options.cull_back_faces,
+                ) else {
+                    continue;
+                };
+                let varyings = ordered(corners.map(|c| c.varying), &s);
+                let bias = s.biases();
+                for y in s.min_y..=s.max_y {
+                    for x in s.min_x..=s.max_x {
+                        let e = s.edges_at(x, y);
+                        if (0..3).any(|j| e[j] + bias[j] < 0) {
+                            continue;
+                        }
+                        let b = s.weights(e);
+                        let z = s.depth(b);
+                        let i = (y * width + x) as usize;
+                        if z < fb.depth[i] {
+                            let w = s.varying_weights(b, options.interpolation);
+                            let v =
+                                P::Varying::weighted(&varyings[0], &varyings[1], &varyings[2], w);
+                            let frag = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+                            fb.depth[i] = z;
+                            fb.color[i] = saturate_rgb(pipeline.fragment(&v, s.triangle, frag));
+                            fb.triangle[i] = s.triangle;
+                        }
+                    }
+                }
+            }
+        }
+        fb
+    }
+
+    fn assert_same<P: Pipeline>(
+        label: &str,
+        mesh: &RenderMesh,
+        pipeline: &P,
+        options: &ShadingOptions,
+        [width, height]: [u32; 2],
+    ) -> usize {
+        let expected = forward(mesh, pipeline, options, width, height);
+        let mut deferred = Framebuffer::new(width, height);
+        rasterize(&mut deferred, mesh, pipeline, options);
+        assert!(expected == deferred, "{label}: the deferred image differs");
+        expected
+            .triangle
+            .iter()
+            .filter(|&&t| t != NO_TRIANGLE)
+            .count()
+    }
+
+    fn scene(name: &str) -> Scene {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../assets/scenes")
+            .join(name);
+        Scene::load(&path).unwrap().in_render_space()
+    }
+
+    /// Every mode, both interpolations, culling on and off, at a tall, a square and a wide
+    /// size, on a sphere (overlapping layers when culling is off), the bunny, the
+    /// perspective floor and a floor seen from so close that the clipper cuts triangles on
+    /// every side.
+    #[test]
+    fn deferred_shading_draws_the_forward_renderers_image_bit_for_bit() {
+        let mut close_floor = scene("lesson-04-perspective.toml");
+        close_floor.camera.eye = close_floor.camera.target + glam::Vec3::new(0.3, 0.25, 0.4);
+        close_floor.camera.fov_y_deg = 120.0;
+        let cases = [
+            ("sphere", scene("sphere.toml")),
+            ("bunny", scene("bunny.toml")),
+            ("floor", scene("lesson-04-perspective.toml")),
+            ("close floor", close_floor),
+        ];
+        for (name, scene) in cases {
+            let prepared = PreparedMesh::new(&scene).unwrap();
+            let mesh = &prepared.render_mesh;
+            let lighting = scene.lighting();
+            for size in [[40u32, 96], [64, 64], [120, 48]] {
+                let aspect = size[0] as f32 / size[1] as f32;
+                let u = FrameUniforms::new(&scene.camera, aspect, &scene.material, &lighting);
+                for cull_back_faces in [true, false] {
+                    for interpolation in [Interpolation::Perspective, Interpolation::Affine] {
+                        let options = ShadingOptions {
+                            cull_back_faces,
+                            interpolation,
+                            ..scene.shading
+                        };
+                        let label =
+                            format!("{name} {size:?} cull {cull_back_faces} {interpolation:?}");
+                        let covered =
+                            assert_same(&label, mesh, &FlatShader::new(mesh, &u), &options, size);
+                        assert!(
+                            covered > size[0] as usize,
+                            "{label}: the mesh is in view ({covered} px)"
+                        );
+                        assert_same(&label, mesh, &GouraudShader::new(mesh, &u), &options, size);
+                        assert_same(
+                            &label,
+                            mesh,
+                            &PhongShader::new(mesh, &u, true),
+                            &options,
+                            size,
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_close_floor_is_cut_by_the_clipper() {
+        let mut scene = scene("lesson-04-perspective.toml");
+        scene.camera.eye = scene.camera.target + glam::Vec3::new(0.3, 0.25, 0.4);
+        scene.camera.fov_y_deg = 120.0;
+        let prepared = PreparedMesh::new(&scene).unwrap();
+        let mesh = &prepared.render_mesh;
+        let clip_from_world = scene.camera.clip_from_world(1.0);
+        let clip = mesh
+            .positions
+            .iter()
+            .map(|p| clip_from_world * p.extend(1.0))
+            .collect();
+        let visibility = Visibility::new(mesh, clip, 64, 64, true);
+        assert!(
+            !visibility.clipped.is_empty(),
+            "no clipped triangle: the case tests nothing"
+        );
+        let covered = visibility
+            .nearest
+            .iter()
+            .filter(|&&i| i != NO_TRIANGLE)
+            .count();
+        assert!(covered > 64 * 64 / 4, "the floor is in view ({covered} px)");
+    }
+
+    /// Flat, Gouraud and Phong (and a Phong with other lights) shaded from one coverage
+    /// pass give the images each gives alone; a change of culling or of the camera builds
+    /// a new pass.
+    #[test]
+    fn panels_sharing_one_visibility_draw_what_each_draws_alone() {
+        use crate::raster::{render, render_shared};
+        use crate::shading::ShadingMode;
+        let scene = scene("bunny.toml");
+        let prepared = PreparedMesh::new(&scene).unwrap();
+        let mesh = &prepared.render_mesh;
+        let lighting = scene.lighting();
+        let mut dim = scene.clone();
+        dim.lights[0].diffuse *= 0.5;
+        let dim_lighting = dim.lighting();
+        let u = FrameUniforms::new(&scene.camera, 1.5, &scene.material, &lighting);
+        let u_dim = FrameUniforms::new(&scene.camera, 1.5, &scene.material, &dim_lighting);
+        let mut shared = None;
+        let kept = |shared: &Option<Visibility>| shared.as_ref().map(|v| v.nearest.as_ptr());
+        let mut first = None;
+        for (uniforms, mode, cull) in [
+            (&u, ShadingMode::Flat, true),
+            (&u, ShadingMode::Gouraud, true),
+            (&u, ShadingMode::Phong, true),
+            (&u_dim, ShadingMode::Phong, true),
+        ] {
+            let options = ShadingOptions {
+                mode,
+                cull_back_faces: cull,
+                ..scene.shading
+            };
+            let mut fb = Framebuffer::new(90, 60);
+            render_shared(&mut fb, mesh, uniforms, &options, &mut shared);
+            assert!(
+                fb == render(mesh, uniforms, &options, 90, 60),
+                "{mode:?}: shared differs"
+            );
+            first = first.or(kept(&shared));
+            assert_eq!(
+                kept(&shared),
+                first,
+                "{mode:?}: the coverage pass was not reused"
+            );
+        }
+        let options = ShadingOptions {
+            cull_back_faces: false,
+            ..scene.shading
+        };
+        let mut fb = Framebuffer::new(90, 60);
+        render_shared(&mut fb, mesh, &u, &options, &mut shared);
+        assert!(fb == render(mesh, &u, &options, 90, 60));
+        assert!(shared.as_ref().unwrap().is_of(
+            mesh,
+            &shared.as_ref().unwrap().clip,
+            90,
+            60,
+            false
+        ));
+        let mut turned = scene.camera;
+        turned.eye.x += 0.3;
+        let u_turned = FrameUniforms::new(&turned, 1.5, &scene.material, &lighting);
+        render_shared(&mut fb, mesh, &u_turned, &options, &mut shared);
+        assert!(
+            fb == render(mesh, &u_turned, &options, 90, 60),
+            "a moved camera: new coverage"
+        );
+    }
+}
