@@ -26,6 +26,34 @@ fn has_xvfb() -> bool {
     found
 }
 
+/// Runs `shadelab view ARGS` under Xvfb at 1280x800 until it takes its screenshot after 8
+/// frames; returns what it printed and the screenshot.
+fn run_viewer(args: &[&str]) -> (String, Rgb8Image) {
+    let dir = tempfile::tempdir().unwrap();
+    let shot = dir.path().join("viewer.png");
+    let output = Command::new("xvfb-run")
+        .args(["-a", "-s", "-screen 0 1280x800x24"])
+        .arg(env!("CARGO_BIN_EXE_shadelab"))
+        .arg("view")
+        .args(args)
+        .arg("--screenshot")
+        .arg(&shot)
+        .args(["--exit-after-frames", "8"])
+        .env("XDG_RUNTIME_DIR", dir.path())
+        .env("HOME", dir.path())
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("run xvfb-run");
+    let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
+    assert!(
+        output.status.success(),
+        "viewer {args:?} failed: {stdout}\n{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let image = read_rgb8(&shot).expect("the screenshot was written");
+    (stdout, image)
+}
+
 struct Panel {
     title: String,
     label: [u32; 4],
@@ -67,30 +95,7 @@ fn the_viewer_shows_three_distinct_labelled_panels() {
     if !has_xvfb() {
         return;
     }
-    let dir = tempfile::tempdir().unwrap();
-    let shot = dir.path().join("viewer.png");
-    let output = Command::new("xvfb-run")
-        .args([
-            "-a",
-            "-s",
-            "-screen 0 1280x800x24",
-            env!("CARGO_BIN_EXE_shadelab"),
-            "view",
-        ])
-        .arg("--screenshot")
-        .arg(&shot)
-        .args(["--exit-after-frames", "8"])
-        .env("XDG_RUNTIME_DIR", dir.path())
-        .env_remove("WAYLAND_DISPLAY")
-        .output()
-        .expect("run xvfb-run");
-    let stdout = String::from_utf8_lossy(&output.stdout);
-    assert!(
-        output.status.success(),
-        "viewer failed: {stdout}\n{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let image = read_rgb8(&shot).expect("the screenshot was written");
+    let (stdout, image) = run_viewer(&[]);
     assert_eq!((image.width, image.height), (1280, 800));
     let panels = parse(&stdout);
     let titles: Vec<&str> = panels.iter().map(|p| p.title.as_str()).collect();
@@ -154,33 +159,7 @@ fn lesson_8_draws_four_weightings_with_their_own_meshes() {
     if !has_xvfb() {
         return;
     }
-    let dir = tempfile::tempdir().unwrap();
-    let shot = dir.path().join("lesson8.png");
-    let output = Command::new("xvfb-run")
-        .args([
-            "-a",
-            "-s",
-            "-screen 0 1280x800x24",
-            env!("CARGO_BIN_EXE_shadelab"),
-            "view",
-            "--lesson",
-            "8",
-        ])
-        .arg("--screenshot")
-        .arg(&shot)
-        .args(["--exit-after-frames", "8"])
-        .env("XDG_RUNTIME_DIR", dir.path())
-        .env("HOME", dir.path())
-        .env_remove("WAYLAND_DISPLAY")
-        .output()
-        .expect("run xvfb-run");
-    let stdout = String::from_utf8_lossy(&output.stdout);
-    assert!(
-        output.status.success(),
-        "viewer failed: {stdout}\n{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let image = read_rgb8(&shot).expect("the screenshot was written");
+    let (stdout, image) = run_viewer(&["--lesson", "8"]);
     let panels = parse(&stdout);
     let titles: Vec<&str> = panels.iter().map(|p| p.title.as_str()).collect();
     assert_eq!(
@@ -204,4 +183,50 @@ fn lesson_8_draws_four_weightings_with_their_own_meshes() {
     }
     assert!(bright(&panels[3]) < 50, "Max: {}", bright(&panels[3]));
     println!("{stdout}");
+}
+
+/// A mesh of 250,000 triangles, over the software adapter's limit: on lavapipe the viewer
+/// shades it with the CPU rasterizer (one visibility pass for the three panels), the status
+/// line says so, and the three panels still show the mesh. On a hardware GPU the GPU keeps
+/// it.
+#[test]
+fn a_big_mesh_on_a_software_adapter_is_shaded_by_the_cpu_and_says_so() {
+    if !has_xvfb() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("torus-250k.toml");
+    std::fs::write(
+        &scene,
+        "[mesh]\nkind = \"torus\"\nmajor_segments = 500\nminor_segments = 250\n",
+    )
+    .unwrap();
+    let (stdout, image) = run_viewer(&[scene.to_str().unwrap()]);
+    let renderer = stdout
+        .lines()
+        .find_map(|l| l.split(" renderer: ").nth(1))
+        .expect("the screenshot line names the renderer");
+    if renderer.contains("software rasterizer") || renderer.contains("CPU rasterizer for this") {
+        assert!(
+            renderer.starts_with(
+                "CPU rasterizer for this 250,000-triangle mesh (faster than the software GPU"
+            ),
+            "{renderer}"
+        );
+    } else {
+        assert!(renderer.starts_with("GPU: "), "{renderer}");
+    }
+    let panels = parse(&stdout);
+    assert_eq!(panels.len(), 3, "{stdout}");
+    for panel in &panels {
+        let pixels = region(&image, panel.viewport);
+        let background = pixels[0];
+        let lit = pixels.iter().filter(|p| **p != background).count();
+        assert!(
+            lit * 10 > pixels.len(),
+            "{}: {lit} of {} pixels show the mesh",
+            panel.title,
+            pixels.len()
+        );
+    }
 }

@@ -425,7 +425,7 @@ impl ViewerApp {
             (_, settings::FourthPanel::NormalError) => Some(PassKind::NormalError),
             _ => None,
         };
-        if let Some(pass) = pass.filter(|_| self.renderer.uses_gpu()) {
+        if let Some(pass) = pass.filter(|_| self.renderer.shades_on_gpu()) {
             self.texture_panels.clear(i);
             if pass == PassKind::NormalError {
                 let [r, g, b] = shading_core::normal_error::NORMAL_ERROR_BACKGROUND;
@@ -449,10 +449,13 @@ impl ViewerApp {
             painter.add(egui_wgpu::Callback::new_paint_callback(viewport, callback));
             return;
         }
-        // The window's clear colour is this background already; an image being rendered
-        // for the first time might leave something to cover.
-        let [r, g, b] = encode_rgb8(scene.image.background, scene.lighting.gamma);
-        painter.rect_filled(viewport, 0.0, Color32::from_rgb(r, g, b));
+        // The window's clear colour is this background already; a panel with no image yet
+        // might leave something to cover. (Over an image a fill would only cost: every
+        // filled pixel is shaded, twice here, on a software adapter.)
+        if self.texture_panels.panel(i).is_none() {
+            let [r, g, b] = encode_rgb8(scene.image.background, scene.lighting.gamma);
+            painter.rect_filled(viewport, 0.0, Color32::from_rgb(r, g, b));
+        }
         let side = |v: f32| (v * ppp).round().clamp(1.0, export::MAX_EXPORT_SIDE as f32) as u32;
         let size = [side(viewport.width()), side(viewport.height())];
         let key = PanelKey::new(&self.view(), i, size);
@@ -538,6 +541,8 @@ impl eframe::App for ViewerApp {
             self.applied_zoom = zoom;
         }
 
+        self.renderer
+            .set_triangles(self.state.render_mesh().triangle_count());
         let renderer_line = self.renderer.description();
         let status = ui::status::StatusInfo {
             renderer: &renderer_line,

@@ -57,7 +57,12 @@ pub fn segments(
     eye: Vec3,
     overlays: &Overlays,
 ) -> Vec<Segment> {
-    let (_, radius) = mesh.bounding_sphere();
+    // Only the normal overlays need the mesh's size (a pass over every vertex).
+    let radius = if overlays.face_normals || overlays.vertex_normals {
+        mesh.bounding_sphere().1
+    } else {
+        0.0
+    };
     let too_many = mesh.polygon_edges.len() > MAX_OVERLAY_EDGES;
     let mut out = Vec::new();
     let mut segment = |a: Vec3, b: Vec3, color: Color32, width: f32| {

@@ -103,12 +103,38 @@ fn srgb8_thresholds() -> &'static [f32; 255] {
     })
 }
 
-/// `quantize(linear_to_srgb(linear))`, exactly, through [`srgb8_thresholds`].
+/// Bits of an f32 dropped to find its bucket of [`srgb8_buckets`]: the exponent and the
+/// top 6 bits of the mantissa remain, so a bucket spans at most about 2 codes.
+const BUCKET_SHIFT: u32 = 17;
+
+/// For each bucket of f32 bit patterns in [0, 1], the code of its smallest value: the
+/// number of [`srgb8_thresholds`] at or below it. The code of any value in the bucket is
+/// that plus the thresholds between, which [`linear_to_srgb8`] steps over (at most a few).
+fn srgb8_buckets() -> &'static [u8] {
+    static TABLE: std::sync::OnceLock<Vec<u8>> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        let thresholds = srgb8_thresholds();
+        (0..=(1.0f32.to_bits() >> BUCKET_SHIFT))
+            .map(|bucket| {
+                let smallest = f32::from_bits(bucket << BUCKET_SHIFT);
+                thresholds.partition_point(|t| *t <= smallest) as u8
+            })
+            .collect()
+    })
+}
+
+/// `quantize(linear_to_srgb(linear))`, exactly: the number of [`srgb8_thresholds`] at or
+/// below the clamped value, counted from its bucket's first code ([`srgb8_buckets`]).
 #[must_use]
 #[inline]
 pub fn linear_to_srgb8(linear: f32) -> u8 {
     let c = saturate(linear);
-    srgb8_thresholds().partition_point(|t| *t <= c) as u8
+    let thresholds = srgb8_thresholds();
+    let mut code = srgb8_buckets()[(c.to_bits() >> BUCKET_SHIFT) as usize] as usize;
+    while code < thresholds.len() && thresholds[code] <= c {
+        code += 1;
+    }
+    code as u8
 }
 
 /// Encodes a linear RGB colour to 8-bit codes.

@@ -89,37 +89,60 @@ pub fn vertex_normals(mesh: &Mesh, weighting: NormalWeighting) -> Vec<Option<Vec
 /// ring of edge neighbours.
 fn corner_sums(mesh: &Mesh, weighting: NormalWeighting) -> Vec<DVec3> {
     let pos = |c: usize| mesh.positions[mesh.corner_positions[c] as usize].as_dvec3();
-    // Polygons in parallel; each yields its corners in order, so the result is the same
-    // on any number of threads.
-    (0..mesh.polygon_count())
-        .into_par_iter()
-        .flat_map_iter(|p| {
-            let corners = mesh.polygon_corners(p);
-            let n = corners.len();
-            // Newell's vector area: twice the area times the unit normal.
-            let mut vector_area = DVec3::ZERO;
-            for i in 0..n {
-                vector_area += (pos(corners.start + i) - pos(corners.start))
-                    .cross(pos(corners.start + (i + 1) % n) - pos(corners.start));
-            }
-            let unit = vector_area.try_normalize();
-            (0..n).map(move |i| {
-                let Some(unit) = unit else {
-                    return DVec3::ZERO;
-                };
-                let c = corners.start + i;
-                let next = corners.start + (i + 1) % n;
-                let prev = corners.start + (i + n - 1) % n;
-                match weighting {
-                    NormalWeighting::Mean => unit,
-                    NormalWeighting::Angle | NormalWeighting::Max => {
-                        corner_weighted_normal(weighting, pos(c), pos(next), pos(prev))
-                    }
-                    _ => vector_area,
+    per_polygon_corner(mesh, DVec3::ZERO, |p, out| {
+        let corners = mesh.polygon_corners(p);
+        let n = corners.len();
+        // Newell's vector area: twice the area times the unit normal.
+        let mut vector_area = DVec3::ZERO;
+        for i in 0..n {
+            vector_area += (pos(corners.start + i) - pos(corners.start))
+                .cross(pos(corners.start + (i + 1) % n) - pos(corners.start));
+        }
+        let Some(unit) = vector_area.try_normalize() else {
+            return;
+        };
+        for (i, sum) in out.iter_mut().enumerate() {
+            let c = corners.start + i;
+            let next = corners.start + (i + 1) % n;
+            let prev = corners.start + (i + n - 1) % n;
+            *sum = match weighting {
+                NormalWeighting::Mean => unit,
+                NormalWeighting::Angle | NormalWeighting::Max => {
+                    corner_weighted_normal(weighting, pos(c), pos(next), pos(prev))
                 }
-            })
-        })
-        .collect()
+                _ => vector_area,
+            };
+        }
+    })
+}
+
+/// One value per polygon corner, `fill(p, corners of p)` for each polygon `p`, with the
+/// polygons in parallel blocks (each block's corners are one contiguous run): the result
+/// is the same on any number of threads.
+fn per_polygon_corner<T: Copy + Send + Sync>(
+    mesh: &Mesh,
+    initial: T,
+    fill: impl Fn(usize, &mut [T]) + Sync,
+) -> Vec<T> {
+    const BLOCK: usize = 4096;
+    let mut out = vec![initial; mesh.corner_positions.len()];
+    let mut blocks = Vec::with_capacity(mesh.polygon_count() / BLOCK + 1);
+    let mut rest = out.as_mut_slice();
+    for first in (0..mesh.polygon_count()).step_by(BLOCK) {
+        let last = (first + BLOCK).min(mesh.polygon_count());
+        let len = (mesh.polygon_offsets[last] - mesh.polygon_offsets[first]) as usize;
+        let (block, tail) = rest.split_at_mut(len);
+        blocks.push((first..last, block));
+        rest = tail;
+    }
+    blocks.into_par_iter().for_each(|(polygons, block)| {
+        let base = mesh.polygon_offsets[polygons.start] as usize;
+        for p in polygons {
+            let corners = mesh.polygon_corners(p);
+            fill(p, &mut block[corners.start - base..corners.end - base]);
+        }
+    });
+    out
 }
 
 /// Builds what the rasterizers draw: shading normals under `weighting`, with vertices split
@@ -137,22 +160,22 @@ pub fn build_render_mesh(
 ) -> (RenderMesh, Vec<MeshWarning>) {
     let mut warnings = Vec::new();
     let polygon_count = mesh.polygon_count();
-    let polygon_normals: Vec<Vec3> = (0..polygon_count)
+    let (polygon_normals, polygon_centroids): (Vec<Vec3>, Vec<Vec3>) = (0..polygon_count)
         .into_par_iter()
-        .map(|p| mesh.try_polygon_normal(p).unwrap_or(Vec3::ZERO))
-        .collect();
-    let polygon_centroids: Vec<Vec3> = (0..polygon_count)
-        .into_par_iter()
-        .map(|p| mesh.polygon_centroid(p))
-        .collect();
+        .map(|p| {
+            (
+                mesh.try_polygon_normal(p).unwrap_or(Vec3::ZERO),
+                mesh.polygon_centroid(p),
+            )
+        })
+        .unzip();
     let (mesh_center, _) = mesh.bounding_sphere();
 
     // The candidate normal of every polygon corner, before splitting into vertices.
     let corner_normals: Vec<DVec3> = match weighting {
-        NormalWeighting::Face => (0..polygon_count)
-            .flat_map(|p| mesh.polygon_corners(p).map(move |_| p))
-            .map(|p| polygon_normals[p].as_dvec3())
-            .collect(),
+        NormalWeighting::Face => per_polygon_corner(mesh, DVec3::ZERO, |p, out| {
+            out.fill(polygon_normals[p].as_dvec3());
+        }),
         NormalWeighting::Analytic if mesh.analytic.is_some() || mesh.exact_normals => {
             exact_corner_normals(mesh)
         }
@@ -186,6 +209,13 @@ pub fn build_render_mesh(
         }
     };
 
+    // Each corner's unit normal in f32 (NaN where it has none: the triangle decides then).
+    let corner_units: Vec<Vec3> = corner_normals
+        .par_iter()
+        .map(|n| n.try_normalize().map_or(Vec3::NAN, DVec3::as_vec3))
+        .collect();
+    drop(corner_normals);
+
     // Split: one vertex per (position, normal) pair.
     let mut render = RenderMesh {
         triangle_polygon: mesh.triangle_polygon.clone(),
@@ -194,12 +224,14 @@ pub fn build_render_mesh(
         analytic: mesh.analytic,
         ..RenderMesh::default()
     };
-    for (e, faces) in mesh.polygon_edges_with_faces() {
-        render
-            .polygon_edges
-            .push([mesh.positions[e[0] as usize], mesh.positions[e[1] as usize]]);
-        render.edge_polygons.push(faces);
-    }
+    (render.polygon_edges, render.edge_polygons) = mesh
+        .polygon_edges_with_faces()
+        .into_par_iter()
+        .map(|(e, faces)| {
+            let ends = [mesh.positions[e[0] as usize], mesh.positions[e[1] as usize]];
+            (ends, faces)
+        })
+        .unzip();
     // The render vertices made so far for each position, as linked lists (most positions
     // have one or two): a render vertex is found by its position and normal bits.
     let mut first_vertex_of = vec![u32::MAX; mesh.positions.len()];
@@ -207,23 +239,19 @@ pub fn build_render_mesh(
     let mut fallbacks = 0usize;
     render.triangles.reserve(mesh.triangle_count());
     for (t, corners) in mesh.triangle_corners.iter().enumerate() {
-        let [pa, pb, pc] = mesh.triangle_positions(t);
-        let face = try_face_normal(pa, pb, pc);
         let mut triangle = [0u32; 3];
         for k in 0..3 {
             let corner = corners[k] as usize;
             let position_index = mesh.corner_positions[corner];
-            let n = match corner_normals[corner].try_normalize() {
-                Some(n) => n,
-                None => {
-                    fallbacks += 1;
-                    let p = mesh.positions[position_index as usize];
-                    face.or_else(|| (p - mesh_center).try_normalize())
-                        .unwrap_or(Vec3::Z)
-                        .as_dvec3()
-                }
-            };
-            let n = n.as_vec3();
+            let mut n = corner_units[corner];
+            if n.is_nan() {
+                fallbacks += 1;
+                let p = mesh.positions[position_index as usize];
+                let [pa, pb, pc] = mesh.triangle_positions(t);
+                n = try_face_normal(pa, pb, pc)
+                    .or_else(|| (p - mesh_center).try_normalize())
+                    .unwrap_or(Vec3::Z);
+            }
             let bits = |n: Vec3| [n.x.to_bits(), n.y.to_bits(), n.z.to_bits()];
             let mut found = first_vertex_of[position_index as usize];
             while found != u32::MAX && bits(render.normals[found as usize]) != bits(n) {
@@ -255,10 +283,10 @@ fn exact_corner_normals(mesh: &Mesh) -> Vec<DVec3> {
     match (&mesh.analytic, &mesh.authored_normals) {
         (Some(surface), _) => mesh
             .corner_positions
-            .iter()
+            .par_iter()
             .map(|&v| surface.normal_at(mesh.positions[v as usize]).as_dvec3())
             .collect(),
-        (None, Some(exact)) => exact.iter().map(|n| n.as_dvec3()).collect(),
+        (None, Some(exact)) => exact.par_iter().map(|n| n.as_dvec3()).collect(),
         (None, None) => vec![DVec3::ZERO; mesh.corner_positions.len()],
     }
 }
@@ -280,7 +308,7 @@ fn shared_corner_normals(
         }
         return mesh
             .corner_positions
-            .iter()
+            .par_iter()
             .map(|&v| per_vertex[v as usize])
             .collect();
     }

@@ -31,9 +31,17 @@ enum Kind {
     },
 }
 
+/// On a software adapter, meshes with at least this many triangles are shaded by the CPU
+/// rasterizer instead: lavapipe runs the vertex stage and setup of every triangle once per
+/// panel, the CPU rasterizer once for all three (one visibility pass), and a panel is only
+/// redrawn when what it shows changes (see README, "Big meshes in the viewer").
+pub const CPU_FOR_SOFTWARE_ADAPTER_TRIANGLES: usize = 200_000;
+
 /// The panels' renderer, chosen at start.
 pub struct PanelRenderer {
     kind: Kind,
+    /// The current mesh's triangle count ([`PanelRenderer::set_triangles`]).
+    triangles: usize,
     /// Set by wgpu when the device is lost or an error escapes: why.
     gpu_failure: Arc<Mutex<Option<String>>>,
     /// The CPU exports' backend.
@@ -80,6 +88,7 @@ impl PanelRenderer {
         };
         Self {
             kind,
+            triangles: 0,
             gpu_failure,
             cpu_backend: Backend::cpu().sharing_visibility(),
         }
@@ -91,10 +100,34 @@ impl PanelRenderer {
         matches!(self.kind, Kind::Gpu { .. })
     }
 
+    /// Tells the renderer how big the current mesh is.
+    pub fn set_triangles(&mut self, triangles: usize) {
+        self.triangles = triangles;
+    }
+
+    /// Whether the shaded panels (and the reference and normal-error views) are drawn by
+    /// the GPU: it is there and working, and not a software adapter given a mesh of
+    /// [`CPU_FOR_SOFTWARE_ADAPTER_TRIANGLES`] or more, which the CPU rasterizer draws
+    /// faster.
+    #[must_use]
+    pub fn shades_on_gpu(&self) -> bool {
+        self.uses_gpu() && !self.big_mesh_on_cpu()
+    }
+
+    fn big_mesh_on_cpu(&self) -> bool {
+        self.is_software() && self.triangles >= CPU_FOR_SOFTWARE_ADAPTER_TRIANGLES
+    }
+
     /// The status line's words: what renders, and why.
     #[must_use]
     pub fn description(&self) -> String {
         match &self.kind {
+            Kind::Gpu { adapter, .. } if self.big_mesh_on_cpu() => format!(
+                "CPU rasterizer for this {}-triangle mesh (faster than the software GPU, {}, from {} triangles)",
+                thousands(self.triangles),
+                adapter.name.split(" (").next().unwrap_or(&adapter.name),
+                thousands(CPU_FOR_SOFTWARE_ADAPTER_TRIANGLES)
+            ),
             Kind::Gpu { adapter, .. } => format!("GPU: {adapter}"),
             Kind::Cpu { reason } => format!("CPU rasterizer ({reason})"),
         }
@@ -149,4 +182,17 @@ impl PanelRenderer {
             Kind::Cpu { .. } => &mut self.cpu_backend,
         }
     }
+}
+
+/// `1234567` as `1,234,567`.
+fn thousands(n: usize) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, d) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(d);
+    }
+    out
 }

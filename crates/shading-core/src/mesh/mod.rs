@@ -13,6 +13,7 @@ pub mod teapot;
 mod teapot_data;
 
 use glam::{DVec3, Vec3};
+use rayon::prelude::*;
 
 pub use render_mesh::RenderMesh;
 
@@ -322,23 +323,42 @@ impl Mesh {
             bucketed[fill[low as usize] as usize] = (high, p);
             fill[low as usize] += 1;
         });
-        let mut out: Vec<([u32; 2], [u32; 2])> = Vec::with_capacity(bucketed.len() / 2 + 1);
-        for low in 0..self.positions.len() {
-            let bucket = &mut bucketed[starts[low] as usize..starts[low + 1] as usize];
-            bucket.sort_unstable();
-            for &(high, polygon) in bucket.iter() {
-                let edge = [low as u32, high];
-                match out.last_mut() {
-                    Some((last, faces)) if *last == edge => {
-                        if faces[1] == NO_POLYGON && faces[0] != polygon {
-                            faces[1] = polygon;
+        // Buckets in parallel blocks of vertices, each block's edges in order; the blocks
+        // concatenated in order give the same list on any number of threads.
+        const BLOCK: usize = 8192;
+        let mut blocks = Vec::with_capacity(self.positions.len() / BLOCK + 1);
+        let mut rest = bucketed.as_mut_slice();
+        for first in (0..self.positions.len()).step_by(BLOCK) {
+            let last = (first + BLOCK).min(self.positions.len());
+            let (block, tail) = rest.split_at_mut((starts[last] - starts[first]) as usize);
+            blocks.push((first..last, block));
+            rest = tail;
+        }
+        let per_block: Vec<Vec<([u32; 2], [u32; 2])>> = blocks
+            .into_par_iter()
+            .map(|(vertices, block)| {
+                let base = starts[vertices.start] as usize;
+                let mut out: Vec<([u32; 2], [u32; 2])> = Vec::with_capacity(block.len() / 2 + 1);
+                for low in vertices {
+                    let bucket =
+                        &mut block[starts[low] as usize - base..starts[low + 1] as usize - base];
+                    bucket.sort_unstable();
+                    for &(high, polygon) in bucket.iter() {
+                        let edge = [low as u32, high];
+                        match out.last_mut() {
+                            Some((last, faces)) if *last == edge => {
+                                if faces[1] == NO_POLYGON && faces[0] != polygon {
+                                    faces[1] = polygon;
+                                }
+                            }
+                            _ => out.push((edge, [polygon, NO_POLYGON])),
                         }
                     }
-                    _ => out.push((edge, [polygon, NO_POLYGON])),
                 }
-            }
-        }
-        out
+                out
+            })
+            .collect();
+        per_block.concat()
     }
 }
 

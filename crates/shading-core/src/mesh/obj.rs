@@ -139,13 +139,32 @@ pub fn parse_obj(
         ignore_points: true,
         ignore_lines: true,
     };
-    let parsed = std::panic::catch_unwind(|| {
-        let mut reader = BufReader::new(text.as_bytes());
-        // Never parse MTL files: the material loader always declines.
-        tobj::load_obj_buf(&mut reader, &load_options, |_| {
-            Err(tobj::LoadError::OpenFileFailed)
-        })
-    });
+    // tobj's parse and, beside it on another thread, one pass over the text for what tobj
+    // does not report: `usemtl` lines (materials are ignored) and faces with fewer than
+    // three corners (which it drops silently).
+    let (parsed, (uses_materials, short_in_text)) = rayon::join(
+        || {
+            std::panic::catch_unwind(|| {
+                let mut reader = BufReader::new(text.as_bytes());
+                // Never parse MTL files: the material loader always declines.
+                tobj::load_obj_buf(&mut reader, &load_options, |_| {
+                    Err(tobj::LoadError::OpenFileFailed)
+                })
+            })
+        },
+        || {
+            let (mut uses_materials, mut short_in_text) = (false, 0usize);
+            for line in text.lines() {
+                let mut words = line.split_whitespace();
+                match words.next() {
+                    Some("usemtl") => uses_materials = true,
+                    Some("f") if words.nth(2).is_none() => short_in_text += 1,
+                    _ => {}
+                }
+            }
+            (uses_materials, short_in_text)
+        },
+    );
     let (models, materials) = match parsed {
         Ok(Ok(result)) => result,
         Ok(Err(e)) => {
@@ -161,17 +180,6 @@ pub fn parse_obj(
             });
         }
     };
-    // What tobj does not report: `usemtl` lines (materials are ignored) and faces with
-    // fewer than three corners (which it drops silently). One pass over the text.
-    let (mut uses_materials, mut short_in_text) = (false, 0usize);
-    for line in text.lines() {
-        let mut words = line.split_whitespace();
-        match words.next() {
-            Some("usemtl") => uses_materials = true,
-            Some("f") if words.nth(2).is_none() => short_in_text += 1,
-            _ => {}
-        }
-    }
     if materials.is_err() || uses_materials {
         warnings.push(MeshWarning::MaterialsIgnored);
     }
@@ -264,19 +272,30 @@ pub fn parse_obj(
         .par_windows(2)
         .map(|w| polygon_has_area(&positions, &corners[w[0] as usize..w[1] as usize]))
         .collect();
-    let (mut kept_corners, mut kept_offsets) = (Vec::with_capacity(corners.len()), vec![0u32]);
-    let mut kept_normals = Vec::with_capacity(normals.len());
-    for (w, keep) in offsets.windows(2).zip(keep) {
-        let range = w[0] as usize..w[1] as usize;
-        if keep {
-            if normals_ok.is_ok() && range.end <= normals.len() {
-                kept_normals.extend_from_slice(&normals[range.clone()]);
+    let had_normals = !normals.is_empty();
+    let (corners, offsets, kept_normals) = if keep.iter().all(|k| *k) {
+        // The common case: nothing to drop, nothing to copy.
+        let normals = if normals_ok.is_ok() && normals.len() >= corners.len() {
+            normals
+        } else {
+            Vec::new()
+        };
+        (corners, offsets, normals)
+    } else {
+        let (mut kept_corners, mut kept_offsets) = (Vec::with_capacity(corners.len()), vec![0u32]);
+        let mut kept_normals = Vec::with_capacity(normals.len());
+        for (w, keep) in offsets.windows(2).zip(keep) {
+            let range = w[0] as usize..w[1] as usize;
+            if keep {
+                if normals_ok.is_ok() && range.end <= normals.len() {
+                    kept_normals.extend_from_slice(&normals[range.clone()]);
+                }
+                kept_corners.extend_from_slice(&corners[range]);
+                kept_offsets.push(kept_corners.len() as u32);
             }
-            kept_corners.extend_from_slice(&corners[range]);
-            kept_offsets.push(kept_corners.len() as u32);
         }
-    }
-    let (corners, offsets) = (kept_corners, kept_offsets);
+        (kept_corners, kept_offsets, kept_normals)
+    };
     let polygon_count = offsets.len() - 1;
     if polygon_count < before {
         warnings.push(MeshWarning::DegenerateFacesDropped(before - polygon_count));
@@ -288,7 +307,7 @@ pub fn parse_obj(
         Ok(()) => Some(kept_normals),
         Err(why) => {
             // Files without any normals are common; only report partial or broken ones.
-            if !normals.is_empty() || models.iter().any(|m| !m.mesh.normals.is_empty()) {
+            if had_normals || models.iter().any(|m| !m.mesh.normals.is_empty()) {
                 warnings.push(MeshWarning::AuthoredNormalsDropped(why));
             }
             None

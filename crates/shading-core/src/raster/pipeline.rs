@@ -237,10 +237,7 @@ pub(super) fn clip_polygon<V: Varying>(
         |c| GUARD_BAND * c.w + c.y,
     ];
     // Fast path: entirely inside.
-    if triangle
-        .iter()
-        .all(|v| planes.iter().all(|d| d(v.clip) >= 0.0))
-    {
+    if inside_clip_volume(triangle) {
         return triangle.to_vec();
     }
     let mut polygon = triangle.to_vec();
@@ -273,6 +270,21 @@ pub(super) fn clip_polygon<V: Varying>(
         polygon = next;
     }
     polygon
+}
+
+/// Whether every corner lies inside the clip volume (`0 <= z <= w`, `|x|, |y| <= GUARD_BAND
+/// w`): then [`clip_polygon`] leaves the triangle as it is.
+#[inline]
+pub(super) fn inside_clip_volume<V>(triangle: &[ClipVertex<V>; 3]) -> bool {
+    triangle.iter().all(|v| {
+        let c = v.clip;
+        c.z >= 0.0
+            && c.w - c.z >= 0.0
+            && GUARD_BAND * c.w - c.x >= 0.0
+            && GUARD_BAND * c.w + c.x >= 0.0
+            && GUARD_BAND * c.w - c.y >= 0.0
+            && GUARD_BAND * c.w + c.y >= 0.0
+    })
 }
 
 /// Where `p` lies between `a` and `b` after the perspective divide, measured along the
@@ -311,8 +323,8 @@ pub(super) fn setup<V>(
         let ndc = v.clip.truncate() * w;
         let sx = (ndc.x + 1.0) * 0.5 * width as f32;
         let sy = (1.0 - ndc.y) * 0.5 * height as f32;
-        x[k] = (sx * SUBPIXEL).round() as i64;
-        y[k] = (sy * SUBPIXEL).round() as i64;
+        x[k] = round_to_i64(sx * SUBPIXEL);
+        y[k] = round_to_i64(sy * SUBPIXEL);
         z[k] = ndc.z;
         inv_w[k] = w;
     }
@@ -333,16 +345,10 @@ pub(super) fn setup<V>(
         inv_w.swap(1, 2);
         area = -area;
     }
-    let to_pixel_min = |v: i64| {
-        ((v - (SUBPIXEL as i64 / 2)) as f32 / SUBPIXEL)
-            .ceil()
-            .max(0.0) as i64
-    };
-    let to_pixel_max = |v: i64| ((v - (SUBPIXEL as i64 / 2)) as f32 / SUBPIXEL).floor() as i64;
-    let min_x = to_pixel_min(*x.iter().min()?);
-    let max_x = to_pixel_max(*x.iter().max()?).min(width as i64 - 1);
-    let min_y = to_pixel_min(*y.iter().min()?);
-    let max_y = to_pixel_max(*y.iter().max()?).min(height as i64 - 1);
+    let min_x = first_pixel_from(*x.iter().min()?);
+    let max_x = last_pixel_to(*x.iter().max()?).min(width as i64 - 1);
+    let min_y = first_pixel_from(*y.iter().min()?);
+    let max_y = last_pixel_to(*y.iter().max()?).min(height as i64 - 1);
     if min_x > max_x || min_y > max_y {
         return None;
     }
@@ -362,6 +368,34 @@ pub(super) fn setup<V>(
     })
 }
 
+/// The first pixel (not below 0) whose centre lies at or after `v` (1/256 pixel).
+#[inline]
+fn first_pixel_from(v: i64) -> i64 {
+    let step = SUBPIXEL as i64;
+    (v - step / 2 + step - 1).div_euclid(step).max(0)
+}
+
+/// The last pixel whose centre lies at or before `v` (1/256 pixel).
+#[inline]
+fn last_pixel_to(v: i64) -> i64 {
+    let step = SUBPIXEL as i64;
+    (v - step / 2).div_euclid(step)
+}
+
+/// `v.round() as i64` (half away from zero, NaN to 0, saturating), without a call to
+/// libm's `roundf`: an f32 of magnitude 2^23 or more is an integer already, and below that
+/// the truncation's remainder `v - trunc(v)` is exact.
+#[inline]
+fn round_to_i64(v: f32) -> i64 {
+    if !(v.abs() < 8_388_608.0) {
+        return v as i64;
+    }
+    let t = v as i64;
+    let remainder = v - t as f32;
+    // Branch-free: a remainder's side of one half is as likely either way.
+    t + i64::from(remainder >= 0.5) - i64::from(remainder <= -0.5)
+}
+
 /// The edge function of `a -> b` at `p`: positive on the interior side of a triangle
 /// with positive area (screen coordinates, y down).
 #[inline]
@@ -374,4 +408,41 @@ pub(super) fn edge(ax: i64, ay: i64, bx: i64, by: i64, px: i64, py: i64) -> i64 
 #[inline]
 fn is_top_left(ax: i64, ay: i64, bx: i64, by: i64) -> bool {
     (ay == by && bx > ax) || by < ay
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every f32 whose bits are a multiple of 97 (44 million values of every magnitude and
+    /// sign, NaNs and infinities included).
+    #[test]
+    fn round_to_i64_is_rounds_cast() {
+        for bits in (0..=u32::MAX).step_by(97) {
+            let v = f32::from_bits(bits);
+            assert_eq!(round_to_i64(v), v.round() as i64, "at {v:e}");
+        }
+    }
+
+    /// The integer pixel bounds are the float formulas they replaced, over +-16,384 pixels.
+    #[test]
+    fn pixel_bounds_are_the_float_formulas() {
+        let half = SUBPIXEL as i64 / 2;
+        for v in -(1i64 << 22)..(1i64 << 22) {
+            let float_min = ((v - half) as f32 / SUBPIXEL).ceil().max(0.0) as i64;
+            let float_max = ((v - half) as f32 / SUBPIXEL).floor() as i64;
+            assert_eq!(first_pixel_from(v), float_min, "at {v}");
+            assert_eq!(last_pixel_to(v), float_max, "at {v}");
+        }
+    }
+
+    #[test]
+    fn halfway_points_round_away_from_zero() {
+        for k in -4000..4000 {
+            let v = k as f32 * 0.5;
+            for v in [v, v.next_up(), v.next_down()] {
+                assert_eq!(round_to_i64(v), v.round() as i64, "at {v:e}");
+            }
+        }
+    }
 }

@@ -3,6 +3,7 @@
 //! `clip_from_world`, `n_in_world`), same steps, same order.
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
+use rayon::prelude::*;
 
 use super::pipeline::{Pipeline, Varying};
 use crate::camera::Camera;
@@ -50,7 +51,7 @@ impl<'a> FlatShader<'a> {
     pub fn new(mesh: &'a RenderMesh, u: &FrameUniforms<'_>) -> Self {
         let face_color = mesh
             .polygon_centroids
-            .iter()
+            .par_iter()
             .zip(&mesh.polygon_normals)
             .map(|(&centroid_in_world, &n_in_world)| {
                 illuminate(

@@ -14,7 +14,9 @@ use glam::{Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
 use super::framebuffer::{Framebuffer, NO_TRIANGLE};
-use super::pipeline::{ClipVertex, Pipeline, TriangleSetup, Varying, clip_polygon, setup};
+use super::pipeline::{
+    ClipVertex, Pipeline, TriangleSetup, Varying, clip_polygon, inside_clip_volume, setup,
+};
 use crate::color::saturate_rgb;
 use crate::mesh::RenderMesh;
 use crate::shading::Interpolation;
@@ -63,13 +65,21 @@ impl Visibility {
                         clip: clip[i as usize],
                         varying: (),
                     });
-                    let polygon = clip_polygon(&input, false);
-                    let cut = !inside_without_clipping(&input, &polygon);
-                    (1..polygon.len().saturating_sub(1)).filter_map(move |k| {
+                    let t = t as u32;
+                    // Most triangles need no clipping, and no polygon.
+                    let (unclipped, polygon) = if inside_clip_volume(&input) {
+                        (
+                            setup(&input, t, 0, width, height, cull_back_faces),
+                            Vec::new(),
+                        )
+                    } else {
+                        (None, clip_polygon(&input, false))
+                    };
+                    let fan = (1..polygon.len().saturating_sub(1)).filter_map(move |k| {
                         let corners = [polygon[0], polygon[k], polygon[k + 1]];
-                        let fan = if cut { k as u8 } else { 0 };
-                        setup(&corners, t as u32, fan, width, height, cull_back_faces)
-                    })
+                        setup(&corners, t, k as u8, width, height, cull_back_faces)
+                    });
+                    unclipped.into_iter().chain(fan)
                 })
                 .collect()
         };
@@ -195,11 +205,6 @@ impl Visibility {
                 }
             });
     }
-}
-
-/// Whether the clipper left the triangle as it was (every corner inside the clip volume).
-fn inside_without_clipping(input: &[ClipVertex<()>; 3], polygon: &[ClipVertex<()>]) -> bool {
-    polygon.len() == 3 && polygon.iter().zip(input).all(|(p, i)| p.clip == i.clip)
 }
 
 /// Corner varyings in the order the setup put the corners in.
