@@ -172,22 +172,27 @@ pub fn build_render_mesh(
     let (mesh_center, _) = mesh.bounding_sphere();
 
     // The candidate normal of every polygon corner, before splitting into vertices.
-    let corner_normals: Vec<DVec3> = match weighting {
-        NormalWeighting::Face => per_polygon_corner(mesh, DVec3::ZERO, |p, out| {
-            out.fill(polygon_normals[p].as_dvec3());
-        }),
+    let corner_normals = match weighting {
+        NormalWeighting::Face => {
+            CornerNormals::PerCorner(per_polygon_corner(mesh, DVec3::ZERO, |p, out| {
+                out.fill(polygon_normals[p].as_dvec3());
+            }))
+        }
         NormalWeighting::Analytic if mesh.analytic.is_some() || mesh.exact_normals => {
-            exact_corner_normals(mesh)
+            CornerNormals::PerCorner(exact_corner_normals(mesh))
         }
         NormalWeighting::Authored if mesh.authored_normals.is_some() => {
             let authored = mesh.authored_normals.as_deref().unwrap_or_default();
-            (0..mesh.corner_positions.len())
-                .map(|c| {
-                    authored
-                        .get(c)
-                        .map_or(DVec3::ZERO, |n| n.as_dvec3().normalize_or_zero())
-                })
-                .collect()
+            CornerNormals::PerCorner(
+                (0..mesh.corner_positions.len())
+                    .into_par_iter()
+                    .map(|c| {
+                        authored
+                            .get(c)
+                            .map_or(DVec3::ZERO, |n| n.as_dvec3().normalize_or_zero())
+                    })
+                    .collect(),
+            )
         }
         _ => {
             let weighting = match weighting {
@@ -209,11 +214,13 @@ pub fn build_render_mesh(
         }
     };
 
-    // Each corner's unit normal in f32 (NaN where it has none: the triangle decides then).
-    let corner_units: Vec<Vec3> = corner_normals
-        .par_iter()
-        .map(|n| n.try_normalize().map_or(Vec3::NAN, DVec3::as_vec3))
-        .collect();
+    // Each corner's (or each position's) unit normal in f32, NaN where it has none: the
+    // triangle decides then.
+    let unit = |n: &DVec3| n.try_normalize().map_or(Vec3::NAN, DVec3::as_vec3);
+    let (units, per_position) = match &corner_normals {
+        CornerNormals::PerCorner(n) => (n.par_iter().map(unit).collect::<Vec<_>>(), false),
+        CornerNormals::PerPosition(n) => (n.par_iter().map(unit).collect(), true),
+    };
     drop(corner_normals);
 
     // Split: one vertex per (position, normal) pair.
@@ -243,7 +250,11 @@ pub fn build_render_mesh(
         for k in 0..3 {
             let corner = corners[k] as usize;
             let position_index = mesh.corner_positions[corner];
-            let mut n = corner_units[corner];
+            let mut n = units[if per_position {
+                position_index as usize
+            } else {
+                corner
+            }];
             if n.is_nan() {
                 fallbacks += 1;
                 let p = mesh.positions[position_index as usize];
@@ -277,6 +288,13 @@ pub fn build_render_mesh(
     (render, warnings)
 }
 
+/// Unnormalized vertex normals before the split: one per polygon corner, or one per
+/// position where every corner at a position shares it (no crease).
+enum CornerNormals {
+    PerCorner(Vec<DVec3>),
+    PerPosition(Vec<DVec3>),
+}
+
 /// The exact surface normal at every polygon corner: the analytic surface's at the
 /// corner's position, or the mesh's exact authored normals (the teapot's patch normals).
 fn exact_corner_normals(mesh: &Mesh) -> Vec<DVec3> {
@@ -298,7 +316,7 @@ fn shared_corner_normals(
     weighting: NormalWeighting,
     crease_angle_deg: f32,
     polygon_normals: &[Vec3],
-) -> Vec<DVec3> {
+) -> CornerNormals {
     let sums = corner_sums(mesh, weighting);
     let vertex_count = mesh.positions.len();
     if crease_angle_deg >= 180.0 {
@@ -306,11 +324,8 @@ fn shared_corner_normals(
         for (c, sum) in sums.iter().enumerate() {
             per_vertex[mesh.corner_positions[c] as usize] += *sum;
         }
-        return mesh
-            .corner_positions
-            .par_iter()
-            .map(|&v| per_vertex[v as usize])
-            .collect();
+        // Every corner at a position has the same normal: keep one per position.
+        return CornerNormals::PerPosition(per_vertex);
     }
     // The polygon of each corner, and vertex -> incident corners as compressed rows.
     let mut corner_polygon = vec![0u32; mesh.corner_positions.len()];
@@ -333,7 +348,7 @@ fn shared_corner_normals(
         fill[v as usize] += 1;
     }
     let cos_crease = f64::from(crease_angle_deg.max(0.0).to_radians().cos());
-    (0..mesh.corner_positions.len())
+    let per_corner = (0..mesh.corner_positions.len())
         .into_par_iter()
         .map(|c| {
             let own = polygon_normals[corner_polygon[c] as usize].as_dvec3();
@@ -349,7 +364,8 @@ fn shared_corner_normals(
             }
             sum
         })
-        .collect()
+        .collect();
+    CornerNormals::PerCorner(per_corner)
 }
 
 #[cfg(test)]

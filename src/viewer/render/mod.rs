@@ -35,7 +35,7 @@ enum Kind {
 /// rasterizer instead: lavapipe runs the vertex stage and setup of every triangle once per
 /// panel, the CPU rasterizer once for all three (one visibility pass), and a panel is only
 /// redrawn when what it shows changes (see README, "Big meshes in the viewer").
-pub const CPU_FOR_SOFTWARE_ADAPTER_TRIANGLES: usize = 200_000;
+pub const CPU_FOR_SOFTWARE_ADAPTER_TRIANGLES: usize = 100_000;
 
 /// The panels' renderer, chosen at start.
 pub struct PanelRenderer {
