@@ -4,8 +4,9 @@
 //!
 //! The layout (see README, "Architecture"): [`state`] is the document and knows nothing of
 //! egui; [`view`] holds the pure functions from settings to panels; [`render`] draws the
-//! panels; [`input`], [`ui`] and [`windows`] edit the settings and push [`commands`];
-//! this file orders the frame and runs the commands.
+//! panels, laid out and decorated by [`panel_area`]; [`input`], [`ui`] and [`windows`]
+//! edit the settings and push [`commands`]; this file orders the frame and runs the
+//! commands.
 
 mod accessors;
 mod commands;
@@ -18,6 +19,8 @@ mod frame_stats;
 mod input;
 pub mod lessons;
 mod overlays;
+mod panel_area;
+mod panel_controls;
 mod panel_meshes;
 mod render;
 mod screenshot;
@@ -30,31 +33,25 @@ pub mod view;
 pub mod web;
 pub mod windows;
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 use web_time::Instant;
 
 use anyhow::Result;
 #[cfg(not(target_arch = "wasm32"))]
 use anyhow::anyhow;
-use eframe::egui::{self, Color32, Sense};
-use eframe::egui_wgpu;
+use eframe::egui::{self, Color32};
 use shading_core::color::encode_rgb8;
-use shading_gpu::PassKind;
 
 use self::commands::Command;
-use self::export::{ExportSetup, export_comparison};
 use self::frame_stats::FrameStats;
 use self::input::PanelInput;
-use self::overlays::Projector;
 use self::render::PanelRenderer;
-use self::render::gpu::PanelCallback;
-use self::render::image::PanelKey;
 use self::render::texture::TexturePanels;
 use self::screenshot::Screenshotter;
 use self::settings::Settings;
 use self::state::ViewerState;
-use self::view::{PanelLayout, ViewContext, aspect_of};
+use self::view::{PanelLayout, ViewContext};
 
 /// How the viewer was started.
 #[derive(Clone, Debug, Default)]
@@ -223,27 +220,6 @@ impl ViewerApp {
         app
     }
 
-    /// The normal-error panel's caption (its vertex statistics), once per mesh.
-    /// The caption of panel `i`'s normal-error view (of the normals it draws), computed
-    /// once per mesh.
-    fn normal_error_caption(&mut self, i: usize) -> String {
-        let scene = view::panel_scene(&self.state.settings, i, 1.0);
-        let (mesh, generation) = self.state.meshes.for_scene(&scene);
-        if let Some((_, caption)) = self
-            .normal_error_captions
-            .iter()
-            .find(|(g, _)| *g == generation)
-        {
-            return caption.clone();
-        }
-        let caption = teaching::normal_error_caption(&mesh.render_mesh);
-        // A handful at most: one per weighting shown, of the current mesh.
-        self.normal_error_captions.truncate(7);
-        self.normal_error_captions
-            .insert(0, (generation, caption.clone()));
-        caption
-    }
-
     fn view(&self) -> ViewContext<'_> {
         ViewContext {
             settings: &self.state.settings,
@@ -252,226 +228,6 @@ impl ViewerApp {
             generation: self.state.generation,
             layouts: &self.layouts,
         }
-    }
-
-    /// Renders every visible panel at `scale` times its size on screen and writes one
-    /// labelled PNG (never over an existing file). Returns the image size.
-    pub fn export_comparison(&mut self, path: &Path, scale: u32) -> Result<String> {
-        let renderer_line = self.renderer.description();
-        let setup = ExportSetup {
-            pixels_per_point: self.applied_zoom,
-            renderer_line: &renderer_line,
-        };
-        let view = ViewContext {
-            settings: &self.state.settings,
-            prepared: &self.state.prepared,
-            meshes: &self.state.meshes,
-            generation: self.state.generation,
-            layouts: &self.layouts,
-        };
-        let backend = self
-            .renderer
-            .export_backend(&self.state.prepared, self.state.generation);
-        export_comparison(&view, backend, &setup, path, scale)
-    }
-
-    /// [`ViewerApp::export_comparison`] as PNG bytes (the browser's download).
-    pub fn export_comparison_png(&mut self, scale: u32) -> Result<(Vec<u8>, String)> {
-        let renderer_line = self.renderer.description();
-        let setup = ExportSetup {
-            pixels_per_point: self.applied_zoom,
-            renderer_line: &renderer_line,
-        };
-        let view = ViewContext {
-            settings: &self.state.settings,
-            prepared: &self.state.prepared,
-            meshes: &self.state.meshes,
-            generation: self.state.generation,
-            layouts: &self.layouts,
-        };
-        let backend = self
-            .renderer
-            .export_backend(&self.state.prepared, self.state.generation);
-        export::export_comparison_png(&view, backend, &setup, scale)
-    }
-
-    /// The panels: layout, captions, input, pixels and what is drawn over them.
-    fn panels_ui(&mut self, ui: &mut egui::Ui, commands: &mut Vec<Command>) {
-        let area = ui.max_rect().shrink(view::PANEL_GAP);
-        let n = view::panel_count(&self.state.settings, self.state.exact_surface());
-        let label_height =
-            (ui.text_style_height(&egui::TextStyle::Heading) * 2.3).min(area.height() * 0.3);
-        self.layouts = view::layout_panels(&self.state.settings, area, n, label_height);
-        ui::panels::paint_gaps(ui.painter(), ui.max_rect(), area, &self.layouts);
-        let ppp = ui.ctx().pixels_per_point();
-        for i in 0..n {
-            let layout = self.layouts[i].clone();
-            let settings = &self.state.settings;
-            let normal_error = settings.shaded_panel(i).is_some_and(|p| p.normal_error)
-                || (i == 3 && settings.fourth_panel == settings::FourthPanel::NormalError);
-            let caption = match self.texture_panels.caption(i) {
-                Some(caption) => Some(caption.to_string()),
-                None if normal_error => Some(self.normal_error_caption(i)),
-                None => None,
-            };
-            ui::panels::panel_label_ui(ui, &layout, caption.as_deref());
-            let viewport = layout.viewport;
-            if viewport.width() < 1.0 || viewport.height() < 1.0 {
-                continue;
-            }
-            let response = ui.interact(
-                viewport,
-                ui.scope_id().with(("shadelab panel", i)),
-                Sense::click_and_drag(),
-            );
-            let projector = |settings: &Settings| Projector {
-                clip_from_world: view::panel_scene(settings, i, aspect_of(viewport))
-                    .in_render_space()
-                    .camera
-                    .clip_from_world(aspect_of(viewport)),
-                rect: viewport,
-            };
-            let before_input = projector(&self.state.settings);
-            self.input.handle(
-                ui,
-                &response,
-                &before_input,
-                &mut self.state.settings,
-                commands,
-            );
-            self.draw_panel(ui, i, viewport, ppp);
-            let projector = projector(&self.state.settings);
-            let painter = ui.painter_at(viewport);
-            // The overlays show the normals this panel draws (its own, if it has them).
-            let panel_scene = view::panel_scene(&self.state.settings, i, aspect_of(viewport));
-            let (panel_mesh, _) = self.state.meshes.for_scene(&panel_scene);
-            ui::panels::paint_over_panel(
-                &painter,
-                i,
-                &projector,
-                &self.state.settings,
-                &panel_mesh,
-                self.input.dragging_light,
-            );
-            let settings = &self.state.settings;
-            if i == 3 && !settings.answer_hidden() {
-                match settings.fourth_panel {
-                    settings::FourthPanel::Difference(..)
-                        if settings.ab_show == settings::AbShow::Difference =>
-                    {
-                        ui::panels::paint_difference_legend(
-                            &painter,
-                            viewport,
-                            settings.difference_range_codes,
-                            "",
-                        );
-                    }
-                    settings::FourthPanel::Error(_) => ui::panels::paint_difference_legend(
-                        &painter,
-                        viewport,
-                        shading_core::error_map::ERROR_RANGE_CODES,
-                        " than the reference",
-                    ),
-                    _ => {}
-                }
-            }
-            if let Some(pin) = &self.windows.explain.pin {
-                windows::explain::paint_pin(&painter, pin, viewport);
-            }
-            if response.clicked()
-                && ui.input(|input| input.modifiers.alt)
-                && let Some(pointer) = response.interact_pointer_pos()
-            {
-                commands.push(Command::PinExplain(windows::explain::pin_at(
-                    i, pointer, viewport,
-                )));
-            }
-            if response.hovered()
-                && !response.dragged()
-                && ui.input(|input| input.modifiers.alt)
-                && let Some(pointer) = response.hover_pos()
-                && let Some(text) =
-                    windows::inspector::inspector_text(&self.view(), i, pointer, viewport)
-            {
-                response.on_hover_ui_at_pointer(|ui| {
-                    ui.label(egui::RichText::new(text).monospace());
-                });
-            }
-        }
-    }
-
-    /// Panel `i`'s pixels: a GPU paint callback for the shaded panels, the analytic
-    /// reference and the normal-error view where there is a GPU; else, and for the other
-    /// teaching views, a texture (the derivative and error views drawn by the GPU's compute
-    /// passes where it has them).
-    fn draw_panel(&mut self, ui: &egui::Ui, i: usize, viewport: egui::Rect, ppp: f32) {
-        let painter = ui.painter_at(viewport);
-        let scene = view::panel_scene(&self.state.settings, i, aspect_of(viewport));
-        let fourth = self.state.settings.fourth_panel;
-        // The GPU's reference pass ray-casts analytic surfaces; the teapot's patches are
-        // drawn (finely tessellated) into a texture by the CPU rasterizer.
-        let analytic = self.state.exact_surface() == settings::ExactSurface::Analytic;
-        let pass = match (i, fourth) {
-            _ if self
-                .state
-                .settings
-                .shaded_panel(i)
-                .is_some_and(|p| p.normal_error) =>
-            {
-                Some(PassKind::NormalError)
-            }
-            (0..=2, _) | (_, settings::FourthPanel::Panel(_)) => Some(PassKind::Shade),
-            (_, settings::FourthPanel::Reference) if analytic => Some(PassKind::Shade),
-            (_, settings::FourthPanel::NormalError) => Some(PassKind::NormalError),
-            _ => None,
-        };
-        if let Some(pass) = pass.filter(|_| self.renderer.shades_on_gpu()) {
-            self.texture_panels.clear(i);
-            if pass == PassKind::NormalError {
-                let [r, g, b] = shading_core::normal_error::NORMAL_ERROR_BACKGROUND;
-                painter.rect_filled(viewport, 0.0, Color32::from_rgb(r, g, b));
-            }
-            let (mesh, generation) = self.state.meshes.for_scene(&scene);
-            let callback = PanelCallback::new(
-                i,
-                &scene,
-                aspect_of(viewport),
-                pass,
-                mesh,
-                generation,
-                // The scene's mesh is shared; a panel with its own normals has its own.
-                if generation == self.state.generation {
-                    0
-                } else {
-                    i + 1
-                },
-            );
-            painter.add(egui_wgpu::Callback::new_paint_callback(viewport, callback));
-            return;
-        }
-        // The window's clear colour is this background already; a panel with no image yet
-        // might leave something to cover. (Over an image a fill would only cost: every
-        // filled pixel is shaded, twice here, on a software adapter.)
-        if self.texture_panels.panel(i).is_none() {
-            let [r, g, b] = encode_rgb8(scene.image.background, scene.lighting.gamma);
-            painter.rect_filled(viewport, 0.0, Color32::from_rgb(r, g, b));
-        }
-        let side = |v: f32| (v * ppp).round().clamp(1.0, export::MAX_EXPORT_SIDE as f32) as u32;
-        let size = [side(viewport.width()), side(viewport.height())];
-        let key = PanelKey::new(&self.view(), i, size);
-        let gpu = self.renderer.uses_gpu().then(|| {
-            self.renderer
-                .export_backend(&self.state.prepared, self.state.generation)
-        });
-        self.texture_panels.paint(
-            ui.ctx(),
-            &painter,
-            i,
-            viewport,
-            key,
-            &self.state.meshes,
-            gpu,
-        );
     }
 }
 

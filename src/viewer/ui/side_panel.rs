@@ -7,6 +7,7 @@ use shading_core::warning::MeshWarning;
 use super::super::commands::Command;
 use super::super::controls;
 use super::super::lessons::LESSONS;
+use super::super::panel_controls;
 use super::super::settings::{FourthPanel, Settings};
 
 /// What the side panel shows besides the settings it edits.
@@ -75,15 +76,15 @@ pub fn side_panel_ui(
         controls::overlays_ui(ui, &mut settings.overlays);
     });
     header(ui, "Panels", false, &mut |ui| {
-        controls::panels_ui(
+        panel_controls::panels_ui(
             ui,
             &mut settings.panels,
             &mut settings.fourth_panel,
             info.exact_surface,
         );
-        controls::arrangement_ui(ui, &mut settings.arrangement);
+        panel_controls::arrangement_ui(ui, &mut settings.arrangement);
         if matches!(settings.fourth_panel, FourthPanel::Difference(..)) {
-            controls::ab_ui(ui, settings);
+            panel_controls::ab_ui(ui, settings);
         }
     });
     header(ui, "Views", false, &mut |ui| {
