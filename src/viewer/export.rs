@@ -89,13 +89,7 @@ impl super::ViewerApp {
             pixels_per_point: self.applied_zoom,
             renderer_line: &renderer_line,
         };
-        let view = ViewContext {
-            settings: &self.state.settings,
-            prepared: &self.state.prepared,
-            meshes: &self.state.meshes,
-            generation: self.state.generation,
-            layouts: &self.layouts,
-        };
+        let view = ViewContext::new(&self.state, &self.layouts);
         let backend = self
             .renderer
             .export_backend(&self.state.prepared, self.state.generation);

@@ -221,13 +221,7 @@ impl ViewerApp {
     }
 
     fn view(&self) -> ViewContext<'_> {
-        ViewContext {
-            settings: &self.state.settings,
-            prepared: &self.state.prepared,
-            meshes: &self.state.meshes,
-            generation: self.state.generation,
-            layouts: &self.layouts,
-        }
+        ViewContext::new(&self.state, &self.layouts)
     }
 }
 
@@ -320,13 +314,7 @@ impl eframe::App for ViewerApp {
         );
         // Above the lesson text, under the panels, which shrink to make room. Its curves
         // are of the panels as laid out in the last frame.
-        let view = ViewContext {
-            settings: &self.state.settings,
-            prepared: &self.state.prepared,
-            meshes: &self.state.meshes,
-            generation: self.state.generation,
-            layouts: &self.layouts,
-        };
+        let view = ViewContext::new(&self.state, &self.layouts);
         self.probe.show(ui, &view, &mut commands);
         let settings = &self.state.settings;
         if settings.side_panel_open && !settings.presentation {
@@ -360,13 +348,7 @@ impl eframe::App for ViewerApp {
             .frame(egui::Frame::NONE)
             .show(ui, |ui| self.panels_ui(ui, &mut commands));
         windows::help::show(&ctx, &mut self.windows.help_open);
-        let view = ViewContext {
-            settings: &self.state.settings,
-            prepared: &self.state.prepared,
-            meshes: &self.state.meshes,
-            generation: self.state.generation,
-            layouts: &self.layouts,
-        };
+        let view = ViewContext::new(&self.state, &self.layouts);
         self.windows.explain.show(&ctx, &view, &mut commands);
         #[cfg(not(target_arch = "wasm32"))]
         self.windows.benchmark.show(&ctx);

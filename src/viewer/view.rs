@@ -10,6 +10,7 @@ use shading_core::shading::{Interpolation, ShadingMode};
 
 use super::panel_meshes::PanelMeshes;
 use super::settings::{AbShow, Arrangement, ExactSurface, FourthPanel, Settings};
+use super::state::ViewerState;
 
 /// The widest field of view a tall panel may widen to (degrees).
 pub const MAX_PANEL_FOV_Y_DEG: f32 = 170.0;
@@ -36,7 +37,19 @@ pub struct ViewContext<'a> {
     pub layouts: &'a [PanelLayout],
 }
 
-impl ViewContext<'_> {
+impl<'a> ViewContext<'a> {
+    /// The view of `state` with the panels laid out as in `layouts`.
+    #[must_use]
+    pub fn new(state: &'a ViewerState, layouts: &'a [PanelLayout]) -> Self {
+        Self {
+            settings: &state.settings,
+            prepared: &state.prepared,
+            meshes: &state.meshes,
+            generation: state.generation,
+            layouts,
+        }
+    }
+
     /// Panel `i`'s scene at an aspect ratio (see [`panel_scene`]).
     #[must_use]
     pub fn panel_scene(&self, i: usize, aspect: f32) -> Scene {
