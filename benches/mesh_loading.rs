@@ -15,6 +15,10 @@ use std::path::Path;
 use criterion::Throughput;
 use shading_core::mesh::obj::{ObjOptions, load_obj};
 use shading_core::normals::{NormalWeighting, build_render_mesh};
+// Link the application's allocator (mimalloc, in `src/lib.rs`), so that loading and the
+// normals are measured as `shadelab` runs them: with glibc's, the freshly allocated arrays
+// of a one-million-triangle mesh are page faults.
+use shadelab as _;
 
 fn main() {
     let mut c = common::criterion();

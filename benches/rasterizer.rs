@@ -7,8 +7,9 @@
 //!   a GPU), including the copy to a buffer and the read-back, so both sides end with the
 //!   same 8-bit image in memory.
 //!
-//! The run ends with the ratio CPU / GPU per configuration (target: at most 2, and below 1
-//! is the goal). Without an adapter the GPU groups are left out and say so.
+//! The run ends with, per configuration, the ratio CPU / GPU (target: at most 1) and the
+//! CPU's nanoseconds per covered pixel (the frame's time over the pixels the mesh covers)
+//! on one thread and on all. Without an adapter the GPU groups are left out and say so.
 
 mod common;
 
@@ -61,6 +62,10 @@ fn main() {
         cpu.set_mesh(&prepared);
         gpu.set_mesh(&prepared);
         for size in [512u32, 1024] {
+            let (_, coverage) = cpu
+                .render_with_coverage(&scene, &prepared, &ShadingOptions::default(), size, size)
+                .unwrap();
+            let covered = coverage.iter().filter(|c| **c).count();
             let cpu_group = format!("cpu_{mesh}_{size}");
             let gpu_group = format!("gpu_{mesh}_{size}");
             let mut group = c.benchmark_group(&cpu_group);
@@ -91,20 +96,28 @@ fn main() {
                 }
                 group.finish();
             }
-            configurations.push((cpu_group, gpu_group, mesh, size));
+            configurations.push((cpu_group, gpu_group, mesh, size, covered));
         }
     }
     c.final_summary();
 
-    for (cpu_group, gpu_group, mesh, size) in &configurations {
+    for (cpu_group, gpu_group, mesh, size, covered) in &configurations {
         for mode in ShadingMode::RASTERIZED {
             let name = mode_name(mode);
             let all = format!("{name}_all");
             let one = format!("{name}_1t");
-            if let Some(ns) = common::median_ns(cpu_group, &all) {
+            if let (Some(one_ns), Some(all_ns)) = (
+                common::median_ns(cpu_group, &one),
+                common::median_ns(cpu_group, &all),
+            ) {
+                let per_pixel = |ns: f64| ns / *covered as f64;
                 println!(
-                    "{mesh} {size}x{size} {name}: CPU {:.1} Mpixel/s on all threads",
-                    f64::from(size * size) / ns * 1e3
+                    "{mesh} {size}x{size} {name}: CPU {:.1} Mpixel/s of image on all threads; \
+                     {:.1} ns per covered pixel on 1 thread, {:.1} on {} ({covered} covered)",
+                    f64::from(size * size) / all_ns * 1e3,
+                    per_pixel(one_ns),
+                    per_pixel(all_ns),
+                    rayon::current_num_threads(),
                 );
             }
             common::print_ratio(
@@ -114,7 +127,7 @@ fn main() {
             );
             if gpu.is_gpu() {
                 common::print_ratio(
-                    &format!("{mesh} {size}x{size} {name}, CPU all threads / GPU (target <= 2)"),
+                    &format!("{mesh} {size}x{size} {name}, CPU all threads / GPU (target <= 1)"),
                     (cpu_group, &all),
                     (gpu_group, &name),
                 );

@@ -131,7 +131,12 @@ impl Mesh {
             if count < 3 {
                 continue;
             }
-            let corner = |i: usize| (start + (first_corner + i) % count) as u32;
+            // Corner (first_corner + i) mod count, with one division per polygon.
+            let first = first_corner % count;
+            let corner = |i: usize| {
+                let k = first + i;
+                (start + if k < count { k } else { k - count }) as u32
+            };
             for i in 1..count - 1 {
                 self.triangle_corners
                     .push([corner(0), corner(i), corner(i + 1)]);
@@ -167,16 +172,18 @@ impl Mesh {
     #[must_use]
     pub fn try_polygon_normal(&self, p: usize) -> Option<Vec3> {
         let corners = self.polygon_corners(p);
-        let n = corners.len();
         let mut sum = DVec3::ZERO;
-        let origin = self.positions[self.corner_positions[corners.start] as usize].as_dvec3();
-        for i in 0..n {
-            let a = self.positions[self.corner_positions[corners.start + i] as usize].as_dvec3()
-                - origin;
-            let b = self.positions[self.corner_positions[corners.start + (i + 1) % n] as usize]
-                .as_dvec3()
-                - origin;
-            sum += a.cross(b);
+        let at = |c: usize| self.positions[self.corner_positions[c] as usize].as_dvec3();
+        let origin = at(corners.start);
+        // Each edge (corner, next corner), the last one closing the polygon (compared, not
+        // `% n`: an integer division per corner is slow next to the cross product).
+        for c in corners.clone() {
+            let next = if c + 1 == corners.end {
+                corners.start
+            } else {
+                c + 1
+            };
+            sum += (at(c) - origin).cross(at(next) - origin);
         }
         sum.try_normalize().map(|v| v.as_vec3())
     }
@@ -302,10 +309,13 @@ impl Mesh {
         let each_edge = |f: &mut dyn FnMut(u32, u32, u32)| {
             for p in 0..self.polygon_count() {
                 let corners = self.polygon_corners(p);
-                let n = corners.len();
-                for i in 0..n {
-                    let a = self.corner_positions[corners.start + i];
-                    let b = self.corner_positions[corners.start + (i + 1) % n];
+                for c in corners.clone() {
+                    let next = if c + 1 == corners.end {
+                        corners.start
+                    } else {
+                        c + 1
+                    };
+                    let (a, b) = (self.corner_positions[c], self.corner_positions[next]);
                     if a != b {
                         f(a.min(b), a.max(b), p as u32);
                     }

@@ -120,18 +120,18 @@ pub fn parse_obj(
     }
     let mut warnings = Vec::new();
     // Checking the whole buffer first keeps the per-line count off the common path.
-    let invalid_lines = if std::str::from_utf8(bytes).is_ok() {
-        0
-    } else {
-        bytes
-            .split(|&b| b == b'\n')
-            .filter(|line| std::str::from_utf8(line).is_err())
-            .count()
+    // Valid UTF-8 (the common case) is used as it is, checked once.
+    let text = match std::str::from_utf8(bytes) {
+        Ok(text) => std::borrow::Cow::Borrowed(text),
+        Err(_) => {
+            let invalid_lines = bytes
+                .split(|&b| b == b'\n')
+                .filter(|line| std::str::from_utf8(line).is_err())
+                .count();
+            warnings.push(MeshWarning::InvalidUtf8Lines(invalid_lines));
+            String::from_utf8_lossy(bytes)
+        }
     };
-    if invalid_lines > 0 {
-        warnings.push(MeshWarning::InvalidUtf8Lines(invalid_lines));
-    }
-    let text = String::from_utf8_lossy(bytes);
 
     let load_options = tobj::LoadOptions {
         single_index: false,
