@@ -123,36 +123,95 @@ fn srgb8_buckets() -> &'static [u8] {
     })
 }
 
-/// `quantize(linear_to_srgb(linear))`, exactly: the number of [`srgb8_thresholds`] at or
-/// below the clamped value, counted from its bucket's first code ([`srgb8_buckets`]).
+/// The most thresholds that lie inside one bucket (every bucket is tested): the encode
+/// steps over exactly this many, without a branch to mispredict.
+const BUCKET_STEPS: usize = 2;
+
+/// The 8-bit sRGB encode's two tables, fetched once (see [`Srgb8::encode`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Srgb8 {
+    buckets: &'static [u8],
+    /// [`srgb8_thresholds`], then `BUCKET_STEPS` times +inf, so that stepping from code
+    /// 255 stays in the table and stops.
+    thresholds: &'static [f32; 255 + BUCKET_STEPS],
+}
+
+impl Srgb8 {
+    #[must_use]
+    pub fn get() -> Self {
+        static PADDED: std::sync::OnceLock<[f32; 255 + BUCKET_STEPS]> = std::sync::OnceLock::new();
+        let thresholds = PADDED.get_or_init(|| {
+            let mut padded = [f32::INFINITY; 255 + BUCKET_STEPS];
+            padded[..255].copy_from_slice(srgb8_thresholds());
+            padded
+        });
+        Self {
+            buckets: srgb8_buckets(),
+            thresholds,
+        }
+    }
+
+    /// `quantize(linear_to_srgb(linear))`, exactly: the number of [`srgb8_thresholds`] at
+    /// or below the clamped value, counted from its bucket's first code
+    /// ([`srgb8_buckets`]) plus the thresholds within the bucket that it reaches.
+    #[must_use]
+    #[inline]
+    pub fn encode(self, linear: f32) -> u8 {
+        let c = saturate(linear);
+        let mut code = usize::from(self.buckets[(c.to_bits() >> BUCKET_SHIFT) as usize]);
+        for _ in 0..BUCKET_STEPS {
+            code += usize::from(self.thresholds[code] <= c);
+        }
+        code as u8
+    }
+}
+
+/// `quantize(linear_to_srgb(linear))`, exactly (see [`Srgb8::encode`]).
 #[must_use]
 #[inline]
 pub fn linear_to_srgb8(linear: f32) -> u8 {
-    let c = saturate(linear);
-    let thresholds = srgb8_thresholds();
-    let mut code = srgb8_buckets()[(c.to_bits() >> BUCKET_SHIFT) as usize] as usize;
-    while code < thresholds.len() && thresholds[code] <= c {
-        code += 1;
+    Srgb8::get().encode(linear)
+}
+
+/// Encodes linear RGB colours to 8-bit codes, with the tables fetched once.
+#[derive(Clone, Copy, Debug)]
+pub struct Rgb8Encoder {
+    gamma: Gamma,
+    srgb: Srgb8,
+}
+
+impl Rgb8Encoder {
+    #[must_use]
+    pub fn new(gamma: Gamma) -> Self {
+        Self {
+            gamma,
+            srgb: Srgb8::get(),
+        }
     }
-    code as u8
+
+    #[must_use]
+    #[inline]
+    pub fn encode(self, linear: Vec3) -> [u8; 3] {
+        match self.gamma {
+            Gamma::Srgb => [
+                self.srgb.encode(linear.x),
+                self.srgb.encode(linear.y),
+                self.srgb.encode(linear.z),
+            ],
+            Gamma::None => [
+                quantize(saturate(linear.x)),
+                quantize(saturate(linear.y)),
+                quantize(saturate(linear.z)),
+            ],
+        }
+    }
 }
 
 /// Encodes a linear RGB colour to 8-bit codes.
 #[must_use]
 #[inline]
 pub fn encode_rgb8(linear: Vec3, gamma: Gamma) -> [u8; 3] {
-    match gamma {
-        Gamma::Srgb => [
-            linear_to_srgb8(linear.x),
-            linear_to_srgb8(linear.y),
-            linear_to_srgb8(linear.z),
-        ],
-        Gamma::None => [
-            quantize(saturate(linear.x)),
-            quantize(saturate(linear.y)),
-            quantize(saturate(linear.z)),
-        ],
-    }
+    Rgb8Encoder::new(gamma).encode(linear)
 }
 
 /// Luminance of a linear colour (Rec. 709 weights), used for scalar profiles.
@@ -213,6 +272,23 @@ mod tests {
         for x in [-1.0, f32::NAN, f32::INFINITY, 2.0, 1.0, 0.0, -0.0] {
             assert_eq!(linear_to_srgb8(x), slow(x), "at {x}");
         }
+    }
+
+    /// The encode steps over at most `BUCKET_STEPS` thresholds after its bucket's first
+    /// code: checked for every bucket from its largest value (the encode is monotonic), so
+    /// no value in [0, 1] needs more steps than the encode takes.
+    #[test]
+    fn no_bucket_holds_more_thresholds_than_the_encode_steps_over() {
+        let slow = |x: f32| quantize(linear_to_srgb(x));
+        let buckets = srgb8_buckets();
+        let mut most = 0;
+        for (bucket, &first_code) in buckets.iter().enumerate() {
+            let largest = (((bucket as u32 + 1) << BUCKET_SHIFT) - 1).min(1.0f32.to_bits());
+            let steps = usize::from(slow(f32::from_bits(largest)) - first_code);
+            most = most.max(steps);
+        }
+        assert!(most <= BUCKET_STEPS, "a bucket holds {most} thresholds");
+        assert!(most == BUCKET_STEPS, "{most} steps would do");
     }
 
     #[test]

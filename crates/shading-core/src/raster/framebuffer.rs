@@ -4,8 +4,16 @@
 use glam::Vec3;
 use rayon::prelude::*;
 
-use crate::color::{Gamma, encode_rgb8};
+use crate::color::{Gamma, Rgb8Encoder};
 use crate::image::Rgb8Image;
+
+/// `n` copies of `value`, written on every thread: a framebuffer at 1024x1024 is 20 MB of
+/// writes.
+pub(crate) fn filled<T: Clone + Send>(value: T, n: usize) -> Vec<T> {
+    let mut v = Vec::with_capacity(n);
+    v.par_extend(rayon::iter::repeat_n(value, n));
+    v
+}
 
 /// Marks a pixel no triangle covers.
 pub const NO_TRIANGLE: u32 = u32::MAX;
@@ -29,9 +37,9 @@ impl Framebuffer {
         Self {
             width,
             height,
-            color: vec![Vec3::ZERO; n],
-            depth: vec![1.0; n],
-            triangle: vec![NO_TRIANGLE; n],
+            color: filled(Vec3::ZERO, n),
+            depth: filled(1.0, n),
+            triangle: filled(NO_TRIANGLE, n),
         }
     }
 
@@ -55,7 +63,8 @@ impl Framebuffer {
     /// Encodes to 8-bit RGB, with `background` (linear) where nothing was drawn.
     #[must_use]
     pub fn to_rgb8(&self, gamma: Gamma, background: Vec3) -> Rgb8Image {
-        let background = encode_rgb8(background, gamma);
+        let encoder = Rgb8Encoder::new(gamma);
+        let background = encoder.encode(background);
         let mut pixels = vec![0u8; self.color.len() * 3];
         pixels
             .par_chunks_mut(3 * 4096)
@@ -66,7 +75,7 @@ impl Framebuffer {
                     rgb.copy_from_slice(&if *t == NO_TRIANGLE {
                         background
                     } else {
-                        encode_rgb8(*c, gamma)
+                        encoder.encode(*c)
                     });
                 }
             });

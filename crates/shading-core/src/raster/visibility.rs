@@ -220,8 +220,8 @@ fn ordered<V>(mut corners: [V; 3], s: &TriangleSetup) -> [V; 3] {
 /// the number of threads.
 fn cover(setups: &[TriangleSetup], width: u32, height: u32) -> (Vec<u32>, Vec<f32>) {
     let pixels = width as usize * height as usize;
-    let mut nearest = vec![NO_TRIANGLE; pixels];
-    let mut depth = vec![1.0f32; pixels];
+    let mut nearest = super::framebuffer::filled(NO_TRIANGLE, pixels);
+    let mut depth = super::framebuffer::filled(1.0f32, pixels);
     if pixels == 0 {
         return (nearest, depth);
     }
