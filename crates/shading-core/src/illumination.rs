@@ -364,6 +364,7 @@ pub fn light_terms(
 /// `n_in_world` is used as given (not renormalized here); `eye_in_world` is the camera
 /// position. See the module documentation for the guards.
 #[must_use]
+#[inline]
 pub fn illuminate_terms(
     point_in_world: Vec3,
     n_in_world: Vec3,
