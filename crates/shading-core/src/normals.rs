@@ -173,6 +173,70 @@ pub fn build_render_mesh(
     weighting: NormalWeighting,
     crease_angle_deg: f32,
 ) -> (RenderMesh, Vec<MeshWarning>) {
+    // The edges need none of the normals: they are found beside them (both have serial
+    // parts, so the two overlap on two cores).
+    let (normals, (polygon_edges, edge_polygons)) = rayon::join(
+        || shading_normals(mesh, weighting, crease_angle_deg),
+        || -> (Vec<[Vec3; 2]>, Vec<[u32; 2]>) {
+            mesh.polygon_edges_with_faces()
+                .into_par_iter()
+                .map(|(e, faces)| {
+                    let ends = [mesh.positions[e[0] as usize], mesh.positions[e[1] as usize]];
+                    (ends, faces)
+                })
+                .unzip()
+        },
+    );
+    let ShadingNormals {
+        polygon_normals,
+        polygon_centroids,
+        mesh_center,
+        units,
+        per_position,
+        mut warnings,
+    } = normals;
+
+    // Split: one vertex per (position, normal) pair.
+    let mut render = RenderMesh {
+        triangle_polygon: mesh.triangle_polygon.clone(),
+        polygon_normals,
+        polygon_centroids,
+        polygon_edges,
+        edge_polygons,
+        analytic: mesh.analytic,
+        ..RenderMesh::default()
+    };
+    let split = if per_position {
+        one_vertex_per_position(mesh, &units)
+    } else {
+        None
+    }
+    .unwrap_or_else(|| split_by_first_use(mesh, &units, per_position, mesh_center));
+    if split.fallbacks > 0 {
+        warnings.push(MeshWarning::VerticesWithoutNormal(split.fallbacks));
+    }
+    (render.positions, render.normals) = (split.positions, split.normals);
+    (render.source_vertex, render.triangles) = (split.source_vertex, split.triangles);
+    (render, warnings)
+}
+
+/// What the split needs of the normals: the polygons' unit normals and centroids, the
+/// mesh's centre (for the fallback), and each corner's (or, `per_position`, each
+/// position's) unit shading normal in f32, NaN where it has none.
+struct ShadingNormals {
+    polygon_normals: Vec<Vec3>,
+    polygon_centroids: Vec<Vec3>,
+    mesh_center: Vec3,
+    units: Vec<Vec3>,
+    per_position: bool,
+    warnings: Vec<MeshWarning>,
+}
+
+fn shading_normals(
+    mesh: &Mesh,
+    weighting: NormalWeighting,
+    crease_angle_deg: f32,
+) -> ShadingNormals {
     let mut warnings = Vec::new();
     let polygon_count = mesh.polygon_count();
     let (polygon_normals, polygon_centroids): (Vec<Vec3>, Vec<Vec3>) = (0..polygon_count)
@@ -237,35 +301,14 @@ pub fn build_render_mesh(
         CornerNormals::PerPosition(n) => (n.par_iter().map(unit).collect(), true),
     };
     drop(corner_normals);
-
-    // Split: one vertex per (position, normal) pair.
-    let mut render = RenderMesh {
-        triangle_polygon: mesh.triangle_polygon.clone(),
+    ShadingNormals {
         polygon_normals,
         polygon_centroids,
-        analytic: mesh.analytic,
-        ..RenderMesh::default()
-    };
-    (render.polygon_edges, render.edge_polygons) = mesh
-        .polygon_edges_with_faces()
-        .into_par_iter()
-        .map(|(e, faces)| {
-            let ends = [mesh.positions[e[0] as usize], mesh.positions[e[1] as usize]];
-            (ends, faces)
-        })
-        .unzip();
-    let split = if per_position {
-        one_vertex_per_position(mesh, &units)
-    } else {
-        None
+        mesh_center,
+        units,
+        per_position,
+        warnings,
     }
-    .unwrap_or_else(|| split_by_first_use(mesh, &units, per_position, mesh_center));
-    if split.fallbacks > 0 {
-        warnings.push(MeshWarning::VerticesWithoutNormal(split.fallbacks));
-    }
-    (render.positions, render.normals) = (split.positions, split.normals);
-    (render.source_vertex, render.triangles) = (split.source_vertex, split.triangles);
-    (render, warnings)
 }
 
 /// The render vertices: one per (position, shading normal) pair that a triangle uses.
