@@ -650,6 +650,23 @@ mod tests {
         }
     }
 
+    /// Each position's unit normal under `weighting` with no crease (NaN where it has none),
+    /// as `build_render_mesh` hands it to the split.
+    fn units_without_crease(
+        mesh: &Mesh,
+        weighting: NormalWeighting,
+        polygon_normals: &[Vec3],
+    ) -> Vec<Vec3> {
+        let CornerNormals::PerPosition(sums) =
+            shared_corner_normals(mesh, weighting, 180.0, polygon_normals)
+        else {
+            panic!("no crease gives one normal per position");
+        };
+        sums.iter()
+            .map(|n| n.try_normalize().map_or(Vec3::NAN, DVec3::as_vec3))
+            .collect()
+    }
+
     /// The parallel split (one vertex per position, for meshes without creases) draws
     /// exactly what the first-use split draws: as many vertices, and every triangle corner
     /// at the same position with the same normal, bit for bit; only the numbering differs.
@@ -691,15 +708,7 @@ mod tests {
                 NormalWeighting::Area,
                 NormalWeighting::Max,
             ] {
-                let CornerNormals::PerPosition(sums) =
-                    shared_corner_normals(mesh, weighting, 180.0, &polygon_normals)
-                else {
-                    panic!("{name}: no crease gives one normal per position");
-                };
-                let units: Vec<Vec3> = sums
-                    .iter()
-                    .map(|n| n.try_normalize().map_or(Vec3::NAN, DVec3::as_vec3))
-                    .collect();
+                let units = units_without_crease(mesh, weighting, &polygon_normals);
                 let parallel = one_vertex_per_position(mesh, &units)
                     .unwrap_or_else(|| panic!("{name}: every used position has a normal"));
                 let serial = split_by_first_use(mesh, &units, true, Vec3::ZERO);
@@ -727,16 +736,7 @@ mod tests {
             }
         }
         // Positions 3 and 5 are used only by a degenerate triangle: no normal there.
-        let polygon_normals = [Vec3::Z, Vec3::ZERO];
-        let CornerNormals::PerPosition(sums) =
-            shared_corner_normals(&lone, NormalWeighting::Area, 180.0, &polygon_normals)
-        else {
-            panic!("no crease gives one normal per position");
-        };
-        let units: Vec<Vec3> = sums
-            .iter()
-            .map(|n| n.try_normalize().map_or(Vec3::NAN, DVec3::as_vec3))
-            .collect();
+        let units = units_without_crease(&lone, NormalWeighting::Area, &[Vec3::Z, Vec3::ZERO]);
         assert!(one_vertex_per_position(&lone, &units).is_none());
         let (render, warnings) = build_render_mesh(&lone, NormalWeighting::Area, 180.0);
         assert!(render.normals.iter().all(|n| n.is_finite()));
