@@ -109,7 +109,8 @@ const BUCKET_SHIFT: u32 = 17;
 
 /// For each bucket of f32 bit patterns in [0, 1], the code of its smallest value: the
 /// number of [`srgb8_thresholds`] at or below it. The code of any value in the bucket is
-/// that plus the thresholds between, which [`linear_to_srgb8`] steps over (at most a few).
+/// that plus the thresholds between, which [`Srgb8::encode`] steps over (at most
+/// `BUCKET_STEPS`).
 fn srgb8_buckets() -> &'static [u8] {
     static TABLE: std::sync::OnceLock<Vec<u8>> = std::sync::OnceLock::new();
     TABLE.get_or_init(|| {
