@@ -12,7 +12,7 @@ use shading_core::error_map::error_heatmap;
 use shading_core::image::Rgb8Image;
 use shading_core::metrics::Comparison;
 use shading_core::raster::Visibility;
-use shading_core::render::{PreparedMesh, render_cpu, render_cpu_shared};
+use shading_core::render::{PreparedMesh, render_cpu, render_cpu_rgb8_shared};
 use shading_core::scene::Scene;
 use shading_core::shading::{ShadingMode, ShadingOptions};
 use shading_gpu::{FrameDescription, GpuContext, OffscreenRenderer};
@@ -38,9 +38,11 @@ pub struct Backend {
     uploaded: Option<u64>,
     /// One line for the user: what renders, and why.
     pub description: String,
-    /// The CPU rasterizer's last coverage pass, kept for the next panel of the same
-    /// geometry when sharing is on ([`Backend::share_visibility`]).
-    visibility: Option<Option<Visibility>>,
+    /// The CPU rasterizer's last coverage pass: its buffers are reused by the next, which
+    /// shades from it when sharing is on ([`Backend::share_visibility`]) and the geometry
+    /// is the same.
+    visibility: Option<Visibility>,
+    share_visibility: bool,
 }
 
 impl Backend {
@@ -74,6 +76,7 @@ impl Backend {
             uploaded: None,
             description: "CPU rasterizer (shading-core)".into(),
             visibility: None,
+            share_visibility: false,
         }
     }
 
@@ -86,6 +89,7 @@ impl Backend {
             uploaded: None,
             description,
             visibility: None,
+            share_visibility: false,
         }
     }
 
@@ -93,10 +97,13 @@ impl Backend {
     /// depth per pixel) and shades the next frame from it when the geometry is the same
     /// (the same clip-space vertices, triangles, size and culling): the flat, Gouraud and
     /// Phong panels of one view, or a panel whose lights or material changed. Off by
-    /// default, so that a benchmark's repeated frames each pay for their own; off, the
-    /// kept pass is dropped.
+    /// default, so that a benchmark's repeated frames each pay for their own (in the same
+    /// buffers, as the GPU's frames draw into the same textures).
     pub fn share_visibility(&mut self, on: bool) {
-        self.visibility = on.then_some(None);
+        self.share_visibility = on;
+        if let Some(kept) = &mut self.visibility {
+            kept.forget();
+        }
     }
 
     /// This backend with [`Backend::share_visibility`] on: for callers that draw several
@@ -147,7 +154,7 @@ impl Backend {
         width: u32,
         height: u32,
     ) -> Result<Rgb8Image> {
-        self.render_with_coverage(scene, prepared, options, width, height)
+        self.render_image(scene, prepared, options, width, height, false)
             .map(|(image, _)| image)
     }
 
@@ -162,6 +169,21 @@ impl Backend {
         width: u32,
         height: u32,
     ) -> Result<(Rgb8Image, Vec<bool>)> {
+        self.render_image(scene, prepared, options, width, height, true)
+            .map(|(image, coverage)| (image, coverage.unwrap_or_default()))
+    }
+
+    /// The image, and with `coverage` its coverage (the GPU reads it back either way; the
+    /// CPU rasterizer finds it only when asked).
+    fn render_image(
+        &mut self,
+        scene: &Scene,
+        prepared: &PreparedMesh,
+        options: &ShadingOptions,
+        width: u32,
+        height: u32,
+        coverage: bool,
+    ) -> Result<(Rgb8Image, Option<Vec<bool>>)> {
         let scene = &scene.in_render_space();
         let no_surface = needs_cpu_reference(options, prepared);
         match &mut self.gpu {
@@ -174,18 +196,27 @@ impl Backend {
                 }
                 let lighting = scene.lighting();
                 let frame = FrameDescription::from_scene(scene, &lighting);
-                Ok(gpu.render_with_coverage(&frame, options, width, height)?)
+                let (image, mask) = gpu.render_with_coverage(&frame, options, width, height)?;
+                Ok((image, Some(mask)))
             }
             _ => {
                 if let Some(gpu) = &mut self.gpu {
                     gpu.last_pass_ms = None;
                 }
-                let fb = match &mut self.visibility {
-                    Some(kept) => render_cpu_shared(scene, prepared, options, width, height, kept)?,
-                    None => render_cpu(scene, prepared, options, width, height)?,
-                };
-                let image = fb.to_rgb8(scene.lighting.gamma, scene.image.background);
-                Ok((image, fb.coverage_mask()))
+                if !self.share_visibility
+                    && let Some(kept) = &mut self.visibility
+                {
+                    kept.forget();
+                }
+                Ok(render_cpu_rgb8_shared(
+                    scene,
+                    prepared,
+                    options,
+                    width,
+                    height,
+                    &mut self.visibility,
+                    coverage,
+                )?)
             }
         }
     }

@@ -109,7 +109,7 @@ const BUCKET_SHIFT: u32 = 17;
 
 /// For each bucket of f32 bit patterns in [0, 1], the code of its smallest value: the
 /// number of [`srgb8_thresholds`] at or below it. The code of any value in the bucket is
-/// that plus the thresholds between, which [`Srgb8::encode`] steps over (at most
+/// that plus the thresholds between, which [`Srgb8::encode`] counts (at most
 /// `BUCKET_STEPS`).
 fn srgb8_buckets() -> &'static [u8] {
     static TABLE: std::sync::OnceLock<Vec<u8>> = std::sync::OnceLock::new();
@@ -125,15 +125,15 @@ fn srgb8_buckets() -> &'static [u8] {
 }
 
 /// The most thresholds that lie inside one bucket (every bucket is tested): the encode
-/// steps over exactly this many, without a branch to mispredict.
+/// compares exactly this many, without a branch to mispredict.
 const BUCKET_STEPS: usize = 2;
 
 /// The 8-bit sRGB encode's two tables, fetched once (see [`Srgb8::encode`]).
 #[derive(Clone, Copy, Debug)]
 pub struct Srgb8 {
     buckets: &'static [u8],
-    /// [`srgb8_thresholds`], then `BUCKET_STEPS` times +inf, so that stepping from code
-    /// 255 stays in the table and stops.
+    /// [`srgb8_thresholds`], then `BUCKET_STEPS` times +inf, so that the thresholds after
+    /// code 255 stay in the table and are never reached.
     thresholds: &'static [f32; 255 + BUCKET_STEPS],
 }
 
@@ -154,16 +154,19 @@ impl Srgb8 {
 
     /// `quantize(linear_to_srgb(linear))`, exactly: the number of [`srgb8_thresholds`] at
     /// or below the clamped value, counted from its bucket's first code
-    /// ([`srgb8_buckets`]) plus the thresholds within the bucket that it reaches.
+    /// ([`srgb8_buckets`]) plus the thresholds within the bucket that it reaches. The
+    /// thresholds ascend, so those are the first few after the bucket's code: they are
+    /// compared all at once (independent loads, not a chain of steps).
     #[must_use]
     #[inline]
     pub fn encode(self, linear: f32) -> u8 {
         let c = saturate(linear);
-        let mut code = usize::from(self.buckets[(c.to_bits() >> BUCKET_SHIFT) as usize]);
-        for _ in 0..BUCKET_STEPS {
-            code += usize::from(self.thresholds[code] <= c);
-        }
-        code as u8
+        let first = usize::from(self.buckets[(c.to_bits() >> BUCKET_SHIFT) as usize]);
+        let within: &[f32; BUCKET_STEPS] = self.thresholds[first..first + BUCKET_STEPS]
+            .try_into()
+            .expect("the table is padded by BUCKET_STEPS");
+        let reached: usize = within.iter().map(|t| usize::from(*t <= c)).sum();
+        (first + reached) as u8
     }
 }
 
@@ -275,9 +278,9 @@ mod tests {
         }
     }
 
-    /// The encode steps over at most `BUCKET_STEPS` thresholds after its bucket's first
-    /// code: checked for every bucket from its largest value (the encode is monotonic), so
-    /// no value in [0, 1] needs more steps than the encode takes.
+    /// At most `BUCKET_STEPS` thresholds lie after a bucket's first code within the
+    /// bucket: checked for every bucket from its largest value (the encode is monotonic),
+    /// so no value in [0, 1] needs more comparisons than the encode makes.
     #[test]
     fn no_bucket_holds_more_thresholds_than_the_encode_steps_over() {
         let slow = |x: f32| quantize(linear_to_srgb(x));

@@ -7,7 +7,7 @@ use glam::Vec3;
 use crate::image::Rgb8Image;
 use crate::mesh::{Mesh, RenderMesh};
 use crate::normals::build_render_mesh;
-use crate::raster::{self, FrameUniforms, Framebuffer, Visibility};
+use crate::raster::{self, FrameUniforms, Framebuffer, Target, Visibility};
 use crate::reference::{PatchReference, ReferenceError, render_reference};
 use crate::scene::{MeshSpec, NormalMatrix, Scene, SceneError};
 use crate::shading::{ShadingMode, ShadingOptions};
@@ -137,47 +137,18 @@ pub fn render_cpu_shared(
     visibility: &mut Option<Visibility>,
 ) -> Result<Framebuffer, ReferenceError> {
     let scene = &scene.in_render_space();
-    let lighting = scene.lighting();
-    let aspect = width as f32 / height.max(1) as f32;
-    match options.mode {
-        ShadingMode::Reference => {
-            if let Some(surface) = prepared.render_mesh.analytic {
-                return Ok(render_reference(
-                    &surface,
-                    &scene.camera,
-                    &scene.material,
-                    &lighting,
-                    width,
-                    height,
-                ));
-            }
-            prepared
-                .patch_reference
-                .render(
-                    &scene.camera,
-                    &scene.material,
-                    &lighting,
-                    options,
-                    width,
-                    height,
-                )
-                .ok_or_else(|| {
-                    ReferenceError::NoAnalyticSurface(scene.mesh.kind.name().to_string())
-                })
-        }
-        _ => {
-            let uniforms = FrameUniforms::new(&scene.camera, aspect, &scene.material, &lighting);
-            let mut framebuffer = Framebuffer::new(width, height);
-            raster::render_shared(
-                &mut framebuffer,
-                &prepared.render_mesh,
-                &uniforms,
-                options,
-                visibility,
-            );
-            Ok(framebuffer)
-        }
+    if options.mode == ShadingMode::Reference {
+        return render_cpu_reference(scene, prepared, options, width, height);
     }
+    let mut framebuffer = Framebuffer::new(width, height);
+    rasterize_scene(
+        Target::Framebuffer(&mut framebuffer),
+        scene,
+        prepared,
+        options,
+        visibility,
+    );
+    Ok(framebuffer)
 }
 
 /// [`render_cpu`], encoded with the scene's gamma over its background.
@@ -188,6 +159,99 @@ pub fn render_cpu_rgb8(
     width: u32,
     height: u32,
 ) -> Result<Rgb8Image, ReferenceError> {
-    Ok(render_cpu(scene, prepared, options, width, height)?
-        .to_rgb8(scene.lighting.gamma, scene.image.background))
+    render_cpu_rgb8_shared(scene, prepared, options, width, height, &mut None, false)
+        .map(|(image, _)| image)
+}
+
+/// [`render_cpu_shared`], encoded with the scene's gamma over its background, and, with
+/// `coverage`, which pixels the mesh (or the exact surface) covers, row by row. The
+/// rasterized modes write the 8-bit image directly, without a framebuffer: exactly the
+/// image [`Framebuffer::to_rgb8`] encodes.
+pub fn render_cpu_rgb8_shared(
+    scene: &Scene,
+    prepared: &PreparedMesh,
+    options: &ShadingOptions,
+    width: u32,
+    height: u32,
+    visibility: &mut Option<Visibility>,
+    coverage: bool,
+) -> Result<(Rgb8Image, Option<Vec<bool>>), ReferenceError> {
+    let scene = &scene.in_render_space();
+    let (gamma, background) = (scene.lighting.gamma, scene.image.background);
+    if options.mode == ShadingMode::Reference {
+        let fb = render_cpu_reference(scene, prepared, options, width, height)?;
+        let mask = coverage.then(|| fb.coverage_mask());
+        return Ok((fb.to_rgb8(gamma, background), mask));
+    }
+    let mut image = Rgb8Image {
+        width,
+        height,
+        pixels: vec![0; width as usize * height as usize * 3],
+    };
+    let target = Target::Rgb8 {
+        image: &mut image,
+        gamma,
+        background,
+    };
+    rasterize_scene(target, scene, prepared, options, visibility);
+    let mask = coverage.then(|| {
+        visibility
+            .as_ref()
+            .map_or_else(Vec::new, Visibility::coverage_mask)
+    });
+    Ok((image, mask))
+}
+
+/// Rasterizes a mode of `scene` (in render space) into `target`.
+fn rasterize_scene(
+    target: Target<'_>,
+    scene: &Scene,
+    prepared: &PreparedMesh,
+    options: &ShadingOptions,
+    visibility: &mut Option<Visibility>,
+) {
+    let lighting = scene.lighting();
+    let (width, height) = target.size();
+    let aspect = width as f32 / height.max(1) as f32;
+    let uniforms = FrameUniforms::new(&scene.camera, aspect, &scene.material, &lighting);
+    raster::render_to(
+        target,
+        &prepared.render_mesh,
+        &uniforms,
+        options,
+        visibility,
+    );
+}
+
+/// The ray-cast reference of `scene` (in render space): the analytic surface, or the
+/// teapot's patches.
+fn render_cpu_reference(
+    scene: &Scene,
+    prepared: &PreparedMesh,
+    options: &ShadingOptions,
+    width: u32,
+    height: u32,
+) -> Result<Framebuffer, ReferenceError> {
+    let lighting = scene.lighting();
+    if let Some(surface) = prepared.render_mesh.analytic {
+        return Ok(render_reference(
+            &surface,
+            &scene.camera,
+            &scene.material,
+            &lighting,
+            width,
+            height,
+        ));
+    }
+    prepared
+        .patch_reference
+        .render(
+            &scene.camera,
+            &scene.material,
+            &lighting,
+            options,
+            width,
+            height,
+        )
+        .ok_or_else(|| ReferenceError::NoAnalyticSurface(scene.mesh.kind.name().to_string()))
 }

@@ -3,8 +3,9 @@
 //! homogeneous space, half-space edge functions with the top-left fill rule, a depth
 //! buffer found for the whole frame before any shading ([`visibility`]: a visibility
 //! buffer, which panels of one geometry share), and a fragment stage run once per visible
-//! pixel. The shaders in [`shaders`] use the same names and formulas
-//! as `shaders/*.wgsl`, so the two can be read side by side.
+//! pixel, writing a framebuffer or directly the 8-bit image ([`target`]). The shaders in
+//! [`shaders`] use the same names and formulas as `shaders/*.wgsl`, so the two can be read
+//! side by side.
 //!
 //! [`scanline`] is the lecture's textbook polygon scanline interpolation, kept apart: it
 //! exists to teach orientation dependence, not to render scenes.
@@ -13,11 +14,13 @@ pub mod framebuffer;
 pub mod pipeline;
 pub mod scanline;
 pub mod shaders;
+pub mod target;
 pub mod visibility;
 
 pub use framebuffer::{Framebuffer, NO_TRIANGLE};
 pub use pipeline::{Pipeline, Varying, rasterize, rasterize_shared};
 pub use shaders::{FlatShader, FrameUniforms, GouraudShader, PhongShader};
+pub use target::Target;
 pub use visibility::Visibility;
 
 use crate::mesh::RenderMesh;
@@ -59,23 +62,42 @@ pub fn render_shared(
     options: &ShadingOptions,
     visibility: &mut Option<Visibility>,
 ) {
+    render_to(
+        Target::Framebuffer(framebuffer),
+        mesh,
+        uniforms,
+        options,
+        visibility,
+    );
+}
+
+/// Renders `mesh` into `target` with the shader of `options.mode`, sharing `visibility`
+/// as [`render_shared`] does. `ShadingMode::Reference` is not rasterized and leaves the
+/// target as it is.
+pub fn render_to(
+    target: Target<'_>,
+    mesh: &RenderMesh,
+    uniforms: &FrameUniforms<'_>,
+    options: &ShadingOptions,
+    visibility: &mut Option<Visibility>,
+) {
     match options.mode {
         ShadingMode::Flat => rasterize_shared(
-            framebuffer,
+            target,
             mesh,
             &FlatShader::new(mesh, uniforms),
             options,
             visibility,
         ),
         ShadingMode::Gouraud => rasterize_shared(
-            framebuffer,
+            target,
             mesh,
             &GouraudShader::new(mesh, uniforms),
             options,
             visibility,
         ),
         ShadingMode::Phong => rasterize_shared(
-            framebuffer,
+            target,
             mesh,
             &PhongShader::new(mesh, uniforms, options.renormalize),
             options,

@@ -9,6 +9,7 @@ use glam::{Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
 use super::framebuffer::Framebuffer;
+use super::target::Target;
 use super::visibility::Visibility;
 use crate::mesh::RenderMesh;
 use crate::shading::{Interpolation, ShadingOptions};
@@ -110,6 +111,14 @@ impl TriangleSetup {
         ]
     }
 
+    /// How much each edge function grows from one pixel to the next along a row.
+    #[inline]
+    pub fn edge_steps(&self) -> [i64; 3] {
+        let step = SUBPIXEL as i64;
+        let [y0, y1, y2] = self.y;
+        [-(y2 - y1) * step, -(y0 - y2) * step, -(y1 - y0) * step]
+    }
+
     /// The top-left rule's bias of each edge: 0 for a top or left edge, -1 otherwise, so
     /// that `e + bias >= 0` excludes pixel centres exactly on the other edges.
     #[inline]
@@ -155,8 +164,8 @@ impl TriangleSetup {
                     b[1] * self.inv_w[1],
                     b[2] * self.inv_w[2],
                 ];
-                let sum = pw[0] + pw[1] + pw[2];
-                [pw[0] / sum, pw[1] / sum, pw[2] / sum]
+                let inv_sum = 1.0 / (pw[0] + pw[1] + pw[2]);
+                [pw[0] * inv_sum, pw[1] * inv_sum, pw[2] * inv_sum]
             }
         }
     }
@@ -173,46 +182,41 @@ pub fn rasterize<P: Pipeline>(
     pipeline: &P,
     options: &ShadingOptions,
 ) {
-    rasterize_shared(framebuffer, mesh, pipeline, options, &mut None);
+    rasterize_shared(
+        Target::Framebuffer(framebuffer),
+        mesh,
+        pipeline,
+        options,
+        &mut None,
+    );
 }
 
-/// [`rasterize`], reusing `visibility` when it is of the same geometry (the same clip-space
-/// vertices, triangles, size and culling: panels that differ only in shading), and
-/// leaving this frame's visibility there for the next panel.
+/// [`rasterize`] into `target`, reusing `visibility` when it is of the same geometry (the
+/// same clip-space vertices, triangles, size and culling: panels that differ only in
+/// shading), and leaving this frame's visibility there for the next panel.
 pub fn rasterize_shared<P: Pipeline>(
-    framebuffer: &mut Framebuffer,
+    target: Target<'_>,
     mesh: &RenderMesh,
     pipeline: &P,
     options: &ShadingOptions,
     visibility: &mut Option<Visibility>,
 ) {
-    let (width, height) = (framebuffer.width, framebuffer.height);
+    let (width, height) = target.size();
     // Vertex stage, once per vertex (as a GPU with a post-transform cache would).
     let (clip, varyings): (Vec<Vec4>, Vec<P::Varying>) = (0..mesh.vertex_count() as u32)
         .into_par_iter()
         .map(|i| pipeline.vertex(i))
         .unzip();
-    let reusable = visibility
-        .as_ref()
-        .is_some_and(|v| v.is_of(mesh, &clip, width, height, options.cull_back_faces));
-    if !reusable {
-        *visibility = Some(Visibility::new(
-            mesh,
-            clip,
-            width,
-            height,
-            options.cull_back_faces,
-        ));
-    }
-    if let Some(visibility) = visibility {
-        visibility.shade(
-            framebuffer,
-            mesh,
-            pipeline,
-            &varyings,
-            options.interpolation,
-        );
-    }
+    let cull = options.cull_back_faces;
+    let visibility = match visibility {
+        Some(kept) if kept.is_of(mesh, &clip, width, height, cull) => kept,
+        Some(old) => {
+            old.rebuild(mesh, clip, width, height, cull);
+            old
+        }
+        None => visibility.insert(Visibility::new(mesh, clip, width, height, cull)),
+    };
+    visibility.shade(target, mesh, pipeline, &varyings, options.interpolation);
 }
 
 /// Clips a triangle against the near and far planes (`0 <= z <= w`) and the guard band

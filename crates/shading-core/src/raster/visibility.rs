@@ -10,13 +10,14 @@
 //! shaded, and panels that differ only in shading (flat, Gouraud and Phong of one mesh from
 //! one camera) share one coverage pass.
 
-use glam::{Vec2, Vec3, Vec4};
+use glam::{Vec2, Vec4};
 use rayon::prelude::*;
 
-use super::framebuffer::{Framebuffer, NO_TRIANGLE};
+use super::framebuffer::NO_TRIANGLE;
 use super::pipeline::{
     ClipVertex, Pipeline, TriangleSetup, Varying, clip_polygon, inside_clip_volume, setup,
 };
+use super::target::{RowTarget, Target, framebuffer_rows, rgb8_rows};
 use crate::color::saturate_rgb;
 use crate::mesh::RenderMesh;
 use crate::shading::Interpolation;
@@ -41,6 +42,8 @@ pub struct Visibility {
     clip: Vec<Vec4>,
     triangles: Vec<[u32; 3]>,
     cull_back_faces: bool,
+    /// Set by [`Visibility::forget`]: of no geometry.
+    stale: bool,
 }
 
 impl Visibility {
@@ -54,50 +57,87 @@ impl Visibility {
         height: u32,
         cull_back_faces: bool,
     ) -> Self {
-        let setups: Vec<TriangleSetup> = if width == 0 || height == 0 {
-            Vec::new()
-        } else {
-            mesh.triangles
-                .par_iter()
-                .enumerate()
-                .flat_map_iter(|(t, tri)| {
-                    let input = tri.map(|i| ClipVertex {
-                        clip: clip[i as usize],
-                        varying: (),
-                    });
-                    let t = t as u32;
-                    // Most triangles need no clipping, and no polygon.
-                    let (unclipped, polygon) = if inside_clip_volume(&input) {
-                        (
-                            setup(&input, t, 0, width, height, cull_back_faces),
-                            Vec::new(),
-                        )
-                    } else {
-                        (None, clip_polygon(&input, false))
-                    };
-                    let fan = (1..polygon.len().saturating_sub(1)).filter_map(move |k| {
-                        let corners = [polygon[0], polygon[k], polygon[k + 1]];
-                        setup(&corners, t, k as u8, width, height, cull_back_faces)
-                    });
-                    unclipped.into_iter().chain(fan)
-                })
-                .collect()
-        };
-        let clipped = (0..setups.len() as u32)
-            .filter(|&i| setups[i as usize].fan > 0)
-            .collect();
-        let (nearest, depth) = cover(&setups, width, height);
-        Self {
+        let mut visibility = Self {
             width,
             height,
-            setups,
-            clipped,
-            nearest,
-            depth,
-            clip,
-            triangles: mesh.triangles.clone(),
+            setups: Vec::new(),
+            clipped: Vec::new(),
+            nearest: Vec::new(),
+            depth: Vec::new(),
+            clip: Vec::new(),
+            triangles: Vec::new(),
             cull_back_faces,
+            stale: false,
+        };
+        visibility.rebuild(mesh, clip, width, height, cull_back_faces);
+        visibility
+    }
+
+    /// [`Visibility::new`] in place: the same result, in this one's buffers (a frame at
+    /// 1024x1024 needs about 15 MB of them, which fresh allocations pay for again in page
+    /// faults every frame).
+    pub fn rebuild(
+        &mut self,
+        mesh: &RenderMesh,
+        clip: Vec<Vec4>,
+        width: u32,
+        height: u32,
+        cull_back_faces: bool,
+    ) {
+        self.setups.clear();
+        if width > 0 && height > 0 {
+            self.setups
+                .par_extend(
+                    mesh.triangles
+                        .par_iter()
+                        .enumerate()
+                        .flat_map_iter(|(t, tri)| {
+                            let input = tri.map(|i| ClipVertex {
+                                clip: clip[i as usize],
+                                varying: (),
+                            });
+                            let t = t as u32;
+                            // Most triangles need no clipping, and no polygon.
+                            let (unclipped, polygon) = if inside_clip_volume(&input) {
+                                (
+                                    setup(&input, t, 0, width, height, cull_back_faces),
+                                    Vec::new(),
+                                )
+                            } else {
+                                (None, clip_polygon(&input, false))
+                            };
+                            let fan = (1..polygon.len().saturating_sub(1)).filter_map(move |k| {
+                                let corners = [polygon[0], polygon[k], polygon[k + 1]];
+                                setup(&corners, t, k as u8, width, height, cull_back_faces)
+                            });
+                            unclipped.into_iter().chain(fan)
+                        }),
+                );
         }
+        self.clipped.clear();
+        let setups = &self.setups;
+        self.clipped
+            .extend((0..setups.len() as u32).filter(|&i| setups[i as usize].fan > 0));
+        cover(
+            &self.setups,
+            width,
+            height,
+            &mut self.nearest,
+            &mut self.depth,
+        );
+        self.width = width;
+        self.height = height;
+        self.clip = clip;
+        self.triangles.clear();
+        self.triangles.extend_from_slice(&mesh.triangles);
+        self.cull_back_faces = cull_back_faces;
+        self.stale = false;
+    }
+
+    /// Marks this visibility as of no geometry: the next frame rasterizes its coverage
+    /// again (in these buffers, with [`Visibility::rebuild`]).
+    pub fn forget(&mut self) {
+        self.stale = true;
     }
 
     /// Whether this is the visibility of `mesh` with these clip-space vertices, at this
@@ -114,31 +154,69 @@ impl Visibility {
         self.width == width
             && self.height == height
             && self.cull_back_faces == cull_back_faces
+            && !self.stale
             && self.clip == clip
             && self.triangles == mesh.triangles
     }
 
-    /// Runs the fragment stage of `pipeline` once per covered pixel into `framebuffer`
-    /// (every pixel is written: uncovered ones are cleared). `varyings` are the vertex
-    /// stage's, one per vertex of `mesh`, whose clip-space positions this visibility was
-    /// built from.
+    /// Which pixels a triangle covers, row by row.
+    #[must_use]
+    pub fn coverage_mask(&self) -> Vec<bool> {
+        self.nearest.par_iter().map(|&i| i != NO_TRIANGLE).collect()
+    }
+
+    /// Runs the fragment stage of `pipeline` once per covered pixel into `target` (every
+    /// pixel is written: uncovered ones are cleared, or get the background). `varyings`
+    /// are the vertex stage's, one per vertex of `mesh`, whose clip-space positions this
+    /// visibility was built from.
     pub fn shade<P: Pipeline>(
         &self,
-        framebuffer: &mut Framebuffer,
+        target: Target<'_>,
         mesh: &RenderMesh,
         pipeline: &P,
         varyings: &[P::Varying],
         interpolation: Interpolation,
     ) {
         assert_eq!(
-            (framebuffer.width, framebuffer.height),
+            target.size(),
             (self.width, self.height),
-            "the framebuffer is the size of the visibility it is shaded from"
+            "the target is the size of the visibility it is shaded from"
         );
-        let width = self.width as usize;
-        if width == 0 || self.height == 0 {
+        if self.width == 0 || self.height == 0 {
             return;
         }
+        match target {
+            Target::Framebuffer(framebuffer) => self.shade_rows(
+                framebuffer_rows(framebuffer),
+                mesh,
+                pipeline,
+                varyings,
+                interpolation,
+            ),
+            Target::Rgb8 {
+                image,
+                gamma,
+                background,
+            } => self.shade_rows(
+                rgb8_rows(image, gamma, background),
+                mesh,
+                pipeline,
+                varyings,
+                interpolation,
+            ),
+        }
+    }
+
+    /// The shading pass over `rows`, one per row of the frame, top to bottom.
+    fn shade_rows<P: Pipeline, R: RowTarget>(
+        &self,
+        rows: impl IndexedParallelIterator<Item = R>,
+        mesh: &RenderMesh,
+        pipeline: &P,
+        varyings: &[P::Varying],
+        interpolation: Interpolation,
+    ) {
+        let width = self.width as usize;
         let affine = interpolation == Interpolation::Affine;
         // Corner varyings of the clipped triangles: the clipper run again, with varyings.
         let clipped: Vec<[P::Varying; 3]> = self
@@ -168,43 +246,53 @@ impl Visibility {
                 ordered(tri.map(|v| varyings[v as usize]), s)
             }
         };
-        framebuffer
-            .color
-            .par_chunks_mut(width)
-            .zip(framebuffer.depth.par_chunks_mut(width))
-            .zip(framebuffer.triangle.par_chunks_mut(width))
-            .zip(self.nearest.par_chunks(width))
+        rows.zip(self.nearest.par_chunks(width))
             .zip(self.depth.par_chunks(width))
             .enumerate()
-            .for_each(|(y, ((((color, depth), ids), nearest), nearest_depth))| {
-                let mut current: Option<(u32, [P::Varying; 3])> = None;
+            .for_each(|(y, ((mut row, nearest), nearest_depth))| {
+                // The run of pixels of one triangle being shaded: its corner varyings, and
+                // its edge functions at the next pixel, stepped as the coverage pass steps
+                // them (exact integers: the values `edges_at` gives).
+                let mut run: Option<Run<P::Varying>> = None;
                 for x in 0..width {
                     let index = nearest[x];
                     if index == NO_TRIANGLE {
-                        color[x] = Vec3::ZERO;
-                        depth[x] = 1.0;
-                        ids[x] = NO_TRIANGLE;
+                        row.uncovered(x);
+                        run = None;
                         continue;
                     }
-                    let corners = match current {
-                        Some((i, corners)) if i == index => corners,
-                        _ => {
-                            let corners = corners_of(index);
-                            current = Some((index, corners));
-                            corners
-                        }
-                    };
                     let s = &self.setups[index as usize];
-                    let b = s.weights(s.edges_at(x as u32, y as u32));
+                    let current = match &mut run {
+                        Some(current) if current.index == index => current,
+                        _ => run.insert(Run {
+                            index,
+                            corners: corners_of(index),
+                            edges: s.edges_at(x as u32, y as u32),
+                            step: s.edge_steps(),
+                        }),
+                    };
+                    let e = current.edges;
+                    current.edges = [0, 1, 2].map(|k| e[k] + current.step[k]);
+                    let b = s.weights(e);
                     let w = s.varying_weights(b, interpolation);
-                    let varying = P::Varying::weighted(&corners[0], &corners[1], &corners[2], w);
+                    let [c0, c1, c2] = &current.corners;
+                    let varying = P::Varying::weighted(c0, c1, c2, w);
                     let frag_coord = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
-                    color[x] = saturate_rgb(pipeline.fragment(&varying, s.triangle, frag_coord));
-                    depth[x] = nearest_depth[x];
-                    ids[x] = s.triangle;
+                    let color = saturate_rgb(pipeline.fragment(&varying, s.triangle, frag_coord));
+                    row.covered(x, color, nearest_depth[x], s.triangle);
                 }
             });
     }
+}
+
+/// A run of adjacent pixels of one triangle in a row of the shading pass.
+struct Run<V> {
+    index: u32,
+    corners: [V; 3],
+    /// The edge functions at the next pixel of the row.
+    edges: [i64; 3],
+    /// Their change from one pixel to the next.
+    step: [i64; 3],
 }
 
 /// Corner varyings in the order the setup put the corners in.
@@ -215,15 +303,21 @@ fn ordered<V>(mut corners: [V; 3], s: &TriangleSetup) -> [V; 3] {
     corners
 }
 
-/// The coverage pass: triangles binned into bands of rows, bands rasterized in parallel.
-/// Within a band triangles keep their submission order, so the result does not depend on
-/// the number of threads.
-fn cover(setups: &[TriangleSetup], width: u32, height: u32) -> (Vec<u32>, Vec<f32>) {
+/// The coverage pass into `nearest` and `depth` (resized to the frame): triangles binned
+/// into bands of rows, bands rasterized in parallel. Within a band triangles keep their
+/// submission order, so the result does not depend on the number of threads.
+fn cover(
+    setups: &[TriangleSetup],
+    width: u32,
+    height: u32,
+    nearest: &mut Vec<u32>,
+    depth: &mut Vec<f32>,
+) {
     let pixels = width as usize * height as usize;
-    let mut nearest = super::framebuffer::filled(NO_TRIANGLE, pixels);
-    let mut depth = super::framebuffer::filled(1.0f32, pixels);
+    super::framebuffer::refill(nearest, NO_TRIANGLE, pixels);
+    super::framebuffer::refill(depth, 1.0f32, pixels);
     if pixels == 0 {
-        return (nearest, depth);
+        return;
     }
     let bands = height.div_ceil(BAND_ROWS) as usize;
     let mut binned: Vec<Vec<u32>> = vec![Vec::new(); bands];
@@ -244,7 +338,6 @@ fn cover(setups: &[TriangleSetup], width: u32, height: u32) -> (Vec<u32>, Vec<f3
                 cover_triangle(&setups[i as usize], i, width, [y0, y1], nearest, depth);
             }
         });
-    (nearest, depth)
 }
 
 /// Depth-tests the pixels of triangle `s` (setup index `index`) in rows `band[0]..=band[1]`.
@@ -262,10 +355,7 @@ fn cover_triangle(
         return;
     }
     let bias = s.biases();
-    let step = 1i64 << super::pipeline::SUBPIXEL_BITS;
-    // Per-pixel increments of each edge function along x.
-    let [y0, y1, y2] = s.y;
-    let dx = [-(y2 - y1) * step, -(y0 - y2) * step, -(y1 - y0) * step];
+    let dx = s.edge_steps();
     for py in y_start..=y_end {
         let mut e = s.edges_at(s.min_x, py);
         let row = ((py - band_y0) * width) as usize;
@@ -292,7 +382,10 @@ mod tests {
     //! framebuffers, bit for bit, prove that the visibility buffer changes no image.
 
     use super::*;
+    use crate::color::Gamma;
+    use crate::image::Rgb8Image;
     use crate::raster::{FlatShader, FrameUniforms, GouraudShader, PhongShader, rasterize};
+    use crate::raster::{Framebuffer, rasterize_shared};
     use crate::render::PreparedMesh;
     use crate::scene::Scene;
     use crate::shading::ShadingOptions;
@@ -366,6 +459,28 @@ mod tests {
         let mut deferred = Framebuffer::new(width, height);
         rasterize(&mut deferred, mesh, pipeline, options);
         assert!(expected == deferred, "{label}: the deferred image differs");
+        // The 8-bit target writes exactly what the framebuffer encodes to, background and
+        // all, and the visibility's coverage is the framebuffer's.
+        for gamma in [Gamma::Srgb, Gamma::None] {
+            let background = glam::Vec3::new(0.05, 0.4, 0.9);
+            let mut image = Rgb8Image::new(width, height, [7, 7, 7]);
+            let target = Target::Rgb8 {
+                image: &mut image,
+                gamma,
+                background,
+            };
+            let mut shared = None;
+            rasterize_shared(target, mesh, pipeline, options, &mut shared);
+            assert!(
+                image == expected.to_rgb8(gamma, background),
+                "{label} {gamma:?}: the 8-bit image differs from the framebuffer's encoding"
+            );
+            assert_eq!(
+                shared.unwrap().coverage_mask(),
+                expected.coverage_mask(),
+                "{label}: coverage"
+            );
+        }
         expected
             .triangle
             .iter()

@@ -1,0 +1,129 @@
+//! What the shading pass writes into: a [`Framebuffer`] (linear colour, depth and
+//! triangle per pixel, for the measurements and teaching views), or directly the 8-bit
+//! image that [`Framebuffer::to_rgb8`] would encode from it (for the panels, PNG export and
+//! the benchmark: one write of 3 bytes a pixel instead of 20, and no second pass).
+
+use glam::Vec3;
+use rayon::prelude::*;
+
+use super::framebuffer::Framebuffer;
+use crate::color::{Gamma, Rgb8Encoder};
+use crate::image::Rgb8Image;
+
+/// Where the shading pass draws.
+pub enum Target<'a> {
+    /// Every buffer of the framebuffer.
+    Framebuffer(&'a mut Framebuffer),
+    /// Only the encoded colour: `background` (linear) where nothing covers a pixel, as
+    /// [`Framebuffer::to_rgb8`] writes it.
+    Rgb8 {
+        image: &'a mut Rgb8Image,
+        gamma: Gamma,
+        background: Vec3,
+    },
+}
+
+impl Target<'_> {
+    #[must_use]
+    pub fn size(&self) -> (u32, u32) {
+        match self {
+            Self::Framebuffer(fb) => (fb.width, fb.height),
+            Self::Rgb8 { image, .. } => (image.width, image.height),
+        }
+    }
+}
+
+/// One row of a target, as the shading pass fills it from left to right.
+pub(super) trait RowTarget: Send {
+    /// Pixel `x` shows render-mesh `triangle` at NDC `depth` with linear `color`, already
+    /// clamped to [0, 1].
+    fn covered(&mut self, x: usize, color: Vec3, depth: f32, triangle: u32);
+    /// No triangle covers pixel `x`.
+    fn uncovered(&mut self, x: usize);
+}
+
+/// A row of a [`Framebuffer`].
+pub(super) struct FramebufferRow<'a> {
+    color: &'a mut [Vec3],
+    depth: &'a mut [f32],
+    triangle: &'a mut [u32],
+}
+
+impl RowTarget for FramebufferRow<'_> {
+    #[inline]
+    fn covered(&mut self, x: usize, color: Vec3, depth: f32, triangle: u32) {
+        self.color[x] = color;
+        self.depth[x] = depth;
+        self.triangle[x] = triangle;
+    }
+
+    #[inline]
+    fn uncovered(&mut self, x: usize) {
+        self.color[x] = Vec3::ZERO;
+        self.depth[x] = 1.0;
+        self.triangle[x] = super::NO_TRIANGLE;
+    }
+}
+
+/// The rows of `framebuffer`, top to bottom.
+pub(super) fn framebuffer_rows(
+    framebuffer: &mut Framebuffer,
+) -> impl IndexedParallelIterator<Item = FramebufferRow<'_>> {
+    let width = framebuffer.width.max(1) as usize;
+    framebuffer
+        .color
+        .par_chunks_mut(width)
+        .zip(framebuffer.depth.par_chunks_mut(width))
+        .zip(framebuffer.triangle.par_chunks_mut(width))
+        .map(|((color, depth), triangle)| FramebufferRow {
+            color,
+            depth,
+            triangle,
+        })
+}
+
+/// A row of an 8-bit image.
+pub(super) struct Rgb8Row<'a> {
+    pixels: &'a mut [u8],
+    encoder: Rgb8Encoder,
+    background: [u8; 3],
+    /// The last colour encoded, and its code: a flat-shaded polygon's pixels, and runs of
+    /// one colour in the others, are encoded once.
+    last: (Vec3, [u8; 3]),
+}
+
+impl RowTarget for Rgb8Row<'_> {
+    #[inline]
+    fn covered(&mut self, x: usize, color: Vec3, _: f32, _: u32) {
+        if color != self.last.0 {
+            self.last = (color, self.encoder.encode(color));
+        }
+        self.pixels[3 * x..3 * x + 3].copy_from_slice(&self.last.1);
+    }
+
+    #[inline]
+    fn uncovered(&mut self, x: usize) {
+        self.pixels[3 * x..3 * x + 3].copy_from_slice(&self.background);
+    }
+}
+
+/// The rows of `image`, top to bottom, encoded with `gamma` over `background` (linear).
+pub(super) fn rgb8_rows(
+    image: &mut Rgb8Image,
+    gamma: Gamma,
+    background: Vec3,
+) -> impl IndexedParallelIterator<Item = Rgb8Row<'_>> {
+    let encoder = Rgb8Encoder::new(gamma);
+    let background = encoder.encode(background);
+    let row_bytes = 3 * image.width.max(1) as usize;
+    image
+        .pixels
+        .par_chunks_mut(row_bytes)
+        .map(move |pixels| Rgb8Row {
+            pixels,
+            encoder,
+            background,
+            // NaN equals nothing: the first covered pixel is encoded.
+            last: (Vec3::NAN, [0; 3]),
+        })
+}
