@@ -7,7 +7,7 @@ use glam::Vec3;
 use rayon::prelude::*;
 
 use super::framebuffer::Framebuffer;
-use crate::color::{Gamma, Rgb8Encoder};
+use crate::color::{Gamma, Rgb8Encoder, Rgb8RunEncoder};
 use crate::image::Rgb8Image;
 
 /// Where the shading pass draws.
@@ -85,20 +85,16 @@ pub(super) fn framebuffer_rows(
 /// A row of an 8-bit image.
 pub(super) struct Rgb8Row<'a> {
     pixels: &'a mut [u8],
-    encoder: Rgb8Encoder,
+    /// Neighbouring pixels mostly share their codes: a flat polygon's always, Gouraud's
+    /// and Phong's smooth gradients for runs of pixels.
+    encoder: Rgb8RunEncoder,
     background: [u8; 3],
-    /// The last colour encoded, and its code: a flat-shaded polygon's pixels, and runs of
-    /// one colour in the others, are encoded once.
-    last: (Vec3, [u8; 3]),
 }
 
 impl RowTarget for Rgb8Row<'_> {
     #[inline]
     fn covered(&mut self, x: usize, color: Vec3, _: f32, _: u32) {
-        if color != self.last.0 {
-            self.last = (color, self.encoder.encode(color));
-        }
-        self.pixels[3 * x..3 * x + 3].copy_from_slice(&self.last.1);
+        self.pixels[3 * x..3 * x + 3].copy_from_slice(&self.encoder.encode(color));
     }
 
     #[inline]
@@ -113,17 +109,14 @@ pub(super) fn rgb8_rows(
     gamma: Gamma,
     background: Vec3,
 ) -> impl IndexedParallelIterator<Item = Rgb8Row<'_>> {
-    let encoder = Rgb8Encoder::new(gamma);
-    let background = encoder.encode(background);
+    let background = Rgb8Encoder::new(gamma).encode(background);
     let row_bytes = 3 * image.width.max(1) as usize;
     image
         .pixels
         .par_chunks_mut(row_bytes)
         .map(move |pixels| Rgb8Row {
             pixels,
-            encoder,
+            encoder: Rgb8RunEncoder::new(gamma),
             background,
-            // NaN equals nothing: the first covered pixel is encoded.
-            last: (Vec3::NAN, [0; 3]),
         })
 }
