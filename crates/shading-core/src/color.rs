@@ -170,20 +170,6 @@ impl Srgb8 {
         let reached: usize = within.iter().map(|t| usize::from(*t <= c)).sum();
         (first + reached) as u8
     }
-
-    /// The linear values in [0, 1] that encode to `code`: `lo <= c < hi`, from its
-    /// threshold to the next one's (from -inf for code 0, to +inf for code 255).
-    #[must_use]
-    #[inline]
-    pub fn range_of(self, code: u8) -> (f32, f32) {
-        let code = usize::from(code);
-        let lo = if code == 0 {
-            f32::NEG_INFINITY
-        } else {
-            self.thresholds[code - 1]
-        };
-        (lo, self.thresholds[code])
-    }
 }
 
 /// `quantize(linear_to_srgb(linear))`, exactly (see [`Srgb8::encode`]).
@@ -224,50 +210,6 @@ impl Rgb8Encoder {
                 quantize(saturate(linear.z)),
             ],
         }
-    }
-}
-
-/// [`Rgb8Encoder`] for a sequence of colours that changes little from one to the next (a
-/// row of pixels): it keeps, per channel, the range of linear values that share the last
-/// sRGB code, and encodes again only a channel that leaves it. The codes are exactly
-/// [`Rgb8Encoder::encode`]'s.
-#[derive(Clone, Copy, Debug)]
-pub struct Rgb8RunEncoder {
-    encoder: Rgb8Encoder,
-    /// Per channel, the last code's range `lo <= c < hi` (empty before the first colour).
-    lo: Vec3,
-    hi: Vec3,
-    code: [u8; 3],
-}
-
-impl Rgb8RunEncoder {
-    #[must_use]
-    pub fn new(gamma: Gamma) -> Self {
-        Self {
-            encoder: Rgb8Encoder::new(gamma),
-            lo: Vec3::INFINITY,
-            hi: Vec3::NEG_INFINITY,
-            code: [0; 3],
-        }
-    }
-
-    #[must_use]
-    #[inline]
-    pub fn encode(&mut self, linear: Vec3) -> [u8; 3] {
-        if self.encoder.gamma == Gamma::None {
-            // A multiply and a round: no cheaper to remember.
-            return self.encoder.encode(linear);
-        }
-        let c = saturate_rgb(linear);
-        if c.cmpge(self.lo).all() && c.cmplt(self.hi).all() {
-            return self.code;
-        }
-        self.code = self.encoder.encode(c);
-        let srgb = self.encoder.srgb;
-        let ranges = self.code.map(|code| srgb.range_of(code));
-        self.lo = Vec3::from_array(ranges.map(|r| r.0));
-        self.hi = Vec3::from_array(ranges.map(|r| r.1));
-        self.code
     }
 }
 
@@ -366,45 +308,6 @@ mod tests {
         }
         for x in [0.0, -0.0, 1.0, f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
             assert_eq!(saturate(x).to_bits(), clamp(x).to_bits(), "at {x}");
-        }
-    }
-
-    /// The run encoder gives the plain encoder's codes for any sequence: smooth ramps that
-    /// stay in a code's range for several steps, jumps, every threshold and the value just
-    /// below it (the ends of the ranges it remembers), and values out of [0, 1] or NaN.
-    #[test]
-    fn the_run_encoder_gives_the_plain_encoders_codes() {
-        let mut sequence: Vec<Vec3> = Vec::new();
-        for i in 0..20_000 {
-            let t = i as f32 / 20_000.0;
-            sequence.push(Vec3::new(t, t * t, 1.0 - t));
-        }
-        for &threshold in srgb8_thresholds() {
-            for x in [threshold, threshold.next_down(), threshold.next_up()] {
-                sequence.push(Vec3::new(x, 0.5, x));
-                sequence.push(Vec3::splat(x));
-            }
-        }
-        let mut state = 12_345u32;
-        for _ in 0..20_000 {
-            state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
-            let x = (state >> 8) as f32 / (1 << 24) as f32;
-            sequence.push(Vec3::new(x, x * 0.5, 1.0));
-            sequence.push(Vec3::new(x * 1.5 - 0.25, 0.0, -0.0));
-        }
-        sequence.extend([
-            Vec3::NAN,
-            Vec3::new(f32::INFINITY, f32::NEG_INFINITY, 2.0),
-            Vec3::ZERO,
-            Vec3::ONE,
-            Vec3::ONE,
-        ]);
-        for gamma in [Gamma::Srgb, Gamma::None] {
-            let plain = Rgb8Encoder::new(gamma);
-            let mut run = Rgb8RunEncoder::new(gamma);
-            for &c in &sequence {
-                assert_eq!(run.encode(c), plain.encode(c), "{gamma:?} at {c}");
-            }
         }
     }
 

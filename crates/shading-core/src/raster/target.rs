@@ -7,7 +7,7 @@ use glam::Vec3;
 use rayon::prelude::*;
 
 use super::framebuffer::Framebuffer;
-use crate::color::{Gamma, Rgb8Encoder, Rgb8RunEncoder};
+use crate::color::{Gamma, Rgb8Encoder};
 use crate::image::Rgb8Image;
 
 /// Where the shading pass draws.
@@ -85,9 +85,7 @@ pub(super) fn framebuffer_rows(
 /// A row of an 8-bit image.
 pub(super) struct Rgb8Row<'a> {
     pixels: &'a mut [u8],
-    /// Neighbouring pixels mostly share their codes: a flat polygon's always, Gouraud's
-    /// and Phong's smooth gradients for runs of pixels.
-    encoder: Rgb8RunEncoder,
+    encoder: Rgb8Encoder,
     background: [u8; 3],
 }
 
@@ -109,14 +107,15 @@ pub(super) fn rgb8_rows(
     gamma: Gamma,
     background: Vec3,
 ) -> impl IndexedParallelIterator<Item = Rgb8Row<'_>> {
-    let background = Rgb8Encoder::new(gamma).encode(background);
+    let encoder = Rgb8Encoder::new(gamma);
+    let background = encoder.encode(background);
     let row_bytes = 3 * image.width.max(1) as usize;
     image
         .pixels
         .par_chunks_mut(row_bytes)
         .map(move |pixels| Rgb8Row {
             pixels,
-            encoder: Rgb8RunEncoder::new(gamma),
+            encoder,
             background,
         })
 }
