@@ -115,9 +115,11 @@ impl ViewerState {
         if is_scene {
             match Scene::load(path) {
                 Ok(mut scene) => {
-                    // A relative OBJ path made absolute: the settings outlive the folder.
+                    // A relative OBJ path made absolute: the settings outlive the folder
+                    // (and the scene's own folder may be relative, as on a command line).
                     if let (MeshKind::Obj, Some(p)) = (scene.mesh.kind, &scene.mesh.path) {
-                        scene.mesh.path = Some(scene.base_dir().join(p));
+                        let joined = scene.base_dir().join(p);
+                        scene.mesh.path = Some(std::path::absolute(&joined).unwrap_or(joined));
                     }
                     self.settings.adopt_scene(scene);
                 }
@@ -455,6 +457,27 @@ mod tests {
         assert_eq!(saved.lights, scene.lights, "lights as typed");
         assert_eq!(saved.camera, scene.camera, "camera as typed");
         assert_eq!(saved.mesh, scene.mesh);
+    }
+
+    /// `shadelab view assets/scenes/bunny.toml`: a scene given by a relative path, whose
+    /// OBJ path is relative to the scene, loads that OBJ (its folder was once joined twice).
+    #[test]
+    fn a_scene_opened_by_a_relative_path_finds_its_obj() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let relative = Path::new("assets/scenes/bunny.toml");
+        assert!(root.join(relative).is_file());
+        // Tests run in the package's folder, where the relative path is the one a user types.
+        assert_eq!(std::env::current_dir().unwrap(), root);
+        let mut state = ViewerState::new(Settings::default());
+        state.open_path(relative);
+        assert!(state.error.is_none(), "{:?}", state.error);
+        let path = state.settings.scene.mesh.path.clone().expect("an OBJ path");
+        assert!(path.is_absolute() && path.is_file(), "{}", path.display());
+        // The bunny has 3,674 faces; the default sphere 320.
+        assert!(
+            state.render_mesh().triangles.len() >= 3_674,
+            "the bunny is on screen"
+        );
     }
 
     #[test]
