@@ -36,7 +36,7 @@ enum Command {
 #[derive(clap::Args)]
 struct BenchCommand {
     /// One resolution (256x256) and 3 frames a configuration instead of three (256, 512,
-    /// 1024) and 7: 90 configurations instead of 270 with a GPU.
+    /// 1024) and 28, 14 and 7: 90 configurations instead of 270 with a GPU.
     #[arg(long)]
     quick: bool,
     /// Folder for the results (created if missing).

@@ -1,6 +1,7 @@
 //! `shadelab bench`: run time against error. A sweep over mesh (icosphere, UV sphere,
 //! torus) x tessellation level x shading mode x renderer x resolution; each configuration
-//! is timed (median of repeated frames after a warm-up; wall time including the read-back,
+//! is timed (median of repeated frames after a warm-up, the renderers taking turns frame by
+//! frame; wall time including the read-back,
 //! which synchronizes with the device) and scored against the analytic reference.
 //! `plot` draws the error-against-time plot, `skips` times what each skip saves.
 
@@ -81,13 +82,16 @@ pub const MESHES: [(&str, MeshKind); 3] = [
 /// Tessellation levels per mesh.
 pub const LEVELS: u32 = 5;
 
-/// The sweep's resolutions and frames timed per configuration.
+/// The sweep's resolutions, each with the frames timed per configuration there, and the
+/// frames per measurement of the skips. The full sweep times more frames the smaller the
+/// image: a frame at 256x256 takes a millisecond or two, short enough for one slow spell
+/// of a shared machine to move a median of 7.
 #[must_use]
-pub fn sweep_settings(quick: bool) -> (&'static [u32], usize) {
+pub fn sweep_settings(quick: bool) -> (&'static [(u32, usize)], usize) {
     if quick {
-        (&[256], 3)
+        (&[(256, 3)], 3)
     } else {
-        (&[256, 512, 1024], 7)
+        (&[(256, 28), (512, 14), (1024, 7)], 7)
     }
 }
 
@@ -157,7 +161,7 @@ pub fn run(
     quick: bool,
     mut progress: impl FnMut(usize, usize, &Row) -> ControlFlow<()>,
 ) -> Result<(Vec<Row>, String, Option<Backend>)> {
-    let (sizes, frames) = sweep_settings(quick);
+    let (sizes, _) = sweep_settings(quick);
     let mut backends = vec![("cpu", Backend::new(RendererChoice::Cpu)?)];
     let gpu = Backend::new(RendererChoice::Auto)?;
     let gpu_name = gpu.description.clone();
@@ -171,7 +175,7 @@ pub fn run(
             let scene = scene_for(kind, level);
             let prepared = PreparedMesh::new(&scene).map_err(|e| anyhow::anyhow!("{e}"))?;
             let edge = mean_edge(&prepared);
-            for &size in sizes {
+            for &(size, frames) in sizes {
                 let reference_fb = render_cpu(
                     &scene,
                     &prepared,
@@ -205,18 +209,29 @@ pub fn run(
                         .collect();
                     let far = far_from_silhouette(&both, size, size, size / 10);
                     let cpu_rmse_linear = linear_rmse(&cpu_fb, &reference_fb, &far);
-                    for (renderer, backend) in &mut backends {
+                    // The renderers' frames interleaved, after a warm-up frame of each: a
+                    // slow spell of a shared machine slows both alike, not one of them.
+                    let mut images = Vec::with_capacity(backends.len());
+                    for (_, backend) in &mut backends {
                         backend.set_mesh(&prepared);
-                        let mut image = backend.render(&scene, &prepared, &options, size, size)?;
-                        let mut times = Vec::with_capacity(frames);
-                        let mut pass_times = Vec::with_capacity(frames);
-                        for _ in 0..frames {
+                        images.push(backend.render(&scene, &prepared, &options, size, size)?);
+                    }
+                    let mut times = vec![Vec::with_capacity(frames); backends.len()];
+                    let mut pass_times = vec![Vec::with_capacity(frames); backends.len()];
+                    for _ in 0..frames {
+                        for (k, (_, backend)) in backends.iter_mut().enumerate() {
                             let start = Instant::now();
-                            image = backend.render(&scene, &prepared, &options, size, size)?;
-                            times.push(start.elapsed().as_secs_f64() * 1000.0);
-                            pass_times.extend(backend.last_gpu_pass_ms());
+                            images[k] = backend.render(&scene, &prepared, &options, size, size)?;
+                            times[k].push(start.elapsed().as_secs_f64() * 1000.0);
+                            pass_times[k].extend(backend.last_gpu_pass_ms());
                         }
-                        let c = compare(&image, &coverage, &reference, &reference_coverage);
+                    }
+                    for (((renderer, _), image), (times, pass_times)) in backends
+                        .iter()
+                        .zip(&images)
+                        .zip(times.into_iter().zip(pass_times))
+                    {
+                        let c = compare(image, &coverage, &reference, &reference_coverage);
                         let row = Row {
                             mesh: mesh_name,
                             mode,
@@ -229,7 +244,7 @@ pub fn run(
                             time_ms: median(times),
                             rmse: c.interior.rmse,
                             max_err: c.interior.max_err,
-                            flip_mean: flip_mean(&image, &reference),
+                            flip_mean: flip_mean(image, &reference),
                             silhouette_px: c.coverage_mismatch,
                             gpu_pass_ms: (!pass_times.is_empty()).then(|| median(pass_times)),
                             rmse_linear: if *renderer == "cpu" {
