@@ -187,13 +187,25 @@ pub fn parse_obj(
         warnings.push(MeshWarning::ObjectsMerged(models.len()));
     }
 
-    // Merge the models into one indexed polygon list, checking every value.
-    let mut positions: Vec<Vec3> = Vec::new();
+    // Merge the models into one indexed polygon list, checking every value. Every list is
+    // allocated at its final size once: grown by doubling, the corners of a million
+    // triangles would be copied again at each step, into fresh pages.
+    let total = |count: fn(&tobj::Mesh) -> usize| models.iter().map(|m| count(&m.mesh)).sum();
+    let mut positions: Vec<Vec3> = Vec::with_capacity(total(|m| m.positions.len() / 3));
     // Polygons as one flat corner list with offsets (a million small vectors would cost
     // a million allocations).
-    let mut corners: Vec<u32> = Vec::new();
-    let mut offsets: Vec<u32> = vec![0];
-    let mut normals: Vec<Vec3> = Vec::new();
+    let mut corners: Vec<u32> = Vec::with_capacity(total(|m| m.indices.len()));
+    let mut offsets: Vec<u32> = Vec::with_capacity(
+        1 + total(|m| {
+            if m.face_arities.is_empty() {
+                m.indices.len() / 3
+            } else {
+                m.face_arities.len()
+            }
+        }),
+    );
+    offsets.push(0);
+    let mut normals: Vec<Vec3> = Vec::with_capacity(total(|m| m.normal_indices.len()));
     let mut normals_ok = Ok(());
     let mut short_faces = 0usize;
     for model in &models {
@@ -216,13 +228,16 @@ pub fn parse_obj(
         if !has_normals && normals_ok.is_ok() {
             normals_ok = Err("some faces have no normals".to_string());
         }
-        let arities: Vec<u32> = if m.face_arities.is_empty() {
-            vec![3; m.indices.len() / 3]
+        // tobj leaves the arities out when every face is a triangle.
+        let all_triangles = m.face_arities.is_empty();
+        let face_count = if all_triangles {
+            m.indices.len() / 3
         } else {
-            m.face_arities.clone()
+            m.face_arities.len()
         };
         let mut start = 0usize;
-        for arity in arities {
+        for f in 0..face_count {
+            let arity = if all_triangles { 3 } else { m.face_arities[f] };
             let end = start + arity as usize;
             let Some(face) = m.indices.get(start..end) else {
                 return Err(MeshError::Parse {
