@@ -51,7 +51,7 @@ struct FrameUniforms {
     forward_in_world: vec3<f32>,  // the camera's unit viewing direction
     near: f32,
     far: f32,
-    _pad0: f32,
+    affine: u32,               // 1: affine interpolation (read by the shader lab's GLSL)
     _pad1: f32,
     _pad2: f32,
 }

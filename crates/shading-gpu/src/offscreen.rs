@@ -10,7 +10,7 @@ use shading_core::illumination::{Lighting, Material};
 use shading_core::image::Rgb8Image;
 use shading_core::mesh::RenderMesh;
 use shading_core::normal_error::NORMAL_ERROR_BACKGROUND;
-use shading_core::shading::{ShadingMode, ShadingOptions};
+use shading_core::shading::{Interpolation, ShadingMode, ShadingOptions};
 
 use crate::context::{GpuContext, GpuError};
 use crate::renderer::{MeshRenderer, PassKind, PipelineKey};
@@ -49,14 +49,17 @@ impl<'a> FrameDescription<'a> {
     /// over height): the one place offscreen frames and the viewer's panels get them.
     #[must_use]
     pub fn uniforms(&self, options: &ShadingOptions, aspect: f32) -> FrameUniforms {
-        FrameUniforms::new(
-            self.camera,
-            aspect,
-            self.material,
-            self.lighting,
-            options.renormalize,
-            self.gamma,
-        )
+        FrameUniforms {
+            affine: u32::from(options.interpolation == Interpolation::Affine),
+            ..FrameUniforms::new(
+                self.camera,
+                aspect,
+                self.material,
+                self.lighting,
+                options.renormalize,
+                self.gamma,
+            )
+        }
     }
 }
 
@@ -257,6 +260,40 @@ impl OffscreenRenderer {
         .map(|(image, _)| image)
     }
 
+    /// Makes the lab program `id` (see [`MeshRenderer::set_program`]). Set programs before
+    /// the mesh, or set the mesh again: the first program makes uploads carry the lab
+    /// programs' vertex normals.
+    pub fn set_program(
+        &mut self,
+        id: u64,
+        program: &crate::glsl::ShaderProgram,
+    ) -> Result<(), GpuError> {
+        self.renderer.set_program(&self.context.device, id, program)
+    }
+
+    /// Renders one frame with the lab program `id` in place of the mode's shaders (the
+    /// same uniforms, target, depth and culling) and reads it back with its coverage.
+    pub fn render_lab(
+        &mut self,
+        frame: &FrameDescription<'_>,
+        options: &ShadingOptions,
+        id: u64,
+        width: u32,
+        height: u32,
+    ) -> Result<(Rgb8Image, Vec<bool>), GpuError> {
+        if !self.renderer.has_program(id) {
+            return Err(GpuError::Render(format!(
+                "no shader lab program {id} was set"
+            )));
+        }
+        if self.renderer.needs_lab_upload() {
+            return Err(GpuError::Render(
+                "the mesh was uploaded before the first shader lab program: set it again".into(),
+            ));
+        }
+        self.render_pass(frame, options, PipelineKey::lab(id, options), width, height)
+    }
+
     fn render_pass(
         &mut self,
         frame: &FrameDescription<'_>,
@@ -267,8 +304,11 @@ impl OffscreenRenderer {
     ) -> Result<(Rgb8Image, Vec<bool>), GpuError> {
         let limit = self.context.max_texture_side();
         let (width, height) = (width.max(1), height.max(1));
-        let needs_surface =
-            key.pass == PassKind::NormalError || options.mode == ShadingMode::Reference;
+        let needs_surface = match key.pass {
+            PassKind::NormalError => true,
+            PassKind::Shade => options.mode == ShadingMode::Reference,
+            PassKind::Lab(_) => false,
+        };
         if needs_surface && !self.renderer.has_surface() {
             return Err(GpuError::Render(
                 "the reference needs a mesh with an exact surface (the sphere kinds, the torus)"

@@ -21,6 +21,8 @@ pub enum PassKind {
     Shade,
     /// The normal-error view: the interpolated normal's angle to the exact one.
     NormalError,
+    /// A shader lab program, by the id it was set under ([`MeshRenderer::set_program`]).
+    Lab(u64),
 }
 
 /// The colour target a pipeline writes.
@@ -67,6 +69,19 @@ impl PipelineKey {
         Self { target, ..self }
     }
 
+    /// The pipeline of the lab program `id`, culling as `options` say (the program reads
+    /// the interpolation from its uniforms, so one pipeline serves both).
+    #[must_use]
+    pub fn lab(id: u64, options: &ShadingOptions) -> Self {
+        Self {
+            pass: PassKind::Lab(id),
+            mode: ShadingMode::Phong,
+            interpolation: Interpolation::Perspective,
+            cull_back_faces: options.cull_back_faces,
+            target: Target::Display,
+        }
+    }
+
     /// The normal-error view's pipeline, interpolating and culling as `options` say.
     #[must_use]
     pub fn normal_error(options: &ShadingOptions) -> Self {
@@ -102,6 +117,9 @@ struct MeshBuffers {
     index_count: u32,
     flat_vertices: wgpu::Buffer,
     flat_vertex_count: u32,
+    /// Each corner's vertex normal, beside the flat buffer: the lab programs' input at
+    /// location 1 (built only once a program was set, [`MeshRenderer::set_program`]).
+    lab_normals: Option<wgpu::Buffer>,
     /// The mesh's exact surface for the reference and normal-error passes, if it has one.
     surface: Option<wgpu::BindGroup>,
 }
@@ -128,9 +146,19 @@ pub struct MeshRenderer {
     surface_layout: wgpu::BindGroupLayout,
     reference_layout: wgpu::PipelineLayout,
     panels: Vec<Panel>,
+    /// The shader lab's pipelines, by program id and culling.
+    lab_pipelines: HashMap<(u64, bool), wgpu::RenderPipeline>,
+    /// Whether uploads build the lab programs' vertex normal buffer (once one was set).
+    lab_inputs: bool,
     /// How many times the mesh was uploaded (for tests of "only on mesh change").
     pub mesh_uploads: u64,
 }
+
+/// The lab programs' vertex layout: the flat buffer (location 0 the corner, 2 its
+/// polygon's centroid, 3 its face normal) and the corner's vertex normal (location 1).
+const LAB_FLAT_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
+    wgpu::vertex_attr_array![0 => Float32x3, 2 => Float32x3, 3 => Float32x3];
+const LAB_NORMAL_ATTRIBUTES: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![1 => Float32x3];
 
 impl MeshRenderer {
     #[must_use]
@@ -174,6 +202,8 @@ impl MeshRenderer {
             reference_layout,
             meshes: Vec::new(),
             panels: Vec::new(),
+            lab_pipelines: HashMap::new(),
+            lab_inputs: false,
             mesh_uploads: 0,
         }
     }
@@ -228,6 +258,12 @@ impl MeshRenderer {
         } else {
             bytemuck::cast_slice(&flat)
         };
+        let lab_normals: Option<Vec<[f32; 3]>> = self.lab_inputs.then(|| {
+            mesh.triangles
+                .iter()
+                .flat_map(|triangle| triangle.map(|v| mesh.normals[v as usize].to_array()))
+                .collect()
+        });
         let buffer = |label, contents, usage| {
             device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some(label),
@@ -268,6 +304,14 @@ impl MeshRenderer {
                 wgpu::BufferUsages::VERTEX,
             ),
             flat_vertex_count: flat.len() as u32,
+            lab_normals: lab_normals.as_deref().map(|normals| {
+                let bytes: &[u8] = if normals.is_empty() {
+                    &[0; 12]
+                } else {
+                    bytemuck::cast_slice(normals)
+                };
+                buffer("shadelab lab normals", bytes, wgpu::BufferUsages::VERTEX)
+            }),
             surface,
         });
         self.mesh_uploads += 1;
@@ -336,6 +380,8 @@ impl MeshRenderer {
         let source = match key.pass {
             PassKind::Shade => shader_source(key.mode, key.interpolation),
             PassKind::NormalError => Some(normal_error_source(key.interpolation)),
+            // Made by set_program, where its errors are caught.
+            PassKind::Lab(_) => None,
         };
         let Some(source) = source else {
             return;
@@ -385,8 +431,8 @@ impl MeshRenderer {
             label: Some(key.mode.label()),
             // The normal-error view also reads the exact surface (group 1).
             layout: Some(match key.pass {
-                PassKind::Shade => &self.pipeline_layout,
                 PassKind::NormalError => &self.reference_layout,
+                PassKind::Shade | PassKind::Lab(_) => &self.pipeline_layout,
             }),
             vertex: wgpu::VertexState {
                 module,
@@ -434,6 +480,19 @@ impl MeshRenderer {
             return;
         };
         let mesh = self.meshes.get(panel.mesh_slot).and_then(Option::as_ref);
+        if let PassKind::Lab(id) = key.pass {
+            let pipeline = self.lab_pipelines.get(&(id, key.cull_back_faces));
+            if let (Some(mesh), Some(pipeline)) = (mesh, pipeline)
+                && let Some(normals) = &mesh.lab_normals
+            {
+                pass.set_pipeline(pipeline);
+                pass.set_bind_group(0, &panel.bind_group, &[]);
+                pass.set_vertex_buffer(0, mesh.flat_vertices.slice(..));
+                pass.set_vertex_buffer(1, normals.slice(..));
+                pass.draw(0..mesh.flat_vertex_count, 0..1);
+            }
+            return;
+        }
         let (Some(mesh), Some(pipeline)) = (mesh, self.pipelines.get(&key)) else {
             return;
         };
@@ -460,6 +519,120 @@ impl MeshRenderer {
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(0..mesh.index_count, 0, 0..1);
         }
+    }
+}
+
+impl MeshRenderer {
+    /// Makes the pipelines of a lab program under `id` (replacing the program that had
+    /// it). Everything wgpu could refuse is tried here, inside error scopes, so a program
+    /// that is stored draws without error; on an error the previous program of `id` stays.
+    /// After the first program, call [`MeshRenderer::needs_lab_upload`]: meshes uploaded
+    /// before it lack the lab programs' vertex normals.
+    pub fn set_program(
+        &mut self,
+        device: &wgpu::Device,
+        id: u64,
+        program: &crate::glsl::ShaderProgram,
+    ) -> Result<(), crate::GpuError> {
+        let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let internal = device.push_error_scope(wgpu::ErrorFilter::Internal);
+        let module = |label, stage: &crate::glsl::CompiledStage| {
+            device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(label),
+                source: wgpu::ShaderSource::Naga(std::borrow::Cow::Owned(stage.module.clone())),
+            })
+        };
+        let vertex = module("shadelab lab vertex", &program.vertex);
+        let fragment = module("shadelab lab fragment", &program.fragment);
+        let pipelines = [false, true].map(|cull| {
+            (
+                cull,
+                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some("shadelab lab"),
+                    layout: Some(&self.pipeline_layout),
+                    vertex: wgpu::VertexState {
+                        module: &vertex,
+                        entry_point: Some("main"),
+                        compilation_options: Default::default(),
+                        buffers: &[
+                            Some(wgpu::VertexBufferLayout {
+                                array_stride: std::mem::size_of::<FlatVertex>() as u64,
+                                step_mode: wgpu::VertexStepMode::Vertex,
+                                attributes: &LAB_FLAT_ATTRIBUTES,
+                            }),
+                            Some(wgpu::VertexBufferLayout {
+                                array_stride: 12,
+                                step_mode: wgpu::VertexStepMode::Vertex,
+                                attributes: &LAB_NORMAL_ATTRIBUTES,
+                            }),
+                        ],
+                    },
+                    primitive: wgpu::PrimitiveState {
+                        topology: wgpu::PrimitiveTopology::TriangleList,
+                        front_face: wgpu::FrontFace::Ccw,
+                        cull_mode: cull.then_some(wgpu::Face::Back),
+                        ..Default::default()
+                    },
+                    depth_stencil: self.depth_format.map(|format| wgpu::DepthStencilState {
+                        format,
+                        depth_write_enabled: Some(true),
+                        depth_compare: Some(wgpu::CompareFunction::Less),
+                        stencil: wgpu::StencilState::default(),
+                        bias: wgpu::DepthBiasState::default(),
+                    }),
+                    multisample: wgpu::MultisampleState {
+                        count: self.sample_count,
+                        ..Default::default()
+                    },
+                    fragment: Some(wgpu::FragmentState {
+                        module: &fragment,
+                        entry_point: Some("main"),
+                        compilation_options: Default::default(),
+                        targets: &[Some(wgpu::ColorTargetState {
+                            format: self.color_format,
+                            blend: None,
+                            write_mask: wgpu::ColorWrites::ALL,
+                        })],
+                    }),
+                    multiview_mask: None,
+                    cache: None,
+                }),
+            )
+        });
+        let errors = [internal, validation].map(|scope| pollster::block_on(scope.pop()));
+        if let Some(error) = errors.into_iter().flatten().next() {
+            return Err(crate::GpuError::Render(format!(
+                "the GPU refused the shader: {error}"
+            )));
+        }
+        for (cull, pipeline) in pipelines {
+            self.lab_pipelines.insert((id, cull), pipeline);
+        }
+        self.lab_inputs = true;
+        Ok(())
+    }
+
+    /// Forgets the lab program `id`.
+    pub fn remove_program(&mut self, id: u64) {
+        self.lab_pipelines.retain(|(program, _), _| *program != id);
+    }
+
+    /// Whether a lab program exists under `id`.
+    #[must_use]
+    pub fn has_program(&self, id: u64) -> bool {
+        self.lab_pipelines.contains_key(&(id, false))
+    }
+
+    /// Whether an uploaded mesh lacks the lab programs' vertex normals (it was uploaded
+    /// before the first program): upload it again.
+    #[must_use]
+    pub fn needs_lab_upload(&self) -> bool {
+        self.lab_inputs
+            && self
+                .meshes
+                .iter()
+                .flatten()
+                .any(|mesh| mesh.lab_normals.is_none())
     }
 }
 

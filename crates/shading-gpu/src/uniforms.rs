@@ -59,7 +59,9 @@ pub struct FrameUniforms {
     pub forward_in_world: [f32; 3],
     pub near: f32,
     pub far: f32,
-    pub _pad0: f32,
+    /// 1: affine (screen-space linear) interpolation. The built-in WGSL fixes it when the
+    /// module is loaded (`AFFINE`); the shader lab's GLSL reads it here.
+    pub affine: u32,
     pub _pad1: f32,
     pub _pad2: f32,
 }
@@ -165,7 +167,7 @@ impl FrameUniforms {
             forward_in_world: camera.forward().to_array(),
             near: camera.near,
             far: camera.far,
-            _pad0: 0.0,
+            affine: 0,
             _pad1: 0.0,
             _pad2: 0.0,
         }

@@ -97,7 +97,7 @@ fn every_variant_validates_and_uniforms_match_the_rust_structs() {
                     forward_in_world,
                     near,
                     far,
-                    _pad0,
+                    affine,
                     _pad1,
                     _pad2
                 ]

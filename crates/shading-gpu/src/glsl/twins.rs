@@ -1,0 +1,55 @@
+//! The built-in modes written as lab GLSL (`shaders/glsl/`): what the Shaders window shows
+//! for a built-in panel, what "copy into my shader" starts from, and what the tests render
+//! beside the WGSL built-ins to prove they draw the same image.
+
+use shading_core::shading::ShadingMode;
+
+/// A vertex and a fragment shader, with the file names they are shown and saved under.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct GlslPair {
+    pub vertex: &'static str,
+    pub fragment: &'static str,
+    pub vertex_file: &'static str,
+    pub fragment_file: &'static str,
+}
+
+pub const FLAT: GlslPair = GlslPair {
+    vertex: include_str!("../../../../shaders/glsl/flat.vert"),
+    fragment: include_str!("../../../../shaders/glsl/flat.frag"),
+    vertex_file: "flat.vert",
+    fragment_file: "flat.frag",
+};
+
+/// The cookbook's flat shading: `flat` takes the provoking vertex's own colour.
+pub const FLAT_PROVOKING: GlslPair = GlslPair {
+    vertex: include_str!("../../../../shaders/glsl/flat_provoking.vert"),
+    fragment: FLAT.fragment,
+    vertex_file: "flat_provoking.vert",
+    fragment_file: "flat.frag",
+};
+
+pub const GOURAUD: GlslPair = GlslPair {
+    vertex: include_str!("../../../../shaders/glsl/gouraud.vert"),
+    fragment: include_str!("../../../../shaders/glsl/gouraud.frag"),
+    vertex_file: "gouraud.vert",
+    fragment_file: "gouraud.frag",
+};
+
+/// Phong shading; the same shaders compute Blinn-Phong when the scene's model is.
+pub const PHONG: GlslPair = GlslPair {
+    vertex: include_str!("../../../../shaders/glsl/phong.vert"),
+    fragment: include_str!("../../../../shaders/glsl/phong.frag"),
+    vertex_file: "phong.vert",
+    fragment_file: "phong.frag",
+};
+
+/// The GLSL twin of a rasterized built-in mode (the reference ray-casts, and has none).
+#[must_use]
+pub fn builtin_glsl(mode: ShadingMode) -> Option<GlslPair> {
+    match mode {
+        ShadingMode::Flat => Some(FLAT),
+        ShadingMode::Gouraud => Some(GOURAUD),
+        ShadingMode::Phong => Some(PHONG),
+        ShadingMode::Reference => None,
+    }
+}
