@@ -221,6 +221,40 @@ impl Backend {
         }
     }
 
+    /// Makes the shader lab program `id` on the GPU. Without a GPU (or with the CPU
+    /// rasterizer chosen) this is an error that says so: a student's GLSL runs only on a GPU
+    /// adapter (lavapipe counts). Call before [`Backend::set_mesh`], or set the mesh again.
+    pub fn set_program(&mut self, id: u64, program: &shading_gpu::ShaderProgram) -> Result<()> {
+        let Some(gpu) = &mut self.gpu else {
+            bail!(
+                "custom shaders need a GPU adapter (lavapipe, Mesa's software Vulkan, counts); this run draws with the {}",
+                self.description
+            );
+        };
+        gpu.set_program(id, program)?;
+        self.uploaded = None;
+        Ok(())
+    }
+
+    /// Renders one panel of `scene` with the shader lab program `id` in place of the mode's
+    /// shaders, and its coverage.
+    pub fn render_lab(
+        &mut self,
+        scene: &Scene,
+        options: &ShadingOptions,
+        id: u64,
+        width: u32,
+        height: u32,
+    ) -> Result<(Rgb8Image, Vec<bool>)> {
+        let scene = &scene.in_render_space();
+        let Some(gpu) = &mut self.gpu else {
+            bail!("custom shaders need a GPU adapter");
+        };
+        let lighting = scene.lighting();
+        let frame = FrameDescription::from_scene(scene, &lighting);
+        Ok(gpu.render_lab(&frame, options, id, width, height)?)
+    }
+
     /// The GPU, where it can draw the teaching views (compute shaders; not on WebGL2).
     fn teaching_gpu(&mut self) -> Option<&mut OffscreenRenderer> {
         self.gpu.as_mut().filter(|gpu| gpu.has_compute())

@@ -25,6 +25,10 @@ enum Command {
     /// Explain one pixel: the illumination equation with its numbers filled in, for flat,
     /// Gouraud and Phong (text, or one JSON object with --json).
     Explain(shadelab::explain::ExplainArgs),
+    /// The shader lab: render a student's GLSL vertex and fragment shader beside a built-in
+    /// target and say how close it is (exit 0 matches, 1 does not match, 2 does not compile);
+    /// --submissions DIR grades a folder of them into a CSV.
+    Check(shadelab::lab::check_command::CheckArgs),
     /// Open the viewer (the default) on a scene (.toml) or a mesh (.obj).
     View(ViewCommand),
     /// Run time against error: every mode x tessellation x renderer, scored against the
@@ -146,6 +150,7 @@ pub fn main() -> ExitCode {
             };
             shadelab::viewer::run(args).map(|()| String::new())
         }
+        Some(Command::Check(args)) => return shadelab::lab::check_command::run(&args),
         Some(Command::Render(args)) => commands::render(&args),
         Some(Command::Bench(b)) => run_bench(&b),
         Some(Command::Compare(args)) => commands::compare(&args),

@@ -17,6 +17,7 @@ pub mod bench;
 pub mod commands;
 pub mod compose;
 pub mod explain;
+pub mod lab;
 pub mod palette;
 pub mod png_file;
 pub mod text;

@@ -32,6 +32,21 @@ pub fn encode_png_with_alpha(
     alpha: Option<&[u8]>,
     embedded: &Embedded,
 ) -> Result<Vec<u8>> {
+    encode_png_with_text(image, alpha, embedded, &[])
+}
+
+/// The keywords of a shader lab program's two sources in a PNG.
+pub const VERTEX_KEYWORD: &str = "shadelab:vertex-shader";
+pub const FRAGMENT_KEYWORD: &str = "shadelab:fragment-shader";
+
+/// [`encode_png_with_alpha`], with further (keyword, text) chunks: a custom shader's
+/// sources, so that the image says what drew it.
+pub fn encode_png_with_text(
+    image: &Rgb8Image,
+    alpha: Option<&[u8]>,
+    embedded: &Embedded,
+    extra: &[(&str, &str)],
+) -> Result<Vec<u8>> {
     let mut bytes = Vec::new();
     {
         let mut encoder = png::Encoder::new(&mut bytes, image.width, image.height);
@@ -53,6 +68,9 @@ pub fn encode_png_with_alpha(
         )?;
         if !embedded.description.is_empty() {
             encoder.add_itxt_chunk("Description".into(), embedded.description.clone())?;
+        }
+        for (keyword, text) in extra {
+            encoder.add_itxt_chunk((*keyword).into(), (*text).into())?;
         }
         let mut writer = encoder.write_header()?;
         match alpha {

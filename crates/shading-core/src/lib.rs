@@ -29,6 +29,7 @@ pub mod reference;
 pub mod render;
 pub mod scene;
 pub mod shading;
+pub mod verdict;
 pub mod warning;
 
 pub use glam;

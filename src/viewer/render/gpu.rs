@@ -69,6 +69,7 @@ impl PanelCallback {
             key: match pass {
                 PassKind::Shade => PipelineKey::for_options(&render_scene.shading),
                 PassKind::NormalError => PipelineKey::normal_error(&render_scene.shading),
+                PassKind::Lab(id) => PipelineKey::lab(id, &render_scene.shading),
             },
             uniforms: frame.uniforms(&render_scene.shading, aspect),
             mesh,

@@ -1,0 +1,31 @@
+// Exercise 3: from Gouraud to Phong. These shaders light each *vertex* and interpolate the
+// colour (Gouraud). Move the lighting into the fragment shader: this vertex shader should
+// pass the position and the normal on instead, and the fragment shader light every pixel.
+// ---- your part: both files ----
+
+layout(location = 0) in vec3 position_in_world;
+layout(location = 1) in vec3 n_in_world;
+
+layout(location = 0) out vec3 color;
+
+void main() {
+    gl_Position = u.clip_from_world * vec4(position_in_world, 1.0);
+    vec3 n = n_in_world;
+    vec3 v = normalize_or_zero(u.eye_in_world - position_in_world);
+    vec3 diffuse = vec3(0.0);
+    vec3 specular = vec3(0.0);
+    for (uint i = 0u; i < u.light_count; i++) {
+        LightInfo light = u.light[i];
+        vec3 l = normalize_or_zero(light.position - position_in_world);
+        float n_dot_l = dot(n, l);
+        if (n_dot_l > 0.0) {
+            diffuse += u.material.k_D * light.I_D * n_dot_l;
+            vec3 r = reflect(-l, n);
+            float cosine = dot(v, r);
+            if (cosine > 0.0) {
+                specular += u.material.k_S * light.I_S * pow(min(cosine, 1.0), u.material.h);
+            }
+        }
+    }
+    color = clamp(u.material.I_E + u.material.k_A * u.I_A + diffuse + specular, 0.0, 1.0);
+}

@@ -1,0 +1,31 @@
+// Exercise 7: renormalize the interpolated normal. Each vertex normal has length 1, but
+// the normal interpolated between them is shorter (the chord is shorter than the arc), so
+// n.l and the highlight come out too dark in the middle of every triangle.
+
+layout(location = 0) in vec3 point_in_world;
+layout(location = 1) in vec3 normal_in_world;
+
+layout(location = 0) out vec4 frag_color;
+
+void main() {
+    // ---- your part: the unit normal at this fragment ----
+    vec3 n = normal_in_world;
+    // ---- end of your part ----
+    vec3 v = normalize_or_zero(u.eye_in_world - point_in_world);
+    vec3 diffuse = vec3(0.0);
+    vec3 specular = vec3(0.0);
+    for (uint i = 0u; i < u.light_count; i++) {
+        LightInfo light = u.light[i];
+        vec3 l = normalize_or_zero(light.position - point_in_world);
+        float n_dot_l = dot(n, l);
+        if (n_dot_l > 0.0) {
+            diffuse += u.material.k_D * light.I_D * n_dot_l;
+            vec3 r = reflect(-l, n);
+            float cosine = dot(v, r);
+            if (cosine > 0.0) {
+                specular += u.material.k_S * light.I_S * pow(min(cosine, 1.0), u.material.h);
+            }
+        }
+    }
+    frag_color = encode(u.material.I_E + u.material.k_A * u.I_A + diffuse + specular);
+}
