@@ -166,6 +166,10 @@ pub fn main() -> ExitCode {
         }
         Err(e) => {
             eprintln!("shadelab: error: {e:#}");
+            // A custom shader that does not compile or finds no GPU: as `shadelab check`.
+            if e.downcast_ref::<commands::LabRefused>().is_some() {
+                return ExitCode::from(2);
+            }
             ExitCode::FAILURE
         }
     }

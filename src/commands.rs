@@ -120,7 +120,31 @@ pub struct RenderArgs {
     /// Overrides [shading] mode.
     #[arg(long, value_enum)]
     pub mode: Option<ModeArg>,
+    /// Draw with this GLSL vertex shader (the shader lab's; needs --fragment and a GPU).
+    #[arg(
+        long,
+        value_name = "V.vert",
+        requires = "fragment",
+        conflicts_with = "mode"
+    )]
+    pub vertex: Option<PathBuf>,
+    /// Draw with this GLSL fragment shader (needs --vertex).
+    #[arg(long, value_name = "F.frag", requires = "vertex")]
+    pub fragment: Option<PathBuf>,
 }
+
+/// A custom shader that cannot run: it does not compile, or there is no GPU. The command
+/// line exits with status 2 for it.
+#[derive(Debug)]
+pub struct LabRefused(pub String);
+
+impl std::fmt::Display for LabRefused {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for LabRefused {}
 
 #[derive(Args, Clone, Debug)]
 pub struct CompareArgs {
@@ -279,6 +303,9 @@ pub fn render(args: &RenderArgs) -> Result<String> {
             scene.mesh.kind.name()
         );
     }
+    if let (Some(vertex), Some(fragment)) = (&args.vertex, &args.fragment) {
+        return render_lab(args, &scene, &prepared, vertex, fragment);
+    }
     let mut backend = Backend::new(args.scene.renderer)?;
     backend.set_mesh(&prepared);
     let (image, coverage) = backend.render_with_coverage(
@@ -308,6 +335,76 @@ pub fn render(args: &RenderArgs) -> Result<String> {
         image.width,
         image.height,
         scene.shading.mode.label(),
+        backend.description
+    ))
+}
+
+/// `shadelab render --vertex V --fragment F`: the scene drawn by a shader lab program,
+/// with both sources embedded in the PNG.
+fn render_lab(
+    args: &RenderArgs,
+    scene: &Scene,
+    prepared: &PreparedMesh,
+    vertex: &Path,
+    fragment: &Path,
+) -> Result<String> {
+    let read = |path: &Path| {
+        std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))
+    };
+    let sources = crate::lab::LabSources {
+        vertex: read(vertex)?,
+        fragment: read(fragment)?,
+    };
+    let program = sources
+        .compile()
+        .map_err(|e| LabRefused(crate::lab::check_command::located(&e, vertex, fragment)))?;
+    let needs_gpu = |why: String| {
+        LabRefused(format!(
+            "custom shaders need a GPU adapter (lavapipe, Mesa's software Vulkan, counts): {why}"
+        ))
+    };
+    if args.scene.renderer == RendererChoice::Cpu {
+        return Err(needs_gpu("--renderer cpu cannot run them".into()).into());
+    }
+    let mut backend = Backend::new(RendererChoice::Gpu).map_err(|e| needs_gpu(format!("{e:#}")))?;
+    backend
+        .set_program(crate::lab::CHECK_PROGRAM_ID, &program)
+        .map_err(|e| LabRefused(format!("{e:#}")))?;
+    backend.set_mesh(prepared);
+    let (image, coverage) = backend.render_lab(
+        scene,
+        &scene.shading,
+        crate::lab::CHECK_PROGRAM_ID,
+        scene.image.width,
+        scene.image.height,
+    )?;
+    let description = format!(
+        "custom shaders {} and {}, {}",
+        vertex.display(),
+        fragment.display(),
+        backend.description
+    );
+    let alpha = args.scene.transparent.then(|| coverage_alpha(&coverage));
+    let embedded = Embedded {
+        scene_toml: embeddable(scene).to_toml_string(),
+        command: "render".into(),
+        description,
+    };
+    let bytes = crate::png_file::encode_png_with_text(
+        &image,
+        alpha.as_deref(),
+        &embedded,
+        &[
+            (crate::png_file::VERTEX_KEYWORD, &sources.vertex),
+            (crate::png_file::FRAGMENT_KEYWORD, &sources.fragment),
+        ],
+    )?;
+    write_atomically(&args.scene.output, &bytes, args.scene.force)?;
+    Ok(format!(
+        "wrote {} ({}x{}, custom shaders, {})",
+        args.scene.output.display(),
+        image.width,
+        image.height,
         backend.description
     ))
 }
