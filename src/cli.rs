@@ -67,6 +67,9 @@ struct ViewCommand {
     /// Open lesson N of the Lessons menu (1 to 10).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=10))]
     lesson: Option<u32>,
+    /// Open the Shader lab on exercise N (1 to 8): its scene, target and starter shaders.
+    #[arg(long, value_name = "N")]
+    exercise: Option<usize>,
     /// Print the median and 90th-percentile frame times when the run ends (with
     /// --exit-after-frames: a rerunnable measurement; the first tenth is warm-up).
     #[arg(long)]
@@ -147,6 +150,7 @@ pub fn main() -> ExitCode {
                 frame_stats: v.frame_stats,
                 orbit_each_frame_deg: v.orbit_each_frame,
                 example: None,
+                exercise: v.exercise,
             };
             shadelab::viewer::run(args).map(|()| String::new())
         }

@@ -73,6 +73,8 @@ pub struct ViewArgs {
     pub orbit_each_frame_deg: Option<f32>,
     /// Open this built-in example scene ([`examples::EXAMPLES`]; the browser's links).
     pub example: Option<String>,
+    /// Open the Shader lab on exercise N (its scene, target and starter).
+    pub exercise: Option<usize>,
 }
 
 /// Starts the viewer. Tries wgpu first; if no adapter works, OpenGL with the CPU
@@ -122,6 +124,7 @@ struct Windows {
     benchmark: windows::benchmark::BenchmarkWindow,
     explain: windows::explain::ExplainWindow,
     pub record: windows::record::RecordWindow,
+    shader_lab: windows::shader_lab::ShaderLabWindow,
 }
 
 pub struct ViewerApp {
@@ -194,6 +197,25 @@ impl ViewerApp {
                     app.state.error = Some(format!(
                         "--lesson {n}: there are lessons 1 to {}",
                         lessons::LESSONS.len()
+                    ));
+                }
+            }
+        }
+        if let Some(n) = args.exercise {
+            match crate::lab::exercises::exercise(n) {
+                Some(e) => {
+                    app.state
+                        .open_scene_text(&format!("exercise {}", e.folder), e.scene_toml);
+                    let lab = &mut app.state.settings.shader_lab;
+                    lab.open = true;
+                    lab.exercise = Some(n);
+                    lab.target = e.target;
+                    lab.sources = e.starter();
+                }
+                None => {
+                    app.state.error = Some(format!(
+                        "--exercise {n}: there are exercises 1 to {}",
+                        crate::lab::exercises::EXERCISES.len()
                     ));
                 }
             }
@@ -354,6 +376,9 @@ impl eframe::App for ViewerApp {
         self.windows.benchmark.show(&ctx);
         let scene = self.state.scene_to_save();
         self.windows.record.show(&ctx, &scene);
+        self.windows
+            .shader_lab
+            .show(&ctx, &mut self.state, &mut self.renderer);
 
         self.state.sync(&before);
         for command in commands {

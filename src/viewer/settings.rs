@@ -151,6 +151,8 @@ pub struct Settings {
     pub ab_show: AbShow,
     /// The wipe's split, 0 (all B) to 1 (all A) across the panel.
     pub ab_wipe: f32,
+    /// The shader lab: the student's GLSL, target, exercise and solved exercises.
+    pub shader_lab: super::windows::shader_lab::LabSettings,
     /// Flicker: B is shown (else A); `X` toggles.
     pub ab_flicker_b: bool,
 }
@@ -252,6 +254,7 @@ impl Default for Settings {
             difference_range_codes: DEFAULT_DIFFERENCE_RANGE_CODES,
             ab_show: AbShow::Difference,
             ab_wipe: 0.5,
+            shader_lab: super::windows::shader_lab::LabSettings::default(),
             ab_flicker_b: false,
             overlays: Overlays::default(),
             side_panel_open: true,

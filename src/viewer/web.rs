@@ -18,6 +18,7 @@ pub fn args_from_fragment(fragment: &str) -> ViewArgs {
         match pair.split_once('=') {
             Some(("lesson", n)) => args.lesson = n.trim().parse().ok(),
             Some(("scene", name)) => args.example = Some(name.trim().to_string()),
+            Some(("exercise", n)) => args.exercise = n.trim().parse().ok(),
             _ => {}
         }
     }

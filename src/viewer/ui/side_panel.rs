@@ -43,6 +43,8 @@ pub fn side_panel_ui(
                 "not in the browser: the benchmark times the native renderers on threads (run shadelab bench)",
             )
             .clicked();
+        ui.toggle_value(&mut settings.shader_lab.open, "Shader lab")
+            .on_hover_text("write the lecture's GLSL shaders and check them against the built-ins");
     });
     let header = |ui: &mut Ui, title: &str, open: bool, body: &mut dyn FnMut(&mut Ui)| {
         egui::CollapsingHeader::new(title)

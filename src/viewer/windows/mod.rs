@@ -8,3 +8,4 @@ pub mod figures;
 pub mod help;
 pub mod inspector;
 pub mod record;
+pub mod shader_lab;

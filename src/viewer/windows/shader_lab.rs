@@ -1,0 +1,505 @@
+//! The Shader lab window: a student's GLSL vertex and fragment shader, edited here and
+//! compiled as they type (after a pause) or on Ctrl+Enter, drawn on the viewer's GPU beside
+//! the built-in target with the A/B difference and the verdict; the exercises with their
+//! text, hints and starters; the built-ins' GLSL to read and copy. A shader that does not
+//! compile shows its message and marks its line, and the last one that compiled keeps
+//! drawing. The text lives in the settings, so it survives a restart (and a reload in the
+//! browser).
+
+use eframe::egui::{self, Color32, RichText};
+use shading_core::difference::DifferenceMap;
+use shading_core::image::Rgb8Image;
+use shading_core::scene::Scene;
+use shading_core::verdict::{DEFAULT_THRESHOLD, Verdict};
+use shading_gpu::ShaderProgram;
+use shading_gpu::glsl::twins::{FLAT_PROVOKING, builtin_glsl};
+use shading_gpu::glsl::{CompileError, PRELUDE_GLSL, Stage, VERTEX_INPUTS};
+use web_time::{Duration, Instant};
+
+use super::super::render::PanelRenderer;
+use super::super::state::ViewerState;
+use crate::lab::exercises::{EXERCISES, exercise};
+use crate::lab::{LabSources, LabTarget, check_program};
+
+/// The id of the viewer's lab program on the GPU.
+const VIEWER_PROGRAM_ID: u64 = 1;
+
+/// How long typing must pause before the shader is compiled.
+const DEBOUNCE: Duration = Duration::from_millis(400);
+
+/// The side of the three images, in pixels.
+const IMAGE_WIDTH: u32 = 320;
+const IMAGE_HEIGHT: u32 = 240;
+
+/// What the lab keeps with the settings.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+pub struct LabSettings {
+    pub open: bool,
+    pub sources: LabSources,
+    pub target: LabTarget,
+    /// The exercise being worked on (1-based), if any.
+    pub exercise: Option<usize>,
+    /// Exercises whose check passed.
+    pub solved: Vec<usize>,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+enum Tab {
+    #[default]
+    Vertex,
+    Fragment,
+    /// shadelab.glsl, read-only.
+    Prelude,
+    /// The target's built-in GLSL, read-only.
+    Builtin,
+}
+
+/// The window's working state (the text itself is in [`LabSettings`]).
+#[derive(Default)]
+pub struct ShaderLabWindow {
+    tab: Tab,
+    /// The sources last compiled, and what came of them.
+    compiled_sources: Option<LabSources>,
+    program: Option<ShaderProgram>,
+    error: Option<CompileError>,
+    /// Bumped on every program that compiled.
+    program_generation: u64,
+    edited_at: Option<Instant>,
+    /// What the images were drawn from: scene, mesh generation, program generation, target.
+    drawn: Option<(Scene, u64, u64, LabTarget)>,
+    images: Option<[egui::TextureHandle; 3]>,
+    verdict: Option<Verdict>,
+    render_error: Option<String>,
+    show_solution: bool,
+}
+
+fn texture(ctx: &egui::Context, name: &str, image: &Rgb8Image) -> egui::TextureHandle {
+    let color =
+        egui::ColorImage::from_rgb([image.width as usize, image.height as usize], &image.pixels);
+    ctx.load_texture(name, color, egui::TextureOptions::LINEAR)
+}
+
+impl ShaderLabWindow {
+    /// Compiles the sources if they changed and typing has paused (or `now` is asked).
+    fn compile_if_due(&mut self, lab: &LabSettings, now: bool, status: &mut Option<String>) {
+        if self.compiled_sources.as_ref() == Some(&lab.sources) {
+            return;
+        }
+        let due = now || self.edited_at.is_none_or(|t| t.elapsed() >= DEBOUNCE);
+        if !due {
+            return;
+        }
+        self.compiled_sources = Some(lab.sources.clone());
+        self.edited_at = None;
+        match lab.sources.compile() {
+            Ok(program) => {
+                self.program = Some(program);
+                self.program_generation += 1;
+                self.error = None;
+            }
+            Err(e) => {
+                // The last program that compiled keeps drawing.
+                *status = Some(format!("Shader lab: {e}"));
+                self.error = Some(e);
+            }
+        }
+    }
+
+    /// Draws the student's program and the target when either changed.
+    fn render_if_stale(
+        &mut self,
+        ctx: &egui::Context,
+        state: &mut ViewerState,
+        renderer: &mut PanelRenderer,
+    ) {
+        let lab = &state.settings.shader_lab;
+        let Some(program) = &self.program else {
+            return;
+        };
+        let mut scene = state.settings.scene.clone();
+        scene.image.width = IMAGE_WIDTH;
+        scene.image.height = IMAGE_HEIGHT;
+        let key = (
+            scene.clone(),
+            state.generation,
+            self.program_generation,
+            lab.target,
+        );
+        if self.drawn.as_ref() == Some(&key) {
+            return;
+        }
+        let target = lab.target;
+        let backend = renderer.export_backend(&state.prepared, state.generation);
+        let result = backend
+            .set_program(VIEWER_PROGRAM_ID, program)
+            .and_then(|()| {
+                backend.use_mesh(&state.prepared, state.generation);
+                check_program(
+                    backend,
+                    &scene,
+                    &state.prepared,
+                    target,
+                    VIEWER_PROGRAM_ID,
+                    DEFAULT_THRESHOLD,
+                )
+            });
+        self.drawn = Some(key);
+        match result {
+            Ok(checked) => {
+                let difference = DifferenceMap::new(
+                    &checked.test.0,
+                    &checked.test.1,
+                    &checked.target.0,
+                    &checked.target.1,
+                )
+                .image(state.settings.difference_range_codes);
+                self.images = Some([
+                    texture(ctx, "shader lab: yours", &checked.test.0),
+                    texture(ctx, "shader lab: target", &checked.target.0),
+                    texture(ctx, "shader lab: difference", &difference),
+                ]);
+                let lab = &mut state.settings.shader_lab;
+                if checked.verdict.matches()
+                    && let Some(n) = lab.exercise
+                    && exercise(n).is_some_and(|e| e.target == target)
+                    && !lab.solved.contains(&n)
+                {
+                    lab.solved.push(n);
+                    state.status = Some(format!("Shader lab: exercise {n} solved"));
+                }
+                self.verdict = Some(checked.verdict);
+                self.render_error = None;
+            }
+            Err(e) => {
+                self.render_error = Some(format!("{e:#}"));
+                self.verdict = None;
+            }
+        }
+    }
+
+    pub fn show(
+        &mut self,
+        ctx: &egui::Context,
+        state: &mut ViewerState,
+        renderer: &mut PanelRenderer,
+    ) {
+        if !state.settings.shader_lab.open {
+            return;
+        }
+        let compile_now = ctx.input_mut(|i| {
+            i.consume_shortcut(&egui::KeyboardShortcut::new(
+                egui::Modifiers::COMMAND,
+                egui::Key::Enter,
+            ))
+        });
+        let mut open = true;
+        let mut load_scene: Option<(String, &'static str)> = None;
+        let mut edited = false;
+        let window_error = self.error.clone();
+        egui::Window::new("Shader lab")
+            .open(&mut open)
+            .default_width(760.0)
+            .default_height(640.0)
+            .show(ctx, |ui| {
+                let lab = &mut state.settings.shader_lab;
+                self.toolbar_ui(ui, lab, &mut load_scene, &mut edited);
+                ui.separator();
+                self.results_ui(ui, lab);
+                ui.separator();
+                edited |= self.editor_ui(ui, lab, window_error.as_ref());
+            });
+        state.settings.shader_lab.open = open;
+        if edited {
+            self.edited_at = Some(Instant::now());
+            ctx.request_repaint_after(DEBOUNCE);
+        }
+        if let Some((name, text)) = load_scene {
+            state.open_scene_text(&name, text);
+        }
+        let lab = state.settings.shader_lab.clone();
+        self.compile_if_due(&lab, compile_now, &mut state.status);
+        if self.edited_at.is_some() {
+            ctx.request_repaint_after(DEBOUNCE);
+        }
+        self.render_if_stale(ctx, state, renderer);
+    }
+
+    fn toolbar_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        lab: &mut LabSettings,
+        load_scene: &mut Option<(String, &'static str)>,
+        edited: &mut bool,
+    ) {
+        ui.horizontal_wrapped(|ui| {
+            ui.label("Exercise:");
+            let current = lab.exercise.and_then(exercise).map_or_else(
+                || "free (no exercise)".to_string(),
+                |e| format!("{}. {}", e.number, e.title),
+            );
+            egui::ComboBox::from_id_salt("shader lab exercise")
+                .selected_text(current)
+                .width(300.0)
+                .show_ui(ui, |ui| {
+                    if ui
+                        .selectable_label(lab.exercise.is_none(), "free (no exercise)")
+                        .clicked()
+                    {
+                        lab.exercise = None;
+                    }
+                    for e in &EXERCISES {
+                        let mark = if lab.solved.contains(&e.number) {
+                            "✔ "
+                        } else {
+                            ""
+                        };
+                        let label = format!("{mark}{}. {}", e.number, e.title);
+                        if ui
+                            .selectable_label(lab.exercise == Some(e.number), label)
+                            .clicked()
+                        {
+                            lab.exercise = Some(e.number);
+                            lab.target = e.target;
+                            lab.sources = e.starter();
+                            self.show_solution = false;
+                            *edited = true;
+                            *load_scene = Some((format!("exercise {}", e.folder), e.scene_toml));
+                        }
+                    }
+                });
+            ui.label("Target:");
+            egui::ComboBox::from_id_salt("shader lab target")
+                .selected_text(lab.target.label())
+                .show_ui(ui, |ui| {
+                    for t in LabTarget::ALL {
+                        ui.selectable_value(&mut lab.target, t, t.label());
+                    }
+                });
+            if ui
+                .button("Copy the built-in")
+                .on_hover_text("the target's built-in GLSL into your shader (replaces your text)")
+                .clicked()
+                && let Some(pair) = builtin_glsl(lab.target.mode())
+            {
+                lab.sources = LabSources {
+                    vertex: pair.vertex.into(),
+                    fragment: pair.fragment.into(),
+                };
+                *edited = true;
+            }
+            if ui
+                .button("Cookbook flat")
+                .on_hover_text(
+                    "flat shading with the provoking vertex's colour, as the cookbook writes it",
+                )
+                .clicked()
+            {
+                lab.sources = LabSources {
+                    vertex: FLAT_PROVOKING.vertex.into(),
+                    fragment: FLAT_PROVOKING.fragment.into(),
+                };
+                *edited = true;
+            }
+            #[cfg(not(target_arch = "wasm32"))]
+            files_ui(ui, lab, edited);
+        });
+        if let Some(e) = lab.exercise.and_then(exercise) {
+            ui.label(RichText::new(e.text).strong());
+            egui::CollapsingHeader::new("Hints").show(ui, |ui| {
+                for hint in e.hints {
+                    ui.label(format!("• {hint}"));
+                }
+            });
+            ui.horizontal(|ui| {
+                if ui.button("Start over").clicked() {
+                    lab.sources = e.starter();
+                    *edited = true;
+                }
+                ui.checkbox(&mut self.show_solution, "I want to see the solution");
+                if self.show_solution && ui.button("Load the solution").clicked() {
+                    lab.sources = e.solution();
+                    *edited = true;
+                }
+            });
+        }
+    }
+
+    fn results_ui(&self, ui: &mut egui::Ui, lab: &LabSettings) {
+        if let Some(error) = &self.render_error {
+            ui.colored_label(Color32::from_rgb(230, 120, 90), error);
+            return;
+        }
+        let Some(images) = &self.images else {
+            ui.label("Your shader appears here once it compiles.");
+            return;
+        };
+        ui.horizontal(|ui| {
+            for (texture, caption) in images.iter().zip([
+                "Your shader".to_string(),
+                format!("Target: {}", lab.target.label()),
+                "Difference (yours minus target)".to_string(),
+            ]) {
+                ui.vertical(|ui| {
+                    ui.label(caption);
+                    let size = egui::vec2(IMAGE_WIDTH as f32, IMAGE_HEIGHT as f32) * 0.7;
+                    ui.image((texture.id(), size));
+                });
+            }
+        });
+        if let Some(v) = &self.verdict {
+            let color = if v.matches() {
+                Color32::from_rgb(120, 200, 120)
+            } else {
+                Color32::from_rgb(230, 170, 90)
+            };
+            ui.colored_label(color, RichText::new(v.summary()).strong());
+        }
+        if self.error.is_some() {
+            ui.label("(drawn by the last shader that compiled)");
+        }
+    }
+
+    /// The editors; returns whether the text changed.
+    fn editor_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        lab: &mut LabSettings,
+        error: Option<&CompileError>,
+    ) -> bool {
+        ui.horizontal(|ui| {
+            ui.selectable_value(&mut self.tab, Tab::Vertex, "Vertex shader");
+            ui.selectable_value(&mut self.tab, Tab::Fragment, "Fragment shader");
+            ui.selectable_value(&mut self.tab, Tab::Prelude, "shadelab.glsl (given)");
+            ui.selectable_value(&mut self.tab, Tab::Builtin, "Built-in GLSL");
+        });
+        if let Some(e) = error {
+            ui.colored_label(Color32::from_rgb(240, 110, 90), e.to_string());
+        } else {
+            ui.label("Compiles as you type; Ctrl+Enter compiles at once.");
+        }
+        let inputs = VERTEX_INPUTS
+            .iter()
+            .map(|i| format!("{} {}", i.location, i.name))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let builtin = builtin_glsl(lab.target.mode());
+        let builtin_text;
+        let (text, editable, stage): (&mut dyn egui::TextBuffer, bool, Option<Stage>) =
+            match self.tab {
+                Tab::Vertex => (&mut lab.sources.vertex, true, Some(Stage::Vertex)),
+                Tab::Fragment => (&mut lab.sources.fragment, true, Some(Stage::Fragment)),
+                Tab::Prelude => (&mut { PRELUDE_GLSL }, false, None),
+                Tab::Builtin => {
+                    builtin_text = builtin.map_or_else(String::new, |p| {
+                        format!(
+                            "// {}\n{}\n// {}\n{}",
+                            p.vertex_file, p.vertex, p.fragment_file, p.fragment
+                        )
+                    });
+                    (&mut builtin_text.as_str(), false, None)
+                }
+            };
+        if stage == Some(Stage::Vertex) {
+            ui.small(format!("Vertex inputs (vec3, world space): {inputs}."));
+        }
+        if self.tab == Tab::Builtin {
+            ui.small(format!(
+                "{} as GLSL; CPU twin: {} in shading-core (raster/shaders.rs); equation: I = I_E + k_A I_A + Σ k_D I_D (n·l) + k_S I_S (v·r)^h",
+                lab.target.label(),
+                match lab.target.mode() {
+                    shading_core::shading::ShadingMode::Flat => "FlatShader",
+                    shading_core::shading::ShadingMode::Gouraud => "GouraudShader",
+                    _ => "PhongShader",
+                }
+            ));
+        }
+        let error_line = error
+            .filter(|e| Some(e.stage) == stage)
+            .and_then(|e| e.line);
+        let mut changed = false;
+        egui::ScrollArea::vertical()
+            .id_salt(("shader lab editor", self.tab as u8))
+            .max_height(ui.available_height().max(120.0))
+            .show(ui, |ui| {
+                ui.horizontal_top(|ui| {
+                    let lines = text.as_str().lines().count().max(1);
+                    let numbers: String = (1..=lines)
+                        .map(|n| {
+                            if Some(n as u32) == error_line {
+                                format!("▶{n:>3}\n")
+                            } else {
+                                format!("{n:>4}\n")
+                            }
+                        })
+                        .collect();
+                    ui.add(
+                        egui::Label::new(RichText::new(numbers).monospace().color(
+                            if error_line.is_some() {
+                                Color32::from_rgb(240, 130, 110)
+                            } else {
+                                Color32::GRAY
+                            },
+                        ))
+                        .selectable(false),
+                    );
+                    let editor = egui::TextEdit::multiline(text)
+                        .code_editor()
+                        .interactive(editable)
+                        .desired_width(f32::INFINITY)
+                        .desired_rows(24);
+                    changed = ui.add(editor).changed();
+                });
+            });
+        changed
+    }
+}
+
+/// Open and save `.vert` / `.frag` files (native dialogs).
+#[cfg(not(target_arch = "wasm32"))]
+fn files_ui(ui: &mut egui::Ui, lab: &mut LabSettings, edited: &mut bool) {
+    if ui
+        .button("Open…")
+        .on_hover_text("a .vert and/or a .frag file")
+        .clicked()
+        && let Some(paths) = rfd::FileDialog::new()
+            .add_filter("GLSL shaders", &["vert", "frag"])
+            .pick_files()
+    {
+        for path in paths {
+            match std::fs::read_to_string(&path) {
+                Ok(text) if path.extension().is_some_and(|e| e == "frag") => {
+                    lab.sources.fragment = text;
+                    *edited = true;
+                }
+                Ok(text) => {
+                    lab.sources.vertex = text;
+                    *edited = true;
+                }
+                Err(e) => eprintln!("shadelab: {}: cannot read ({e})", path.display()),
+            }
+        }
+    }
+    if ui
+        .button("Save…")
+        .on_hover_text("both shaders: NAME.vert and NAME.frag beside it")
+        .clicked()
+        && let Some(path) = rfd::FileDialog::new()
+            .add_filter("GLSL vertex shader", &["vert"])
+            .set_file_name("my_shader.vert")
+            .save_file()
+    {
+        let vertex = path.with_extension("vert");
+        let fragment = path.with_extension("frag");
+        // The dialog asked before replacing the file it names; the .frag beside it is
+        // written the same way, atomically.
+        for (file, text) in [
+            (&vertex, &lab.sources.vertex),
+            (&fragment, &lab.sources.fragment),
+        ] {
+            if let Err(e) = crate::atomic_file::write_atomically(file, text.as_bytes(), true) {
+                eprintln!("shadelab: {e:#}");
+            }
+        }
+    }
+}
