@@ -43,6 +43,8 @@ pub struct Backend {
     /// is the same.
     visibility: Option<Visibility>,
     share_visibility: bool,
+    /// The generation of the shader lab program set on the GPU ([`Backend::render_program`]).
+    lab_generation: Option<u64>,
 }
 
 impl Backend {
@@ -77,6 +79,7 @@ impl Backend {
             description: "CPU rasterizer (shading-core)".into(),
             visibility: None,
             share_visibility: false,
+            lab_generation: None,
         }
     }
 
@@ -90,6 +93,7 @@ impl Backend {
             description,
             visibility: None,
             share_visibility: false,
+            lab_generation: None,
         }
     }
 
@@ -233,7 +237,32 @@ impl Backend {
         };
         gpu.set_program(id, program)?;
         self.uploaded = None;
+        self.lab_generation = None;
         Ok(())
+    }
+
+    /// [`Backend::render_lab`] with the viewer's program `lab` (set on the GPU when its
+    /// generation changed; the mesh is set again then), and its coverage.
+    pub fn render_program(
+        &mut self,
+        scene: &Scene,
+        prepared: &PreparedMesh,
+        lab: &crate::lab::LabProgramRef,
+        width: u32,
+        height: u32,
+    ) -> Result<(Rgb8Image, Vec<bool>)> {
+        if self.lab_generation != Some(lab.generation) {
+            self.set_program(crate::lab::CHECK_PROGRAM_ID, &lab.program)?;
+            self.set_mesh(prepared);
+            self.lab_generation = Some(lab.generation);
+        }
+        self.render_lab(
+            scene,
+            &scene.shading,
+            crate::lab::CHECK_PROGRAM_ID,
+            width,
+            height,
+        )
     }
 
     /// Renders one panel of `scene` with the shader lab program `id` in place of the mode's

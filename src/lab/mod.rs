@@ -107,7 +107,22 @@ impl LabSources {
     }
 }
 
-/// The id under which the command line's program is set on the GPU.
+/// A compiled program as the viewer hands it to its panels and renderers: shared, and
+/// compared by its generation (one per successful compile).
+#[derive(Clone, Debug)]
+pub struct LabProgramRef {
+    pub generation: u64,
+    pub program: std::sync::Arc<ShaderProgram>,
+}
+
+impl PartialEq for LabProgramRef {
+    fn eq(&self, other: &Self) -> bool {
+        self.generation == other.generation
+    }
+}
+
+/// The id under which a program is set on the GPU (the command line's, and the viewer's
+/// panels').
 pub const CHECK_PROGRAM_ID: u64 = 0;
 
 /// A program checked against its target: both images with their coverage, and the verdict.

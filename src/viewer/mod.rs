@@ -211,6 +211,7 @@ impl ViewerApp {
                     lab.exercise = Some(n);
                     lab.target = e.target;
                     lab.sources = e.starter();
+                    windows::shader_lab::show_in_fourth_panel(&mut app.state.settings, e.target);
                 }
                 None => {
                     app.state.error = Some(format!(

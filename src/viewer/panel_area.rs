@@ -36,6 +36,19 @@ impl ViewerApp {
         caption
     }
 
+    /// A custom panel's caption line: how close the Shader lab's program is to its target.
+    fn custom_caption(&self) -> String {
+        match (&self.state.lab_program, &self.state.lab_verdict) {
+            (None, _) => "no shader compiled yet: open the Shader lab".into(),
+            (Some(_), Some((target, verdict))) => format!(
+                "vs {}: {}",
+                target.label(),
+                verdict.summary().replace(" of covered pixels", "")
+            ),
+            (Some(_), None) => "custom GLSL (Shader lab)".into(),
+        }
+    }
+
     /// The panels: layout, captions, input, pixels and what is drawn over them.
     pub(super) fn panels_ui(&mut self, ui: &mut egui::Ui, commands: &mut Vec<Command>) {
         let area = ui.max_rect().shrink(view::PANEL_GAP);
@@ -50,9 +63,11 @@ impl ViewerApp {
             let settings = &self.state.settings;
             let normal_error = settings.shaded_panel(i).is_some_and(|p| p.normal_error)
                 || (i == 3 && settings.fourth_panel == settings::FourthPanel::NormalError);
+            let custom = settings.shaded_panel(i).is_some_and(|p| p.custom) && !normal_error;
             let caption = match self.texture_panels.caption(i) {
                 Some(caption) => Some(caption.to_string()),
                 None if normal_error => Some(self.normal_error_caption(i)),
+                None if custom => Some(self.custom_caption()),
                 None => None,
             };
             ui::panels::panel_label_ui(ui, &layout, caption.as_deref());
@@ -161,6 +176,9 @@ impl ViewerApp {
             {
                 Some(PassKind::NormalError)
             }
+            _ if self.view().panel_lab(i).is_some() => {
+                Some(PassKind::Lab(crate::lab::CHECK_PROGRAM_ID))
+            }
             (0..=2, _) | (_, settings::FourthPanel::Panel(_)) => Some(PassKind::Shade),
             (_, settings::FourthPanel::Reference) if analytic => Some(PassKind::Shade),
             (_, settings::FourthPanel::NormalError) => Some(PassKind::NormalError),
@@ -186,7 +204,8 @@ impl ViewerApp {
                 } else {
                     i + 1
                 },
-            );
+            )
+            .with_lab(self.view().panel_lab(i));
             painter.add(egui_wgpu::Callback::new_paint_callback(viewport, callback));
             return;
         }

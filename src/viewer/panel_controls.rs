@@ -109,6 +109,8 @@ fn panel_row(ui: &mut Ui, i: usize, panel: &mut PanelSettings, exact: ExactSurfa
         if exact == ExactSurface::Analytic {
             ui.checkbox(&mut panel.normal_error, "normal error");
         }
+        ui.checkbox(&mut panel.custom, "my shader")
+            .on_hover_text("draw this panel with the Shader lab's GLSL (the last that compiled)");
     });
 }
 

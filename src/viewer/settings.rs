@@ -38,6 +38,9 @@ pub struct PanelSettings {
     /// Show this panel's normal-error view (its normals' angle to the exact surface)
     /// instead of its shading.
     pub normal_error: bool,
+    /// Draw this panel with the Shader lab's program (the last that compiled) instead of
+    /// its mode's shaders; its mode stays what the CPU draws and what captions fall back to.
+    pub custom: bool,
 }
 
 impl Default for PanelSettings {
@@ -48,6 +51,7 @@ impl Default for PanelSettings {
             interpolation: None,
             normals: None,
             normal_error: false,
+            custom: false,
         }
     }
 }

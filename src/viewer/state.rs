@@ -35,6 +35,10 @@ pub struct ViewerState {
     pub status: Option<String>,
     /// An OBJ opened from bytes (in the browser), by the name `[mesh] path` gives it.
     memory_obj: Option<(std::path::PathBuf, Arc<[u8]>)>,
+    /// The Shader lab's last program that compiled: what custom panels draw.
+    pub lab_program: Option<crate::lab::LabProgramRef>,
+    /// The Shader lab's last verdict, and its target: the custom panels' caption line.
+    pub lab_verdict: Option<(crate::lab::LabTarget, shading_core::verdict::Verdict)>,
 }
 
 impl ViewerState {
@@ -65,6 +69,8 @@ impl ViewerState {
             error: None,
             status: None,
             memory_obj: None,
+            lab_program: None,
+            lab_verdict: None,
         };
         if !state.rebuild_mesh() {
             let error = state.error.clone();

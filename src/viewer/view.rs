@@ -35,6 +35,8 @@ pub struct ViewContext<'a> {
     pub meshes: &'a PanelMeshes,
     pub generation: u64,
     pub layouts: &'a [PanelLayout],
+    /// The Shader lab's program, for custom panels.
+    pub lab: Option<&'a crate::lab::LabProgramRef>,
 }
 
 impl<'a> ViewContext<'a> {
@@ -47,7 +49,18 @@ impl<'a> ViewContext<'a> {
             meshes: &state.meshes,
             generation: state.generation,
             layouts,
+            lab: state.lab_program.as_ref(),
         }
+    }
+
+    /// The program panel `i` draws, if it is a custom panel and a program compiled.
+    #[must_use]
+    pub fn panel_lab(&self, i: usize) -> Option<crate::lab::LabProgramRef> {
+        self.settings
+            .shaded_panel(i)
+            .filter(|p| p.custom)
+            .and(self.lab)
+            .cloned()
     }
 
     /// Panel `i`'s scene at an aspect ratio (see [`panel_scene`]).
@@ -145,6 +158,12 @@ pub fn panel_caption_of(settings: &Settings, i: usize) -> PanelCaption {
         // A panel with its own normals is titled with them (lesson 8's four weightings).
         if let Some(normals) = panel.normals {
             words.title = format!("{}, {}", words.title, normals.title());
+        }
+        if panel.custom && !panel.normal_error {
+            return caption(
+                "My shader",
+                format!("Shader lab GLSL ({} where it cannot run)", words.title),
+            );
         }
         if panel.normal_error {
             // Titled with the normals it measures; the subtitle gives way to the figures.
@@ -324,6 +343,7 @@ mod tests {
             interpolation: Some(Interpolation::Affine),
             normals: Some(shading_core::shading::NormalWeighting::Angle),
             normal_error: false,
+            custom: false,
         };
         let scene = panel_scene(&settings, 1, 2.0);
         assert_eq!(scene.shading.mode, ShadingMode::Gouraud);

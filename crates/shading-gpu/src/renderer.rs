@@ -526,6 +526,9 @@ impl MeshRenderer {
     /// Makes the pipelines of a lab program under `id` (replacing the program that had
     /// it). Everything wgpu could refuse is tried here, inside error scopes, so a program
     /// that is stored draws without error; on an error the previous program of `id` stays.
+    /// In the browser an error scope cannot be waited for: there the program (validated by
+    /// naga and [`crate::glsl::compile_program`] before) is stored, and an error wgpu still
+    /// finds goes to the device's uncaptured-error handler.
     /// After the first program, call [`MeshRenderer::needs_lab_upload`]: meshes uploaded
     /// before it lack the lab programs' vertex normals.
     pub fn set_program(
@@ -534,8 +537,11 @@ impl MeshRenderer {
         id: u64,
         program: &crate::glsl::ShaderProgram,
     ) -> Result<(), crate::GpuError> {
-        let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let internal = device.push_error_scope(wgpu::ErrorFilter::Internal);
+        #[cfg(not(target_arch = "wasm32"))]
+        let scopes = [
+            device.push_error_scope(wgpu::ErrorFilter::Validation),
+            device.push_error_scope(wgpu::ErrorFilter::Internal),
+        ];
         let module = |label, stage: &crate::glsl::CompiledStage| {
             device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some(label),
@@ -599,11 +605,16 @@ impl MeshRenderer {
                 }),
             )
         });
-        let errors = [internal, validation].map(|scope| pollster::block_on(scope.pop()));
-        if let Some(error) = errors.into_iter().flatten().next() {
-            return Err(crate::GpuError::Render(format!(
-                "the GPU refused the shader: {error}"
-            )));
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            // Popped innermost first.
+            let [validation, internal] = scopes;
+            let errors = [internal, validation].map(|scope| pollster::block_on(scope.pop()));
+            if let Some(error) = errors.into_iter().flatten().next() {
+                return Err(crate::GpuError::Render(format!(
+                    "the GPU refused the shader: {error}"
+                )));
+            }
         }
         for (cull, pipeline) in pipelines {
             self.lab_pipelines.insert((id, cull), pipeline);

@@ -18,6 +18,10 @@ pub struct ViewerGpu {
     /// The mesh generation last uploaded into each of the renderer's mesh slots (0: the
     /// scene's, shared; 1 to 4: panels with their own normals).
     pub generations: Vec<u64>,
+    /// The generation of the Shader lab program set on the renderer, and why the last one
+    /// could not be set.
+    pub lab_generation: Option<u64>,
+    pub lab_error: Option<String>,
 }
 
 impl ViewerGpu {
@@ -32,6 +36,8 @@ impl ViewerGpu {
         Self {
             renderer,
             generations: Vec::new(),
+            lab_generation: None,
+            lab_error: None,
         }
     }
 }
@@ -45,6 +51,8 @@ pub struct PanelCallback {
     pub generation: u64,
     /// The renderer's mesh slot this panel draws.
     pub mesh_slot: usize,
+    /// A custom panel's program (its key's pass is `PassKind::Lab`).
+    pub lab: Option<crate::lab::LabProgramRef>,
 }
 
 impl PanelCallback {
@@ -75,7 +83,15 @@ impl PanelCallback {
             mesh,
             generation,
             mesh_slot,
+            lab: None,
         }
+    }
+
+    /// This callback drawing the Shader lab's program `lab` (its pass must be
+    /// `PassKind::Lab`).
+    #[must_use]
+    pub fn with_lab(self, lab: Option<crate::lab::LabProgramRef>) -> Self {
+        Self { lab, ..self }
     }
 }
 
@@ -89,6 +105,21 @@ impl CallbackTrait for PanelCallback {
         resources: &mut CallbackResources,
     ) -> Vec<wgpu::CommandBuffer> {
         if let Some(gpu) = resources.get_mut::<ViewerGpu>() {
+            if let (Some(lab), PassKind::Lab(id)) = (&self.lab, self.key.pass)
+                && gpu.lab_generation != Some(lab.generation)
+            {
+                gpu.lab_generation = Some(lab.generation);
+                gpu.lab_error = gpu
+                    .renderer
+                    .set_program(device, id, &lab.program)
+                    .err()
+                    .map(|e| e.to_string());
+                if gpu.renderer.needs_lab_upload() {
+                    // Uploaded before the first program: every slot again, with the
+                    // programs' vertex normals.
+                    gpu.generations.fill(u64::MAX);
+                }
+            }
             let slot = self.mesh_slot;
             if gpu.generations.len() <= slot {
                 gpu.generations.resize(slot + 1, u64::MAX);

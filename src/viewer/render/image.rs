@@ -48,6 +48,9 @@ pub struct PanelKey {
     /// The mesh generation (see `ViewerState::generation`).
     pub generation: u64,
     pub size: [u32; 2],
+    /// The Shader lab program that draws `scene` and `other` (custom panels), if any.
+    pub lab: Option<crate::lab::LabProgramRef>,
+    pub other_lab: Option<crate::lab::LabProgramRef>,
 }
 
 impl PanelKey {
@@ -57,6 +60,7 @@ impl PanelKey {
         let aspect = size[0] as f32 / size[1].max(1) as f32;
         let source = |k: usize| view.panel_scene(k.min(2), aspect);
         let mut other = None;
+        let (mut lab, mut other_lab) = (None, None);
         let (panel_view, scene) = match (i, view.settings.fourth_panel) {
             _ if view.settings.shaded_panel(i).is_some() => {
                 let normal_error = view
@@ -66,11 +70,15 @@ impl PanelKey {
                 let shown = if normal_error {
                     PanelView::NormalError
                 } else {
+                    lab = view.panel_lab(i);
                     PanelView::Shaded
                 };
                 (shown, view.panel_scene(i, aspect))
             }
-            (0..=2, _) => (PanelView::Shaded, view.panel_scene(i, aspect)),
+            (0..=2, _) => {
+                lab = view.panel_lab(i);
+                (PanelView::Shaded, view.panel_scene(i, aspect))
+            }
             (_, FourthPanel::Derivative(k)) => (PanelView::Derivative, source(k)),
             (_, FourthPanel::Error(k)) => (PanelView::Error, source(k)),
             (_, FourthPanel::NormalError) => (PanelView::NormalError, view.panel_scene(i, aspect)),
@@ -79,6 +87,11 @@ impl PanelKey {
             }
             (_, FourthPanel::Difference(a, b)) => {
                 let settings = view.settings;
+                let flickered = if settings.ab_flicker_b { b } else { a };
+                (lab, other_lab) = match settings.ab_show {
+                    AbShow::Flicker => (view.panel_lab(flickered.min(2)), None),
+                    _ => (view.panel_lab(a.min(2)), view.panel_lab(b.min(2))),
+                };
                 match settings.ab_show {
                     AbShow::Difference => {
                         other = Some(source(b));
@@ -111,6 +124,8 @@ impl PanelKey {
             other,
             generation: view.generation,
             size,
+            lab,
+            other_lab,
         }
     }
 }
@@ -140,10 +155,10 @@ pub fn panel_image(
     let mut coverage = None;
     let (image, caption) = match key.view {
         PanelView::Shaded => {
-            let (image, covered) =
-                backend.render_with_coverage(scene, prepared, &scene.shading, width, height)?;
+            let (image, covered, caption) =
+                shaded(backend, scene, prepared, key.lab.as_ref(), key.size)?;
             coverage = Some(covered);
-            (image, None)
+            (image, caption)
         }
         PanelView::Derivative => {
             let (image, caption) =
@@ -168,23 +183,36 @@ pub fn panel_image(
         }
         PanelView::Difference { range_codes } => {
             let other = key.other.as_ref().unwrap_or(scene);
-            let render = |scene: &Scene| -> Result<_> {
-                let (prepared, _) = meshes.for_scene(scene);
-                let fb = render_cpu(scene, &prepared, &scene.shading, width, height)?;
-                let image = fb.to_rgb8(scene.lighting.gamma, scene.image.background);
-                Ok((image, fb.coverage_mask()))
-            };
-            let ((a, a_coverage), (b, b_coverage)) = (render(scene)?, render(other)?);
+            let mut render =
+                |scene: &Scene, lab: Option<&crate::lab::LabProgramRef>| -> Result<_> {
+                    let (prepared, generation) = meshes.for_scene(scene);
+                    if lab.is_some() && backend.is_gpu() {
+                        backend.use_mesh(&prepared, generation);
+                        let (image, covered, _) = shaded(backend, scene, &prepared, lab, key.size)?;
+                        return Ok((image, covered));
+                    }
+                    let fb = render_cpu(scene, &prepared, &scene.shading, width, height)?;
+                    let image = fb.to_rgb8(scene.lighting.gamma, scene.image.background);
+                    Ok((image, fb.coverage_mask()))
+                };
+            let (a, a_coverage) = render(scene, key.lab.as_ref())?;
+            let (b, b_coverage) = render(other, key.other_lab.as_ref())?;
             let map = DifferenceMap::new(&a, &a_coverage, &b, &b_coverage);
             let caption = difference_caption(&map.summary(), range_codes);
             (map.image(range_codes), Some(caption))
         }
         PanelView::Wipe { split } => {
             let other = key.other.as_ref().unwrap_or(scene);
-            let a = backend.render(scene, prepared, &scene.shading, width, height)?;
+            let (a, _, _) = shaded(backend, scene, prepared, key.lab.as_ref(), key.size)?;
             let (other_prepared, other_generation) = meshes.for_scene(other);
             backend.use_mesh(&other_prepared, other_generation);
-            let b = backend.render(other, &other_prepared, &other.shading, width, height)?;
+            let (b, _, _) = shaded(
+                backend,
+                other,
+                &other_prepared,
+                key.other_lab.as_ref(),
+                key.size,
+            )?;
             (wipe(&a, &b, split), None)
         }
         PanelView::Scanline { rotated } => {
@@ -203,6 +231,33 @@ pub fn panel_image(
         caption,
         coverage,
     })
+}
+
+/// A shaded panel and its coverage: by the Shader lab's program where it has one and the
+/// backend is a GPU; else by its mode (a custom panel on the CPU says so in its caption).
+fn shaded(
+    backend: &mut Backend,
+    scene: &Scene,
+    prepared: &shading_core::render::PreparedMesh,
+    lab: Option<&crate::lab::LabProgramRef>,
+    [width, height]: [u32; 2],
+) -> Result<(Rgb8Image, Vec<bool>, Option<String>)> {
+    if let Some(lab) = lab {
+        if backend.is_gpu() {
+            let (image, covered) = backend.render_program(scene, prepared, lab, width, height)?;
+            return Ok((image, covered, None));
+        }
+        let (image, covered) =
+            backend.render_with_coverage(scene, prepared, &scene.shading, width, height)?;
+        let caption = format!(
+            "custom shaders need a GPU adapter: showing {}",
+            scene.shading.mode.label()
+        );
+        return Ok((image, covered, Some(caption)));
+    }
+    let (image, covered) =
+        backend.render_with_coverage(scene, prepared, &scene.shading, width, height)?;
+    Ok((image, covered, None))
 }
 
 /// `a` left of `split` (0 to 1 across), `b` right of it, a light line between.

@@ -46,6 +46,7 @@ pub fn lesson_bar(
             meshes,
             generation: meshes.generation(),
             layouts: &[],
+            lab: None,
         };
         figures.ui(ui, &view);
         ui.add_space(4.0);

@@ -6,20 +6,23 @@
 //! drawing. The text lives in the settings, so it survives a restart (and a reload in the
 //! browser).
 
+use std::sync::Arc;
+
 use eframe::egui::{self, Color32, RichText};
 use shading_core::difference::DifferenceMap;
+use shading_core::illumination::IlluminationModel;
 use shading_core::image::Rgb8Image;
 use shading_core::scene::Scene;
 use shading_core::verdict::{DEFAULT_THRESHOLD, Verdict};
-use shading_gpu::ShaderProgram;
 use shading_gpu::glsl::twins::{FLAT_PROVOKING, builtin_glsl};
 use shading_gpu::glsl::{CompileError, PRELUDE_GLSL, Stage, VERTEX_INPUTS};
 use web_time::{Duration, Instant};
 
 use super::super::render::PanelRenderer;
+use super::super::settings::{FourthPanel, PanelSettings, Settings};
 use super::super::state::ViewerState;
 use crate::lab::exercises::{EXERCISES, exercise};
-use crate::lab::{LabSources, LabTarget, check_program};
+use crate::lab::{LabProgramRef, LabSources, LabTarget, check_program};
 
 /// The id of the viewer's lab program on the GPU.
 const VIEWER_PROGRAM_ID: u64 = 1;
@@ -61,7 +64,6 @@ pub struct ShaderLabWindow {
     tab: Tab,
     /// The sources last compiled, and what came of them.
     compiled_sources: Option<LabSources>,
-    program: Option<ShaderProgram>,
     error: Option<CompileError>,
     /// Bumped on every program that compiled.
     program_generation: u64,
@@ -74,6 +76,22 @@ pub struct ShaderLabWindow {
     show_solution: bool,
 }
 
+/// Shows the student's shader as the fourth panel, beside the built-ins, in the target's
+/// mode (what draws there where custom shaders cannot run).
+pub fn show_in_fourth_panel(settings: &mut Settings, target: LabTarget) {
+    let model = match target {
+        LabTarget::BlinnPhong => IlluminationModel::BlinnPhong,
+        LabTarget::Phong => IlluminationModel::Phong,
+        LabTarget::Flat | LabTarget::Gouraud => settings.scene.lighting.model,
+    };
+    settings.fourth_panel = FourthPanel::Panel(PanelSettings {
+        mode: target.mode(),
+        model,
+        custom: true,
+        ..PanelSettings::default()
+    });
+}
+
 fn texture(ctx: &egui::Context, name: &str, image: &Rgb8Image) -> egui::TextureHandle {
     let color =
         egui::ColorImage::from_rgb([image.width as usize, image.height as usize], &image.pixels);
@@ -81,8 +99,10 @@ fn texture(ctx: &egui::Context, name: &str, image: &Rgb8Image) -> egui::TextureH
 }
 
 impl ShaderLabWindow {
-    /// Compiles the sources if they changed and typing has paused (or `now` is asked).
-    fn compile_if_due(&mut self, lab: &LabSettings, now: bool, status: &mut Option<String>) {
+    /// Compiles the sources if they changed and typing has paused (or `now` is asked); a
+    /// program that compiled becomes the state's, which custom panels draw.
+    fn compile_if_due(&mut self, state: &mut ViewerState, now: bool) {
+        let lab = &state.settings.shader_lab;
         if self.compiled_sources.as_ref() == Some(&lab.sources) {
             return;
         }
@@ -94,13 +114,16 @@ impl ShaderLabWindow {
         self.edited_at = None;
         match lab.sources.compile() {
             Ok(program) => {
-                self.program = Some(program);
                 self.program_generation += 1;
+                state.lab_program = Some(LabProgramRef {
+                    generation: self.program_generation,
+                    program: Arc::new(program),
+                });
                 self.error = None;
             }
             Err(e) => {
                 // The last program that compiled keeps drawing.
-                *status = Some(format!("Shader lab: {e}"));
+                state.status = Some(format!("Shader lab: {e}"));
                 self.error = Some(e);
             }
         }
@@ -114,7 +137,7 @@ impl ShaderLabWindow {
         renderer: &mut PanelRenderer,
     ) {
         let lab = &state.settings.shader_lab;
-        let Some(program) = &self.program else {
+        let Some(program) = state.lab_program.clone() else {
             return;
         };
         let mut scene = state.settings.scene.clone();
@@ -132,7 +155,7 @@ impl ShaderLabWindow {
         let target = lab.target;
         let backend = renderer.export_backend(&state.prepared, state.generation);
         let result = backend
-            .set_program(VIEWER_PROGRAM_ID, program)
+            .set_program(VIEWER_PROGRAM_ID, &program.program)
             .and_then(|()| {
                 backend.use_mesh(&state.prepared, state.generation);
                 check_program(
@@ -169,6 +192,7 @@ impl ShaderLabWindow {
                     state.status = Some(format!("Shader lab: exercise {n} solved"));
                 }
                 self.verdict = Some(checked.verdict);
+                state.lab_verdict = Some((target, checked.verdict));
                 self.render_error = None;
             }
             Err(e) => {
@@ -202,8 +226,16 @@ impl ShaderLabWindow {
             .default_width(760.0)
             .default_height(640.0)
             .show(ctx, |ui| {
-                let lab = &mut state.settings.shader_lab;
-                self.toolbar_ui(ui, lab, &mut load_scene, &mut edited);
+                let settings = &mut state.settings;
+                let lab = &mut settings.shader_lab;
+                self.toolbar_ui(
+                    ui,
+                    lab,
+                    &mut settings.panels,
+                    &mut settings.fourth_panel,
+                    &mut load_scene,
+                    &mut edited,
+                );
                 ui.separator();
                 self.results_ui(ui, lab);
                 ui.separator();
@@ -217,8 +249,7 @@ impl ShaderLabWindow {
         if let Some((name, text)) = load_scene {
             state.open_scene_text(&name, text);
         }
-        let lab = state.settings.shader_lab.clone();
-        self.compile_if_due(&lab, compile_now, &mut state.status);
+        self.compile_if_due(state, compile_now);
         if self.edited_at.is_some() {
             ctx.request_repaint_after(DEBOUNCE);
         }
@@ -229,6 +260,8 @@ impl ShaderLabWindow {
         &mut self,
         ui: &mut egui::Ui,
         lab: &mut LabSettings,
+        panels: &mut [PanelSettings; 3],
+        fourth: &mut FourthPanel,
         load_scene: &mut Option<(String, &'static str)>,
         edited: &mut bool,
     ) {
@@ -265,6 +298,11 @@ impl ShaderLabWindow {
                             self.show_solution = false;
                             *edited = true;
                             *load_scene = Some((format!("exercise {}", e.folder), e.scene_toml));
+                            *fourth = FourthPanel::Panel(PanelSettings {
+                                mode: e.target.mode(),
+                                custom: true,
+                                ..PanelSettings::default()
+                            });
                         }
                     }
                 });
@@ -303,6 +341,30 @@ impl ShaderLabWindow {
             }
             #[cfg(not(target_arch = "wasm32"))]
             files_ui(ui, lab, edited);
+        });
+        ui.horizontal_wrapped(|ui| {
+            ui.label("Draw my shader in panel:");
+            for (k, panel) in panels.iter_mut().enumerate() {
+                ui.toggle_value(&mut panel.custom, format!("{}", k + 1))
+                    .on_hover_text(
+                        "the panel draws your shader: orbit, sliders, overlays, A/B and export work there",
+                    );
+            }
+            let mut fourth_custom = matches!(fourth, FourthPanel::Panel(p) if p.custom);
+            if ui
+                .toggle_value(&mut fourth_custom, "4 (beside the built-ins)")
+                .changed()
+            {
+                if fourth_custom {
+                    *fourth = FourthPanel::Panel(PanelSettings {
+                        mode: lab.target.mode(),
+                        custom: true,
+                        ..PanelSettings::default()
+                    });
+                } else {
+                    *fourth = FourthPanel::Hidden;
+                }
+            }
         });
         if let Some(e) = lab.exercise.and_then(exercise) {
             ui.label(RichText::new(e.text).strong());
