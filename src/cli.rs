@@ -70,6 +70,12 @@ struct ViewCommand {
     /// Open the Shader lab on exercise N (1 to 8): its scene, target and starter shaders.
     #[arg(long, value_name = "N")]
     exercise: Option<usize>,
+    /// Draw this GLSL vertex shader as "my shader" in the fourth panel (with --fragment).
+    #[arg(long, value_name = "V.vert", requires = "fragment")]
+    vertex: Option<std::path::PathBuf>,
+    /// The fragment shader of --vertex.
+    #[arg(long, value_name = "F.frag", requires = "vertex")]
+    fragment: Option<std::path::PathBuf>,
     /// Print the median and 90th-percentile frame times when the run ends (with
     /// --exit-after-frames: a rerunnable measurement; the first tenth is warm-up).
     #[arg(long)]
@@ -151,6 +157,7 @@ pub fn main() -> ExitCode {
                 orbit_each_frame_deg: v.orbit_each_frame,
                 example: None,
                 exercise: v.exercise,
+                shaders: v.vertex.zip(v.fragment),
             };
             shadelab::viewer::run(args).map(|()| String::new())
         }

@@ -230,3 +230,60 @@ fn a_big_mesh_on_a_software_adapter_is_shaded_by_the_cpu_and_says_so() {
         );
     }
 }
+
+/// A custom panel draws the student's GLSL on the GPU: with exercise 2's solution loaded
+/// (`--vertex/--fragment`), the "My shader" panel beside the built-in Phong panel, at the
+/// same size, shows the same image (at least 99% of pixels within 2 codes); with the
+/// starter, which lacks the highlight, it does not.
+#[test]
+fn a_custom_panel_draws_the_students_shader() {
+    if !has_xvfb() {
+        return;
+    }
+    let exercise = |name: &str| {
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("assets/exercises/02-specular")
+            .join(name)
+            .display()
+            .to_string()
+    };
+    let scene = exercise("scene.toml");
+    let agreement = |vertex: &str, fragment: &str| {
+        let (stdout, image) = run_viewer(&[
+            &scene,
+            "--vertex",
+            &exercise(vertex),
+            "--fragment",
+            &exercise(fragment),
+        ]);
+        let panels = parse(&stdout);
+        let find = |title: &str| {
+            panels
+                .iter()
+                .find(|p| p.title == title)
+                .unwrap_or_else(|| panic!("no {title} panel in {stdout}"))
+                .viewport
+        };
+        let (phong, mine) = (find("Phong"), find("My shader"));
+        assert_eq!((phong[2], phong[3]), (mine[2], mine[3]), "the same size");
+        let (a, b) = (region(&image, phong), region(&image, mine));
+        let close = a
+            .iter()
+            .zip(&b)
+            .filter(|(p, q)| (0..3).all(|k| p[k].abs_diff(q[k]) <= 2))
+            .count();
+        close as f64 / a.len() as f64
+    };
+    let solved = agreement("solution.vert", "solution.frag");
+    assert!(
+        solved >= 0.99,
+        "the solution draws Phong: {:.2}% within 2",
+        100.0 * solved
+    );
+    let started = agreement("starter.vert", "starter.frag");
+    assert!(
+        started < 0.99,
+        "the starter lacks the highlight: {:.2}% within 2",
+        100.0 * started
+    );
+}

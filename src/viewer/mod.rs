@@ -75,6 +75,8 @@ pub struct ViewArgs {
     pub example: Option<String>,
     /// Open the Shader lab on exercise N (its scene, target and starter).
     pub exercise: Option<usize>,
+    /// Load these GLSL files (vertex, fragment) as "my shader", drawn in the fourth panel.
+    pub shaders: Option<(PathBuf, PathBuf)>,
 }
 
 /// Starts the viewer. Tries wgpu first; if no adapter works, OpenGL with the CPU
@@ -219,6 +221,24 @@ impl ViewerApp {
                         crate::lab::exercises::EXERCISES.len()
                     ));
                 }
+            }
+        }
+        if let Some((vertex, fragment)) = &args.shaders {
+            let read = |path: &PathBuf| {
+                std::fs::read_to_string(path)
+                    .map_err(|e| format!("{}: cannot read ({e})", path.display()))
+            };
+            match (read(vertex), read(fragment)) {
+                (Ok(v), Ok(f)) => {
+                    let lab = &mut app.state.settings.shader_lab;
+                    lab.sources = crate::lab::LabSources {
+                        vertex: v,
+                        fragment: f,
+                    };
+                    let target = lab.target;
+                    windows::shader_lab::show_in_fourth_panel(&mut app.state.settings, target);
+                }
+                (Err(e), _) | (_, Err(e)) => app.state.error = Some(e),
             }
         }
         if let Some(path) = &args.path {

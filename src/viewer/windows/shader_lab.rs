@@ -209,6 +209,8 @@ impl ShaderLabWindow {
         renderer: &mut PanelRenderer,
     ) {
         if !state.settings.shader_lab.open {
+            // Custom panels draw the program with the window closed too.
+            self.compile_if_due(state, true);
             return;
         }
         let compile_now = ctx.input_mut(|i| {
