@@ -268,7 +268,7 @@ impl ShaderLabWindow {
         edited: &mut bool,
     ) {
         ui.horizontal_wrapped(|ui| {
-            ui.label("Exercise:");
+            let exercise_label = ui.label("Exercise:").id;
             let current = lab.exercise.and_then(exercise).map_or_else(
                 || "free (no exercise)".to_string(),
                 |e| format!("{}. {}", e.number, e.title),
@@ -307,15 +307,19 @@ impl ShaderLabWindow {
                             });
                         }
                     }
-                });
-            ui.label("Target:");
+                })
+                .response
+                .labelled_by(exercise_label);
+            let target_label = ui.label("Target:").id;
             egui::ComboBox::from_id_salt("shader lab target")
                 .selected_text(lab.target.label())
                 .show_ui(ui, |ui| {
                     for t in LabTarget::ALL {
                         ui.selectable_value(&mut lab.target, t, t.label());
                     }
-                });
+                })
+                .response
+                .labelled_by(target_label);
             if ui
                 .button("Copy the built-in")
                 .on_hover_text("the target's built-in GLSL into your shader (replaces your text)")
@@ -431,12 +435,25 @@ impl ShaderLabWindow {
         lab: &mut LabSettings,
         error: Option<&CompileError>,
     ) -> bool {
-        ui.horizontal(|ui| {
-            ui.selectable_value(&mut self.tab, Tab::Vertex, "Vertex shader");
-            ui.selectable_value(&mut self.tab, Tab::Fragment, "Fragment shader");
-            ui.selectable_value(&mut self.tab, Tab::Prelude, "shadelab.glsl (given)");
-            ui.selectable_value(&mut self.tab, Tab::Builtin, "Built-in GLSL");
-        });
+        // The editor is named by its tab, for screen readers.
+        let tab_label = ui
+            .horizontal(|ui| {
+                let mut selected = None;
+                for (tab, name) in [
+                    (Tab::Vertex, "Vertex shader"),
+                    (Tab::Fragment, "Fragment shader"),
+                    (Tab::Prelude, "shadelab.glsl (given)"),
+                    (Tab::Builtin, "Built-in GLSL"),
+                ] {
+                    let response = ui.selectable_value(&mut self.tab, tab, name);
+                    if self.tab == tab {
+                        selected = Some(response.id);
+                    }
+                }
+                selected
+            })
+            .inner
+            .unwrap_or(ui.scope_id());
         if let Some(e) = error {
             ui.colored_label(Color32::from_rgb(240, 110, 90), e.to_string());
         } else {
@@ -512,7 +529,7 @@ impl ShaderLabWindow {
                         .interactive(editable)
                         .desired_width(f32::INFINITY)
                         .desired_rows(24);
-                    changed = ui.add(editor).changed();
+                    changed = ui.add(editor).labelled_by(tab_label).changed();
                 });
             });
         changed
