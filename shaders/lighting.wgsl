@@ -54,6 +54,7 @@ struct FrameUniforms {
     affine: u32,               // 1: affine interpolation (read by the shader lab's GLSL)
     _pad1: f32,
     _pad2: f32,
+    world_from_object: mat4x4<f32>, // the scene's [mesh] scale (read by the shader lab's GLSL)
 }
 
 @group(0) @binding(0) var<uniform> u: FrameUniforms;

@@ -67,7 +67,7 @@ struct ViewCommand {
     /// Open lesson N of the Lessons menu (1 to 10).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=10))]
     lesson: Option<u32>,
-    /// Open the Shader lab on exercise N (1 to 8): its scene, target and starter shaders.
+    /// Open the Shader lab on exercise N (1 to 9): its scene, target and starter shaders.
     #[arg(long, value_name = "N")]
     exercise: Option<usize>,
     /// Draw this GLSL vertex shader as "my shader" in the fourth panel (with --fragment).

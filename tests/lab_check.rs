@@ -162,9 +162,9 @@ fn the_cpu_renderer_and_missing_files_exit_2() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("custom shaders need a GPU adapter"));
     let o = check(1, &vert, "/nonexistent/x.frag", &[]);
     assert_eq!(o.status.code(), Some(2));
-    let o = check(9, &vert, &frag, &[]);
+    let o = check(10, &vert, &frag, &[]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("exercises 1 to 8"));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("exercises 1 to 9"));
 }
 
 /// A loop that ends only by running out of its budget (`i--` for `i++`): the check

@@ -11,6 +11,9 @@
 //   layout(location = 1) in vec3 n_in_world;         // its vertex normal (the average)
 //   layout(location = 2) in vec3 centroid_in_world;  // its polygon's centroid
 //   layout(location = 3) in vec3 face_n_in_world;    // its polygon's face normal
+//   layout(location = 4) in vec3 position_in_object; // the vertex before [mesh] scale
+//   layout(location = 5) in vec3 n_in_object;        // its vertex normal before the scale
+// (u.world_from_object takes object space to world space, as the cookbook's model matrix.)
 // A fragment shader writes one colour: layout(location = 0) out vec4.
 
 const uint MAX_LIGHTS = 8u;
@@ -63,6 +66,7 @@ layout(std140, set = 0, binding = 0) uniform Frame {
     uint affine;            // 1: interpolate affinely on the screen (see gouraud.vert)
     float pad1;
     float pad2;
+    mat4 world_from_object; // the scene's [mesh] scale: object space to world space
 } u;
 
 // glam's normalize_or_zero: a zero vector stays zero instead of becoming NaN.

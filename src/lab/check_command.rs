@@ -33,7 +33,7 @@ pub struct CheckArgs {
     /// exercise's).
     #[arg(long, value_name = "MODE", value_parser = LabTarget::from_name)]
     pub against: Option<LabTarget>,
-    /// Take the scene and the target of exercise N (1 to 8).
+    /// Take the scene and the target of exercise N (1 to 9).
     #[arg(long, value_name = "N")]
     pub exercise: Option<usize>,
     /// A folder with one subfolder per submission, each holding one .vert and one .frag.

@@ -62,7 +62,7 @@ macro_rules! exercise_file {
     };
 }
 
-pub static EXERCISES: [Exercise; 8] = [
+pub static EXERCISES: [Exercise; 9] = [
     Exercise {
         number: 1,
         folder: "01-lambert",
@@ -150,20 +150,20 @@ pub static EXERCISES: [Exercise; 8] = [
     },
     Exercise {
         number: 6,
-        folder: "06-lost-highlight",
-        title: "The highlight per vertex: Gouraud's lost highlight",
-        text: "Add the specular term to a Gouraud vertex shader. Then compare the result with the Phong panel: on this coarse sphere the highlight falls between vertices, and interpolating colours smears it or loses it.",
+        folder: "06-normal-matrix",
+        title: "The normal matrix under a non-uniform scale",
+        text: "This vertex shader takes the mesh from object space to world space itself, with u.world_from_object (the cookbook's model matrix), which stretches the sphere to twice its width. Positions follow the matrix; normals transformed the same way are no longer perpendicular to the surface. Give the normals the inverse transpose of the matrix's upper 3x3 (the cookbook's NormalMatrix).",
         hints: &[
-            "The specular term is the same as in exercise 2, evaluated at the vertex.",
-            "r = reflect(-l, n), cosine = dot(v, r), and only a positive cosine adds a highlight.",
-            "Gouraud clamps each vertex colour to [0, 1] before interpolating it.",
+            "mat3(m) is the upper-left 3x3 of a mat4: the part that turns and scales directions.",
+            "GLSL has inverse() and transpose() for matrices.",
+            "Compare with the Normals group's \"model (mistake)\" setting: the built-ins show the same lean.",
         ],
-        target: LabTarget::Gouraud,
-        scene_toml: exercise_file!("06-lost-highlight", "scene.toml"),
-        starter_vertex: exercise_file!("06-lost-highlight", "starter.vert"),
-        starter_fragment: exercise_file!("06-lost-highlight", "starter.frag"),
-        solution_vertex: exercise_file!("06-lost-highlight", "solution.vert"),
-        solution_fragment: exercise_file!("06-lost-highlight", "solution.frag"),
+        target: LabTarget::Phong,
+        scene_toml: exercise_file!("06-normal-matrix", "scene.toml"),
+        starter_vertex: exercise_file!("06-normal-matrix", "starter.vert"),
+        starter_fragment: exercise_file!("06-normal-matrix", "starter.frag"),
+        solution_vertex: exercise_file!("06-normal-matrix", "solution.vert"),
+        solution_fragment: exercise_file!("06-normal-matrix", "solution.frag"),
     },
     Exercise {
         number: 7,
@@ -198,5 +198,22 @@ pub static EXERCISES: [Exercise; 8] = [
         starter_fragment: exercise_file!("08-noperspective", "starter.frag"),
         solution_vertex: exercise_file!("08-noperspective", "solution.vert"),
         solution_fragment: exercise_file!("08-noperspective", "solution.frag"),
+    },
+    Exercise {
+        number: 9,
+        folder: "09-lost-highlight",
+        title: "The highlight per vertex: Gouraud's lost highlight",
+        text: "Add the specular term to a Gouraud vertex shader. Then compare the result with the Phong panel: on this coarse sphere the highlight falls between vertices, and interpolating colours smears it or loses it.",
+        hints: &[
+            "The specular term is the same as in exercise 2, evaluated at the vertex.",
+            "r = reflect(-l, n), cosine = dot(v, r), and only a positive cosine adds a highlight.",
+            "Gouraud clamps each vertex colour to [0, 1] before interpolating it.",
+        ],
+        target: LabTarget::Gouraud,
+        scene_toml: exercise_file!("09-lost-highlight", "scene.toml"),
+        starter_vertex: exercise_file!("09-lost-highlight", "starter.vert"),
+        starter_fragment: exercise_file!("09-lost-highlight", "starter.frag"),
+        solution_vertex: exercise_file!("09-lost-highlight", "solution.vert"),
+        solution_fragment: exercise_file!("09-lost-highlight", "solution.frag"),
     },
 ];

@@ -30,6 +30,8 @@ pub struct FrameDescription<'a> {
     pub gamma: Gamma,
     /// Linear RGB.
     pub background: Vec3,
+    /// The scene's `[mesh] scale` (world_from_object), for the shader lab's object space.
+    pub object_scale: Vec3,
 }
 
 impl<'a> FrameDescription<'a> {
@@ -42,6 +44,7 @@ impl<'a> FrameDescription<'a> {
             lighting,
             gamma: scene.lighting.gamma,
             background: scene.image.background,
+            object_scale: scene.mesh.scale,
         }
     }
 
@@ -51,6 +54,8 @@ impl<'a> FrameDescription<'a> {
     pub fn uniforms(&self, options: &ShadingOptions, aspect: f32) -> FrameUniforms {
         FrameUniforms {
             affine: u32::from(options.interpolation == Interpolation::Affine),
+            world_from_object: shading_core::glam::Mat4::from_scale(self.object_scale)
+                .to_cols_array_2d(),
             ..FrameUniforms::new(
                 self.camera,
                 aspect,

@@ -117,8 +117,9 @@ struct MeshBuffers {
     index_count: u32,
     flat_vertices: wgpu::Buffer,
     flat_vertex_count: u32,
-    /// Each corner's vertex normal, beside the flat buffer: the lab programs' input at
-    /// location 1 (built only once a program was set, [`MeshRenderer::set_program`]).
+    /// Each corner's vertex normal, and its position and normal in object space, beside
+    /// the flat buffer: the lab programs' inputs at locations 1, 4 and 5 (built only once a
+    /// program was set, [`MeshRenderer::set_program`]).
     lab_normals: Option<wgpu::Buffer>,
     /// The mesh's exact surface for the reference and normal-error passes, if it has one.
     surface: Option<wgpu::BindGroup>,
@@ -155,10 +156,21 @@ pub struct MeshRenderer {
 }
 
 /// The lab programs' vertex layout: the flat buffer (location 0 the corner, 2 its
-/// polygon's centroid, 3 its face normal) and the corner's vertex normal (location 1).
+/// polygon's centroid, 3 its face normal) and [`LabVertex`] (1 the corner's vertex normal,
+/// 4 and 5 its position and normal in object space).
 const LAB_FLAT_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
     wgpu::vertex_attr_array![0 => Float32x3, 2 => Float32x3, 3 => Float32x3];
-const LAB_NORMAL_ATTRIBUTES: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![1 => Float32x3];
+const LAB_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
+    wgpu::vertex_attr_array![1 => Float32x3, 4 => Float32x3, 5 => Float32x3];
+
+/// Per triangle corner, beside [`FlatVertex`], for the lab programs.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+struct LabVertex {
+    n_in_world: [f32; 3],
+    position_in_object: [f32; 3],
+    n_in_object: [f32; 3],
+}
 
 impl MeshRenderer {
     #[must_use]
@@ -258,10 +270,19 @@ impl MeshRenderer {
         } else {
             bytemuck::cast_slice(&flat)
         };
-        let lab_normals: Option<Vec<[f32; 3]>> = self.lab_inputs.then(|| {
+        let lab_normals: Option<Vec<LabVertex>> = self.lab_inputs.then(|| {
             mesh.triangles
                 .iter()
-                .flat_map(|triangle| triangle.map(|v| mesh.normals[v as usize].to_array()))
+                .flat_map(|triangle| {
+                    triangle.map(|v| {
+                        let (position_in_object, n_in_object) = mesh.in_object_space(v as usize);
+                        LabVertex {
+                            n_in_world: mesh.normals[v as usize].to_array(),
+                            position_in_object: position_in_object.to_array(),
+                            n_in_object: n_in_object.to_array(),
+                        }
+                    })
+                })
                 .collect()
         });
         let buffer = |label, contents, usage| {
@@ -306,7 +327,7 @@ impl MeshRenderer {
             flat_vertex_count: flat.len() as u32,
             lab_normals: lab_normals.as_deref().map(|normals| {
                 let bytes: &[u8] = if normals.is_empty() {
-                    &[0; 12]
+                    &[0; 36]
                 } else {
                     bytemuck::cast_slice(normals)
                 };
@@ -567,9 +588,9 @@ impl MeshRenderer {
                                 attributes: &LAB_FLAT_ATTRIBUTES,
                             }),
                             Some(wgpu::VertexBufferLayout {
-                                array_stride: 12,
+                                array_stride: std::mem::size_of::<LabVertex>() as u64,
                                 step_mode: wgpu::VertexStepMode::Vertex,
-                                attributes: &LAB_NORMAL_ATTRIBUTES,
+                                attributes: &LAB_ATTRIBUTES,
                             }),
                         ],
                     },

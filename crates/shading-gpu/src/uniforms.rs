@@ -64,6 +64,9 @@ pub struct FrameUniforms {
     pub affine: u32,
     pub _pad1: f32,
     pub _pad2: f32,
+    /// The scene's `[mesh] scale` as a matrix: object to world (the shader lab's inputs 4
+    /// and 5 are in object space).
+    pub world_from_object: [[f32; 4]; 4],
 }
 
 /// The exact surface the reference pass ray-casts (`shaders/reference.wgsl`), set with the
@@ -170,6 +173,7 @@ impl FrameUniforms {
             affine: 0,
             _pad1: 0.0,
             _pad2: 0.0,
+            world_from_object: glam::Mat4::IDENTITY.to_cols_array_2d(),
         }
     }
 }

@@ -320,6 +320,7 @@ fn changing_a_setting_does_not_reupload_the_mesh() {
             lighting: &lighting,
             gamma: scene.lighting.gamma,
             background: scene.image.background,
+            object_scale: scene.mesh.scale,
         };
         images.push(renderer.render(&frame, &scene.shading, 64, 64).unwrap());
     }

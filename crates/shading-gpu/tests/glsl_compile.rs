@@ -129,7 +129,8 @@ fn the_prelude_uniform_block_has_the_rust_layout() {
             "far",
             "affine",
             "pad1",
-            "pad2"
+            "pad2",
+            "world_from_object"
         ]
     );
     let rust = [
@@ -151,6 +152,7 @@ fn the_prelude_uniform_block_has_the_rust_layout() {
         offset_of!(FrameUniforms, affine),
         offset_of!(FrameUniforms, _pad1),
         offset_of!(FrameUniforms, _pad2),
+        offset_of!(FrameUniforms, world_from_object),
     ];
     let glsl: Vec<usize> = frame.iter().map(|(_, o)| *o as usize).collect();
     assert_eq!(glsl, rust, "Frame offsets against FrameUniforms");
@@ -201,10 +203,10 @@ fn a_cookbook_version_line_is_accepted_and_keeps_line_numbers() {
 
 #[test]
 fn inputs_outputs_and_bindings_that_do_not_exist_are_named() {
-    let vertex = "layout(location = 5) in vec3 tangent;\nvoid main() { gl_Position = vec4(tangent, 1.0); }\n";
+    let vertex = "layout(location = 7) in vec3 tangent;\nvoid main() { gl_Position = vec4(tangent, 1.0); }\n";
     let e = refused(vertex, FRAG);
     assert!(
-        e.message.contains("location 5") && e.message.contains("position_in_world"),
+        e.message.contains("location 7") && e.message.contains("position_in_world"),
         "{e}"
     );
 

@@ -99,7 +99,8 @@ fn every_variant_validates_and_uniforms_match_the_rust_structs() {
                     far,
                     affine,
                     _pad1,
-                    _pad2
+                    _pad2,
+                    world_from_object
                 ]
             );
         }

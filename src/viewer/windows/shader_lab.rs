@@ -9,6 +9,7 @@
 use std::sync::Arc;
 
 use eframe::egui::{self, Color32, RichText};
+use egui_extras::syntax_highlighting::{CodeTheme, highlight};
 use shading_core::difference::DifferenceMap;
 use shading_core::illumination::IlluminationModel;
 use shading_core::image::Rgb8Image;
@@ -524,8 +525,17 @@ impl ShaderLabWindow {
                         ))
                         .selectable(false),
                     );
+                    // GLSL is highlighted as the C family it belongs to (comments,
+                    // numbers, keywords such as float, int, if, for, return, struct).
+                    let mut layouter = |ui: &egui::Ui, text: &dyn egui::TextBuffer, wrap: f32| {
+                        let theme = CodeTheme::from_style(ui.style());
+                        let mut job = highlight(ui.ctx(), ui.style(), &theme, text.as_str(), "c");
+                        job.wrap.max_width = wrap;
+                        ui.fonts_mut(|f| f.layout_job(job))
+                    };
                     let editor = egui::TextEdit::multiline(text)
                         .code_editor()
+                        .layouter(&mut layouter)
                         .interactive(editable)
                         .desired_width(f32::INFINITY)
                         .desired_rows(24);

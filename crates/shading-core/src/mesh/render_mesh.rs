@@ -30,9 +30,27 @@ pub struct RenderMesh {
     pub edge_polygons: Vec<[u32; 2]>,
     /// The analytic surface approximated, if any.
     pub analytic: Option<AnalyticSurface>,
+    /// The scale [`RenderMesh::apply_scale`] applied, if any: positions were multiplied by
+    /// `.0` (world_from_object) and normals by `.1` before renormalizing. The shader lab
+    /// divides them out again to give shaders the mesh in object space.
+    pub object_scale: Option<(Vec3, Vec3)>,
 }
 
 impl RenderMesh {
+    /// Vertex `v` in object space (before [`RenderMesh::apply_scale`]): its position, and
+    /// its unit normal.
+    #[must_use]
+    pub fn in_object_space(&self, v: usize) -> (Vec3, Vec3) {
+        let (position, normal) = (self.positions[v], self.normals[v]);
+        match self.object_scale {
+            Some((scale, normal_factor)) => (
+                position / scale,
+                (normal / normal_factor).normalize_or(normal),
+            ),
+            None => (position, normal),
+        }
+    }
+
     #[must_use]
     pub fn triangle_count(&self) -> usize {
         self.triangles.len()
@@ -122,6 +140,8 @@ impl RenderMesh {
         } else {
             scale
         };
+        let (total, total_normal) = self.object_scale.unwrap_or((Vec3::ONE, Vec3::ONE));
+        self.object_scale = Some((total * scale, total_normal * normal_matrix));
         for p in &mut self.positions {
             *p *= scale;
         }

@@ -14,9 +14,9 @@ pub struct VertexInput {
     pub meaning: &'static str,
 }
 
-/// The vertex inputs, by location (the renderer's lab vertex buffer holds all four per
+/// The vertex inputs, by location (the renderer's lab vertex buffers hold all six per
 /// triangle corner).
-pub const VERTEX_INPUTS: [VertexInput; 4] = [
+pub const VERTEX_INPUTS: [VertexInput; 6] = [
     VertexInput {
         location: 0,
         name: "position_in_world",
@@ -36,6 +36,16 @@ pub const VERTEX_INPUTS: [VertexInput; 4] = [
         location: 3,
         name: "face_n_in_world",
         meaning: "its polygon's face normal",
+    },
+    VertexInput {
+        location: 4,
+        name: "position_in_object",
+        meaning: "the vertex before the scene's [mesh] scale (u.world_from_object)",
+    },
+    VertexInput {
+        location: 5,
+        name: "n_in_object",
+        meaning: "its vertex normal before the scale",
     },
 ];
 

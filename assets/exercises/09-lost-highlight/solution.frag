@@ -1,4 +1,4 @@
-// Exercise 6: the fragment stage only writes the interpolated colour.
+// Exercise 9: the fragment stage only writes the interpolated colour.
 
 layout(location = 0) in vec3 color;
 

@@ -1,4 +1,4 @@
-// Exercise 6: the specular term per vertex (Gouraud). Add k_S I_S (v.r)^h to each vertex's
+// Exercise 9: the specular term per vertex (Gouraud). Add k_S I_S (v.r)^h to each vertex's
 // colour, then compare with the Phong panel: on this coarse sphere the highlight falls
 // between vertices, and Gouraud shading smears it or loses it.
 
