@@ -125,3 +125,24 @@ fn without_a_gpu_the_lab_and_the_custom_panel_say_so() {
         "the custom panel shows its mode and says why: {caption}"
     );
 }
+
+/// An export that shows a custom panel carries the student's two sources in the PNG, so a
+/// figure says what drew it (the panel itself shows its mode here, without a GPU).
+#[test]
+fn an_export_with_a_custom_panel_embeds_its_shaders() {
+    let mut harness = harness(2);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("lab.png");
+    harness
+        .state_mut()
+        .export_comparison(&path, 1)
+        .expect("export");
+    let bytes = std::fs::read(&path).unwrap();
+    let text = String::from_utf8_lossy(&bytes);
+    assert!(text.contains(shadelab::png_file::VERTEX_KEYWORD));
+    assert!(text.contains(shadelab::png_file::FRAGMENT_KEYWORD));
+    assert!(
+        text.contains("Exercise 2: the specular term"),
+        "the fragment shader's own text is embedded"
+    );
+}

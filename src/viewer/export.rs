@@ -17,7 +17,7 @@ use super::view::{ViewContext, aspect_of};
 use crate::atomic_file::write_atomically;
 use crate::backend::Backend;
 use crate::compose::{LabelledPanel, compose_grid, compose_grid_alpha};
-use crate::png_file::{Embedded, encode_png, encode_png_with_alpha};
+use crate::png_file::{Embedded, encode_png};
 
 /// The largest exported panel side, in pixels.
 pub const MAX_EXPORT_SIDE: u32 = 8192;
@@ -179,8 +179,19 @@ pub fn export_comparison_png(
         command: "compare".into(),
         description: format!("shadelab viewer export; {}", setup.renderer_line),
     };
+    // A panel drawn by the student's shader: its sources go into the PNG beside the scene.
+    let custom = (0..panels.len()).any(|i| view.panel_lab(i).is_some());
+    let sources = &view.settings.shader_lab.sources;
+    let extra: &[(&str, &str)] = if custom {
+        &[
+            (crate::png_file::VERTEX_KEYWORD, &sources.vertex),
+            (crate::png_file::FRAGMENT_KEYWORD, &sources.fragment),
+        ]
+    } else {
+        &[]
+    };
     Ok((
-        encode_png_with_alpha(&image, alpha.as_deref(), &embedded)?,
+        crate::png_file::encode_png_with_text(&image, alpha.as_deref(), &embedded, extra)?,
         format!("{}x{}", image.width, image.height),
     ))
 }

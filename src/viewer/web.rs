@@ -154,6 +154,12 @@ pub fn publish_state(app: &ViewerApp, renderer_line: &str) {
         "wireframe": settings.overlays.wireframe,
         "explained": app.windows.explain.shown().map(|e| e.pixel),
         "panels": panels,
+        "lab": {
+            "open": settings.shader_lab.open,
+            "exercise": settings.shader_lab.exercise,
+            "program": app.state.lab_program.as_ref().map(|p| p.generation),
+            "fragment_lines": settings.shader_lab.sources.fragment.lines().count(),
+        },
     });
     element.set_text_content(Some(&state.to_string()));
 }
@@ -172,5 +178,6 @@ mod tests {
         );
         assert_eq!(args_from_fragment("").lesson, None);
         assert_eq!(args_from_fragment("#lesson=x").lesson, None);
+        assert_eq!(args_from_fragment("#exercise=3").exercise, Some(3));
     }
 }

@@ -154,6 +154,14 @@ impl ShaderLabWindow {
             return;
         }
         let target = lab.target;
+        if cfg!(target_arch = "wasm32") {
+            self.drawn = Some(key);
+            self.render_error = Some(
+                "In the browser the verdict needs the desktop build (a page cannot wait for a GPU read-back): your shader draws in the My shader panel, and `shadelab check` gives its verdict."
+                    .into(),
+            );
+            return;
+        }
         let backend = renderer.export_backend(&state.prepared, state.generation);
         let result = backend
             .set_program(VIEWER_PROGRAM_ID, &program.program)
