@@ -8,7 +8,10 @@
 //   - `#lesson=1` opens lesson 1 with its fourth panel, `#scene=teapot` the teapot;
 //   - an OBJ dropped on the page opens (the bunny's 3,674 triangles), and Export PNG
 //     (Ctrl+S) offers a PNG download of the panels with their labels;
-//   - the settings survive a reload, and a new `#lesson=2` in the address opens lesson 2.
+//   - the settings survive a reload, and a new `#lesson=2` in the address opens lesson 2;
+//   - `#exercise=2` opens the Shader lab with its "My shader" panel showing the mesh; a
+//     keystroke that breaks the shader shows its error and keeps the last program, and
+//     undoing it compiles a new one.
 // Screenshots go to $OUT (default target/web-test) so that a failure can be looked at.
 // Usage: node tests/web/browser_test.mjs DIST_DIR
 // Needs: npm's playwright-core (NODE_PATH may point at its node_modules) and Chromium at
@@ -311,6 +314,53 @@ if (lesson.state) {
   check(false, '#lesson=1: the viewer starts');
 }
 check(lesson.errors.length === 0, `no page errors in lesson 1 (${lesson.errors.join(' | ')})`);
+
+// The Shader lab: an exercise by link, then an edit that breaks the shader and its undo.
+const lab = await open('#exercise=2', 'shader-lab');
+if (lab.state) {
+  const mine = lab.state.panels.find((p) => p.title === 'My shader');
+  check(lab.state.lab.open && lab.state.lab.exercise === 2 && mine !== undefined,
+    `#exercise=2 opens the lab with a My shader panel (${JSON.stringify(lab.state.lab)}, panels ${JSON.stringify(lab.state.panels.map((p) => p.title))})`);
+  let compiled = null;
+  for (let tries = 0; tries < 100 && compiled === null; tries++) {
+    await wiggle(lab.page, lab.state.panels[0], 2);
+    compiled = (await readState(lab.page)).lab.program;
+  }
+  check(compiled !== null, `the starter compiles in the browser (program ${compiled})`);
+  if (mine) {
+    await waitFrames(lab.page, mine, 3);
+    const image = await shot(lab.page, 'shader-lab');
+    const pixels = region(image, mine);
+    const background = pixels[0];
+    const lit = pixels.filter((c) => Math.abs(c[0] - background[0]) + Math.abs(c[1] - background[1]) + Math.abs(c[2] - background[2]) > 30).length;
+    check(lit * 10 > pixels.length, `My shader shows the mesh (${lit} of ${pixels.length} pixels; ${mine.subtitle})`);
+  }
+  // Type into the vertex shader's editor (the window's lower part), then take it back.
+  const editor = { x: 400, y: 600 };
+  await lab.page.mouse.click(editor.x, editor.y);
+  await lab.page.keyboard.type('@@@');
+  let broken = null;
+  for (let tries = 0; tries < 100; tries++) {
+    await wiggle(lab.page, { x: 900, y: 100, w: 300, h: 100 }, 2);
+    broken = await readState(lab.page);
+    if ((broken.status ?? '').startsWith('Shader lab:')) break;
+  }
+  check((broken.status ?? '').includes('line') && broken.lab.program === compiled,
+    `a broken edit shows its error and keeps the last program (status ${broken.status}, program ${broken.lab.program})`);
+  await shot(lab.page, 'shader-lab-broken');
+  for (let k = 0; k < 3; k++) await lab.page.keyboard.press('Backspace');
+  let fixed = null;
+  for (let tries = 0; tries < 100; tries++) {
+    await wiggle(lab.page, { x: 900, y: 100, w: 300, h: 100 }, 2);
+    fixed = await readState(lab.page);
+    if (fixed.lab.program !== compiled) break;
+  }
+  check(fixed.lab.program !== null && fixed.lab.program > compiled,
+    `undoing the edit compiles a new program (${compiled} -> ${fixed.lab.program})`);
+} else {
+  check(false, '#exercise=2: the viewer starts');
+}
+check(lab.errors.length === 0, `no page errors in the shader lab (${lab.errors.join(' | ')})`);
 
 await browser.close();
 server.close();
