@@ -355,8 +355,7 @@ fn render_lab(
         vertex: read(vertex)?,
         fragment: read(fragment)?,
     };
-    let program = sources
-        .compile()
+    let program = crate::lab::compile(&sources)
         .map_err(|e| LabRefused(crate::lab::check_command::located(&e, vertex, fragment)))?;
     let needs_gpu = |why: String| {
         LabRefused(format!(

@@ -146,3 +146,35 @@ fn an_export_with_a_custom_panel_embeds_its_shaders() {
         "the fragment shader's own text is embedded"
     );
 }
+
+/// A scene saved while a panel draws the student's shader carries the shader
+/// (`[shader_lab]`); opening that scene gives the lab the shader back and shows it.
+#[test]
+fn a_saved_scene_keeps_the_students_shader() {
+    let mut harness = harness(4);
+    let solution = EXERCISES[3].solution();
+    harness.state_mut().state.settings.shader_lab.sources = solution.clone();
+    harness.run_steps(2);
+    let text = harness.state().state.scene_to_save().to_toml_string();
+    assert!(text.contains("[shader_lab]"), "{text}");
+    let mut fresh = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_eframe(|cc| ViewerApp::new(cc, ViewArgs::default(), Arc::new(Mutex::new(None))));
+    fresh.run_steps(2);
+    fresh.state_mut().state.open_scene_text("saved.toml", &text);
+    fresh.run_steps(3);
+    let state = &fresh.state().state;
+    assert_eq!(state.settings.shader_lab.sources, solution);
+    assert!(
+        state.settings.scene.shader_lab.is_none(),
+        "the scene on screen carries none"
+    );
+    assert!(
+        matches!(state.settings.fourth_panel, FourthPanel::Panel(p) if p.custom),
+        "the shader is shown"
+    );
+    assert!(
+        state.lab_program.is_some(),
+        "and compiled, with the lab window closed"
+    );
+}

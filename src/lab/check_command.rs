@@ -121,7 +121,7 @@ struct Session {
 impl Session {
     /// Compiles and checks one program.
     fn check(&mut self, sources: &LabSources, vertex: &Path, fragment: &Path) -> Result<Outcome> {
-        let program = match sources.compile() {
+        let program = match super::compile(sources) {
             Ok(program) => program,
             Err(e) => {
                 let file = match e.stage {

@@ -93,18 +93,12 @@ impl LabTarget {
     }
 }
 
-/// A student's two sources.
-#[derive(Clone, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub struct LabSources {
-    pub vertex: String,
-    pub fragment: String,
-}
+/// A student's two sources (as a scene file's `[shader_lab]` holds them too).
+pub use shading_core::scene::LabShaders as LabSources;
 
-impl LabSources {
-    /// Compiles the sources (see [`shading_gpu::glsl`]).
-    pub fn compile(&self) -> Result<ShaderProgram, CompileError> {
-        compile_program(&self.vertex, &self.fragment)
-    }
+/// Compiles a student's sources (see [`shading_gpu::glsl`]).
+pub fn compile(sources: &LabSources) -> Result<ShaderProgram, CompileError> {
+    compile_program(&sources.vertex, &sources.fragment)
 }
 
 /// A compiled program as the viewer hands it to its panels and renderers: shared, and

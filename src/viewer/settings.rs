@@ -303,7 +303,15 @@ impl Settings {
 
     /// Settings for a scene just opened: its camera, its illumination model in every
     /// panel, and no lesson (a lesson sets itself again after this).
-    pub fn adopt_scene(&mut self, scene: Scene) {
+    pub fn adopt_scene(&mut self, mut scene: Scene) {
+        // A scene saved with a shader lab program: the program goes to the lab (the scene
+        // on screen carries none; saving adds it back while a panel draws it).
+        if let Some(sources) = scene.shader_lab.take() {
+            self.shader_lab.sources = sources;
+            if !(0..4).any(|i| self.shaded_panel(i).is_some_and(|p| p.custom)) {
+                super::windows::shader_lab::show_in_fourth_panel(self, self.shader_lab.target);
+            }
+        }
         self.home_camera = scene.camera;
         self.lesson = None;
         for panel in &mut self.panels {

@@ -107,7 +107,13 @@ impl ViewerState {
     /// The scene "Save scene" writes: exactly the one on screen.
     #[must_use]
     pub fn scene_to_save(&self) -> Scene {
-        self.settings.scene.clone()
+        let mut scene = self.settings.scene.clone();
+        // A panel drawn by the student's shader: its sources are part of what is on screen.
+        let custom = (0..4).any(|i| self.settings.shaded_panel(i).is_some_and(|p| p.custom));
+        if custom {
+            scene.shader_lab = Some(self.settings.shader_lab.sources.clone());
+        }
+        scene
     }
 
     /// Opens a scene (.toml) or a mesh (.obj, or anything else, read as OBJ). On failure

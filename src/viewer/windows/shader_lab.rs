@@ -113,7 +113,7 @@ impl ShaderLabWindow {
         }
         self.compiled_sources = Some(lab.sources.clone());
         self.edited_at = None;
-        match lab.sources.compile() {
+        match crate::lab::compile(&lab.sources) {
             Ok(program) => {
                 self.program_generation += 1;
                 state.lab_program = Some(LabProgramRef {

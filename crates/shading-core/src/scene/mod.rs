@@ -111,6 +111,14 @@ impl Default for LightingSettings {
     }
 }
 
+/// A vertex and a fragment shader's GLSL source, as the shader lab keeps them.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct LabShaders {
+    pub vertex: String,
+    pub fragment: String,
+}
+
 /// A whole scene file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -125,6 +133,10 @@ pub struct Scene {
     /// Named cameras (`[[views]]`).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub views: Vec<NamedView>,
+    /// A shader lab program saved with the scene (`[shader_lab]`): a student's GLSL, kept
+    /// as text (the core does not compile it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shader_lab: Option<LabShaders>,
     /// Where the scene came from (relative mesh paths resolve against its folder).
     #[serde(skip)]
     pub source: Option<PathBuf>,
@@ -141,6 +153,7 @@ impl Default for Scene {
             lights: vec![Light::default()],
             shading: ShadingOptions::default(),
             views: Vec::new(),
+            shader_lab: None,
             source: None,
         }
     }
