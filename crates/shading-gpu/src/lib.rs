@@ -7,6 +7,8 @@ pub mod context;
 pub mod derivative;
 pub mod error_map;
 pub mod glsl;
+mod lab_pipelines;
+mod mesh_buffers;
 pub mod offscreen;
 pub mod renderer;
 pub mod shaders;

@@ -5,11 +5,11 @@
 
 use std::collections::HashMap;
 
-use bytemuck::{Pod, Zeroable};
 use shading_core::mesh::RenderMesh;
 use shading_core::shading::{Interpolation, ShadingMode, ShadingOptions};
-use wgpu::util::DeviceExt;
 
+use crate::lab_pipelines::LabPipelines;
+use crate::mesh_buffers::{FlatVertex, MeshBuffers, SmoothVertex};
 use crate::shaders::{normal_error_source, shader_source};
 use crate::uniforms::{FrameUniforms, SurfaceUniforms};
 
@@ -93,38 +93,6 @@ impl PipelineKey {
     }
 }
 
-/// Vertex of the shared (indexed) buffer used by Gouraud and Phong.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
-struct SmoothVertex {
-    position_in_world: [f32; 3],
-    n_in_world: [f32; 3],
-}
-
-/// Vertex of the flat buffer: one per triangle corner, carrying its polygon's centroid
-/// and face normal. Built once per mesh change.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
-struct FlatVertex {
-    position_in_world: [f32; 3],
-    centroid_in_world: [f32; 3],
-    n_in_world: [f32; 3],
-}
-
-struct MeshBuffers {
-    smooth_vertices: wgpu::Buffer,
-    indices: wgpu::Buffer,
-    index_count: u32,
-    flat_vertices: wgpu::Buffer,
-    flat_vertex_count: u32,
-    /// Each corner's vertex normal, and its position and normal in object space, beside
-    /// the flat buffer: the lab programs' inputs at locations 1, 4 and 5 (built only once a
-    /// program was set, [`MeshRenderer::set_program`]).
-    lab_normals: Option<wgpu::Buffer>,
-    /// The mesh's exact surface for the reference and normal-error passes, if it has one.
-    surface: Option<wgpu::BindGroup>,
-}
-
 struct Panel {
     buffer: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
@@ -147,29 +115,10 @@ pub struct MeshRenderer {
     surface_layout: wgpu::BindGroupLayout,
     reference_layout: wgpu::PipelineLayout,
     panels: Vec<Panel>,
-    /// The shader lab's pipelines, by program id and culling.
-    lab_pipelines: HashMap<(u64, bool), wgpu::RenderPipeline>,
-    /// Whether uploads build the lab programs' vertex normal buffer (once one was set).
-    lab_inputs: bool,
+    /// The shader lab's programs.
+    lab: LabPipelines,
     /// How many times the mesh was uploaded (for tests of "only on mesh change").
     pub mesh_uploads: u64,
-}
-
-/// The lab programs' vertex layout: the flat buffer (location 0 the corner, 2 its
-/// polygon's centroid, 3 its face normal) and [`LabVertex`] (1 the corner's vertex normal,
-/// 4 and 5 its position and normal in object space).
-const LAB_FLAT_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
-    wgpu::vertex_attr_array![0 => Float32x3, 2 => Float32x3, 3 => Float32x3];
-const LAB_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
-    wgpu::vertex_attr_array![1 => Float32x3, 4 => Float32x3, 5 => Float32x3];
-
-/// Per triangle corner, beside [`FlatVertex`], for the lab programs.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
-struct LabVertex {
-    n_in_world: [f32; 3],
-    position_in_object: [f32; 3],
-    n_in_object: [f32; 3],
 }
 
 impl MeshRenderer {
@@ -214,8 +163,7 @@ impl MeshRenderer {
             reference_layout,
             meshes: Vec::new(),
             panels: Vec::new(),
-            lab_pipelines: HashMap::new(),
-            lab_inputs: false,
+            lab: LabPipelines::default(),
             mesh_uploads: 0,
         }
     }
@@ -230,111 +178,11 @@ impl MeshRenderer {
     /// Uploads a mesh into `slot` (0 is the shared one); panels draw it after
     /// [`MeshRenderer::use_mesh_slot`].
     pub fn upload_mesh(&mut self, device: &wgpu::Device, slot: usize, mesh: &RenderMesh) {
-        let smooth: Vec<SmoothVertex> = mesh
-            .positions
-            .iter()
-            .zip(&mesh.normals)
-            .map(|(p, n)| SmoothVertex {
-                position_in_world: p.to_array(),
-                n_in_world: n.to_array(),
-            })
-            .collect();
-        let indices: Vec<u32> = mesh.triangles.iter().flatten().copied().collect();
-        let flat: Vec<FlatVertex> = mesh
-            .triangles
-            .iter()
-            .zip(&mesh.triangle_polygon)
-            .flat_map(|(triangle, &polygon)| {
-                let centroid = mesh.polygon_centroids[polygon as usize].to_array();
-                let normal = mesh.polygon_normals[polygon as usize].to_array();
-                triangle.map(|v| FlatVertex {
-                    position_in_world: mesh.positions[v as usize].to_array(),
-                    centroid_in_world: centroid,
-                    n_in_world: normal,
-                })
-            })
-            .collect();
-        // wgpu refuses zero-sized vertex buffers: keep one dummy element.
-        let smooth_bytes: &[u8] = if smooth.is_empty() {
-            &[0; 24]
-        } else {
-            bytemuck::cast_slice(&smooth)
-        };
-        let index_bytes: &[u8] = if indices.is_empty() {
-            &[0; 4]
-        } else {
-            bytemuck::cast_slice(&indices)
-        };
-        let flat_bytes: &[u8] = if flat.is_empty() {
-            &[0; 36]
-        } else {
-            bytemuck::cast_slice(&flat)
-        };
-        let lab_normals: Option<Vec<LabVertex>> = self.lab_inputs.then(|| {
-            mesh.triangles
-                .iter()
-                .flat_map(|triangle| {
-                    triangle.map(|v| {
-                        let (position_in_object, n_in_object) = mesh.in_object_space(v as usize);
-                        LabVertex {
-                            n_in_world: mesh.normals[v as usize].to_array(),
-                            position_in_object: position_in_object.to_array(),
-                            n_in_object: n_in_object.to_array(),
-                        }
-                    })
-                })
-                .collect()
-        });
-        let buffer = |label, contents, usage| {
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(label),
-                contents,
-                usage,
-            })
-        };
-        let surface = mesh.analytic.map(|surface| {
-            let uniforms = SurfaceUniforms::new(&surface);
-            let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("shadelab surface"),
-                contents: bytemuck::bytes_of(&uniforms),
-                usage: wgpu::BufferUsages::UNIFORM,
-            });
-            device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("shadelab surface"),
-                layout: &self.surface_layout,
-                entries: &[wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: buffer.as_entire_binding(),
-                }],
-            })
-        });
+        let buffers = MeshBuffers::new(device, mesh, &self.surface_layout, self.lab.wants_inputs());
         if self.meshes.len() <= slot {
             self.meshes.resize_with(slot + 1, || None);
         }
-        self.meshes[slot] = Some(MeshBuffers {
-            smooth_vertices: buffer(
-                "shadelab smooth vertices",
-                smooth_bytes,
-                wgpu::BufferUsages::VERTEX,
-            ),
-            indices: buffer("shadelab indices", index_bytes, wgpu::BufferUsages::INDEX),
-            index_count: indices.len() as u32,
-            flat_vertices: buffer(
-                "shadelab flat vertices",
-                flat_bytes,
-                wgpu::BufferUsages::VERTEX,
-            ),
-            flat_vertex_count: flat.len() as u32,
-            lab_normals: lab_normals.as_deref().map(|normals| {
-                let bytes: &[u8] = if normals.is_empty() {
-                    &[0; 36]
-                } else {
-                    bytemuck::cast_slice(normals)
-                };
-                buffer("shadelab lab normals", bytes, wgpu::BufferUsages::VERTEX)
-            }),
-            surface,
-        });
+        self.meshes[slot] = Some(buffers);
         self.mesh_uploads += 1;
     }
 
@@ -494,6 +342,47 @@ impl MeshRenderer {
         self.pipelines.insert(key, pipeline);
     }
 
+    /// Makes the pipelines of the shader lab program `id` (see [`LabPipelines::set`]).
+    /// After the first program, call [`MeshRenderer::needs_lab_upload`]: meshes uploaded
+    /// before it lack the lab programs' per-corner inputs.
+    pub fn set_program(
+        &mut self,
+        device: &wgpu::Device,
+        id: u64,
+        program: &crate::glsl::ShaderProgram,
+    ) -> Result<(), crate::GpuError> {
+        let target = crate::lab_pipelines::LabTarget {
+            layout: &self.pipeline_layout,
+            color_format: self.color_format,
+            depth_format: self.depth_format,
+            sample_count: self.sample_count,
+        };
+        self.lab.set(device, &target, id, program)
+    }
+
+    /// Forgets the lab program `id`.
+    pub fn remove_program(&mut self, id: u64) {
+        self.lab.remove(id);
+    }
+
+    /// Whether a lab program exists under `id`.
+    #[must_use]
+    pub fn has_program(&self, id: u64) -> bool {
+        self.lab.has(id)
+    }
+
+    /// Whether an uploaded mesh lacks the lab programs' inputs (it was uploaded before the
+    /// first program): upload it again.
+    #[must_use]
+    pub fn needs_lab_upload(&self) -> bool {
+        self.lab.wants_inputs()
+            && self
+                .meshes
+                .iter()
+                .flatten()
+                .any(|m| m.lab_normals.is_none())
+    }
+
     /// Draws the mesh for one panel. The pipeline must have been prepared and the
     /// panel's uniforms written; otherwise nothing is drawn.
     pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, panel: usize, key: PipelineKey) {
@@ -502,7 +391,7 @@ impl MeshRenderer {
         };
         let mesh = self.meshes.get(panel.mesh_slot).and_then(Option::as_ref);
         if let PassKind::Lab(id) = key.pass {
-            let pipeline = self.lab_pipelines.get(&(id, key.cull_back_faces));
+            let pipeline = self.lab.get(id, key.cull_back_faces);
             if let (Some(mesh), Some(pipeline)) = (mesh, pipeline)
                 && let Some(normals) = &mesh.lab_normals
             {
@@ -540,131 +429,6 @@ impl MeshRenderer {
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(0..mesh.index_count, 0, 0..1);
         }
-    }
-}
-
-impl MeshRenderer {
-    /// Makes the pipelines of a lab program under `id` (replacing the program that had
-    /// it). Everything wgpu could refuse is tried here, inside error scopes, so a program
-    /// that is stored draws without error; on an error the previous program of `id` stays.
-    /// In the browser an error scope cannot be waited for: there the program (validated by
-    /// naga and [`crate::glsl::compile_program`] before) is stored, and an error wgpu still
-    /// finds goes to the device's uncaptured-error handler.
-    /// After the first program, call [`MeshRenderer::needs_lab_upload`]: meshes uploaded
-    /// before it lack the lab programs' vertex normals.
-    pub fn set_program(
-        &mut self,
-        device: &wgpu::Device,
-        id: u64,
-        program: &crate::glsl::ShaderProgram,
-    ) -> Result<(), crate::GpuError> {
-        #[cfg(not(target_arch = "wasm32"))]
-        let scopes = [
-            device.push_error_scope(wgpu::ErrorFilter::Validation),
-            device.push_error_scope(wgpu::ErrorFilter::Internal),
-        ];
-        let module = |label, stage: &crate::glsl::CompiledStage| {
-            device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some(label),
-                source: wgpu::ShaderSource::Naga(std::borrow::Cow::Owned(stage.module.clone())),
-            })
-        };
-        let vertex = module("shadelab lab vertex", &program.vertex);
-        let fragment = module("shadelab lab fragment", &program.fragment);
-        let pipelines = [false, true].map(|cull| {
-            (
-                cull,
-                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                    label: Some("shadelab lab"),
-                    layout: Some(&self.pipeline_layout),
-                    vertex: wgpu::VertexState {
-                        module: &vertex,
-                        entry_point: Some("main"),
-                        compilation_options: Default::default(),
-                        buffers: &[
-                            Some(wgpu::VertexBufferLayout {
-                                array_stride: std::mem::size_of::<FlatVertex>() as u64,
-                                step_mode: wgpu::VertexStepMode::Vertex,
-                                attributes: &LAB_FLAT_ATTRIBUTES,
-                            }),
-                            Some(wgpu::VertexBufferLayout {
-                                array_stride: std::mem::size_of::<LabVertex>() as u64,
-                                step_mode: wgpu::VertexStepMode::Vertex,
-                                attributes: &LAB_ATTRIBUTES,
-                            }),
-                        ],
-                    },
-                    primitive: wgpu::PrimitiveState {
-                        topology: wgpu::PrimitiveTopology::TriangleList,
-                        front_face: wgpu::FrontFace::Ccw,
-                        cull_mode: cull.then_some(wgpu::Face::Back),
-                        ..Default::default()
-                    },
-                    depth_stencil: self.depth_format.map(|format| wgpu::DepthStencilState {
-                        format,
-                        depth_write_enabled: Some(true),
-                        depth_compare: Some(wgpu::CompareFunction::Less),
-                        stencil: wgpu::StencilState::default(),
-                        bias: wgpu::DepthBiasState::default(),
-                    }),
-                    multisample: wgpu::MultisampleState {
-                        count: self.sample_count,
-                        ..Default::default()
-                    },
-                    fragment: Some(wgpu::FragmentState {
-                        module: &fragment,
-                        entry_point: Some("main"),
-                        compilation_options: Default::default(),
-                        targets: &[Some(wgpu::ColorTargetState {
-                            format: self.color_format,
-                            blend: None,
-                            write_mask: wgpu::ColorWrites::ALL,
-                        })],
-                    }),
-                    multiview_mask: None,
-                    cache: None,
-                }),
-            )
-        });
-        #[cfg(not(target_arch = "wasm32"))]
-        {
-            // Popped innermost first.
-            let [validation, internal] = scopes;
-            let errors = [internal, validation].map(|scope| pollster::block_on(scope.pop()));
-            if let Some(error) = errors.into_iter().flatten().next() {
-                return Err(crate::GpuError::Render(format!(
-                    "the GPU refused the shader: {error}"
-                )));
-            }
-        }
-        for (cull, pipeline) in pipelines {
-            self.lab_pipelines.insert((id, cull), pipeline);
-        }
-        self.lab_inputs = true;
-        Ok(())
-    }
-
-    /// Forgets the lab program `id`.
-    pub fn remove_program(&mut self, id: u64) {
-        self.lab_pipelines.retain(|(program, _), _| *program != id);
-    }
-
-    /// Whether a lab program exists under `id`.
-    #[must_use]
-    pub fn has_program(&self, id: u64) -> bool {
-        self.lab_pipelines.contains_key(&(id, false))
-    }
-
-    /// Whether an uploaded mesh lacks the lab programs' vertex normals (it was uploaded
-    /// before the first program): upload it again.
-    #[must_use]
-    pub fn needs_lab_upload(&self) -> bool {
-        self.lab_inputs
-            && self
-                .meshes
-                .iter()
-                .flatten()
-                .any(|mesh| mesh.lab_normals.is_none())
     }
 }
 

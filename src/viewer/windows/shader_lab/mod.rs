@@ -9,16 +9,20 @@
 use std::sync::Arc;
 
 use eframe::egui::{self, Color32, RichText};
-use egui_extras::syntax_highlighting::{CodeTheme, highlight};
 use shading_core::difference::DifferenceMap;
 use shading_core::illumination::IlluminationModel;
 use shading_core::image::Rgb8Image;
 use shading_core::scene::Scene;
 use shading_core::verdict::{DEFAULT_THRESHOLD, Verdict};
+use shading_gpu::glsl::CompileError;
 use shading_gpu::glsl::twins::{FLAT_PROVOKING, builtin_glsl};
-use shading_gpu::glsl::{CompileError, PRELUDE_GLSL, Stage, VERTEX_INPUTS};
 use web_time::{Duration, Instant};
 
+mod editor;
+#[cfg(not(target_arch = "wasm32"))]
+mod files;
+
+use self::editor::{Tab, editor_ui};
 use super::super::render::PanelRenderer;
 use super::super::settings::{FourthPanel, PanelSettings, Settings};
 use super::super::state::ViewerState;
@@ -46,17 +50,6 @@ pub struct LabSettings {
     pub exercise: Option<usize>,
     /// Exercises whose check passed.
     pub solved: Vec<usize>,
-}
-
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-enum Tab {
-    #[default]
-    Vertex,
-    Fragment,
-    /// shadelab.glsl, read-only.
-    Prelude,
-    /// The target's built-in GLSL, read-only.
-    Builtin,
 }
 
 /// The window's working state (the text itself is in [`LabSettings`]).
@@ -250,7 +243,7 @@ impl ShaderLabWindow {
                 ui.separator();
                 self.results_ui(ui, lab);
                 ui.separator();
-                edited |= self.editor_ui(ui, lab, window_error.as_ref());
+                edited |= editor_ui(ui, &mut self.tab, lab, window_error.as_ref());
             });
         state.settings.shader_lab.open = open;
         if edited {
@@ -355,7 +348,7 @@ impl ShaderLabWindow {
                 *edited = true;
             }
             #[cfg(not(target_arch = "wasm32"))]
-            files_ui(ui, lab, edited);
+            files::files_ui(ui, lab, edited);
         });
         ui.horizontal_wrapped(|ui| {
             ui.label("Draw my shader in panel:");
@@ -434,171 +427,6 @@ impl ShaderLabWindow {
         }
         if self.error.is_some() {
             ui.label("(drawn by the last shader that compiled)");
-        }
-    }
-
-    /// The editors; returns whether the text changed.
-    fn editor_ui(
-        &mut self,
-        ui: &mut egui::Ui,
-        lab: &mut LabSettings,
-        error: Option<&CompileError>,
-    ) -> bool {
-        // The editor is named by its tab, for screen readers.
-        let tab_label = ui
-            .horizontal(|ui| {
-                let mut selected = None;
-                for (tab, name) in [
-                    (Tab::Vertex, "Vertex shader"),
-                    (Tab::Fragment, "Fragment shader"),
-                    (Tab::Prelude, "shadelab.glsl (given)"),
-                    (Tab::Builtin, "Built-in GLSL"),
-                ] {
-                    let response = ui.selectable_value(&mut self.tab, tab, name);
-                    if self.tab == tab {
-                        selected = Some(response.id);
-                    }
-                }
-                selected
-            })
-            .inner
-            .unwrap_or(ui.scope_id());
-        if let Some(e) = error {
-            ui.colored_label(Color32::from_rgb(240, 110, 90), e.to_string());
-        } else {
-            ui.label("Compiles as you type; Ctrl+Enter compiles at once.");
-        }
-        let inputs = VERTEX_INPUTS
-            .iter()
-            .map(|i| format!("{} {}", i.location, i.name))
-            .collect::<Vec<_>>()
-            .join(", ");
-        let builtin = builtin_glsl(lab.target.mode());
-        let builtin_text;
-        let (text, editable, stage): (&mut dyn egui::TextBuffer, bool, Option<Stage>) =
-            match self.tab {
-                Tab::Vertex => (&mut lab.sources.vertex, true, Some(Stage::Vertex)),
-                Tab::Fragment => (&mut lab.sources.fragment, true, Some(Stage::Fragment)),
-                Tab::Prelude => (&mut { PRELUDE_GLSL }, false, None),
-                Tab::Builtin => {
-                    builtin_text = builtin.map_or_else(String::new, |p| {
-                        format!(
-                            "// {}\n{}\n// {}\n{}",
-                            p.vertex_file, p.vertex, p.fragment_file, p.fragment
-                        )
-                    });
-                    (&mut builtin_text.as_str(), false, None)
-                }
-            };
-        if stage == Some(Stage::Vertex) {
-            ui.small(format!("Vertex inputs (vec3, world space): {inputs}."));
-        }
-        if self.tab == Tab::Builtin {
-            ui.small(format!(
-                "{} as GLSL; CPU twin: {} in shading-core (raster/shaders.rs); equation: I = I_E + k_A I_A + Σ k_D I_D (n·l) + k_S I_S (v·r)^h",
-                lab.target.label(),
-                match lab.target.mode() {
-                    shading_core::shading::ShadingMode::Flat => "FlatShader",
-                    shading_core::shading::ShadingMode::Gouraud => "GouraudShader",
-                    _ => "PhongShader",
-                }
-            ));
-        }
-        let error_line = error
-            .filter(|e| Some(e.stage) == stage)
-            .and_then(|e| e.line);
-        let mut changed = false;
-        egui::ScrollArea::vertical()
-            .id_salt(("shader lab editor", self.tab as u8))
-            .max_height(ui.available_height().max(120.0))
-            .show(ui, |ui| {
-                ui.horizontal_top(|ui| {
-                    let lines = text.as_str().lines().count().max(1);
-                    let numbers: String = (1..=lines)
-                        .map(|n| {
-                            if Some(n as u32) == error_line {
-                                format!("▶{n:>3}\n")
-                            } else {
-                                format!("{n:>4}\n")
-                            }
-                        })
-                        .collect();
-                    ui.add(
-                        egui::Label::new(RichText::new(numbers).monospace().color(
-                            if error_line.is_some() {
-                                Color32::from_rgb(240, 130, 110)
-                            } else {
-                                Color32::GRAY
-                            },
-                        ))
-                        .selectable(false),
-                    );
-                    // GLSL is highlighted as the C family it belongs to (comments,
-                    // numbers, keywords such as float, int, if, for, return, struct).
-                    let mut layouter = |ui: &egui::Ui, text: &dyn egui::TextBuffer, wrap: f32| {
-                        let theme = CodeTheme::from_style(ui.style());
-                        let mut job = highlight(ui.ctx(), ui.style(), &theme, text.as_str(), "c");
-                        job.wrap.max_width = wrap;
-                        ui.fonts_mut(|f| f.layout_job(job))
-                    };
-                    let editor = egui::TextEdit::multiline(text)
-                        .code_editor()
-                        .layouter(&mut layouter)
-                        .interactive(editable)
-                        .desired_width(f32::INFINITY)
-                        .desired_rows(24);
-                    changed = ui.add(editor).labelled_by(tab_label).changed();
-                });
-            });
-        changed
-    }
-}
-
-/// Open and save `.vert` / `.frag` files (native dialogs).
-#[cfg(not(target_arch = "wasm32"))]
-fn files_ui(ui: &mut egui::Ui, lab: &mut LabSettings, edited: &mut bool) {
-    if ui
-        .button("Open…")
-        .on_hover_text("a .vert and/or a .frag file")
-        .clicked()
-        && let Some(paths) = rfd::FileDialog::new()
-            .add_filter("GLSL shaders", &["vert", "frag"])
-            .pick_files()
-    {
-        for path in paths {
-            match std::fs::read_to_string(&path) {
-                Ok(text) if path.extension().is_some_and(|e| e == "frag") => {
-                    lab.sources.fragment = text;
-                    *edited = true;
-                }
-                Ok(text) => {
-                    lab.sources.vertex = text;
-                    *edited = true;
-                }
-                Err(e) => eprintln!("shadelab: {}: cannot read ({e})", path.display()),
-            }
-        }
-    }
-    if ui
-        .button("Save…")
-        .on_hover_text("both shaders: NAME.vert and NAME.frag beside it")
-        .clicked()
-        && let Some(path) = rfd::FileDialog::new()
-            .add_filter("GLSL vertex shader", &["vert"])
-            .set_file_name("my_shader.vert")
-            .save_file()
-    {
-        let vertex = path.with_extension("vert");
-        let fragment = path.with_extension("frag");
-        // The dialog asked before replacing the file it names; the .frag beside it is
-        // written the same way, atomically.
-        for (file, text) in [
-            (&vertex, &lab.sources.vertex),
-            (&fragment, &lab.sources.fragment),
-        ] {
-            if let Err(e) = crate::atomic_file::write_atomically(file, text.as_bytes(), true) {
-                eprintln!("shadelab: {e:#}");
-            }
         }
     }
 }
