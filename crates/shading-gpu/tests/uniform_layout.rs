@@ -5,6 +5,8 @@ use std::mem::{offset_of, size_of};
 
 use naga::valid::{Capabilities, ValidationFlags, Validator};
 use shading_core::shading::{Interpolation, ShadingMode};
+use shading_gpu::glsl::twins::PHONG;
+use shading_gpu::glsl::{Stage, compile_stage};
 use shading_gpu::shaders::{normal_error_source, shader_source};
 use shading_gpu::uniforms::{FrameUniforms, LightUniform, MaterialUniform, SurfaceUniforms};
 
@@ -31,7 +33,7 @@ fn layout(module: &naga::Module, name: &str) -> (Vec<(String, u32)>, u32) {
             return (members, *span);
         }
     }
-    panic!("struct {name} not found in the WGSL");
+    panic!("struct {name} not found in the shader");
 }
 
 macro_rules! assert_layout {
@@ -212,4 +214,114 @@ fn the_teaching_views_constants_are_shading_cores() {
         constant(&error_map, "ERROR_RANGE_CODES"),
         f64::from(shading_core::error_map::ERROR_RANGE_CODES)
     );
+}
+
+/// The shader lab's prelude (`shaders/glsl/shadelab.glsl`) declares the same uniform block
+/// in GLSL's std140: the same offsets and size as `FrameUniforms`, under the lecture's names.
+#[test]
+fn the_prelude_uniform_block_has_the_rust_layout() {
+    let stage = compile_stage(Stage::Fragment, PHONG.fragment).expect("phong.frag compiles");
+    let module = &stage.module;
+    let offsets = |names: &[&str], rust: &[usize]| -> Vec<(String, u32)> {
+        names
+            .iter()
+            .zip(rust)
+            .map(|(n, o)| ((*n).to_string(), *o as u32))
+            .collect()
+    };
+    let (light, light_size) = layout(module, "LightInfo");
+    assert_eq!(
+        light,
+        offsets(
+            &[
+                "position",
+                "kind",
+                "direction",
+                "pad0",
+                "I_D",
+                "pad1",
+                "I_S",
+                "pad2"
+            ],
+            &[
+                offset_of!(LightUniform, position),
+                offset_of!(LightUniform, kind),
+                offset_of!(LightUniform, direction),
+                offset_of!(LightUniform, _pad0),
+                offset_of!(LightUniform, diffuse),
+                offset_of!(LightUniform, _pad1),
+                offset_of!(LightUniform, specular),
+                offset_of!(LightUniform, _pad2),
+            ]
+        )
+    );
+    assert_eq!(light_size as usize, size_of::<LightUniform>());
+    let (material, material_size) = layout(module, "MaterialInfo");
+    assert_eq!(
+        material,
+        offsets(
+            &["I_E", "h", "k_A", "pad0", "k_D", "pad1", "k_S", "pad2"],
+            &[
+                offset_of!(MaterialUniform, emissive),
+                offset_of!(MaterialUniform, shininess),
+                offset_of!(MaterialUniform, ambient),
+                offset_of!(MaterialUniform, _pad0),
+                offset_of!(MaterialUniform, diffuse),
+                offset_of!(MaterialUniform, _pad1),
+                offset_of!(MaterialUniform, specular),
+                offset_of!(MaterialUniform, _pad2),
+            ]
+        )
+    );
+    assert_eq!(material_size as usize, size_of::<MaterialUniform>());
+    let (frame, frame_size) = layout(module, "Frame");
+    let names: Vec<&str> = frame.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "clip_from_world",
+            "eye_in_world",
+            "light_count",
+            "I_A",
+            "model",
+            "material",
+            "light",
+            "renormalize",
+            "gamma_srgb",
+            "terms",
+            "gate_specular",
+            "world_from_clip",
+            "forward_in_world",
+            "near",
+            "far",
+            "affine",
+            "pad1",
+            "pad2",
+            "world_from_object"
+        ]
+    );
+    let rust = [
+        offset_of!(FrameUniforms, clip_from_world),
+        offset_of!(FrameUniforms, eye_in_world),
+        offset_of!(FrameUniforms, light_count),
+        offset_of!(FrameUniforms, ambient_light),
+        offset_of!(FrameUniforms, model),
+        offset_of!(FrameUniforms, material),
+        offset_of!(FrameUniforms, lights),
+        offset_of!(FrameUniforms, renormalize),
+        offset_of!(FrameUniforms, gamma_srgb),
+        offset_of!(FrameUniforms, terms),
+        offset_of!(FrameUniforms, gate_specular),
+        offset_of!(FrameUniforms, world_from_clip),
+        offset_of!(FrameUniforms, forward_in_world),
+        offset_of!(FrameUniforms, near),
+        offset_of!(FrameUniforms, far),
+        offset_of!(FrameUniforms, affine),
+        offset_of!(FrameUniforms, _pad1),
+        offset_of!(FrameUniforms, _pad2),
+        offset_of!(FrameUniforms, world_from_object),
+    ];
+    let glsl: Vec<usize> = frame.iter().map(|(_, o)| *o as usize).collect();
+    assert_eq!(glsl, rust, "Frame offsets against FrameUniforms");
+    assert_eq!(frame_size as usize, size_of::<FrameUniforms>());
 }
