@@ -75,7 +75,9 @@ pub(super) fn editor_ui(
         }
     };
     if stage == Some(Stage::Vertex) {
-        ui.small(format!("Vertex inputs (vec3, world space): {inputs}."));
+        ui.small(format!(
+            "Vertex inputs (vec3; 0 to 3 in world space, 4 and 5 in object space): {inputs}."
+        ));
     }
     if *selected == Tab::Builtin {
         ui.small(format!(
@@ -92,7 +94,8 @@ pub(super) fn editor_ui(
         .filter(|e| Some(e.stage) == stage)
         .and_then(|e| e.line);
     let mut changed = false;
-    egui::ScrollArea::vertical()
+    // Lines are never wrapped, so that each stays beside its number: long ones scroll.
+    egui::ScrollArea::both()
         .id_salt(("shader lab editor", *selected as u8))
         .max_height(ui.available_height().max(120.0))
         .show(ui, |ui| {
@@ -119,17 +122,17 @@ pub(super) fn editor_ui(
                 );
                 // GLSL is highlighted as the C family it belongs to (comments,
                 // numbers, keywords such as float, int, if, for, return, struct).
-                let mut layouter = |ui: &egui::Ui, text: &dyn egui::TextBuffer, wrap: f32| {
+                let mut layouter = |ui: &egui::Ui, text: &dyn egui::TextBuffer, _wrap: f32| {
                     let theme = CodeTheme::from_style(ui.style());
                     let mut job = highlight(ui.ctx(), ui.style(), &theme, text.as_str(), "c");
-                    job.wrap.max_width = wrap;
+                    job.wrap.max_width = f32::INFINITY;
                     ui.fonts_mut(|f| f.layout_job(job))
                 };
                 let editor = egui::TextEdit::multiline(text)
                     .code_editor()
                     .layouter(&mut layouter)
                     .interactive(editable)
-                    .desired_width(f32::INFINITY)
+                    .desired_width(ui.available_width())
                     .desired_rows(24);
                 changed = ui.add(editor).labelled_by(tab_label).changed();
             });
