@@ -287,3 +287,46 @@ fn a_custom_panel_draws_the_students_shader() {
         100.0 * started
     );
 }
+
+/// A student's runaway loop cannot freeze the viewer: a loop that ends only by running
+/// out of its budget draws (the viewer reaches its screenshot and exits), and a loop that
+/// can never end is refused, so the panel says that no shader compiled.
+#[test]
+fn a_runaway_loop_does_not_freeze_the_viewer() {
+    if !has_xvfb() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let exercise =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/exercises/02-specular");
+    let vertex = exercise.join("solution.vert").display().to_string();
+    let scene = exercise.join("scene.toml").display().to_string();
+    let runaway = dir.path().join("runaway.frag");
+    std::fs::write(
+        &runaway,
+        "layout(location = 0) out vec4 frag_color;\nvoid main() {\n    float s = 0.0;\n    for (int i = 0; i < 10; i--) { s += 0.0001; }\n    frag_color = vec4(s, s, s, 1.0);\n}\n",
+    )
+    .unwrap();
+    let (stdout, _) = run_viewer(&[
+        &scene,
+        "--vertex",
+        &vertex,
+        "--fragment",
+        &runaway.display().to_string(),
+    ]);
+    assert!(stdout.contains("panel \"My shader\""), "{stdout}");
+    let endless = dir.path().join("endless.frag");
+    std::fs::write(
+        &endless,
+        "layout(location = 0) out vec4 frag_color;\nvoid main() {\n    while (true) { }\n}\n",
+    )
+    .unwrap();
+    let (stdout, _) = run_viewer(&[
+        &scene,
+        "--vertex",
+        &vertex,
+        "--fragment",
+        &endless.display().to_string(),
+    ]);
+    assert!(stdout.contains("panel \"My shader\""), "{stdout}");
+}
