@@ -356,7 +356,7 @@ fn render_lab(
         fragment: read(fragment)?,
     };
     let program = crate::lab::compile(&sources)
-        .map_err(|e| LabRefused(crate::lab::check_command::located(&e, vertex, fragment)))?;
+        .map_err(|e| LabRefused(crate::lab::located(&e, vertex, fragment)))?;
     let needs_gpu = |why: String| {
         LabRefused(format!(
             "custom shaders need a GPU adapter (lavapipe, Mesa's software Vulkan, counts): {why}"

@@ -2,7 +2,6 @@
 //! built-in target on a scene, with the verdict. Exit status: 0 matches, 1 does not match,
 //! 2 does not compile or cannot run (no GPU adapter, a missing file).
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -10,11 +9,10 @@ use anyhow::{Context, Result, anyhow, bail};
 use shading_core::render::PreparedMesh;
 use shading_core::scene::Scene;
 use shading_core::verdict::{DEFAULT_THRESHOLD, Verdict};
-use shading_gpu::CompileError;
 use shading_gpu::glsl::Stage;
 
 use super::exercises::{EXERCISES, exercise};
-use super::{CHECK_PROGRAM_ID, LabSources, LabTarget, check_program};
+use super::{CHECK_PROGRAM_ID, LabSources, LabTarget, check_program, located};
 use crate::atomic_file::write_atomically;
 use crate::backend::{Backend, RendererChoice};
 use crate::commands::{SceneOverrides, prepare};
@@ -84,28 +82,6 @@ impl Outcome {
             Self::Refused { .. } => 2,
         }
     }
-}
-
-/// `file:line:column: error: message`, as compilers print it.
-#[must_use]
-pub fn located(error: &CompileError, vertex: &Path, fragment: &Path) -> String {
-    let file = match error.stage {
-        Stage::Vertex => vertex,
-        Stage::Fragment => fragment,
-    };
-    let mut place = file.display().to_string();
-    if let Some(line) = error.line {
-        let _ = write!(place, ":{line}");
-        if let Some(column) = error.column {
-            let _ = write!(place, ":{column}");
-        }
-    }
-    let more = if error.more > 0 {
-        format!(" (and {} more)", error.more)
-    } else {
-        String::new()
-    };
-    format!("{place}: error: {}{more}", error.message)
 }
 
 /// The GPU, set up for one scene's checks.

@@ -7,6 +7,9 @@
 pub mod check_command;
 pub mod exercises;
 
+use std::fmt::Write as _;
+use std::path::Path;
+
 use anyhow::{Result, anyhow};
 use shading_core::illumination::IlluminationModel;
 use shading_core::image::Rgb8Image;
@@ -14,6 +17,7 @@ use shading_core::render::PreparedMesh;
 use shading_core::scene::Scene;
 use shading_core::shading::ShadingMode;
 use shading_core::verdict::Verdict;
+use shading_gpu::glsl::Stage;
 use shading_gpu::{CompileError, ShaderProgram, compile_program};
 
 use crate::backend::Backend;
@@ -154,4 +158,26 @@ pub fn check_program(
         test,
         verdict,
     })
+}
+
+/// `file:line:column: error: message`, as compilers print it.
+#[must_use]
+pub fn located(error: &CompileError, vertex: &Path, fragment: &Path) -> String {
+    let file = match error.stage {
+        Stage::Vertex => vertex,
+        Stage::Fragment => fragment,
+    };
+    let mut place = file.display().to_string();
+    if let Some(line) = error.line {
+        let _ = write!(place, ":{line}");
+        if let Some(column) = error.column {
+            let _ = write!(place, ":{column}");
+        }
+    }
+    let more = if error.more > 0 {
+        format!(" (and {} more)", error.more)
+    } else {
+        String::new()
+    };
+    format!("{place}: error: {}{more}", error.message)
 }
