@@ -72,6 +72,13 @@ pub struct AnimateArgs {
     /// Add the analytic reference as a fourth panel (compare layout).
     #[arg(long)]
     pub with_reference: bool,
+    /// Add a "My shader" panel drawn by this GLSL vertex shader (the shader lab's; needs
+    /// --fragment, the compare layout and a GPU).
+    #[arg(long, value_name = "V.vert", requires = "fragment")]
+    pub vertex: Option<PathBuf>,
+    /// The fragment shader of --vertex.
+    #[arg(long, value_name = "F.frag", requires = "vertex")]
+    pub fragment: Option<PathBuf>,
 }
 
 /// What an animation sweeps and how (the command line's options without the files).
@@ -85,6 +92,8 @@ pub struct Animation {
     pub layout: Layout,
     pub with_reference: bool,
     pub transparent: bool,
+    /// A shader lab program drawn as a "My shader" panel after the compare layout's.
+    pub lab: Option<crate::lab::LabProgramRef>,
 }
 
 impl AnimateArgs {
@@ -99,6 +108,7 @@ impl AnimateArgs {
             layout: self.layout,
             with_reference: self.with_reference,
             transparent: self.scene.transparent,
+            lab: None,
         }
     }
 }
@@ -288,7 +298,22 @@ pub fn render_frames(
             built = frame.mesh.clone();
         }
         let (panels, coverages) = match args.layout {
-            Layout::Compare => compare_panels(&frame, &prepared, backend, args.with_reference)?,
+            Layout::Compare => {
+                let (mut panels, mut coverages) =
+                    compare_panels(&frame, &prepared, backend, args.with_reference)?;
+                if let Some(lab) = &args.lab {
+                    let (width, height) = (frame.image.width, frame.image.height);
+                    let (image, coverage) =
+                        backend.render_program(&frame, &prepared, lab, width, height)?;
+                    panels.push(LabelledPanel {
+                        title: "My shader".into(),
+                        subtitle: "Shader lab GLSL".into(),
+                        image,
+                    });
+                    coverages.push(coverage);
+                }
+                (panels, coverages)
+            }
             Layout::Single => {
                 let options = ShadingOptions { ..frame.shading };
                 let (image, coverage) = backend.render_with_coverage(
@@ -433,6 +458,15 @@ pub fn animate(args: &AnimateArgs) -> Result<String> {
         scene.shading.mode = mode.into();
     }
     let mut backend = Backend::new(args.scene.renderer)?.sharing_visibility();
+    let mut animation = args.animation();
+    if let (Some(vertex), Some(fragment)) = (&args.vertex, &args.fragment) {
+        if args.layout != Layout::Compare {
+            bail!(
+                "--vertex and --fragment add a panel to the compare layout, not to --layout single"
+            );
+        }
+        animation.lab = Some(crate::commands::lab_program(vertex, fragment, &backend)?.0);
+    }
     let started = web_time::Instant::now();
     let mut progress = |done: usize, total: usize| {
         if done.is_multiple_of(10) || done == total {
@@ -447,7 +481,7 @@ pub fn animate(args: &AnimateArgs) -> Result<String> {
         scene,
         frames,
         sweep,
-    } = render_frames(&scene, &args.animation(), &mut backend, &mut progress)?;
+    } = render_frames(&scene, &animation, &mut backend, &mut progress)?;
     let embedded = |frame_scene: &Scene| Embedded {
         scene_toml: embeddable(frame_scene).to_toml_string(),
         command: "animate".into(),

@@ -339,15 +339,21 @@ pub fn render(args: &RenderArgs) -> Result<String> {
     ))
 }
 
-/// `shadelab render --vertex V --fragment F`: the scene drawn by a shader lab program,
-/// with both sources embedded in the PNG.
-fn render_lab(
-    args: &RenderArgs,
-    scene: &Scene,
-    prepared: &PreparedMesh,
+/// The refusal of a custom shader on a run without a GPU adapter.
+fn needs_gpu(why: &str) -> LabRefused {
+    LabRefused(format!(
+        "custom shaders need a GPU adapter (lavapipe, Mesa's software Vulkan, counts): {why}"
+    ))
+}
+
+/// A student's shaders read and compiled for `backend`, which must be a GPU: the program
+/// (set on the GPU when first drawn) and its sources. A file that cannot be read is an
+/// error naming it; a shader that does not compile, or no GPU, a [`LabRefused`].
+pub fn lab_program(
     vertex: &Path,
     fragment: &Path,
-) -> Result<String> {
+    backend: &Backend,
+) -> Result<(crate::lab::LabProgramRef, crate::lab::LabSources)> {
     let read = |path: &Path| {
         std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))
     };
@@ -357,26 +363,33 @@ fn render_lab(
     };
     let program = crate::lab::compile(&sources)
         .map_err(|e| LabRefused(crate::lab::located(&e, vertex, fragment)))?;
-    let needs_gpu = |why: String| {
-        LabRefused(format!(
-            "custom shaders need a GPU adapter (lavapipe, Mesa's software Vulkan, counts): {why}"
-        ))
-    };
-    if args.scene.renderer == RendererChoice::Cpu {
-        return Err(needs_gpu("--renderer cpu cannot run them".into()).into());
+    if !backend.is_gpu() {
+        return Err(needs_gpu(&backend.description).into());
     }
-    let mut backend = Backend::new(RendererChoice::Gpu).map_err(|e| needs_gpu(format!("{e:#}")))?;
-    backend
-        .set_program(crate::lab::CHECK_PROGRAM_ID, &program)
-        .map_err(|e| LabRefused(format!("{e:#}")))?;
-    backend.set_mesh(prepared);
-    let (image, coverage) = backend.render_lab(
-        scene,
-        &scene.shading,
-        crate::lab::CHECK_PROGRAM_ID,
-        scene.image.width,
-        scene.image.height,
-    )?;
+    let lab = crate::lab::LabProgramRef {
+        generation: 1,
+        program: std::sync::Arc::new(program),
+    };
+    Ok((lab, sources))
+}
+
+/// `shadelab render --vertex V --fragment F`: the scene drawn by a shader lab program,
+/// with both sources embedded in the PNG.
+fn render_lab(
+    args: &RenderArgs,
+    scene: &Scene,
+    prepared: &PreparedMesh,
+    vertex: &Path,
+    fragment: &Path,
+) -> Result<String> {
+    if args.scene.renderer == RendererChoice::Cpu {
+        return Err(needs_gpu("--renderer cpu cannot run them").into());
+    }
+    let mut backend =
+        Backend::new(RendererChoice::Gpu).map_err(|e| needs_gpu(&format!("{e:#}")))?;
+    let (lab, sources) = lab_program(vertex, fragment, &backend)?;
+    let (image, coverage) =
+        backend.render_program(scene, prepared, &lab, scene.image.width, scene.image.height)?;
     let description = format!(
         "custom shaders {} and {}, {}",
         vertex.display(),

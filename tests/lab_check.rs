@@ -370,3 +370,49 @@ fn render_draws_with_a_custom_shader_and_embeds_it() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("custom shaders need a GPU adapter"));
 }
+
+/// `animate --vertex/--fragment` adds a "My shader" panel to every frame (four panels
+/// where the compare layout has three), and without a GPU says that it needs one.
+#[test]
+fn animate_adds_a_my_shader_panel() {
+    if !has_gpu() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let scene = exercise_file("02-specular", "scene.toml");
+    let vert = exercise_file("02-specular", "solution.vert");
+    let frag = exercise_file("02-specular", "solution.frag");
+    let run = |name: &str, extra: &[&str]| {
+        let out = dir.path().join(name).display().to_string();
+        let mut args = vec![
+            "animate", &scene, "-o", &out, "--sweep", "orbit", "--frames", "2", "--width", "100",
+            "--height", "80",
+        ];
+        args.extend_from_slice(extra);
+        (shadelab(&args), out)
+    };
+    let (plain, plain_path) = run("plain.png", &[]);
+    assert!(plain.status.success());
+    let (lab, lab_path) = run("lab.png", &["--vertex", &vert, "--fragment", &frag]);
+    assert!(
+        lab.status.success(),
+        "{}",
+        String::from_utf8_lossy(&lab.stderr)
+    );
+    let width = |path: &str| {
+        shadelab::png_file::read_rgb8(Path::new(path))
+            .unwrap()
+            .width
+    };
+    let (three, four) = (width(&plain_path), width(&lab_path));
+    assert!(
+        four > three + 90,
+        "a fourth panel: {three} -> {four} pixels wide"
+    );
+    let (cpu, _) = run(
+        "cpu.png",
+        &["--vertex", &vert, "--fragment", &frag, "--renderer", "cpu"],
+    );
+    assert_eq!(cpu.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&cpu.stderr).contains("custom shaders need a GPU adapter"));
+}

@@ -396,6 +396,14 @@ impl eframe::App for ViewerApp {
         #[cfg(not(target_arch = "wasm32"))]
         self.windows.benchmark.show(&ctx);
         let scene = self.state.scene_to_save();
+        // A panel that draws the student's shader is recorded too, as a "My shader" panel
+        // after the built-in modes (on a GPU: the CPU rasterizer cannot run GLSL).
+        let custom = (0..4).any(|i| self.view().panel_lab(i).is_some());
+        self.windows.record.animation.lab = self
+            .state
+            .lab_program
+            .clone()
+            .filter(|_| custom && self.renderer.uses_gpu());
         self.windows.record.show(&ctx, &scene);
         self.windows
             .shader_lab

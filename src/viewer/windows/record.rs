@@ -46,6 +46,7 @@ impl Default for RecordWindow {
                 layout: Layout::Compare,
                 with_reference: false,
                 transparent: false,
+                lab: None,
             },
             running: None,
             message: None,
