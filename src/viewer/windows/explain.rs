@@ -117,6 +117,7 @@ impl ExplainWindow {
             return;
         };
         let scene = &key.scene;
+        let custom = self.pin.is_some_and(|p| view.panel_lab(p.panel).is_some());
         let mut open = true;
         let [x, y] = explained.pixel;
         // Over the side panel, so that the shaded panels stay visible.
@@ -131,6 +132,12 @@ impl ExplainWindow {
                     explained.size[0],
                     explained.size[1]
                 ));
+                if custom {
+                    ui.colored_label(
+                        Color32::from_rgb(230, 170, 90),
+                        "This panel draws your GLSL, which runs on the GPU only: the numbers below are shading-core's built-in modes at this pixel, the answers your shader is checked against.",
+                    );
+                }
                 ui.label(egui::RichText::new(EQUATION).monospace().strong());
                 egui::ScrollArea::vertical().max_height(560.0).show(ui, |ui| {
                     for m in &explained.modes {
