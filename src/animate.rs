@@ -21,7 +21,7 @@ use crate::backend::Backend;
 use crate::commands::{ModeArg, SceneArgs, compare_panels, embeddable, load_scene, prepare};
 use crate::compose::{LabelledPanel, compose, compose_alpha};
 use crate::png_file::{
-    COMMAND_KEYWORD, Embedded, SCENE_KEYWORD, encode_png, encode_png_with_alpha, with_alpha,
+    COMMAND_KEYWORD, Embedded, SCENE_KEYWORD, encode_png, encode_png_with_text, with_alpha,
 };
 use crate::text::{draw_text, text_width};
 
@@ -384,7 +384,14 @@ pub fn render_frames(
 
 /// Encodes the frames as an animated PNG (lossless, 8-bit RGB or RGBA: no palette), with
 /// the scene and the sweep embedded.
-pub fn encode_apng(frames: &[Frame], fps: f32, embedded: &Embedded) -> Result<Vec<u8>> {
+///
+/// `extra` holds further (keyword, text) chunks: a "My shader" panel's sources.
+pub fn encode_apng(
+    frames: &[Frame],
+    fps: f32,
+    embedded: &Embedded,
+    extra: &[(&str, &str)],
+) -> Result<Vec<u8>> {
     let Some(first) = frames.first().map(|f| &f.image) else {
         bail!("no frames");
     };
@@ -408,6 +415,9 @@ pub fn encode_apng(frames: &[Frame], fps: f32, embedded: &Embedded) -> Result<Ve
         encoder.add_itxt_chunk(SCENE_KEYWORD.into(), embedded.scene_toml.clone())?;
         encoder.add_itxt_chunk(COMMAND_KEYWORD.into(), embedded.command.clone())?;
         encoder.add_itxt_chunk("Description".into(), embedded.description.clone())?;
+        for (keyword, text) in extra {
+            encoder.add_itxt_chunk((*keyword).into(), (*text).into())?;
+        }
         let mut writer = encoder.write_header()?;
         for frame in frames {
             let image = &frame.image;
@@ -465,7 +475,7 @@ pub fn animate(args: &AnimateArgs) -> Result<String> {
                 "--vertex and --fragment add a panel to the compare layout, not to --layout single"
             );
         }
-        animation.lab = Some(crate::commands::lab_program(vertex, fragment, &backend)?.0);
+        animation.lab = Some(crate::commands::lab_program(vertex, fragment, &backend)?);
     }
     let started = web_time::Instant::now();
     let mut progress = |done: usize, total: usize| {
@@ -490,9 +500,14 @@ pub fn animate(args: &AnimateArgs) -> Result<String> {
     let (width, height) = frames
         .first()
         .map_or((0, 0), |f| (f.image.width, f.image.height));
+    let lab_text = animation
+        .lab
+        .as_ref()
+        .map(crate::lab::LabProgramRef::png_text);
+    let extra = lab_text.as_ref().map_or(&[][..], |t| t.as_slice());
     match output {
         Output::AnimatedPng(path) => {
-            let bytes = encode_apng(&frames, args.fps, &embedded(&scene))?;
+            let bytes = encode_apng(&frames, args.fps, &embedded(&scene), extra)?;
             write_atomically(&path, &bytes, force)?;
             Ok(format!(
                 "wrote {} ({} frames, {width}x{height}, animated PNG)",
@@ -515,7 +530,9 @@ pub fn animate(args: &AnimateArgs) -> Result<String> {
             // Encoded before the first is written, so that a failure writes nothing.
             let encoded: Vec<Vec<u8>> = frames
                 .iter()
-                .map(|f| encode_png_with_alpha(&f.image, f.alpha.as_deref(), &embedded(&f.scene)))
+                .map(|f| {
+                    encode_png_with_text(&f.image, f.alpha.as_deref(), &embedded(&f.scene), extra)
+                })
                 .collect::<Result<_>>()?;
             for (name, bytes) in names.iter().zip(&encoded) {
                 write_atomically(name, bytes, force)?;

@@ -353,7 +353,7 @@ pub fn lab_program(
     vertex: &Path,
     fragment: &Path,
     backend: &Backend,
-) -> Result<(crate::lab::LabProgramRef, crate::lab::LabSources)> {
+) -> Result<crate::lab::LabProgramRef> {
     let read = |path: &Path| {
         std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))
     };
@@ -366,11 +366,11 @@ pub fn lab_program(
     if !backend.is_gpu() {
         return Err(needs_gpu(&backend.description).into());
     }
-    let lab = crate::lab::LabProgramRef {
+    Ok(crate::lab::LabProgramRef {
         generation: 1,
         program: std::sync::Arc::new(program),
-    };
-    Ok((lab, sources))
+        sources: std::sync::Arc::new(sources),
+    })
 }
 
 /// `shadelab render --vertex V --fragment F`: the scene drawn by a shader lab program,
@@ -387,7 +387,7 @@ fn render_lab(
     }
     let mut backend =
         Backend::new(RendererChoice::Gpu).map_err(|e| needs_gpu(&format!("{e:#}")))?;
-    let (lab, sources) = lab_program(vertex, fragment, &backend)?;
+    let lab = lab_program(vertex, fragment, &backend)?;
     let (image, coverage) =
         backend.render_program(scene, prepared, &lab, scene.image.width, scene.image.height)?;
     let description = format!(
@@ -406,10 +406,7 @@ fn render_lab(
         &image,
         alpha.as_deref(),
         &embedded,
-        &[
-            (crate::png_file::VERTEX_KEYWORD, &sources.vertex),
-            (crate::png_file::FRAGMENT_KEYWORD, &sources.fragment),
-        ],
+        &lab.png_text(),
     )?;
     write_atomically(&args.scene.output, &bytes, args.scene.force)?;
     Ok(format!(

@@ -99,20 +99,30 @@ pub fn coverage_alpha(coverage: &[bool]) -> Vec<u8> {
     coverage.iter().map(|c| if *c { 255 } else { 0 }).collect()
 }
 
-/// Reads the embedded scene (and the command that made the image) from a PNG.
-pub fn read_embedded(path: &Path) -> Result<(Scene, String)> {
+/// Reads a PNG's text chunks (iTXt), as (keyword, text) pairs in the file's order.
+pub fn read_text_chunks(path: &Path) -> Result<Vec<(String, String)>> {
     let file =
         std::fs::File::open(path).with_context(|| format!("{}: cannot read", path.display()))?;
     let decoder = png::Decoder::new(std::io::BufReader::new(file));
     let reader = decoder
         .read_info()
         .with_context(|| format!("{}: not a PNG file", path.display()))?;
-    let info = reader.info();
+    Ok(reader
+        .info()
+        .utf8_text
+        .iter()
+        .filter_map(|c| Some((c.keyword.clone(), c.get_text().ok()?)))
+        .collect())
+}
+
+/// Reads the embedded scene (and the command that made the image) from a PNG.
+pub fn read_embedded(path: &Path) -> Result<(Scene, String)> {
+    let chunks = read_text_chunks(path)?;
     let text = |keyword: &str| {
-        info.utf8_text
+        chunks
             .iter()
-            .find(|c| c.keyword == keyword)
-            .and_then(|c| c.get_text().ok())
+            .find(|(k, _)| k == keyword)
+            .map(|(_, text)| text.clone())
     };
     let Some(scene_toml) = text(SCENE_KEYWORD) else {
         bail!(

@@ -409,6 +409,29 @@ fn animate_adds_a_my_shader_panel() {
         four > three + 90,
         "a fourth panel: {three} -> {four} pixels wide"
     );
+    // The animation says what drew its fourth panel: both sources, as given.
+    let chunks = shadelab::png_file::read_text_chunks(Path::new(&lab_path)).unwrap();
+    let chunk = |keyword: &str| {
+        chunks
+            .iter()
+            .find(|(k, _)| k == keyword)
+            .map(|(_, t)| t.clone())
+    };
+    assert_eq!(
+        chunk(shadelab::png_file::VERTEX_KEYWORD),
+        Some(std::fs::read_to_string(&vert).unwrap())
+    );
+    assert_eq!(
+        chunk(shadelab::png_file::FRAGMENT_KEYWORD),
+        Some(std::fs::read_to_string(&frag).unwrap())
+    );
+    let plain_chunks = shadelab::png_file::read_text_chunks(Path::new(&plain_path)).unwrap();
+    assert!(
+        plain_chunks
+            .iter()
+            .all(|(k, _)| k != shadelab::png_file::VERTEX_KEYWORD),
+        "an animation without a custom panel embeds no shader"
+    );
     let (cpu, _) = run(
         "cpu.png",
         &["--vertex", &vert, "--fragment", &frag, "--renderer", "cpu"],

@@ -111,6 +111,19 @@ pub fn compile(sources: &LabSources) -> Result<ShaderProgram, CompileError> {
 pub struct LabProgramRef {
     pub generation: u64,
     pub program: std::sync::Arc<ShaderProgram>,
+    /// What it was compiled from: embedded in the images it draws.
+    pub sources: std::sync::Arc<LabSources>,
+}
+
+impl LabProgramRef {
+    /// The sources as PNG text chunks (keyword, text), for an image this program drew.
+    #[must_use]
+    pub fn png_text(&self) -> [(&'static str, &str); 2] {
+        [
+            (crate::png_file::VERTEX_KEYWORD, &self.sources.vertex),
+            (crate::png_file::FRAGMENT_KEYWORD, &self.sources.fragment),
+        ]
+    }
 }
 
 impl PartialEq for LabProgramRef {

@@ -17,6 +17,12 @@ pub enum Command {
     OpenObjDialog,
     OpenSceneDialog,
     SaveSceneDialog,
+    /// Open a scene given as text (an exercise's): the name its messages give it.
+    OpenSceneText(String, &'static str),
+    /// Open `.vert`/`.frag` files into the Shader lab.
+    OpenShaderDialog,
+    /// Save the Shader lab's two shaders as `NAME.vert` and `NAME.frag`.
+    SaveShaderDialog,
     ExportPng,
     ResetDefaults,
     FrameMesh,

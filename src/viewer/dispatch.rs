@@ -16,6 +16,9 @@ impl ViewerApp {
             Command::OpenObjDialog => self.pick(FileKind::Obj, ctx),
             Command::OpenSceneDialog => self.pick(FileKind::Scene, ctx),
             Command::SaveSceneDialog => self.save_scene(),
+            Command::OpenSceneText(name, text) => self.state.open_scene_text(&name, text),
+            Command::OpenShaderDialog => self.pick_shaders(ctx),
+            Command::SaveShaderDialog => self.save_shaders(),
             Command::ExportPng => {
                 self.export_png();
                 ctx.request_repaint();
@@ -65,6 +68,68 @@ impl ViewerApp {
         }
         #[cfg(target_arch = "wasm32")]
         files::pick_into(kind, &self.inbox, ctx);
+    }
+
+    /// Opens `.vert`/`.frag` files into the Shader lab (one or both).
+    fn pick_shaders(&mut self, ctx: &egui::Context) {
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let _ = ctx;
+            for path in files::pick_paths(FileKind::Shader) {
+                self.state.open_path(&path);
+            }
+        }
+        #[cfg(target_arch = "wasm32")]
+        files::pick_many_into(FileKind::Shader, &self.inbox, ctx);
+    }
+
+    /// Saves the Shader lab's shaders as `NAME.vert` and `NAME.frag` side by side: a
+    /// dialog (it asks before replacing the file it names) and atomic writes on the
+    /// desktop, two downloads in the browser.
+    fn save_shaders(&mut self) {
+        let sources = self.state.settings.shader_lab.sources.clone();
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Some(path) = files::save_path(FileKind::Shader, "my_shader.vert") {
+            let vertex = path.with_extension("vert");
+            let fragment = path.with_extension("frag");
+            // The dialog asked about the file it names; the other one beside it is asked
+            // about here.
+            let other = if path == fragment { &vertex } else { &fragment };
+            if other.exists() && !files::confirm_replace(other) {
+                self.state.status = Some(format!("not saved: {} kept", other.display()));
+                return;
+            }
+            let written = [(&vertex, &sources.vertex), (&fragment, &sources.fragment)]
+                .into_iter()
+                .try_for_each(|(file, text)| {
+                    crate::atomic_file::write_atomically(file, text.as_bytes(), true)
+                });
+            match written {
+                Ok(()) => {
+                    self.state.status = Some(format!(
+                        "saved {} and {}",
+                        vertex.display(),
+                        fragment.display()
+                    ));
+                }
+                Err(e) => self.state.error = Some(format!("{e:#}")),
+            }
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            files::download(
+                FileKind::Shader,
+                "my_shader.vert",
+                sources.vertex.into_bytes(),
+            );
+            files::download(
+                FileKind::Shader,
+                "my_shader.frag",
+                sources.fragment.into_bytes(),
+            );
+            self.state.status =
+                Some("my_shader.vert and my_shader.frag offered as downloads".into());
+        }
     }
 
     /// Saves the scene on screen: a dialog and an atomic write on the desktop, a download

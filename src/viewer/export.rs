@@ -179,19 +179,17 @@ pub fn export_comparison_png(
         command: "compare".into(),
         description: format!("shadelab viewer export; {}", setup.renderer_line),
     };
-    // A panel drawn by the student's shader: its sources go into the PNG beside the scene.
-    let custom = (0..panels.len()).any(|i| view.panel_lab(i).is_some());
-    let sources = &view.settings.shader_lab.sources;
-    let extra: &[(&str, &str)] = if custom {
-        &[
-            (crate::png_file::VERTEX_KEYWORD, &sources.vertex),
-            (crate::png_file::FRAGMENT_KEYWORD, &sources.fragment),
-        ]
-    } else {
-        &[]
-    };
+    // A panel drawn by the student's shader: the sources of the program that drew it (not
+    // the editor's text, which may not compile) go into the PNG beside the scene.
+    let lab = (0..panels.len()).find_map(|i| view.panel_lab(i));
+    let extra = lab.as_ref().map(crate::lab::LabProgramRef::png_text);
     Ok((
-        crate::png_file::encode_png_with_text(&image, alpha.as_deref(), &embedded, extra)?,
+        crate::png_file::encode_png_with_text(
+            &image,
+            alpha.as_deref(),
+            &embedded,
+            extra.as_ref().map_or(&[], |e| e.as_slice()),
+        )?,
         format!("{}x{}", image.width, image.height),
     ))
 }

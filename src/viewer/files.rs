@@ -37,6 +37,8 @@ pub enum FileKind {
     Obj,
     Scene,
     Png,
+    /// A GLSL vertex or fragment shader (`.vert`, `.frag`).
+    Shader,
 }
 
 impl FileKind {
@@ -45,6 +47,7 @@ impl FileKind {
             Self::Obj => ("Wavefront OBJ", &["obj", "OBJ"]),
             Self::Scene => ("shadelab scene", &["toml"]),
             Self::Png => ("PNG image", &["png"]),
+            Self::Shader => ("GLSL shader", &["vert", "frag"]),
         }
     }
 }
@@ -59,6 +62,17 @@ pub fn pick_path(kind: FileKind) -> Option<std::path::PathBuf> {
         .pick_file()
 }
 
+/// The desktop's open dialog, several files at once.
+#[cfg(not(target_arch = "wasm32"))]
+#[must_use]
+pub fn pick_paths(kind: FileKind) -> Vec<std::path::PathBuf> {
+    let (name, extensions) = kind.filter();
+    rfd::FileDialog::new()
+        .add_filter(name, extensions)
+        .pick_files()
+        .unwrap_or_default()
+}
+
 /// The desktop's save dialog (it asks before replacing a file).
 #[cfg(not(target_arch = "wasm32"))]
 #[must_use]
@@ -68,6 +82,20 @@ pub fn save_path(kind: FileKind, file_name: &str) -> Option<std::path::PathBuf> 
         .add_filter(name, extensions)
         .set_file_name(file_name)
         .save_file()
+}
+
+/// Asks whether to replace `path`, which exists (a second file a save writes beside the
+/// one its dialog asked about).
+#[cfg(not(target_arch = "wasm32"))]
+#[must_use]
+pub fn confirm_replace(path: &std::path::Path) -> bool {
+    rfd::MessageDialog::new()
+        .set_level(rfd::MessageLevel::Warning)
+        .set_title("Replace the file?")
+        .set_description(format!("{} exists. Replace it?", path.display()))
+        .set_buttons(rfd::MessageButtons::YesNo)
+        .show()
+        == rfd::MessageDialogResult::Yes
 }
 
 /// The browser's file picker; the file lands in `inbox` and a repaint is asked for.
@@ -81,14 +109,37 @@ pub fn pick_into(kind: FileKind, inbox: &Inbox, ctx: &eframe::egui::Context) {
             .pick_file()
             .await
         {
-            let bytes = file.read().await;
-            inbox.push(PickedFile {
-                name: file.file_name(),
-                bytes: bytes.into(),
-            });
-            ctx.request_repaint();
+            receive(&inbox, &ctx, &file).await;
         }
     });
+}
+
+/// The browser's file picker, several files at once; each lands in `inbox`.
+#[cfg(target_arch = "wasm32")]
+pub fn pick_many_into(kind: FileKind, inbox: &Inbox, ctx: &eframe::egui::Context) {
+    let (inbox, ctx) = (inbox.clone(), ctx.clone());
+    wasm_bindgen_futures::spawn_local(async move {
+        let (name, extensions) = kind.filter();
+        for file in rfd::AsyncFileDialog::new()
+            .add_filter(name, extensions)
+            .pick_files()
+            .await
+            .unwrap_or_default()
+        {
+            receive(&inbox, &ctx, &file).await;
+        }
+    });
+}
+
+/// Reads a picked file into `inbox` and asks for a repaint.
+#[cfg(target_arch = "wasm32")]
+async fn receive(inbox: &Inbox, ctx: &eframe::egui::Context, file: &rfd::FileHandle) {
+    let bytes = file.read().await;
+    inbox.push(PickedFile {
+        name: file.file_name(),
+        bytes: bytes.into(),
+    });
+    ctx.request_repaint();
 }
 
 /// Offers `bytes` as a download called `file_name` (the browser asks where, or saves to

@@ -407,7 +407,7 @@ impl eframe::App for ViewerApp {
         self.windows.record.show(&ctx, &scene);
         self.windows
             .shader_lab
-            .show(&ctx, &mut self.state, &mut self.renderer);
+            .show(&ctx, &mut self.state, &mut self.renderer, &mut commands);
 
         self.state.sync(&before);
         for command in commands {

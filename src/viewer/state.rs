@@ -119,6 +119,13 @@ impl ViewerState {
     /// Opens a scene (.toml) or a mesh (.obj, or anything else, read as OBJ). On failure
     /// the current scene and mesh are kept and the error names the file.
     pub fn open_path(&mut self, path: &Path) {
+        if shader_stage(&path.to_string_lossy()).is_some() {
+            match std::fs::read(path) {
+                Ok(bytes) => self.open_shader_bytes(&path.display().to_string(), &bytes),
+                Err(e) => self.error = Some(format!("{}: cannot read ({e})", path.display())),
+            }
+            return;
+        }
         let is_scene = path
             .extension()
             .and_then(|e| e.to_str())
@@ -161,6 +168,10 @@ impl ViewerState {
     /// Opens a file handed over as bytes (the browser has no paths): a scene (`.toml`) or
     /// a mesh (anything else, read as OBJ), kept in memory for rebuilds.
     pub fn open_bytes(&mut self, name: &str, bytes: &[u8]) {
+        if shader_stage(name).is_some() {
+            self.open_shader_bytes(name, bytes);
+            return;
+        }
         if name.to_ascii_lowercase().ends_with(".toml") {
             match std::str::from_utf8(bytes) {
                 Ok(text) => self.open_scene_text(name, text),
@@ -200,6 +211,35 @@ impl ViewerState {
         } else {
             self.settings = previous;
         }
+    }
+
+    /// Puts a shader file into the Shader lab: a `.vert` replaces the student's vertex
+    /// shader, a `.frag` the fragment shader, and the window opens on it (a panel draws it
+    /// if none did). The lab compiles it on its next frame. A file that is not UTF-8 text
+    /// changes nothing but the error, which names it.
+    pub fn open_shader_bytes(&mut self, name: &str, bytes: &[u8]) {
+        let Some(stage) = shader_stage(name) else {
+            self.error = Some(format!("{name}: not a .vert or .frag shader"));
+            return;
+        };
+        let Ok(text) = std::str::from_utf8(bytes) else {
+            self.error = Some(format!("{name}: not a text file (UTF-8)"));
+            return;
+        };
+        let lab = &mut self.settings.shader_lab;
+        match stage {
+            ShaderStage::Vertex => lab.sources.vertex = text.to_string(),
+            ShaderStage::Fragment => lab.sources.fragment = text.to_string(),
+        }
+        lab.open = true;
+        let target = lab.target;
+        if !self.settings.panels.iter().any(|p| p.custom)
+            && !matches!(&self.settings.fourth_panel, settings::FourthPanel::Panel(p) if p.custom)
+        {
+            super::windows::shader_lab::show_in_fourth_panel(&mut self.settings, target);
+        }
+        self.error = None;
+        self.status = Some(format!("Shader lab: opened {name}"));
     }
 
     /// Opens a lesson of the Lessons menu; on failure nothing changes but the error.
@@ -419,6 +459,26 @@ impl ViewerState {
     }
 }
 
+/// The two stages a shader file can hold.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ShaderStage {
+    Vertex,
+    Fragment,
+}
+
+/// The stage of a shader file, by its extension (`.vert`, `.frag`, in any case).
+#[must_use]
+pub fn shader_stage(name: &str) -> Option<ShaderStage> {
+    let extension = Path::new(name).extension()?.to_str()?;
+    if extension.eq_ignore_ascii_case("vert") {
+        Some(ShaderStage::Vertex)
+    } else if extension.eq_ignore_ascii_case("frag") {
+        Some(ShaderStage::Fragment)
+    } else {
+        None
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use shading_core::glam::Vec3;
@@ -552,5 +612,52 @@ mod tests {
         assert_eq!(lessons::by_number(4), Some(LessonId::Perspective));
         assert_eq!(lessons::by_number(0), None);
         assert_eq!(lessons::by_number(11), None);
+    }
+
+    /// A `.vert` and a `.frag` (dropped, opened, or picked in the browser) land in the
+    /// Shader lab's two editors, open the window and give a panel to draw them; the scene
+    /// and the mesh stay as they were.
+    #[test]
+    fn shader_files_open_in_the_shader_lab() {
+        let dir = tempfile::tempdir().unwrap();
+        let vertex = dir.path().join("mine.vert");
+        std::fs::write(&vertex, "// my vertex shader\n").unwrap();
+        let mut state = ViewerState::new(Settings::default());
+        let (scene, generation) = (state.settings.scene.clone(), state.generation);
+        state.open_path(&vertex);
+        state.open_bytes("Mine.FRAG", b"// my fragment shader\n");
+        let lab = &state.settings.shader_lab;
+        assert!(state.error.is_none(), "{:?}", state.error);
+        assert_eq!(lab.sources.vertex, "// my vertex shader\n");
+        assert_eq!(lab.sources.fragment, "// my fragment shader\n");
+        assert!(lab.open, "the window opens on the file");
+        assert!(
+            matches!(&state.settings.fourth_panel, settings::FourthPanel::Panel(p) if p.custom),
+            "a panel draws the student's shader"
+        );
+        assert_eq!(state.settings.scene, scene, "the scene is untouched");
+        assert_eq!(state.generation, generation, "the mesh is not rebuilt");
+    }
+
+    /// A shader file that cannot be read, or is not text, names itself and keeps the
+    /// student's text.
+    #[test]
+    fn a_bad_shader_file_names_itself_and_keeps_the_text() {
+        let mut state = ViewerState::new(Settings::default());
+        state.settings.shader_lab.sources.fragment = "// kept\n".into();
+        state.open_bytes("binary.frag", &[0xff, 0xfe, 0x00, 0x80]);
+        let error = state.error.clone().unwrap_or_default();
+        assert!(
+            error.contains("binary.frag") && error.contains("UTF-8"),
+            "{error}"
+        );
+        state.open_path(Path::new("/no/such/folder/missing.vert"));
+        let error = state.error.clone().unwrap_or_default();
+        assert!(
+            error.contains("missing.vert") && error.contains("cannot read"),
+            "{error}"
+        );
+        assert_eq!(state.settings.shader_lab.sources.fragment, "// kept\n");
+        assert!(!state.settings.shader_lab.open);
     }
 }

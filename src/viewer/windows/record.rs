@@ -88,7 +88,12 @@ pub fn record(
         command: "animate".into(),
         description: sweep,
     };
-    let bytes = encode_apng(&frames, animation.fps, &embedded)?;
+    let lab_text = animation
+        .lab
+        .as_ref()
+        .map(crate::lab::LabProgramRef::png_text);
+    let extra = lab_text.as_ref().map_or(&[][..], |t| t.as_slice());
+    let bytes = encode_apng(&frames, animation.fps, &embedded, extra)?;
     write_atomically(path, &bytes, false)?;
     Ok(format!(
         "wrote {} ({} frames)",

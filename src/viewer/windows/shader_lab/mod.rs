@@ -19,10 +19,9 @@ use shading_gpu::glsl::twins::{FLAT_PROVOKING, builtin_glsl};
 use web_time::{Duration, Instant};
 
 mod editor;
-#[cfg(not(target_arch = "wasm32"))]
-mod files;
 
 use self::editor::{Tab, editor_ui};
+use super::super::commands::Command;
 use super::super::render::PanelRenderer;
 use super::super::settings::{FourthPanel, PanelSettings, Settings};
 use super::super::state::ViewerState;
@@ -112,6 +111,7 @@ impl ShaderLabWindow {
                 state.lab_program = Some(LabProgramRef {
                     generation: self.program_generation,
                     program: Arc::new(program),
+                    sources: Arc::new(lab.sources.clone()),
                 });
                 self.error = None;
             }
@@ -209,6 +209,7 @@ impl ShaderLabWindow {
         ctx: &egui::Context,
         state: &mut ViewerState,
         renderer: &mut PanelRenderer,
+        commands: &mut Vec<Command>,
     ) {
         if !state.settings.shader_lab.open {
             // Custom panels draw the program with the window closed too.
@@ -222,7 +223,6 @@ impl ShaderLabWindow {
             ))
         });
         let mut open = true;
-        let mut load_scene: Option<(String, &'static str)> = None;
         let mut edited = false;
         let window_error = self.error.clone();
         egui::Window::new("Shader lab")
@@ -237,8 +237,8 @@ impl ShaderLabWindow {
                     lab,
                     &mut settings.panels,
                     &mut settings.fourth_panel,
-                    &mut load_scene,
                     &mut edited,
+                    commands,
                 );
                 ui.separator();
                 self.results_ui(ui, lab);
@@ -249,9 +249,6 @@ impl ShaderLabWindow {
         if edited {
             self.edited_at = Some(Instant::now());
             ctx.request_repaint_after(DEBOUNCE);
-        }
-        if let Some((name, text)) = load_scene {
-            state.open_scene_text(&name, text);
         }
         self.compile_if_due(state, compile_now);
         if self.edited_at.is_some() {
@@ -266,8 +263,8 @@ impl ShaderLabWindow {
         lab: &mut LabSettings,
         panels: &mut [PanelSettings; 3],
         fourth: &mut FourthPanel,
-        load_scene: &mut Option<(String, &'static str)>,
         edited: &mut bool,
+        commands: &mut Vec<Command>,
     ) {
         ui.horizontal_wrapped(|ui| {
             let exercise_label = ui.label("Exercise:").id;
@@ -301,7 +298,10 @@ impl ShaderLabWindow {
                             lab.sources = e.starter();
                             self.show_solution = false;
                             *edited = true;
-                            *load_scene = Some((format!("exercise {}", e.folder), e.scene_toml));
+                            commands.push(Command::OpenSceneText(
+                                format!("exercise {}", e.folder),
+                                e.scene_toml,
+                            ));
                             *fourth = FourthPanel::Panel(PanelSettings {
                                 mode: e.target.mode(),
                                 custom: true,
@@ -347,8 +347,20 @@ impl ShaderLabWindow {
                 };
                 *edited = true;
             }
-            #[cfg(not(target_arch = "wasm32"))]
-            files::files_ui(ui, lab, edited);
+            if ui
+                .button("Open…")
+                .on_hover_text("a .vert and/or a .frag file (dropping one on the window works too)")
+                .clicked()
+            {
+                commands.push(Command::OpenShaderDialog);
+            }
+            if ui
+                .button("Save…")
+                .on_hover_text("both shaders: NAME.vert and NAME.frag beside it")
+                .clicked()
+            {
+                commands.push(Command::SaveShaderDialog);
+            }
         });
         ui.horizontal_wrapped(|ui| {
             ui.label("Draw my shader in panel:");
