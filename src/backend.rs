@@ -15,7 +15,7 @@ use shading_core::raster::Visibility;
 use shading_core::render::{PreparedMesh, render_cpu, render_cpu_rgb8_shared};
 use shading_core::scene::Scene;
 use shading_core::shading::{ShadingMode, ShadingOptions};
-use shading_gpu::{FrameDescription, GpuContext, OffscreenRenderer};
+use shading_gpu::{DerivativePass, ErrorMapPass, FrameDescription, GpuContext, OffscreenRenderer};
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, ValueEnum)]
 pub enum RendererChoice {
@@ -45,6 +45,9 @@ pub struct Backend {
     share_visibility: bool,
     /// The generation of the shader lab program set on the GPU ([`Backend::render_program`]).
     lab_generation: Option<u64>,
+    /// The teaching views' GPU passes (their pipelines, made on first use).
+    derivative_pass: DerivativePass,
+    error_map_pass: ErrorMapPass,
 }
 
 impl Backend {
@@ -80,6 +83,8 @@ impl Backend {
             visibility: None,
             share_visibility: false,
             lab_generation: None,
+            derivative_pass: DerivativePass::default(),
+            error_map_pass: ErrorMapPass::default(),
         }
     }
 
@@ -94,6 +99,8 @@ impl Backend {
             visibility: None,
             share_visibility: false,
             lab_generation: None,
+            derivative_pass: DerivativePass::default(),
+            error_map_pass: ErrorMapPass::default(),
         }
     }
 
@@ -285,8 +292,8 @@ impl Backend {
     }
 
     /// The GPU, where it can draw the teaching views (compute shaders; not on WebGL2).
-    fn teaching_gpu(&mut self) -> Option<&mut OffscreenRenderer> {
-        self.gpu.as_mut().filter(|gpu| gpu.has_compute())
+    fn teaching_gpu(gpu: &mut Option<OffscreenRenderer>) -> Option<&mut OffscreenRenderer> {
+        gpu.as_mut().filter(|gpu| gpu.has_compute())
     }
 
     /// The derivative view of the panel `options` draw (shading-core's `derivative_view`;
@@ -301,10 +308,12 @@ impl Backend {
     ) -> Result<(Rgb8Image, String)> {
         let scene = &scene.in_render_space();
         let no_surface = needs_cpu_reference(options, prepared);
-        if let Some(gpu) = self.teaching_gpu().filter(|_| !no_surface) {
+        if let Some(gpu) = Self::teaching_gpu(&mut self.gpu).filter(|_| !no_surface) {
             let lighting = scene.lighting();
             let frame = FrameDescription::from_scene(scene, &lighting);
-            let view = gpu.render_derivative(&frame, options, width, height)?;
+            let view = self
+                .derivative_pass
+                .render(gpu, &frame, options, width, height)?;
             return Ok((view.image, derivative_caption(view.scale)));
         }
         let fb = render_cpu(scene, prepared, options, width, height)?;
@@ -329,13 +338,14 @@ impl Backend {
                 "the error map needs a mesh with an exact surface (the sphere kinds, the torus, the teapot)"
             );
         }
-        if let Some(gpu) = self
-            .teaching_gpu()
-            .filter(|_| prepared.render_mesh.analytic.is_some())
+        if let Some(gpu) =
+            Self::teaching_gpu(&mut self.gpu).filter(|_| prepared.render_mesh.analytic.is_some())
         {
             let lighting = scene.lighting();
             let frame = FrameDescription::from_scene(scene, &lighting);
-            let map = gpu.render_error_map(&frame, options, width, height)?;
+            let map = self
+                .error_map_pass
+                .render(gpu, &frame, options, width, height)?;
             return Ok((map.image, map.comparison));
         }
         let exact = ShadingOptions {

@@ -90,8 +90,10 @@ fn region(image: &Rgb8Image, [x, y, w, h]: [u32; 4]) -> Vec<[u8; 3]> {
     out
 }
 
+/// The first screen: the three methods and the exact surface they approximate, filling
+/// the 2x2 grid, each panel showing the mesh under its label, the three methods distinct.
 #[test]
-fn the_viewer_shows_three_distinct_labelled_panels() {
+fn the_first_screen_shows_the_three_methods_and_the_exact_surface() {
     if !has_xvfb() {
         return;
     }
@@ -99,7 +101,14 @@ fn the_viewer_shows_three_distinct_labelled_panels() {
     assert_eq!((image.width, image.height), (1280, 800));
     let panels = parse(&stdout);
     let titles: Vec<&str> = panels.iter().map(|p| p.title.as_str()).collect();
-    assert_eq!(titles, ["Flat", "Gouraud", "Phong"]);
+    assert_eq!(titles, ["Flat", "Gouraud", "Phong", "Reference"]);
+    // Two rows of two, the same size: no quarter of the window left empty.
+    let [a, b, c, d] = [0, 1, 2, 3].map(|i| panels[i].viewport);
+    assert!(
+        a[1] == b[1] && c[1] == d[1] && a[1] < c[1],
+        "two rows: {a:?} {b:?} {c:?} {d:?}"
+    );
+    assert!(a[0] == c[0] && b[0] == d[0] && a[0] < b[0], "two columns");
     let mut contents = Vec::new();
     for panel in &panels {
         let pixels = region(&image, panel.viewport);
@@ -217,7 +226,8 @@ fn a_big_mesh_on_a_software_adapter_is_shaded_by_the_cpu_and_says_so() {
         assert!(renderer.starts_with("GPU: "), "{renderer}");
     }
     let panels = parse(&stdout);
-    assert_eq!(panels.len(), 3, "{stdout}");
+    // Flat, Gouraud, Phong and the torus's exact surface.
+    assert_eq!(panels.len(), 4, "{stdout}");
     for panel in &panels {
         let pixels = region(&image, panel.viewport);
         let background = pixels[0];

@@ -11,7 +11,7 @@ use plotters::style::{FontStyle, register_font};
 use shading_core::image::Rgb8Image;
 use shading_core::shading::ShadingMode;
 
-use super::{MESHES, Row, pareto_front};
+use super::results::{MESHES, Row, pareto_front};
 use crate::palette::mode_rgb;
 use crate::png_file::{Embedded, encode_png};
 

@@ -1,11 +1,14 @@
 //! The shader lab: a student's GLSL drawn beside a built-in target and judged against it.
 //! [`LabTarget`] names what a program is checked against, [`check_program`] renders both
 //! and gives the verdict (shading-core's [`Verdict`]), [`exercises`] holds the exercises,
-//! [`check_command`] is `shadelab check`.
+//! [`check_command`] is `shadelab check`; [`program`] the compiled program itself.
 
 #[cfg(not(target_arch = "wasm32"))]
 pub mod check_command;
 pub mod exercises;
+pub mod program;
+
+pub use program::{CHECK_PROGRAM_ID, LabProgramRef, LabSources, compile};
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -17,8 +20,8 @@ use shading_core::render::PreparedMesh;
 use shading_core::scene::Scene;
 use shading_core::shading::ShadingMode;
 use shading_core::verdict::Verdict;
+use shading_gpu::CompileError;
 use shading_gpu::glsl::Stage;
-use shading_gpu::{CompileError, ShaderProgram, compile_program};
 
 use crate::backend::Backend;
 
@@ -96,45 +99,6 @@ impl LabTarget {
         scene
     }
 }
-
-/// A student's two sources (as a scene file's `[shader_lab]` holds them too).
-pub use shading_core::scene::LabShaders as LabSources;
-
-/// Compiles a student's sources (see [`shading_gpu::glsl`]).
-pub fn compile(sources: &LabSources) -> Result<ShaderProgram, CompileError> {
-    compile_program(&sources.vertex, &sources.fragment)
-}
-
-/// A compiled program as the viewer hands it to its panels and renderers: shared, and
-/// compared by its generation (one per successful compile).
-#[derive(Clone, Debug)]
-pub struct LabProgramRef {
-    pub generation: u64,
-    pub program: std::sync::Arc<ShaderProgram>,
-    /// What it was compiled from: embedded in the images it draws.
-    pub sources: std::sync::Arc<LabSources>,
-}
-
-impl LabProgramRef {
-    /// The sources as PNG text chunks (keyword, text), for an image this program drew.
-    #[must_use]
-    pub fn png_text(&self) -> [(&'static str, &str); 2] {
-        [
-            (crate::png_file::VERTEX_KEYWORD, &self.sources.vertex),
-            (crate::png_file::FRAGMENT_KEYWORD, &self.sources.fragment),
-        ]
-    }
-}
-
-impl PartialEq for LabProgramRef {
-    fn eq(&self, other: &Self) -> bool {
-        self.generation == other.generation
-    }
-}
-
-/// The id under which a program is set on the GPU (the command line's, and the viewer's
-/// panels').
-pub const CHECK_PROGRAM_ID: u64 = 0;
 
 /// A program checked against its target: both images with their coverage, and the verdict.
 pub struct Checked {

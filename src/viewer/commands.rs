@@ -9,6 +9,13 @@ use eframe::egui::{self, Key, Modifiers};
 use super::lessons::LessonId;
 use super::settings::StandardView;
 
+/// A pinned pixel: the panel and where in it (0 to 1 across and down).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pin {
+    pub panel: usize,
+    pub uv: [f32; 2],
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub enum Command {
     OpenPath(PathBuf),
@@ -31,7 +38,7 @@ pub enum Command {
     CloseLesson,
     CloseProbe,
     /// Explain the pixel of a panel (Alt + click).
-    PinExplain(super::windows::explain::Pin),
+    PinExplain(Pin),
     /// The open lesson's next or previous step (PageDown, PageUp: what clickers send).
     NextStep,
     PreviousStep,

@@ -71,32 +71,6 @@ pub struct ExportSetup<'a> {
     pub renderer_line: &'a str,
 }
 
-impl super::ViewerApp {
-    /// Renders every visible panel at `scale` times its size on screen, through the
-    /// command line's render path, draws the overlays and labels, and writes one PNG with
-    /// the scene embedded (never over an existing file). Returns the image size.
-    pub fn export_comparison(&mut self, path: &Path, scale: u32) -> Result<String> {
-        let (png, size) = self.export_comparison_png(scale)?;
-        write_atomically(path, &png, false)?;
-        Ok(size)
-    }
-
-    /// [`super::ViewerApp::export_comparison`]'s PNG file as bytes (the browser offers it
-    /// as a download), and the image size.
-    pub fn export_comparison_png(&mut self, scale: u32) -> Result<(Vec<u8>, String)> {
-        let renderer_line = self.renderer.description();
-        let setup = ExportSetup {
-            pixels_per_point: self.applied_zoom,
-            renderer_line: &renderer_line,
-        };
-        let view = ViewContext::new(&self.state, &self.layouts);
-        let backend = self
-            .renderer
-            .export_backend(&self.state.prepared, self.state.generation);
-        export_comparison_png(&view, backend, &setup, scale)
-    }
-}
-
 /// The comparison of every visible panel of `view`, rendered through `backend` at `scale`
 /// times its size on screen, as PNG bytes with the scene embedded, and the image size.
 pub fn export_comparison_png(

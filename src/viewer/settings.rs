@@ -6,6 +6,9 @@ use shading_core::camera::Camera;
 use shading_core::illumination::IlluminationModel;
 use shading_core::scene::Scene;
 use shading_core::shading::{Interpolation, NormalWeighting, ShadingMode};
+use shading_gpu::glsl::twins::builtin_glsl;
+
+use crate::lab::{LabSources, LabTarget};
 
 /// A lesson's identity, as settings remember it (stable across reordering); the lessons
 /// themselves are in `lessons.rs`.
@@ -156,7 +159,7 @@ pub struct Settings {
     /// The wipe's split, 0 (all B) to 1 (all A) across the panel.
     pub ab_wipe: f32,
     /// The shader lab: the student's GLSL, target, exercise and solved exercises.
-    pub shader_lab: super::windows::shader_lab::LabSettings,
+    pub shader_lab: LabSettings,
     /// Flicker: B is shown (else A); `X` toggles.
     pub ab_flicker_b: bool,
 }
@@ -251,14 +254,16 @@ impl Default for Settings {
                     ..PanelSettings::default()
                 },
             ],
-            fourth_panel: FourthPanel::Hidden,
+            // The exact surface beside the three methods: the ground truth they approximate
+            // (shown where the mesh has one), and it fills the 2x2 grid of the first screen.
+            fourth_panel: FourthPanel::Reference,
             arrangement: Arrangement::Auto,
             lesson_step: 0,
             predict_first: false,
             difference_range_codes: DEFAULT_DIFFERENCE_RANGE_CODES,
             ab_show: AbShow::Difference,
             ab_wipe: 0.5,
-            shader_lab: super::windows::shader_lab::LabSettings::default(),
+            shader_lab: LabSettings::default(),
             ab_flicker_b: false,
             overlays: Overlays::default(),
             side_panel_open: true,
@@ -308,8 +313,8 @@ impl Settings {
         // on screen carries none; saving adds it back while a panel draws it).
         if let Some(sources) = scene.shader_lab.take() {
             self.shader_lab.sources = sources;
-            if !(0..4).any(|i| self.shaded_panel(i).is_some_and(|p| p.custom)) {
-                super::windows::shader_lab::show_in_fourth_panel(self, self.shader_lab.target);
+            if !self.draws_lab() {
+                self.show_lab_in_fourth_panel(self.shader_lab.target);
             }
         }
         self.home_camera = scene.camera;
@@ -318,5 +323,61 @@ impl Settings {
             panel.model = scene.lighting.model;
         }
         self.scene = scene;
+    }
+}
+
+/// What the Shader lab keeps with the settings: the student's text (so that it survives a
+/// restart, and a reload in the browser), the target, the exercise and the ones solved.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct LabSettings {
+    pub open: bool,
+    pub sources: LabSources,
+    pub target: LabTarget,
+    /// The exercise being worked on (1-based), if any.
+    pub exercise: Option<usize>,
+    /// Exercises whose check passed.
+    pub solved: Vec<usize>,
+}
+
+impl Default for LabSettings {
+    /// The lab starts on the built-in Phong shaders in GLSL, which draw the Phong target
+    /// exactly: a working program to read and change.
+    fn default() -> Self {
+        let phong = builtin_glsl(ShadingMode::Phong).expect("Phong has a GLSL twin");
+        Self {
+            open: false,
+            sources: LabSources {
+                vertex: phong.vertex.into(),
+                fragment: phong.fragment.into(),
+            },
+            target: LabTarget::Phong,
+            exercise: None,
+            solved: Vec::new(),
+        }
+    }
+}
+
+impl Settings {
+    /// Whether any panel draws the student's shader.
+    #[must_use]
+    pub fn draws_lab(&self) -> bool {
+        (0..4).any(|i| self.shaded_panel(i).is_some_and(|p| p.custom))
+    }
+
+    /// Shows the student's shader as the fourth panel, beside the built-ins, in the
+    /// target's mode (what draws there where custom shaders cannot run).
+    pub fn show_lab_in_fourth_panel(&mut self, target: LabTarget) {
+        let model = match target {
+            LabTarget::BlinnPhong => IlluminationModel::BlinnPhong,
+            LabTarget::Phong => IlluminationModel::Phong,
+            LabTarget::Flat | LabTarget::Gouraud => self.scene.lighting.model,
+        };
+        self.fourth_panel = FourthPanel::Panel(PanelSettings {
+            mode: target.mode(),
+            model,
+            custom: true,
+            ..PanelSettings::default()
+        });
     }
 }

@@ -233,10 +233,8 @@ impl ViewerState {
         }
         lab.open = true;
         let target = lab.target;
-        if !self.settings.panels.iter().any(|p| p.custom)
-            && !matches!(&self.settings.fourth_panel, settings::FourthPanel::Panel(p) if p.custom)
-        {
-            super::windows::shader_lab::show_in_fourth_panel(&mut self.settings, target);
+        if !self.settings.draws_lab() {
+            self.settings.show_lab_in_fourth_panel(target);
         }
         self.error = None;
         self.status = Some(format!("Shader lab: opened {name}"));

@@ -2,8 +2,8 @@
 // 127.0.0.1, opens it in headless Chromium through playwright-core (software WebGL via
 // SwiftShader), and checks what a student opening the link would see:
 //   - the page starts without a page error, and the viewer reports its state;
-//   - three shaded, labelled panels (Flat, Gouraud, Phong), each showing the mesh, each
-//     different from the others;
+//   - four shaded, labelled panels (Flat, Gouraud, Phong and the exact surface), each
+//     showing the mesh, the three methods each different from the others;
 //   - a key (W: wireframe) changes the picture;
 //   - `#lesson=1` opens lesson 1 with its fourth panel, `#scene=teapot` the teapot;
 //   - an OBJ dropped on the page opens (the bunny's 3,674 triangles), and Export PNG
@@ -166,14 +166,14 @@ const waitFrames = async (page, panel, n) => {
   }
 };
 
-// The default page: three labelled, shaded, distinct panels.
+// The default page: three labelled, shaded, distinct panels and the exact surface.
 const first = await open('', 'default');
 check(first.state !== null, 'the viewer starts and reports its state');
 if (first.state) {
   console.log(`renderer: ${first.state.renderer}`);
   const titles = first.state.panels.map((p) => p.title);
-  check(JSON.stringify(titles) === JSON.stringify(['Flat', 'Gouraud', 'Phong']),
-    `three panels titled Flat, Gouraud, Phong (got ${JSON.stringify(titles)})`);
+  check(JSON.stringify(titles) === JSON.stringify(['Flat', 'Gouraud', 'Phong', 'Reference']),
+    `panels titled Flat, Gouraud, Phong, Reference (got ${JSON.stringify(titles)})`);
   const image = await shot(first.page, 'default');
   const contents = first.state.panels.map((p) => region(image, p));
   first.state.panels.forEach((p, k) => {
@@ -182,8 +182,9 @@ if (first.state) {
     const lit = pixels.filter((c) => Math.abs(c[0] - background[0]) + Math.abs(c[1] - background[1]) + Math.abs(c[2] - background[2]) > 30).length;
     check(lit * 10 > pixels.length, `${p.title}: the mesh covers ${lit} of ${pixels.length} pixels`);
   });
-  for (let i = 0; i < contents.length; i++) {
-    for (let j = i + 1; j < contents.length; j++) {
+  // The three methods differ from each other.
+  for (let i = 0; i < 3; i++) {
+    for (let j = i + 1; j < 3; j++) {
       const n = Math.min(contents[i].length, contents[j].length);
       let differing = 0;
       for (let k = 0; k < n; k++) {

@@ -13,7 +13,8 @@ use crate::compute::{
     unpack_rgba8, words,
 };
 use crate::context::GpuError;
-use crate::offscreen::{FrameDescription, OffscreenRenderer};
+use crate::frame::FrameDescription;
+use crate::offscreen::OffscreenRenderer;
 use crate::renderer::{FLOAT_TARGET_FORMAT, PipelineKey, Target};
 use crate::shaders::derivative_source;
 
@@ -28,7 +29,7 @@ pub struct GpuDerivativeView {
 
 /// The view's compute pipelines and their bind group layout, and the targets of the last
 /// size (kept, as the offscreen renderer keeps its own).
-pub(crate) struct DerivativePipelines {
+struct DerivativePipelines {
     layout: wgpu::BindGroupLayout,
     gradients: wgpu::ComputePipeline,
     scale: wgpu::ComputePipeline,
@@ -106,26 +107,34 @@ impl DerivativePipelines {
     }
 }
 
-impl OffscreenRenderer {
-    /// The derivative view of the panel that `options` draw (see shading-core's
-    /// `derivative_view`), at `width` x `height`.
-    pub fn render_derivative(
+/// The derivative view as a pass of an [`OffscreenRenderer`]: its compute pipelines and
+/// targets, made on first use and kept for the next frame.
+#[derive(Default)]
+pub struct DerivativePass {
+    pipelines: Option<DerivativePipelines>,
+}
+
+impl DerivativePass {
+    /// The derivative view of the panel that `options` draw with `gpu`'s mesh (see
+    /// shading-core's `derivative_view`), at `width` x `height`.
+    pub fn render(
         &mut self,
+        gpu: &mut OffscreenRenderer,
         frame: &FrameDescription<'_>,
         options: &ShadingOptions,
         width: u32,
         height: u32,
     ) -> Result<GpuDerivativeView, GpuError> {
         let (width, height) = (width.max(1), height.max(1));
-        self.check_teaching_view(
+        gpu.check_teaching_view(
             width,
             height,
             options.mode == shading_core::shading::ShadingMode::Reference,
         )?;
-        let scopes = self.push_error_scopes();
-        let device = self.context.device.clone();
+        let scopes = gpu.push_error_scopes();
+        let device = gpu.context.device.clone();
         let pipelines = self
-            .derivative
+            .pipelines
             .get_or_insert_with(|| DerivativePipelines::new(&device));
         // Taken out while the panel is drawn into it, put back below.
         let targets = match pipelines.targets.take() {
@@ -138,7 +147,7 @@ impl OffscreenRenderer {
         encoder.clear_buffer(&targets.statistics.storage, 0, None);
         let key = PipelineKey::for_options(options).into_target(Target::Float);
         let aspect = width as f32 / height as f32;
-        self.encode_pass_into(
+        gpu.encode_pass_into(
             &mut encoder,
             &targets.source,
             frame,
@@ -147,7 +156,7 @@ impl OffscreenRenderer {
             0,
             aspect,
         );
-        let Some(pipelines) = &mut self.derivative else {
+        let Some(pipelines) = &mut self.pipelines else {
             unreachable!("made above");
         };
         let groups = (width.div_ceil(8), height.div_ceil(8));
@@ -168,8 +177,8 @@ impl OffscreenRenderer {
             buffer.copy(&mut encoder);
         }
         let read = [&targets.gradients, &targets.statistics, &targets.colors];
-        let data = self.submit_and_read(scopes, encoder, &read);
-        if let Some(pipelines) = &mut self.derivative {
+        let data = gpu.submit_and_read(scopes, encoder, &read);
+        if let Some(pipelines) = &mut self.pipelines {
             pipelines.targets = Some(targets);
         }
         let data = data?;

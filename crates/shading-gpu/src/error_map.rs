@@ -14,8 +14,9 @@ use crate::compute::{
     unpack_rgba8, words,
 };
 use crate::context::GpuError;
-use crate::offscreen::{FrameDescription, OFFSCREEN_FORMAT, OffscreenRenderer};
-use crate::renderer::PipelineKey;
+use crate::frame::FrameDescription;
+use crate::offscreen::OffscreenRenderer;
+use crate::renderer::{OFFSCREEN_FORMAT, PipelineKey};
 use crate::shaders::error_map_source;
 
 /// The error heat map as the GPU drew it.
@@ -31,7 +32,7 @@ pub struct GpuErrorMap {
 
 /// The pass's compute pipeline and its bind group layout, and the targets of the last
 /// size.
-pub(crate) struct ErrorMapPipelines {
+struct ErrorMapPipelines {
     layout: wgpu::BindGroupLayout,
     pipeline: wgpu::ComputePipeline,
     targets: Option<ErrorMapTargets>,
@@ -109,22 +110,30 @@ impl ErrorMapPipelines {
 /// The sums' words, in `shaders/error_map.wgsl`'s order.
 const SUM_WORDS: usize = 9;
 
-impl OffscreenRenderer {
-    /// The error heat map of the panel `options` draw against the analytic reference (the
-    /// mesh must have an exact surface), at `width` x `height`.
-    pub fn render_error_map(
+/// The error map as a pass of an [`OffscreenRenderer`]: its compute pipelines and targets,
+/// made on first use and kept for the next frame.
+#[derive(Default)]
+pub struct ErrorMapPass {
+    pipelines: Option<ErrorMapPipelines>,
+}
+
+impl ErrorMapPass {
+    /// The error heat map of the panel `options` draw with `gpu`'s mesh against the
+    /// analytic reference (the mesh must have an exact surface), at `width` x `height`.
+    pub fn render(
         &mut self,
+        gpu: &mut OffscreenRenderer,
         frame: &FrameDescription<'_>,
         options: &ShadingOptions,
         width: u32,
         height: u32,
     ) -> Result<GpuErrorMap, GpuError> {
         let (width, height) = (width.max(1), height.max(1));
-        self.check_teaching_view(width, height, true)?;
-        let scopes = self.push_error_scopes();
-        let device = self.context.device.clone();
+        gpu.check_teaching_view(width, height, true)?;
+        let scopes = gpu.push_error_scopes();
+        let device = gpu.context.device.clone();
         let pipelines = self
-            .error_map
+            .pipelines
             .get_or_insert_with(|| ErrorMapPipelines::new(&device));
         // Taken out while the panels are drawn into it, put back below.
         let targets = match pipelines.targets.take() {
@@ -145,9 +154,9 @@ impl OffscreenRenderer {
             .enumerate()
         {
             let key = PipelineKey::for_options(options);
-            self.encode_pass_into(&mut encoder, target, frame, options, key, panel, aspect);
+            gpu.encode_pass_into(&mut encoder, target, frame, options, key, panel, aspect);
         }
-        let Some(pipelines) = &self.error_map else {
+        let Some(pipelines) = &self.pipelines else {
             unreachable!("made above");
         };
         {
@@ -163,8 +172,8 @@ impl OffscreenRenderer {
             buffer.copy(&mut encoder);
         }
         let read = [&targets.errors, &targets.colors, &targets.sums];
-        let data = self.submit_and_read(scopes, encoder, &read);
-        if let Some(pipelines) = &mut self.error_map {
+        let data = gpu.submit_and_read(scopes, encoder, &read);
+        if let Some(pipelines) = &mut self.pipelines {
             pipelines.targets = Some(targets);
         }
         let data = data?;

@@ -1,13 +1,10 @@
 //! The shader lab's programs on the GPU: their pipelines, by program id and culling, made
 //! with the same pipeline layout (the frame uniforms), colour and depth targets as the
-//! built-in modes, and the per-corner vertex data they read beside the flat buffer.
+//! built-in modes, reading the flat buffer and the per-corner [`LabVertex`] buffer.
 
 use std::collections::HashMap;
 
-use bytemuck::{Pod, Zeroable};
-use shading_core::mesh::RenderMesh;
-
-use crate::mesh_buffers::FlatVertex;
+use crate::mesh_buffers::{FlatVertex, LabVertex};
 
 /// The lab programs' vertex layout: the flat buffer (location 0 the corner, 2 its
 /// polygon's centroid, 3 its face normal) and [`LabVertex`] (1 the corner's vertex normal,
@@ -16,32 +13,6 @@ const LAB_FLAT_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
     wgpu::vertex_attr_array![0 => Float32x3, 2 => Float32x3, 3 => Float32x3];
 const LAB_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
     wgpu::vertex_attr_array![1 => Float32x3, 4 => Float32x3, 5 => Float32x3];
-
-/// Per triangle corner, beside [`FlatVertex`], for the lab programs.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
-pub(crate) struct LabVertex {
-    n_in_world: [f32; 3],
-    position_in_object: [f32; 3],
-    n_in_object: [f32; 3],
-}
-
-/// The [`LabVertex`] of every triangle corner of `mesh`, in draw order.
-pub(crate) fn lab_vertices(mesh: &RenderMesh) -> Vec<LabVertex> {
-    mesh.triangles
-        .iter()
-        .flat_map(|triangle| {
-            triangle.map(|v| {
-                let (position_in_object, n_in_object) = mesh.in_object_space(v as usize);
-                LabVertex {
-                    n_in_world: mesh.normals[v as usize].to_array(),
-                    position_in_object: position_in_object.to_array(),
-                    n_in_object: n_in_object.to_array(),
-                }
-            })
-        })
-        .collect()
-}
 
 /// What a lab pipeline draws into, as the renderer's own pipelines.
 pub(crate) struct LabTarget<'a> {

@@ -6,7 +6,6 @@ use bytemuck::{Pod, Zeroable};
 use shading_core::mesh::RenderMesh;
 use wgpu::util::DeviceExt;
 
-use crate::lab_pipelines::lab_vertices;
 use crate::uniforms::SurfaceUniforms;
 
 /// Vertex of the shared (indexed) buffer used by Gouraud and Phong.
@@ -25,6 +24,32 @@ pub(crate) struct FlatVertex {
     position_in_world: [f32; 3],
     centroid_in_world: [f32; 3],
     n_in_world: [f32; 3],
+}
+
+/// Per triangle corner, beside [`FlatVertex`], for the lab programs.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub(crate) struct LabVertex {
+    n_in_world: [f32; 3],
+    position_in_object: [f32; 3],
+    n_in_object: [f32; 3],
+}
+
+/// The [`LabVertex`] of every triangle corner of `mesh`, in draw order.
+pub(crate) fn lab_vertices(mesh: &RenderMesh) -> Vec<LabVertex> {
+    mesh.triangles
+        .iter()
+        .flat_map(|triangle| {
+            triangle.map(|v| {
+                let (position_in_object, n_in_object) = mesh.in_object_space(v as usize);
+                LabVertex {
+                    n_in_world: mesh.normals[v as usize].to_array(),
+                    position_in_object: position_in_object.to_array(),
+                    n_in_object: n_in_object.to_array(),
+                }
+            })
+        })
+        .collect()
 }
 
 pub(crate) struct MeshBuffers {

@@ -1,72 +1,22 @@
-//! Offscreen rendering into the renderer's own colour and depth textures, with read-back
-//! to memory (rows padded to 256 bytes on the GPU, unpadded here). The targets are kept
-//! between frames of the same size, and where the device has timestamp queries the render
-//! pass is timed on the GPU.
+//! Offscreen rendering into the renderer's own colour and depth textures ([`crate::targets`]),
+//! with read-back to memory (rows padded to 256 bytes on the GPU, unpadded here). The
+//! targets are kept between frames of the same size, and where the device has timestamp
+//! queries the render pass is timed on the GPU. The teaching passes
+//! ([`crate::derivative::DerivativePass`], [`crate::error_map::ErrorMapPass`]) run with an
+//! [`OffscreenRenderer`] they are handed.
 
-use shading_core::camera::Camera;
 use shading_core::color::{Gamma, encode_rgb8};
 use shading_core::glam::Vec3;
-use shading_core::illumination::{Lighting, Material};
 use shading_core::image::Rgb8Image;
 use shading_core::mesh::RenderMesh;
 use shading_core::normal_error::NORMAL_ERROR_BACKGROUND;
-use shading_core::shading::{Interpolation, ShadingMode, ShadingOptions};
+use shading_core::shading::{ShadingMode, ShadingOptions};
 
+use crate::compute::{ColorTarget, StorageReadback};
 use crate::context::{GpuContext, GpuError};
-use crate::renderer::{MeshRenderer, PassKind, PipelineKey};
-use crate::uniforms::FrameUniforms;
-
-/// The colour format of offscreen targets: the shaders write sRGB-encoded values into a
-/// plain UNORM target, exactly as into egui's surface.
-pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
-pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
-
-/// What one offscreen frame needs besides the mesh.
-#[derive(Clone, Copy, Debug)]
-pub struct FrameDescription<'a> {
-    pub camera: &'a Camera,
-    pub material: &'a Material,
-    pub lighting: &'a Lighting,
-    pub gamma: Gamma,
-    /// Linear RGB.
-    pub background: Vec3,
-    /// The scene's `[mesh] scale` (world_from_object), for the shader lab's object space.
-    pub object_scale: Vec3,
-}
-
-impl<'a> FrameDescription<'a> {
-    /// The frame a scene describes; `lighting` is `scene.lighting()`, owned by the caller.
-    #[must_use]
-    pub fn from_scene(scene: &'a shading_core::scene::Scene, lighting: &'a Lighting) -> Self {
-        Self {
-            camera: &scene.camera,
-            material: &scene.material,
-            lighting,
-            gamma: scene.lighting.gamma,
-            background: scene.image.background,
-            object_scale: scene.mesh.scale,
-        }
-    }
-
-    /// The uniforms of this frame drawn with `options` into a target of `aspect` (width
-    /// over height): the one place offscreen frames and the viewer's panels get them.
-    #[must_use]
-    pub fn uniforms(&self, options: &ShadingOptions, aspect: f32) -> FrameUniforms {
-        FrameUniforms {
-            affine: u32::from(options.interpolation == Interpolation::Affine),
-            world_from_object: shading_core::glam::Mat4::from_scale(self.object_scale)
-                .to_cols_array_2d(),
-            ..FrameUniforms::new(
-                self.camera,
-                aspect,
-                self.material,
-                self.lighting,
-                options.renormalize,
-                self.gamma,
-            )
-        }
-    }
-}
+use crate::frame::FrameDescription;
+use crate::renderer::{DEPTH_FORMAT, MeshRenderer, OFFSCREEN_FORMAT, PassKind, PipelineKey};
+use crate::targets::{PassTimer, Targets};
 
 /// A GPU renderer for export and tests: a device, the mesh renderer and its mesh.
 pub struct OffscreenRenderer {
@@ -78,102 +28,6 @@ pub struct OffscreenRenderer {
     pub last_pass_ms: Option<f64>,
     /// Set by [`OffscreenRenderer::fail_next_read_back`] (tests only).
     pub(crate) fail_next_read_back: bool,
-    /// The teaching views' compute pipelines, made on first use.
-    pub(crate) derivative: Option<crate::derivative::DerivativePipelines>,
-    pub(crate) error_map: Option<crate::error_map::ErrorMapPipelines>,
-}
-
-/// The colour and depth textures and the read-back buffer of one size.
-struct Targets {
-    size: (u32, u32),
-    color: wgpu::Texture,
-    color_view: wgpu::TextureView,
-    depth_view: wgpu::TextureView,
-    readback: wgpu::Buffer,
-    padded_row: u32,
-}
-
-/// Two timestamps around the render pass, resolved and read back with the image.
-struct PassTimer {
-    queries: wgpu::QuerySet,
-    resolved: wgpu::Buffer,
-    readback: wgpu::Buffer,
-}
-
-impl Targets {
-    fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
-        let size = wgpu::Extent3d {
-            width,
-            height,
-            depth_or_array_layers: 1,
-        };
-        let texture = |label, format, usage| {
-            device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size,
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage,
-                view_formats: &[],
-            })
-        };
-        let color = texture(
-            "shadelab offscreen colour",
-            OFFSCREEN_FORMAT,
-            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        );
-        let depth = texture(
-            "shadelab offscreen depth",
-            DEPTH_FORMAT,
-            wgpu::TextureUsages::RENDER_ATTACHMENT,
-        );
-        let padded_row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
-            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-        let readback = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("shadelab read-back"),
-            size: u64::from(padded_row) * u64::from(height),
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
-        Self {
-            size: (width, height),
-            color_view: color.create_view(&wgpu::TextureViewDescriptor::default()),
-            depth_view: depth.create_view(&wgpu::TextureViewDescriptor::default()),
-            color,
-            readback,
-            padded_row,
-        }
-    }
-}
-
-impl PassTimer {
-    fn new(device: &wgpu::Device) -> Self {
-        let buffer = |label, usage| {
-            device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(label),
-                size: 2 * wgpu::QUERY_SIZE as u64,
-                usage,
-                mapped_at_creation: false,
-            })
-        };
-        Self {
-            queries: device.create_query_set(&wgpu::QuerySetDescriptor {
-                label: Some("shadelab pass timestamps"),
-                ty: wgpu::QueryType::Timestamp,
-                count: 2,
-            }),
-            resolved: buffer(
-                "shadelab resolved timestamps",
-                wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
-            ),
-            readback: buffer(
-                "shadelab timestamp read-back",
-                wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            ),
-        }
-    }
 }
 
 impl OffscreenRenderer {
@@ -190,8 +44,6 @@ impl OffscreenRenderer {
             timer,
             last_pass_ms: None,
             fail_next_read_back: false,
-            derivative: None,
-            error_map: None,
         }
     }
 
@@ -307,24 +159,13 @@ impl OffscreenRenderer {
         width: u32,
         height: u32,
     ) -> Result<(Rgb8Image, Vec<bool>), GpuError> {
-        let limit = self.context.max_texture_side();
         let (width, height) = (width.max(1), height.max(1));
         let needs_surface = match key.pass {
             PassKind::NormalError => true,
             PassKind::Shade => options.mode == ShadingMode::Reference,
             PassKind::Lab(_) => false,
         };
-        if needs_surface && !self.renderer.has_surface() {
-            return Err(GpuError::Render(
-                "the reference needs a mesh with an exact surface (the sphere kinds, the torus)"
-                    .into(),
-            ));
-        }
-        if width > limit || height > limit {
-            return Err(GpuError::Render(format!(
-                "{width}x{height} is larger than this GPU's limit of {limit} pixels a side"
-            )));
-        }
+        self.check_frame(width, height, needs_surface)?;
         let device = self.context.device.clone();
         let out_of_memory = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
@@ -363,37 +204,22 @@ impl OffscreenRenderer {
             label: Some("shadelab offscreen"),
         });
         {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("shadelab offscreen"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &targets.color_view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        // Alpha 0: the shaders write 1 where they draw (the coverage).
-                        load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a: 0.0 }),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &targets.depth_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Store,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: self
-                    .timer
-                    .as_ref()
-                    .map(|t| wgpu::RenderPassTimestampWrites {
-                        query_set: &t.queries,
-                        beginning_of_pass_write_index: Some(0),
-                        end_of_pass_write_index: Some(1),
-                    }),
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            let timestamps = self
+                .timer
+                .as_ref()
+                .map(|t| wgpu::RenderPassTimestampWrites {
+                    query_set: &t.queries,
+                    beginning_of_pass_write_index: Some(0),
+                    end_of_pass_write_index: Some(1),
+                });
+            // Alpha 0: the shaders write 1 where they draw (the coverage).
+            let mut pass = begin_cleared_pass(
+                &mut encoder,
+                "shadelab offscreen",
+                [&targets.color_view, &targets.depth_view],
+                wgpu::Color { r, g, b, a: 0.0 },
+                timestamps,
+            );
             self.renderer.draw(&mut pass, 0, key);
         }
         if let Some(t) = &self.timer {
@@ -496,4 +322,184 @@ impl OffscreenRenderer {
             coverage,
         ))
     }
+}
+
+/// What the teaching passes ([`crate::derivative`], [`crate::error_map`]) use: drawing a
+/// panel into their own target, and submitting and reading back their buffers.
+impl OffscreenRenderer {
+    /// Whether the device runs compute shaders with storage buffers (not on WebGL2): the
+    /// teaching views need them.
+    #[must_use]
+    pub fn has_compute(&self) -> bool {
+        let limits = self.context.device.limits();
+        limits.max_storage_buffers_per_shader_stage >= 4
+            && limits.max_compute_invocations_per_workgroup >= 64
+    }
+
+    /// Checks what a teaching view needs: compute, a size within the device's limit and,
+    /// where `needs_surface`, the mesh's exact surface.
+    pub(crate) fn check_teaching_view(
+        &self,
+        width: u32,
+        height: u32,
+        needs_surface: bool,
+    ) -> Result<(), GpuError> {
+        if !self.has_compute() {
+            return Err(GpuError::Render(
+                "this GPU has no compute shaders with storage buffers".into(),
+            ));
+        }
+        self.check_frame(width, height, needs_surface)
+    }
+
+    /// Checks what any frame needs: a size within the device's limit and, where
+    /// `needs_surface`, the mesh's exact surface.
+    fn check_frame(&self, width: u32, height: u32, needs_surface: bool) -> Result<(), GpuError> {
+        let limit = self.context.max_texture_side();
+        if needs_surface && !self.renderer.has_surface() {
+            return Err(GpuError::Render(
+                "the reference needs a mesh with an exact surface (the sphere kinds, the torus)"
+                    .into(),
+            ));
+        }
+        if width > limit || height > limit {
+            return Err(GpuError::Render(format!(
+                "{width}x{height} is larger than this GPU's limit of {limit} pixels a side"
+            )));
+        }
+        Ok(())
+    }
+
+    /// Records a render pass of `key` into `target`, cleared to transparent black: alpha 1
+    /// where the mesh (or the exact surface) is drawn, 0 elsewhere. `panel` picks the
+    /// uniform buffer, so that several passes can be recorded before one submit.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn encode_pass_into(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &ColorTarget,
+        frame: &FrameDescription<'_>,
+        options: &ShadingOptions,
+        key: PipelineKey,
+        panel: usize,
+        aspect: f32,
+    ) {
+        let device = &self.context.device;
+        self.renderer.ensure_panels(device, panel + 1);
+        self.renderer
+            .write_panel(&self.context.queue, panel, &frame.uniforms(options, aspect));
+        self.renderer.prepare_pipeline(device, key);
+        let mut pass = begin_cleared_pass(
+            encoder,
+            "shadelab teaching source",
+            [&target.view, &target.depth_view],
+            wgpu::Color::TRANSPARENT,
+            None,
+        );
+        self.renderer.draw(&mut pass, panel, key);
+    }
+
+    /// Submits `encoder` (which must have copied each buffer with
+    /// [`StorageReadback::copy`]), waits, and returns the buffers' bytes. Validation and
+    /// out-of-memory errors of everything since `scopes` were pushed, a failed poll and a
+    /// failed map are errors.
+    pub(crate) fn submit_and_read(
+        &mut self,
+        scopes: [wgpu::ErrorScopeGuard; 2],
+        encoder: wgpu::CommandEncoder,
+        buffers: &[&StorageReadback],
+    ) -> Result<Vec<Vec<u8>>, GpuError> {
+        let failed = |why: String| GpuError::Render(format!("reading the view back failed: {why}"));
+        self.context.queue.submit([encoder.finish()]);
+        let receivers: Vec<_> = buffers
+            .iter()
+            .map(|b| {
+                let (sender, receiver) = std::sync::mpsc::channel();
+                b.staging
+                    .slice(..)
+                    .map_async(wgpu::MapMode::Read, move |result| {
+                        let _ = sender.send(result);
+                    });
+                receiver
+            })
+            .collect();
+        let polled = self
+            .context
+            .device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map(|_| ())
+            .map_err(|e| failed(format!("waiting for the GPU: {e}")));
+        let injected = std::mem::take(&mut self.fail_next_read_back);
+        let mut out = Vec::new();
+        let mut result = polled;
+        for (buffer, receiver) in buffers.iter().zip(receivers) {
+            match receiver.try_recv() {
+                Ok(Ok(())) => {
+                    if result.is_ok() {
+                        match buffer.staging.slice(..).get_mapped_range() {
+                            Ok(data) => out.push(data.to_vec()),
+                            Err(e) => result = Err(failed(e.to_string())),
+                        }
+                    }
+                    buffer.staging.unmap();
+                }
+                Ok(Err(e)) => result = result.and(Err(failed(e.to_string()))),
+                Err(_) => {
+                    result = result.and(Err(failed("the GPU did not finish the copy".into())));
+                }
+            }
+        }
+        let [validation, out_of_memory] = scopes;
+        let errors = [validation, out_of_memory]
+            .map(|scope| pollster::block_on(scope.pop()).map(|e| e.to_string()));
+        if let Some(error) = errors.into_iter().flatten().next() {
+            return Err(GpuError::Render(error));
+        }
+        if injected {
+            return Err(failed("injected for a test".into()));
+        }
+        result.map(|()| out)
+    }
+
+    /// Pushes the error scopes [`OffscreenRenderer::submit_and_read`] pops.
+    pub(crate) fn push_error_scopes(&self) -> [wgpu::ErrorScopeGuard; 2] {
+        let device = &self.context.device;
+        let out_of_memory = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        [validation, out_of_memory]
+    }
+}
+
+/// A render pass into a colour and a depth view (`[colour, depth]`), cleared to `clear` and
+/// depth 1, both kept.
+fn begin_cleared_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    label: &str,
+    [color, depth]: [&wgpu::TextureView; 2],
+    clear: wgpu::Color,
+    timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
+) -> wgpu::RenderPass<'e> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view: color,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Clear(clear),
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            view: depth,
+            depth_ops: Some(wgpu::Operations {
+                load: wgpu::LoadOp::Clear(1.0),
+                store: wgpu::StoreOp::Store,
+            }),
+            stencil_ops: None,
+        }),
+        timestamp_writes,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
 }

@@ -36,6 +36,11 @@ pub enum Target {
     Float,
 }
 
+/// The colour format of offscreen targets: the shaders write sRGB-encoded values into a
+/// plain UNORM target, exactly as into egui's surface.
+pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
 /// The format of [`Target::Float`].
 pub const FLOAT_TARGET_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 
@@ -266,7 +271,7 @@ impl MeshRenderer {
             });
         let (color_format, depth_format, sample_count) = match key.target {
             Target::Display => (self.color_format, self.depth_format, self.sample_count),
-            Target::Float => (FLOAT_TARGET_FORMAT, Some(crate::offscreen::DEPTH_FORMAT), 1),
+            Target::Float => (FLOAT_TARGET_FORMAT, Some(DEPTH_FORMAT), 1),
         };
         if key.pass == PassKind::Shade && key.mode == ShadingMode::Reference {
             let pipeline = reference_pipeline(

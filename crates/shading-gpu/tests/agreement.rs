@@ -495,6 +495,7 @@ fn the_gpu_derivative_view_equals_the_cpu_one() {
     let Some(context) = gpu() else { return };
     let adapter = context.adapter.clone();
     let mut renderer = OffscreenRenderer::new(context);
+    let mut derivative_pass = shading_gpu::DerivativePass::default();
     let one_bin = 2f32.powf(1.0 / BINS_PER_OCTAVE as f32) * 1.0001;
     let mut cases = Vec::new();
     for (name, scene) in all_scenes() {
@@ -509,7 +510,9 @@ fn the_gpu_derivative_view_equals_the_cpu_one() {
                 ..scene.shading
             };
             for (w, h) in SIZES {
-                let gpu = renderer.render_derivative(&frame, &options, w, h).unwrap();
+                let gpu = derivative_pass
+                    .render(&mut renderer, &frame, &options, w, h)
+                    .unwrap();
                 let fb = render_cpu(&scene, &prepared, &options, w, h).unwrap();
                 let cpu = derivative_view(&fb, scene.lighting.gamma);
                 let mut histogram = vec![0u32; HISTOGRAM_BINS as usize];
@@ -557,6 +560,7 @@ fn the_gpu_error_map_equals_the_cpu_one() {
     let Some(context) = gpu() else { return };
     let adapter = context.adapter.clone();
     let mut renderer = OffscreenRenderer::new(context);
+    let mut error_map_pass = shading_gpu::ErrorMapPass::default();
     let mut cases = Vec::new();
     for (name, scene) in all_scenes() {
         let prepared = PreparedMesh::new(&scene).unwrap();
@@ -577,7 +581,9 @@ fn the_gpu_error_map_equals_the_cpu_one() {
                 ..options
             };
             for (w, h) in SIZES {
-                let gpu = renderer.render_error_map(&frame, &options, w, h).unwrap();
+                let gpu = error_map_pass
+                    .render(&mut renderer, &frame, &options, w, h)
+                    .unwrap();
                 let encode = |options: &ShadingOptions| {
                     let fb = render_cpu(&scene, &prepared, options, w, h).unwrap();
                     let image = fb.to_rgb8(scene.lighting.gamma, scene.image.background);
@@ -662,6 +668,8 @@ fn the_gpu_error_map_equals_the_cpu_one() {
 fn teaching_views_reuse_their_targets_and_report_failed_read_backs() {
     let Some(context) = gpu() else { return };
     let mut renderer = OffscreenRenderer::new(context);
+    let mut derivative_pass = shading_gpu::DerivativePass::default();
+    let mut error_map_pass = shading_gpu::ErrorMapPass::default();
     let scene = scene("lesson-02-highlight.toml");
     let prepared = PreparedMesh::new(&scene).unwrap();
     renderer.set_mesh(&prepared.render_mesh);
@@ -669,33 +677,35 @@ fn teaching_views_reuse_their_targets_and_report_failed_read_backs() {
     let lighting = render_scene.lighting();
     let frame = FrameDescription::from_scene(&render_scene, &lighting);
     let options = scene.shading;
-    let first = renderer
-        .render_error_map(&frame, &options, 120, 90)
+    let first = error_map_pass
+        .render(&mut renderer, &frame, &options, 120, 90)
         .unwrap();
-    let other = renderer.render_error_map(&frame, &options, 64, 64).unwrap();
+    let other = error_map_pass
+        .render(&mut renderer, &frame, &options, 64, 64)
+        .unwrap();
     assert_eq!((other.image.width, other.image.height), (64, 64));
-    let again = renderer
-        .render_error_map(&frame, &options, 120, 90)
+    let again = error_map_pass
+        .render(&mut renderer, &frame, &options, 120, 90)
         .unwrap();
     assert_eq!(first.image, again.image);
     assert_eq!(first.comparison, again.comparison);
-    let derivative = renderer
-        .render_derivative(&frame, &options, 120, 90)
+    let derivative = derivative_pass
+        .render(&mut renderer, &frame, &options, 120, 90)
         .unwrap();
     renderer.fail_next_read_back();
-    let failed = renderer.render_derivative(&frame, &options, 120, 90);
+    let failed = derivative_pass.render(&mut renderer, &frame, &options, 120, 90);
     assert!(
         matches!(&failed, Err(e) if e.to_string().contains("reading the view back failed")),
         "a failed read-back must be an error"
     );
     renderer.fail_next_read_back();
     assert!(
-        renderer
-            .render_error_map(&frame, &options, 120, 90)
+        error_map_pass
+            .render(&mut renderer, &frame, &options, 120, 90)
             .is_err()
     );
-    let after = renderer
-        .render_derivative(&frame, &options, 120, 90)
+    let after = derivative_pass
+        .render(&mut renderer, &frame, &options, 120, 90)
         .unwrap();
     assert_eq!(derivative.image, after.image);
     assert_eq!(derivative.scale, after.scale);

@@ -8,17 +8,10 @@ use eframe::egui::{self, Color32, Pos2, Rect};
 use shading_core::explain::{PixelExplanation, explain_pixel};
 use shading_core::scene::Scene;
 
-use super::super::commands::Command;
+use super::super::commands::{Command, Pin};
 use super::super::export::MAX_EXPORT_SIDE;
 use super::super::view::{ViewContext, aspect_of};
 use crate::explain::{EQUATION, mode_text};
-
-/// A pinned pixel: the panel and where in it (0 to 1 across and down).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Pin {
-    pub panel: usize,
-    pub uv: [f32; 2],
-}
 
 /// Everything the explanation depends on.
 #[derive(Clone, Debug, PartialEq)]

@@ -4,7 +4,7 @@
 use glam::Vec3;
 use rayon::prelude::*;
 
-use super::try_face_normal;
+use super::triangle::try_face_normal;
 use crate::mesh::Mesh;
 
 /// The render vertices: one per (position, shading normal) pair that a triangle uses.

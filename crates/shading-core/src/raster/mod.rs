@@ -10,15 +10,19 @@
 //! [`scanline`] is the lecture's textbook polygon scanline interpolation, kept apart: it
 //! exists to teach orientation dependence, not to render scenes.
 
+pub mod clip;
 pub mod framebuffer;
 pub mod pipeline;
+pub mod rasterize;
 pub mod scanline;
+pub mod setup;
 pub mod shaders;
 pub mod target;
 pub mod visibility;
 
 pub use framebuffer::{Framebuffer, NO_TRIANGLE};
-pub use pipeline::{Pipeline, Varying, rasterize, rasterize_shared};
+pub use pipeline::{Pipeline, Varying};
+pub use rasterize::{rasterize, rasterize_shared};
 pub use shaders::{FlatShader, FrameUniforms, GouraudShader, PhongShader};
 pub use target::Target;
 pub use visibility::Visibility;

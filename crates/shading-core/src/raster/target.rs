@@ -61,7 +61,7 @@ impl RowTarget for FramebufferRow<'_> {
     fn uncovered(&mut self, x: usize) {
         self.color[x] = Vec3::ZERO;
         self.depth[x] = 1.0;
-        self.triangle[x] = super::NO_TRIANGLE;
+        self.triangle[x] = super::framebuffer::NO_TRIANGLE;
     }
 }
 

@@ -4,7 +4,7 @@
 
 use naga::{AddressSpace, Binding, Module, Scalar, ScalarKind, Span, TypeInner, VectorSize};
 
-use super::Stage;
+use super::stage::Stage;
 
 /// One vertex input a lab vertex shader may declare: all `vec3`, in world space.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

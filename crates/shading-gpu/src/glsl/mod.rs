@@ -9,12 +9,14 @@
 
 mod interface;
 pub mod loop_budget;
+mod stage;
 pub mod twins;
 
 use std::fmt;
 
 pub use interface::{VERTEX_INPUTS, VertexInput};
 pub use loop_budget::LOOP_BUDGET;
+pub use stage::Stage;
 
 /// What every lab shader is given: the uniform block, its structs and two helpers. It is
 /// joined in front of the student's source (a `#version` line of theirs is dropped).
@@ -22,30 +24,6 @@ pub const PRELUDE_GLSL: &str = include_str!("../../../../shaders/glsl/shadelab.g
 
 /// The GLSL version the lab compiles (naga's front end reads 440 to 460).
 const VERSION_LINE: &str = "#version 450\n";
-
-/// Which of the two shaders.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Stage {
-    Vertex,
-    Fragment,
-}
-
-impl Stage {
-    #[must_use]
-    pub fn label(self) -> &'static str {
-        match self {
-            Self::Vertex => "vertex shader",
-            Self::Fragment => "fragment shader",
-        }
-    }
-
-    fn naga(self) -> naga::ShaderStage {
-        match self {
-            Self::Vertex => naga::ShaderStage::Vertex,
-            Self::Fragment => naga::ShaderStage::Fragment,
-        }
-    }
-}
 
 /// Why a shader was refused: where (1-based line and column in the student's file, when
 /// the compiler knows) and what.

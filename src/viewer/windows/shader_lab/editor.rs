@@ -7,7 +7,7 @@ use egui_extras::syntax_highlighting::{CodeTheme, highlight};
 use shading_gpu::glsl::twins::builtin_glsl;
 use shading_gpu::glsl::{CompileError, PRELUDE_GLSL, Stage, VERTEX_INPUTS};
 
-use super::LabSettings;
+use crate::viewer::settings::LabSettings;
 
 /// What the editor area shows.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

@@ -10,7 +10,6 @@ use std::sync::Arc;
 
 use eframe::egui::{self, Color32, RichText};
 use shading_core::difference::DifferenceMap;
-use shading_core::illumination::IlluminationModel;
 use shading_core::image::Rgb8Image;
 use shading_core::scene::Scene;
 use shading_core::verdict::{DEFAULT_THRESHOLD, Verdict};
@@ -23,7 +22,7 @@ mod editor;
 use self::editor::{Tab, editor_ui};
 use super::super::commands::Command;
 use super::super::render::PanelRenderer;
-use super::super::settings::{FourthPanel, PanelSettings, Settings};
+use super::super::settings::{FourthPanel, LabSettings, PanelSettings};
 use super::super::state::ViewerState;
 use crate::lab::exercises::{EXERCISES, exercise};
 use crate::lab::{LabProgramRef, LabSources, LabTarget, check_program};
@@ -37,19 +36,6 @@ const DEBOUNCE: Duration = Duration::from_millis(400);
 /// The side of the three images, in pixels.
 const IMAGE_WIDTH: u32 = 320;
 const IMAGE_HEIGHT: u32 = 240;
-
-/// What the lab keeps with the settings.
-#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
-pub struct LabSettings {
-    pub open: bool,
-    pub sources: LabSources,
-    pub target: LabTarget,
-    /// The exercise being worked on (1-based), if any.
-    pub exercise: Option<usize>,
-    /// Exercises whose check passed.
-    pub solved: Vec<usize>,
-}
 
 /// The window's working state (the text itself is in [`LabSettings`]).
 #[derive(Default)]
@@ -67,22 +53,6 @@ pub struct ShaderLabWindow {
     verdict: Option<Verdict>,
     render_error: Option<String>,
     show_solution: bool,
-}
-
-/// Shows the student's shader as the fourth panel, beside the built-ins, in the target's
-/// mode (what draws there where custom shaders cannot run).
-pub fn show_in_fourth_panel(settings: &mut Settings, target: LabTarget) {
-    let model = match target {
-        LabTarget::BlinnPhong => IlluminationModel::BlinnPhong,
-        LabTarget::Phong => IlluminationModel::Phong,
-        LabTarget::Flat | LabTarget::Gouraud => settings.scene.lighting.model,
-    };
-    settings.fourth_panel = FourthPanel::Panel(PanelSettings {
-        mode: target.mode(),
-        model,
-        custom: true,
-        ..PanelSettings::default()
-    });
 }
 
 fn texture(ctx: &egui::Context, name: &str, image: &Rgb8Image) -> egui::TextureHandle {
@@ -105,6 +75,12 @@ impl ShaderLabWindow {
         }
         self.compiled_sources = Some(lab.sources.clone());
         self.edited_at = None;
+        // Nothing written yet (settings saved before the lab had a starting program): no
+        // program, and no error to show for it.
+        if lab.sources.vertex.trim().is_empty() && lab.sources.fragment.trim().is_empty() {
+            self.error = None;
+            return;
+        }
         match crate::lab::compile(&lab.sources) {
             Ok(program) => {
                 self.program_generation += 1;

@@ -15,8 +15,9 @@ mod shade;
 use glam::Vec4;
 use rayon::prelude::*;
 
+use super::clip::{ClipVertex, clip_polygon, inside_clip_volume};
 use super::framebuffer::NO_TRIANGLE;
-use super::pipeline::{ClipVertex, TriangleSetup, clip_polygon, inside_clip_volume, setup};
+use super::setup::{TriangleSetup, setup};
 use crate::mesh::RenderMesh;
 
 /// Rows per parallel band of the coverage pass.

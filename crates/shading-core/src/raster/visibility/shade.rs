@@ -8,7 +8,8 @@ use rayon::prelude::*;
 use super::{NO_TRIANGLE, Visibility, ordered};
 use crate::color::saturate_rgb;
 use crate::mesh::RenderMesh;
-use crate::raster::pipeline::{ClipVertex, Pipeline, Varying, clip_polygon};
+use crate::raster::clip::{ClipVertex, clip_polygon};
+use crate::raster::pipeline::{Pipeline, Varying};
 use crate::raster::target::{RowTarget, Target, framebuffer_rows, rgb8_rows};
 use crate::shading::Interpolation;
 

@@ -3,9 +3,10 @@
 
 use eframe::egui;
 
-use super::commands::Command;
-use super::files::{self, FileKind};
-use super::{ViewerApp, settings};
+use super::ViewerApp;
+use crate::viewer::commands::Command;
+use crate::viewer::files::{self, FileKind};
+use crate::viewer::settings;
 
 impl ViewerApp {
     pub(super) fn run_command(&mut self, ctx: &egui::Context, command: Command) {
@@ -159,7 +160,7 @@ impl ViewerApp {
         let scale = self.state.settings.export_scale;
         #[cfg(not(target_arch = "wasm32"))]
         {
-            let path = super::export::fresh_export_path();
+            let path = crate::viewer::export::fresh_export_path();
             self.state.status = Some(match self.export_comparison(&path, scale) {
                 Ok(size) => format!("exported {} ({size})", path.display()),
                 Err(e) => format!("export failed: {e:#}"),

@@ -1,19 +1,20 @@
 //! The panel area of each frame: the layout of the panels, their captions and legends,
 //! the pointer over them, and each panel drawn, by the GPU through a paint callback or as
-//! a texture ([`super::render`]).
+//! a texture ([`crate::viewer::render`]).
 
 use eframe::egui::{self, Color32, Sense};
 use eframe::egui_wgpu;
 use shading_core::color::encode_rgb8;
 use shading_gpu::PassKind;
 
-use super::commands::Command;
-use super::overlays::Projector;
-use super::render::gpu::PanelCallback;
-use super::render::image::PanelKey;
-use super::settings::Settings;
-use super::view::{self, aspect_of};
-use super::{ViewerApp, export, settings, teaching, ui, windows};
+use super::ViewerApp;
+use crate::viewer::commands::Command;
+use crate::viewer::overlays::Projector;
+use crate::viewer::render::gpu::PanelCallback;
+use crate::viewer::render::image::PanelKey;
+use crate::viewer::settings::Settings;
+use crate::viewer::view::{self, aspect_of};
+use crate::viewer::{export, settings, teaching, ui, windows};
 
 impl ViewerApp {
     /// The caption of panel `i`'s normal-error view (of the normals it draws), computed

@@ -5,9 +5,13 @@
 //! anything is written, and each file is written atomically: an interrupted run leaves no
 //! partial file.
 
+mod output;
+
+pub use output::{Frame, Output, encode_apng};
+use output::{has_program, write_video};
+
 use std::ops::ControlFlow;
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
 use clap::ValueEnum;
@@ -20,9 +24,7 @@ use crate::atomic_file::write_atomically;
 use crate::backend::Backend;
 use crate::commands::{ModeArg, SceneArgs, compare_panels, embeddable, load_scene, prepare};
 use crate::compose::{LabelledPanel, compose, compose_alpha};
-use crate::png_file::{
-    COMMAND_KEYWORD, Embedded, SCENE_KEYWORD, encode_png, encode_png_with_text, with_alpha,
-};
+use crate::png_file::{Embedded, encode_png_with_text};
 use crate::text::{draw_text, text_width};
 
 /// What changes from frame to frame.
@@ -109,38 +111,6 @@ impl AnimateArgs {
             with_reference: self.with_reference,
             transparent: self.scene.transparent,
             lab: None,
-        }
-    }
-}
-
-/// How the frames are written, from the output's name.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub enum Output {
-    AnimatedPng(PathBuf),
-    Folder(PathBuf),
-    /// Through ffmpeg: MP4 (H.264, 4:4:4) or WebM (VP9, lossless).
-    Video(PathBuf),
-}
-
-impl Output {
-    /// `*.png` an animated PNG, a name ending in `/` or an existing folder numbered PNGs,
-    /// `*.mp4` and `*.webm` a video.
-    pub fn of(path: &Path) -> Result<Self> {
-        let text = path.to_string_lossy();
-        if text.ends_with('/') || path.is_dir() {
-            return Ok(Self::Folder(path.to_path_buf()));
-        }
-        match path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_lowercase)
-        {
-            Some(e) if e == "png" => Ok(Self::AnimatedPng(path.to_path_buf())),
-            Some(e) if e == "mp4" || e == "webm" => Ok(Self::Video(path.to_path_buf())),
-            _ => bail!(
-                "{}: give an output ending in .png (animated PNG), .mp4 or .webm (ffmpeg), or / (a folder of numbered PNGs)",
-                path.display()
-            ),
         }
     }
 }
@@ -261,13 +231,6 @@ fn with_caption(image: &Rgb8Image, caption: &str) -> Rgb8Image {
     out
 }
 
-/// One frame: its scene, its pixels, and (with `--transparent`) its alpha.
-pub struct Frame {
-    pub scene: Scene,
-    pub image: Rgb8Image,
-    pub alpha: Option<Vec<u8>>,
-}
-
 /// The rendered animation: the scene as loaded, the frames, and the sweep's description
 /// (embedded in the output, so the animation can be made again).
 pub struct Rendered {
@@ -382,66 +345,6 @@ pub fn render_frames(
     })
 }
 
-/// Encodes the frames as an animated PNG (lossless, 8-bit RGB or RGBA: no palette), with
-/// the scene and the sweep embedded.
-///
-/// `extra` holds further (keyword, text) chunks: a "My shader" panel's sources.
-pub fn encode_apng(
-    frames: &[Frame],
-    fps: f32,
-    embedded: &Embedded,
-    extra: &[(&str, &str)],
-) -> Result<Vec<u8>> {
-    let Some(first) = frames.first().map(|f| &f.image) else {
-        bail!("no frames");
-    };
-    let rgba = frames.iter().all(|f| f.alpha.is_some());
-    let mut bytes = Vec::new();
-    {
-        let mut encoder = png::Encoder::new(&mut bytes, first.width, first.height);
-        encoder.set_color(if rgba {
-            png::ColorType::Rgba
-        } else {
-            png::ColorType::Rgb
-        });
-        encoder.set_depth(png::BitDepth::Eight);
-        encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
-        // fdeflate's fast mode: several times quicker than the default on 60 large frames.
-        encoder.set_compression(png::Compression::Fast);
-        encoder.set_animated(frames.len() as u32, 0)?;
-        // The delay as a fraction of a second: 1000 / (fps * 1000).
-        let denominator = (fps.clamp(0.1, 240.0) * 100.0).round() as u16;
-        encoder.set_frame_delay(100, denominator)?;
-        encoder.add_itxt_chunk(SCENE_KEYWORD.into(), embedded.scene_toml.clone())?;
-        encoder.add_itxt_chunk(COMMAND_KEYWORD.into(), embedded.command.clone())?;
-        encoder.add_itxt_chunk("Description".into(), embedded.description.clone())?;
-        for (keyword, text) in extra {
-            encoder.add_itxt_chunk((*keyword).into(), (*text).into())?;
-        }
-        let mut writer = encoder.write_header()?;
-        for frame in frames {
-            let image = &frame.image;
-            if (image.width, image.height) != (first.width, first.height) {
-                bail!("frames differ in size");
-            }
-            match (&frame.alpha, rgba) {
-                (Some(alpha), true) => writer.write_image_data(&with_alpha(image, alpha))?,
-                _ => writer.write_image_data(&image.pixels)?,
-            }
-        }
-        writer.finish()?;
-    }
-    Ok(bytes)
-}
-
-/// Whether `program` runs (`program -version`).
-fn has_program(program: &str) -> bool {
-    Command::new(program)
-        .arg("-version")
-        .output()
-        .is_ok_and(|o| o.status.success())
-}
-
 /// `shadelab animate`.
 pub fn animate(args: &AnimateArgs) -> Result<String> {
     let output = Output::of(&args.scene.output)?;
@@ -545,68 +448,4 @@ pub fn animate(args: &AnimateArgs) -> Result<String> {
         }
         Output::Video(path) => write_video(&path, &frames, args.fps, force),
     }
-}
-
-/// Runs ffmpeg on the frames in a temporary folder, into a temporary file beside `path`,
-/// then renames it into place.
-fn write_video(path: &Path, frames: &[Frame], fps: f32, force: bool) -> Result<String> {
-    let dir = tempfile::Builder::new()
-        .prefix("shadelab-frames-")
-        .tempdir()
-        .context("cannot create a temporary folder")?;
-    for (k, frame) in frames.iter().enumerate() {
-        let bytes = encode_png(&frame.image, &Embedded::default())?;
-        std::fs::write(dir.path().join(format!("frame-{:04}.png", k + 1)), bytes)?;
-    }
-    let parent = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let extension = path.extension().and_then(|e| e.to_str()).unwrap_or("mp4");
-    let partial = tempfile::Builder::new()
-        .prefix(".shadelab-video-")
-        .suffix(&format!(".{extension}"))
-        .tempfile_in(parent)
-        .with_context(|| format!("{}: cannot write beside it", path.display()))?;
-    let codec: &[&str] = if extension.eq_ignore_ascii_case("webm") {
-        &["-c:v", "libvpx-vp9", "-lossless", "1"]
-    } else {
-        // 4:4:4 and a low CRF: 4:2:0 chroma and heavy quantization would blur the very
-        // edges and bands the animation shows.
-        &["-c:v", "libx264", "-pix_fmt", "yuv444p", "-crf", "12"]
-    };
-    let status = Command::new("ffmpeg")
-        .args([
-            "-y",
-            "-loglevel",
-            "error",
-            "-framerate",
-            &fps.to_string(),
-            "-i",
-        ])
-        .arg(dir.path().join("frame-%04d.png"))
-        .args(codec)
-        .arg(partial.path())
-        .status()
-        .context("running ffmpeg")?;
-    if !status.success() {
-        bail!(
-            "{}: ffmpeg failed ({status}); nothing was written",
-            path.display()
-        );
-    }
-    if path.exists() && !force {
-        bail!(
-            "{}: already exists (use --force to overwrite)",
-            path.display()
-        );
-    }
-    partial
-        .persist(path)
-        .map_err(|e| anyhow::anyhow!("{}: {}", path.display(), e.error))?;
-    Ok(format!(
-        "wrote {} ({} frames, ffmpeg)",
-        path.display(),
-        frames.len()
-    ))
 }

@@ -6,9 +6,10 @@ use std::path::Path;
 use shading_core::image::Rgb8Image;
 use shading_core::mesh::RenderMesh;
 
-use super::render::image::PanelKey;
-use super::view::PanelLayout;
-use super::{ViewerApp, windows};
+use super::ViewerApp;
+use crate::viewer::render::image::PanelKey;
+use crate::viewer::view::PanelLayout;
+use crate::viewer::windows;
 
 impl ViewerApp {
     /// Whether panels are drawn by the GPU.

@@ -1,0 +1,267 @@
+//! Triangle setup: the perspective divide, the viewport transform, snapping to 1/256 pixel,
+//! culling, pixel bounds, and the fixed-point edge functions with the top-left fill rule
+//! that decide which pixels a triangle covers (exact integers, so every pass that asks
+//! gets the same answer).
+
+use super::clip::ClipVertex;
+use crate::shading::Interpolation;
+
+/// Sub-pixel precision of snapped vertex positions: 8 bits, as on most GPUs.
+pub const SUBPIXEL_BITS: u32 = 8;
+const SUBPIXEL: f32 = (1 << SUBPIXEL_BITS) as f32;
+
+/// A triangle after clipping and the perspective divide, ready to rasterize: geometry
+/// only. Its varyings are the mesh triangle's three vertices' (after `swapped`), or, for a
+/// triangle the clipper cut (`fan` > 0), those of corners 0, `fan` and `fan + 1` of the
+/// clipped polygon, which the shading pass recomputes (clipping is rare).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct TriangleSetup {
+    /// Snapped screen positions in 1/256 pixel.
+    pub x: [i64; 3],
+    pub y: [i64; 3],
+    /// NDC depth.
+    pub z: [f32; 3],
+    /// 1/w of each vertex, for perspective-correct weights.
+    pub inv_w: [f32; 3],
+    /// The inverse of twice the area in fixed point (positive after setup).
+    pub inv_area: f32,
+    /// The render-mesh triangle.
+    pub triangle: u32,
+    /// Corners 1 and 2 were exchanged to make the area positive.
+    pub swapped: bool,
+    /// 0 for an unclipped triangle; else its place in the clipped polygon's fan.
+    pub fan: u8,
+    /// Pixel bounds, inclusive.
+    pub min_x: u32,
+    pub max_x: u32,
+    pub min_y: u32,
+    pub max_y: u32,
+}
+
+impl TriangleSetup {
+    /// The three edge functions at the centre of pixel (`x`, `y`), each with the top-left
+    /// rule's bias applied: the pixel is covered when all three are `>= 0`. Edge k is
+    /// opposite vertex k. Exact (integers): the coverage pass and the shading pass get the
+    /// same values.
+    #[inline]
+    pub fn edges_at(&self, x: u32, y: u32) -> [i64; 3] {
+        let step = SUBPIXEL as i64;
+        let (px, py) = (
+            i64::from(x) * step + step / 2,
+            i64::from(y) * step + step / 2,
+        );
+        let [x0, x1, x2] = self.x;
+        let [y0, y1, y2] = self.y;
+        [
+            edge(x1, y1, x2, y2, px, py),
+            edge(x2, y2, x0, y0, px, py),
+            edge(x0, y0, x1, y1, px, py),
+        ]
+    }
+
+    /// How much each edge function grows from one pixel to the next along a row.
+    #[inline]
+    pub fn edge_steps(&self) -> [i64; 3] {
+        let step = SUBPIXEL as i64;
+        let [y0, y1, y2] = self.y;
+        [-(y2 - y1) * step, -(y0 - y2) * step, -(y1 - y0) * step]
+    }
+
+    /// The top-left rule's bias of each edge: 0 for a top or left edge, -1 otherwise, so
+    /// that `e + bias >= 0` excludes pixel centres exactly on the other edges.
+    #[inline]
+    pub fn biases(&self) -> [i64; 3] {
+        let [x0, x1, x2] = self.x;
+        let [y0, y1, y2] = self.y;
+        let bias = |ax, ay, bx, by| if is_top_left(ax, ay, bx, by) { 0 } else { -1 };
+        [
+            bias(x1, y1, x2, y2),
+            bias(x2, y2, x0, y0),
+            bias(x0, y0, x1, y1),
+        ]
+    }
+
+    /// Screen-space (affine) barycentric weights from the edge functions.
+    #[inline]
+    pub fn weights(&self, e: [i64; 3]) -> [f32; 3] {
+        [
+            e[0] as f32 * self.inv_area,
+            e[1] as f32 * self.inv_area,
+            e[2] as f32 * self.inv_area,
+        ]
+    }
+
+    /// NDC depth at the screen-space weights `b`.
+    #[inline]
+    pub fn depth(&self, b: [f32; 3]) -> f32 {
+        b[0] * self.z[0] + b[1] * self.z[1] + b[2] * self.z[2]
+    }
+
+    /// The weights the varyings are blended with: `b` as it is for affine
+    /// (screen-linear) interpolation, divided by w and renormalized for perspective-
+    /// correct interpolation.
+    #[inline]
+    pub fn varying_weights(&self, b: [f32; 3], interpolation: Interpolation) -> [f32; 3] {
+        match interpolation {
+            // Screen-space linear: the barycentrics as they are. The WGSL reaches the
+            // same value by dividing q * w by w per fragment (shaders/interpolation.wgsl).
+            Interpolation::Affine => b,
+            Interpolation::Perspective => {
+                let pw = [
+                    b[0] * self.inv_w[0],
+                    b[1] * self.inv_w[1],
+                    b[2] * self.inv_w[2],
+                ];
+                let inv_sum = 1.0 / (pw[0] + pw[1] + pw[2]);
+                [pw[0] * inv_sum, pw[1] * inv_sum, pw[2] * inv_sum]
+            }
+        }
+    }
+}
+
+/// Perspective divide, viewport transform, snapping, culling and bounds of `corners`,
+/// which are corners 0, `fan` and `fan + 1` of mesh triangle `triangle` after clipping
+/// (`fan` is 0 when it was not clipped).
+pub(super) fn setup<V>(
+    corners: &[ClipVertex<V>; 3],
+    triangle: u32,
+    fan: u8,
+    width: u32,
+    height: u32,
+    cull_back_faces: bool,
+) -> Option<TriangleSetup> {
+    let mut x = [0i64; 3];
+    let mut y = [0i64; 3];
+    let mut z = [0f32; 3];
+    let mut inv_w = [0f32; 3];
+    for (k, v) in corners.iter().enumerate() {
+        if !(v.clip.w > 0.0) || !v.clip.is_finite() {
+            return None;
+        }
+        let w = 1.0 / v.clip.w;
+        let ndc = v.clip.truncate() * w;
+        let sx = (ndc.x + 1.0) * 0.5 * width as f32;
+        let sy = (1.0 - ndc.y) * 0.5 * height as f32;
+        x[k] = round_to_i64(sx * SUBPIXEL);
+        y[k] = round_to_i64(sy * SUBPIXEL);
+        z[k] = ndc.z;
+        inv_w[k] = w;
+    }
+    // Screen y points down, so counter-clockwise in NDC has negative area here.
+    let mut area = edge(x[0], y[0], x[1], y[1], x[2], y[2]);
+    if area == 0 {
+        return None;
+    }
+    let front_facing = area < 0;
+    if cull_back_faces && !front_facing {
+        return None;
+    }
+    let swapped = area < 0;
+    if swapped {
+        x.swap(1, 2);
+        y.swap(1, 2);
+        z.swap(1, 2);
+        inv_w.swap(1, 2);
+        area = -area;
+    }
+    let min_x = first_pixel_from(*x.iter().min()?);
+    let max_x = last_pixel_to(*x.iter().max()?).min(width as i64 - 1);
+    let min_y = first_pixel_from(*y.iter().min()?);
+    let max_y = last_pixel_to(*y.iter().max()?).min(height as i64 - 1);
+    if min_x > max_x || min_y > max_y {
+        return None;
+    }
+    Some(TriangleSetup {
+        x,
+        y,
+        z,
+        inv_w,
+        inv_area: 1.0 / area as f32,
+        triangle,
+        swapped,
+        fan,
+        min_x: min_x as u32,
+        max_x: max_x as u32,
+        min_y: min_y as u32,
+        max_y: max_y as u32,
+    })
+}
+
+/// The first pixel (not below 0) whose centre lies at or after `v` (1/256 pixel).
+#[inline]
+fn first_pixel_from(v: i64) -> i64 {
+    let step = SUBPIXEL as i64;
+    (v - step / 2 + step - 1).div_euclid(step).max(0)
+}
+
+/// The last pixel whose centre lies at or before `v` (1/256 pixel).
+#[inline]
+fn last_pixel_to(v: i64) -> i64 {
+    let step = SUBPIXEL as i64;
+    (v - step / 2).div_euclid(step)
+}
+
+/// `v.round() as i64` (half away from zero, NaN to 0, saturating), without a call to
+/// libm's `roundf`: an f32 of magnitude 2^23 or more is an integer already, and below that
+/// the truncation's remainder `v - trunc(v)` is exact.
+#[inline]
+fn round_to_i64(v: f32) -> i64 {
+    if !(v.abs() < 8_388_608.0) {
+        return v as i64;
+    }
+    let t = v as i64;
+    let remainder = v - t as f32;
+    // Branch-free: a remainder's side of one half is as likely either way.
+    t + i64::from(remainder >= 0.5) - i64::from(remainder <= -0.5)
+}
+
+/// The edge function of `a -> b` at `p`: positive on the interior side of a triangle
+/// with positive area (screen coordinates, y down).
+#[inline]
+pub(super) fn edge(ax: i64, ay: i64, bx: i64, by: i64, px: i64, py: i64) -> i64 {
+    (bx - ax) * (py - ay) - (by - ay) * (px - ax)
+}
+
+/// Top-left rule: a pixel centre exactly on an edge belongs to the triangle only if the
+/// edge is a top edge (horizontal, interior below) or a left edge (going up).
+#[inline]
+fn is_top_left(ax: i64, ay: i64, bx: i64, by: i64) -> bool {
+    (ay == by && bx > ax) || by < ay
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every f32 whose bits are a multiple of 97 (44 million values of every magnitude and
+    /// sign, NaNs and infinities included).
+    #[test]
+    fn round_to_i64_is_rounds_cast() {
+        for bits in (0..=u32::MAX).step_by(97) {
+            let v = f32::from_bits(bits);
+            assert_eq!(round_to_i64(v), v.round() as i64, "at {v:e}");
+        }
+    }
+
+    /// The integer pixel bounds are the float formulas they replaced, over +-16,384 pixels.
+    #[test]
+    fn pixel_bounds_are_the_float_formulas() {
+        let half = SUBPIXEL as i64 / 2;
+        for v in -(1i64 << 22)..(1i64 << 22) {
+            let float_min = ((v - half) as f32 / SUBPIXEL).ceil().max(0.0) as i64;
+            let float_max = ((v - half) as f32 / SUBPIXEL).floor() as i64;
+            assert_eq!(first_pixel_from(v), float_min, "at {v}");
+            assert_eq!(last_pixel_to(v), float_max, "at {v}");
+        }
+    }
+
+    #[test]
+    fn halfway_points_round_away_from_zero() {
+        for k in -4000..4000 {
+            let v = k as f32 * 0.5;
+            for v in [v, v.next_up(), v.next_down()] {
+                assert_eq!(round_to_i64(v), v.round() as i64, "at {v:e}");
+            }
+        }
+    }
+}

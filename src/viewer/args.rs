@@ -1,0 +1,30 @@
+//! How the viewer was started: the command line's `shadelab view` options, or the
+//! browser link's fragment.
+
+use std::path::PathBuf;
+
+/// How the viewer was started.
+#[derive(Clone, Debug, Default)]
+pub struct ViewArgs {
+    /// A scene (.toml) or mesh (.obj) to open instead of the remembered one.
+    pub path: Option<PathBuf>,
+    /// Take an in-app screenshot after `exit_after_frames` frames, write it here, exit.
+    pub screenshot: Option<PathBuf>,
+    pub exit_after_frames: Option<u64>,
+    /// Overwrite the screenshot file if it exists.
+    pub force: bool,
+    /// Draw the panels with the CPU rasterizer (the window then uses OpenGL).
+    pub cpu: bool,
+    /// Open this lesson of the Lessons menu (1-based).
+    pub lesson: Option<usize>,
+    /// Print frame-time statistics when the run ends.
+    pub frame_stats: bool,
+    /// Turn the camera by this much every frame (a scripted orbit drag).
+    pub orbit_each_frame_deg: Option<f32>,
+    /// Open this built-in example scene ([`examples::EXAMPLES`]; the browser's links).
+    pub example: Option<String>,
+    /// Open the Shader lab on exercise N (its scene, target and starter).
+    pub exercise: Option<usize>,
+    /// Load these GLSL files (vertex, fragment) as "my shader", drawn in the fourth panel.
+    pub shaders: Option<(PathBuf, PathBuf)>,
+}
