@@ -6,7 +6,6 @@
 //! analytic reference is ray-cast by whichever draws (`shaders/reference.wgsl` on the GPU).
 
 use anyhow::{Result, bail};
-use clap::ValueEnum;
 use shading_core::derivative::{derivative_caption, derivative_view};
 use shading_core::error_map::error_heatmap;
 use shading_core::image::Rgb8Image;
@@ -17,7 +16,8 @@ use shading_core::scene::Scene;
 use shading_core::shading::{ShadingMode, ShadingOptions};
 use shading_gpu::{DerivativePass, ErrorMapPass, FrameDescription, GpuContext, OffscreenRenderer};
 
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, ValueEnum)]
+/// What draws: the command line's `--renderer` (its parser is in [`crate::commands`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum RendererChoice {
     /// The GPU if an adapter is found, else the CPU rasterizer.
     #[default]
@@ -27,10 +27,6 @@ pub enum RendererChoice {
     /// shading-core's CPU rasterizer.
     Cpu,
 }
-
-/// Set, this makes the first GPU read-back fail: for the command line's tests of the error
-/// path only.
-pub const INJECT_READ_BACK_FAILURE: &str = "SHADELAB_TEST_FAIL_GPU_READ_BACK";
 
 pub struct Backend {
     gpu: Option<OffscreenRenderer>,
@@ -51,20 +47,14 @@ pub struct Backend {
 }
 
 impl Backend {
+    /// The backend `choice` asks for: the GPU if one is found (and asked for), else the CPU
+    /// rasterizer, which `description` then names with the reason.
     pub fn new(choice: RendererChoice) -> Result<Self> {
         if choice == RendererChoice::Cpu {
             return Ok(Self::cpu());
         }
         match GpuContext::new_headless() {
-            Ok(context) => {
-                let mut backend = Self::with_context(context);
-                if std::env::var_os(INJECT_READ_BACK_FAILURE).is_some()
-                    && let Some(gpu) = &mut backend.gpu
-                {
-                    gpu.fail_next_read_back();
-                }
-                Ok(backend)
-            }
+            Ok(context) => Ok(Self::with_context(context)),
             Err(e) if choice == RendererChoice::Gpu => bail!("--renderer gpu: {e}"),
             Err(e) => Ok(Self {
                 description: format!("CPU rasterizer ({e})"),
@@ -289,6 +279,16 @@ impl Backend {
         let lighting = scene.lighting();
         let frame = FrameDescription::from_scene(scene, &lighting);
         Ok(gpu.render_lab(&frame, options, id, width, height)?)
+    }
+
+    /// Makes the first GPU read-back fail: a test hook for the error path (the command
+    /// line's hidden `--fail-first-gpu-read-back`). Nothing happens on the CPU.
+    #[must_use]
+    pub fn failing_first_read_back(mut self) -> Self {
+        if let Some(gpu) = &mut self.gpu {
+            gpu.fail_next_read_back();
+        }
+        self
     }
 
     /// The GPU, where it can draw the teaching views (compute shaders; not on WebGL2).

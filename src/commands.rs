@@ -107,10 +107,45 @@ pub struct SceneArgs {
     pub renderer: RendererChoice,
     #[command(flatten)]
     pub overrides: SceneOverrides,
+    /// For the tests of the error path: the first GPU read-back fails.
+    #[arg(long, hide = true)]
+    pub fail_first_gpu_read_back: bool,
     /// RGBA output: the background transparent, the mesh opaque (never blended into the
     /// background at its silhouette), labels on their own opaque bars.
     #[arg(long)]
     pub transparent: bool,
+}
+
+impl SceneArgs {
+    /// The backend `--renderer` asks for (with the test hook applied).
+    pub fn backend(&self) -> Result<Backend> {
+        let backend = Backend::new(self.renderer)?;
+        Ok(if self.fail_first_gpu_read_back {
+            backend.failing_first_read_back()
+        } else {
+            backend
+        })
+    }
+}
+
+/// `--renderer auto|gpu|cpu`: the parser's view of the render path's [`RendererChoice`],
+/// kept here so that the render path knows nothing of the command line.
+impl ValueEnum for RendererChoice {
+    fn value_variants<'a>() -> &'a [Self] {
+        &[Self::Auto, Self::Gpu, Self::Cpu]
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        Some(match self {
+            Self::Auto => clap::builder::PossibleValue::new("auto")
+                .help("The GPU if an adapter is found, else the CPU rasterizer"),
+            Self::Gpu => clap::builder::PossibleValue::new("gpu")
+                .help("The GPU; an error if there is no usable adapter"),
+            Self::Cpu => {
+                clap::builder::PossibleValue::new("cpu").help("shading-core's CPU rasterizer")
+            }
+        })
+    }
 }
 
 #[derive(Args, Clone, Debug)]
@@ -306,7 +341,7 @@ pub fn render(args: &RenderArgs) -> Result<String> {
     if let (Some(vertex), Some(fragment)) = (&args.vertex, &args.fragment) {
         return render_lab(args, &scene, &prepared, vertex, fragment);
     }
-    let mut backend = Backend::new(args.scene.renderer)?;
+    let mut backend = args.scene.backend()?;
     backend.set_mesh(&prepared);
     let (image, coverage) = backend.render_with_coverage(
         &scene,
@@ -423,7 +458,7 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
     check_output(&args.scene)?;
     let (scene, _) = load_scene(&args.scene)?;
     let prepared = prepare(&scene)?;
-    let mut backend = Backend::new(args.scene.renderer)?.sharing_visibility();
+    let mut backend = args.scene.backend()?.sharing_visibility();
     backend.set_mesh(&prepared);
     let (panels, coverages) = compare_panels(&scene, &prepared, &mut backend, args.with_reference)?;
     let image = compose(&panels);

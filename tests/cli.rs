@@ -375,7 +375,7 @@ fn bench_quick_writes_the_table_and_refuses_to_overwrite() {
 }
 
 /// A GPU frame that cannot be read back is an error with one line and no file, never a
-/// black picture (the failure is injected through the backend's test hook).
+/// black picture (the failure is injected through the command line's hidden test flag).
 #[test]
 fn a_failed_gpu_read_back_exits_with_one_line_and_writes_nothing() {
     let probe = shadelab::backend::Backend::new(shadelab::backend::RendererChoice::Auto).unwrap();
@@ -391,8 +391,8 @@ fn a_failed_gpu_read_back_exits_with_one_line_and_writes_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let output = out(&dir, "black.png");
     let o = Command::new(env!("CARGO_BIN_EXE_shadelab"))
-        .env(shadelab::backend::INJECT_READ_BACK_FAILURE, "1")
-        .args(["render", &scene("sphere.toml"), "--renderer", "gpu", "-o"])
+        .args(["render", &scene("sphere.toml"), "--renderer", "gpu"])
+        .args(["--fail-first-gpu-read-back", "-o"])
         .arg(&output)
         .output()
         .unwrap();

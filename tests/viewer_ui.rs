@@ -1008,3 +1008,84 @@ fn the_teapot_has_a_patch_reference_and_a_tessellation() {
     assert!(after * 3 < before, "{before} -> {after} triangles");
     assert!(harness.state().state.error.is_none());
 }
+
+/// On a HiDPI screen (2 pixels a point) the panels are drawn at their pixel size, a 1x
+/// export has that size, and Alt + click explains the pixel under the pointer of that
+/// grid (the zoom factor alone, 1 here, taken for the pixels per point, would export the
+/// panels at half their size).
+#[test]
+fn at_two_pixels_per_point_the_export_and_explain_use_the_panels_pixels() {
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .with_pixels_per_point(2.0)
+        .build_eframe(|cc| ViewerApp::new(cc, ViewArgs::default(), Arc::new(Mutex::new(None))));
+    harness.run_steps(3);
+    let viewport = harness.state().layouts()[2].viewport;
+    let panel = harness
+        .state()
+        .cpu_panel_pixels(2)
+        .expect("a CPU panel")
+        .clone();
+    assert_eq!(
+        [panel.width, panel.height],
+        shadelab::viewer::view::panel_pixels(viewport, 2.0),
+        "the panel is drawn at its size in pixels"
+    );
+    assert_eq!(
+        panel.width,
+        (viewport.width() * 2.0).round() as u32,
+        "twice its size in points"
+    );
+    // A 1x export: each panel at its on-screen pixel size (two columns of panels).
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("hidpi.png");
+    harness
+        .state_mut()
+        .export_comparison(&path, 1)
+        .expect("export");
+    let image = read_rgb8(&path).unwrap();
+    assert!(
+        image.width >= 2 * panel.width && image.width < 2 * panel.width + 64,
+        "two panels of {} pixels across: {}",
+        panel.width,
+        image.width
+    );
+    // Alt + click a point: the pixel explained is the one under it in the panel's grid.
+    let pos = viewport.min + egui::vec2(viewport.width() * 0.55, viewport.height() * 0.4);
+    let alt = egui::Modifiers::ALT;
+    harness.hover_at(pos);
+    harness.run_steps(1);
+    harness.event(egui::Event::ModifiersChanged(alt));
+    for pressed in [true, false] {
+        harness.event(egui::Event::PointerButton {
+            pos,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: alt,
+        });
+        harness.run_steps(1);
+    }
+    harness.event(egui::Event::ModifiersChanged(egui::Modifiers::NONE));
+    harness.run_steps(3);
+    let explained = harness
+        .state()
+        .explained_pixel()
+        .expect("a pixel is pinned")
+        .clone();
+    assert_eq!(explained.size, [panel.width, panel.height]);
+    let expected = [
+        ((pos.x - viewport.min.x) * 2.0) as u32,
+        ((pos.y - viewport.min.y) * 2.0) as u32,
+    ];
+    let [x, y] = explained.pixel;
+    assert!(
+        x.abs_diff(expected[0]) <= 1 && y.abs_diff(expected[1]) <= 1,
+        "explained {:?}, clicked {expected:?}",
+        explained.pixel
+    );
+    assert_eq!(
+        explained.modes[2].rgb8,
+        panel.get(x, y),
+        "the panel's own pixel"
+    );
+}

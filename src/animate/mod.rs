@@ -370,7 +370,7 @@ pub fn animate(args: &AnimateArgs) -> Result<String> {
     if let Some(mode) = args.mode {
         scene.shading.mode = mode.into();
     }
-    let mut backend = Backend::new(args.scene.renderer)?.sharing_visibility();
+    let mut backend = args.scene.backend()?.sharing_visibility();
     let mut animation = args.animation();
     if let (Some(vertex), Some(fragment)) = (&args.vertex, &args.fragment) {
         if args.layout != Layout::Compare {

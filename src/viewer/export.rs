@@ -13,14 +13,11 @@ use shading_core::scene::Scene;
 
 use super::overlays::{self, Projector};
 use super::render::image::{PanelImage, PanelKey, panel_image};
-use super::view::{ViewContext, aspect_of};
+use super::view::{MAX_PANEL_SIDE, ViewContext, aspect_of, panel_pixels};
 use crate::atomic_file::write_atomically;
 use crate::backend::Backend;
 use crate::compose::{LabelledPanel, compose_grid, compose_grid_alpha};
 use crate::png_file::{Embedded, encode_png};
-
-/// The largest exported panel side, in pixels.
-pub const MAX_EXPORT_SIDE: u32 = 8192;
 
 /// A file name in the current folder that does not exist yet.
 #[cfg(not(target_arch = "wasm32"))]
@@ -67,6 +64,7 @@ pub fn write_screenshot(
 /// What an export needs besides the state: the viewer's pixels per point, and the words
 /// for what renders.
 pub struct ExportSetup<'a> {
+    /// The context's pixels per point (screen scale times zoom), as the panels are drawn.
     pub pixels_per_point: f32,
     pub renderer_line: &'a str,
 }
@@ -86,15 +84,9 @@ pub fn export_comparison_png(
     let mut panels = Vec::new();
     let mut coverages = Vec::new();
     for (i, layout) in view.layouts.iter().enumerate() {
-        let side = |v: f32| {
-            ((v * ppp).round() as u32)
-                .saturating_mul(scale)
-                .clamp(1, MAX_EXPORT_SIDE)
-        };
-        let size = [
-            side(layout.viewport.width()),
-            side(layout.viewport.height()),
-        ];
+        // The panel's pixels on screen, times the export's scale.
+        let size = panel_pixels(layout.viewport, ppp)
+            .map(|side| side.saturating_mul(scale).min(MAX_PANEL_SIDE));
         let key = PanelKey::new(view, i, size);
         let PanelImage {
             mut image,

@@ -9,7 +9,7 @@ use eframe::egui::{self, Rect};
 use shading_core::scene::Scene;
 
 use super::export::write_screenshot;
-use super::view::PanelLayout;
+use super::view::{PanelLayout, to_pixels};
 
 /// What a scripted run does.
 #[derive(Default)]
@@ -86,10 +86,10 @@ impl Screenshotter {
             let r = |rect: Rect| {
                 format!(
                     "{} {} {} {}",
-                    (rect.left() * ppp).round(),
-                    (rect.top() * ppp).round(),
-                    (rect.width() * ppp).round(),
-                    (rect.height() * ppp).round()
+                    to_pixels(rect.left(), ppp),
+                    to_pixels(rect.top(), ppp),
+                    to_pixels(rect.width(), ppp),
+                    to_pixels(rect.height(), ppp)
                 )
             };
             let mut lines = format!(

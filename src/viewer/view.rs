@@ -18,6 +18,26 @@ pub const MAX_PANEL_FOV_Y_DEG: f32 = 170.0;
 /// Space between panels, and around them (points).
 pub const PANEL_GAP: f32 = 6.0;
 
+/// The largest side of a panel's image, on screen or exported, in pixels.
+pub const MAX_PANEL_SIDE: u32 = 8192;
+
+/// Points (egui's unit) to physical pixels, rounded: the one conversion the panels, the
+/// export, explain-a-pixel and the screenshot make. `pixels_per_point` is the context's,
+/// which includes both the screen's scale (2 on a HiDPI screen) and the zoom factor.
+#[must_use]
+pub fn to_pixels(points: f32, pixels_per_point: f32) -> f32 {
+    (points * pixels_per_point).round()
+}
+
+/// The pixel grid a panel is rendered at on screen: its viewport in pixels, at least 1 and
+/// at most [`MAX_PANEL_SIDE`] a side.
+#[must_use]
+pub fn panel_pixels(viewport: Rect, pixels_per_point: f32) -> [u32; 2] {
+    let side =
+        |points: f32| to_pixels(points, pixels_per_point).clamp(1.0, MAX_PANEL_SIDE as f32) as u32;
+    [side(viewport.width()), side(viewport.height())]
+}
+
 /// One panel as laid out this frame: its caption above, its image below.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PanelLayout {

@@ -3,32 +3,20 @@
 
 use std::fmt;
 
-/// Why the GPU gives no device, or no frame. Without a device the caller falls back to
-/// shading-core's CPU rasterizer; a failed frame is an error the user sees.
-#[derive(Debug)]
+/// Why the GPU gives no device, or no frame. What to do about it (fall back to the CPU
+/// rasterizer, or stop) is the caller's choice.
+#[derive(Debug, thiserror::Error)]
 pub enum GpuError {
+    /// wgpu found no adapter it could use (the reason it gave).
+    #[error("no usable GPU adapter ({0})")]
     NoAdapter(String),
+    /// The adapter would not create a device (the reason it gave).
+    #[error("the GPU adapter could not create a device ({0})")]
     Device(String),
     /// A frame could not be rendered or read back (validation, memory, a lost device).
+    #[error("the GPU could not render the frame: {0}")]
     Render(String),
 }
-
-impl fmt::Display for GpuError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Self::NoAdapter(why) => {
-                write!(f, "no usable GPU adapter ({why}); using the CPU rasterizer")
-            }
-            Self::Device(why) => write!(
-                f,
-                "the GPU adapter could not create a device ({why}); using the CPU rasterizer"
-            ),
-            Self::Render(why) => write!(f, "the GPU could not render the frame: {why}"),
-        }
-    }
-}
-
-impl std::error::Error for GpuError {}
 
 /// What the user is told about the adapter in use.
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -25,7 +25,7 @@ impl ViewerApp {
     pub fn export_comparison_png(&mut self, scale: u32) -> Result<(Vec<u8>, String)> {
         let renderer_line = self.renderer.description();
         let setup = ExportSetup {
-            pixels_per_point: self.applied_zoom,
+            pixels_per_point: self.pixels_per_point,
             renderer_line: &renderer_line,
         };
         let view = ViewContext::new(&self.state, &self.layouts);

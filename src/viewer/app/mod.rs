@@ -59,6 +59,9 @@ pub struct ViewerApp {
     /// `--orbit-each-frame`: the camera turns by this much every frame (radians).
     orbit_each_frame_rad: Option<f32>,
     applied_zoom: f32,
+    /// The context's pixels per point in the last frame (the screen's scale times the zoom):
+    /// what the export turns the panels' points into pixels with.
+    pixels_per_point: f32,
     /// Where a scripted run reports its failure.
     outcome: Arc<Mutex<Option<String>>>,
     /// Files the browser handed over (its picker and drops are asynchronous).
@@ -100,6 +103,7 @@ impl ViewerApp {
             normal_error_captions: Vec::new(),
             orbit_each_frame_rad: args.orbit_each_frame_deg.map(f32::to_radians),
             applied_zoom: 0.0,
+            pixels_per_point: 1.0,
             outcome,
             inbox: files::Inbox::default(),
             #[cfg(target_arch = "wasm32")]
@@ -246,6 +250,7 @@ impl eframe::App for ViewerApp {
             ctx.set_zoom_factor(zoom);
             self.applied_zoom = zoom;
         }
+        self.pixels_per_point = ctx.pixels_per_point();
 
         self.renderer
             .set_triangles(self.state.render_mesh().triangle_count());

@@ -14,7 +14,7 @@ use crate::viewer::render::gpu::PanelCallback;
 use crate::viewer::render::image::PanelKey;
 use crate::viewer::settings::Settings;
 use crate::viewer::view::{self, aspect_of};
-use crate::viewer::{export, settings, teaching, ui, windows};
+use crate::viewer::{settings, teaching, ui, windows};
 
 impl ViewerApp {
     /// The caption of panel `i`'s normal-error view (of the normals it draws), computed
@@ -217,8 +217,7 @@ impl ViewerApp {
             let [r, g, b] = encode_rgb8(scene.image.background, scene.lighting.gamma);
             painter.rect_filled(viewport, 0.0, Color32::from_rgb(r, g, b));
         }
-        let side = |v: f32| (v * ppp).round().clamp(1.0, export::MAX_EXPORT_SIDE as f32) as u32;
-        let size = [side(viewport.width()), side(viewport.height())];
+        let size = view::panel_pixels(viewport, ppp);
         let key = PanelKey::new(&self.view(), i, size);
         let gpu = self.renderer.uses_gpu().then(|| {
             self.renderer

@@ -9,8 +9,7 @@ use shading_core::explain::{PixelExplanation, explain_pixel};
 use shading_core::scene::Scene;
 
 use super::super::commands::{Command, Pin};
-use super::super::export::MAX_EXPORT_SIDE;
-use super::super::view::{ViewContext, aspect_of};
+use super::super::view::{ViewContext, aspect_of, panel_pixels};
 use crate::explain::{EQUATION, mode_text};
 
 /// Everything the explanation depends on.
@@ -27,17 +26,6 @@ pub struct ExplainWindow {
     cache: Option<(Key, PixelExplanation)>,
     /// How many explanations were computed (tests of the cache read it).
     pub computed: u64,
-}
-
-/// The pixel grid of a panel on screen, as the panels are rendered.
-#[must_use]
-pub fn panel_pixels(viewport: Rect, pixels_per_point: f32) -> [u32; 2] {
-    let side = |v: f32| {
-        (v * pixels_per_point)
-            .round()
-            .clamp(1.0, MAX_EXPORT_SIDE as f32) as u32
-    };
-    [side(viewport.width()), side(viewport.height())]
 }
 
 /// Where the pinned pixel's centre is on a panel.
