@@ -443,14 +443,8 @@ fn every_fourth_panel_draws() {
     harness.get_by_label_contains("RMSE");
 }
 
-/// Alt + click on a panel pins that pixel: the explain window opens with the equation for
-/// every mode, its Phong pixel is the Phong panel's pixel there, exactly, and it is not
-/// recomputed while nothing changes; closing the window removes the pin.
-#[test]
-fn alt_click_explains_the_pixel_in_every_mode() {
-    let mut harness = harness(None);
-    let viewport = harness.state().layouts()[2].viewport;
-    let pos = viewport.center() + egui::vec2(7.0, -11.0);
+/// Alt + click at `pos`, and a few frames for the explanation.
+fn alt_click(harness: &mut Harness<'static, ViewerApp>, pos: egui::Pos2) {
     let alt = egui::Modifiers::ALT;
     harness.hover_at(pos);
     harness.run_steps(1);
@@ -466,6 +460,17 @@ fn alt_click_explains_the_pixel_in_every_mode() {
     }
     harness.event(egui::Event::ModifiersChanged(egui::Modifiers::NONE));
     harness.run_steps(3);
+}
+
+/// Alt + click on a panel pins that pixel: the explain window opens with the equation for
+/// every mode, its Phong pixel is the Phong panel's pixel there, exactly, and it is not
+/// recomputed while nothing changes; closing the window removes the pin.
+#[test]
+fn alt_click_explains_the_pixel_in_every_mode() {
+    let mut harness = harness(None);
+    let viewport = harness.state().layouts()[2].viewport;
+    let pos = viewport.center() + egui::vec2(7.0, -11.0);
+    alt_click(&mut harness, pos);
     harness.get_by_label("Explain this pixel");
     let app = harness.state();
     let explained = app.explained_pixel().expect("a pixel is pinned").clone();
@@ -1052,21 +1057,7 @@ fn at_two_pixels_per_point_the_export_and_explain_use_the_panels_pixels() {
     );
     // Alt + click a point: the pixel explained is the one under it in the panel's grid.
     let pos = viewport.min + egui::vec2(viewport.width() * 0.55, viewport.height() * 0.4);
-    let alt = egui::Modifiers::ALT;
-    harness.hover_at(pos);
-    harness.run_steps(1);
-    harness.event(egui::Event::ModifiersChanged(alt));
-    for pressed in [true, false] {
-        harness.event(egui::Event::PointerButton {
-            pos,
-            button: egui::PointerButton::Primary,
-            pressed,
-            modifiers: alt,
-        });
-        harness.run_steps(1);
-    }
-    harness.event(egui::Event::ModifiersChanged(egui::Modifiers::NONE));
-    harness.run_steps(3);
+    alt_click(&mut harness, pos);
     let explained = harness
         .state()
         .explained_pixel()
