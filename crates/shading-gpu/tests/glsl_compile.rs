@@ -59,6 +59,25 @@ fn a_syntax_error_points_at_the_students_line() {
     );
 }
 
+/// A character GLSL does not have (typed by accident: `@`, a quote, a non-ASCII letter) is
+/// found at its line and column, though the preprocessor gives no position for it; one in
+/// a comment is allowed.
+#[test]
+fn a_foreign_character_points_at_its_line_and_column() {
+    for (bad, c) in [("@@@", '@'), ("\"", '"'), ("é", 'é')] {
+        let vertex = format!(
+            "// a comment with @, quotes \" and é\nlayout(location = 0) in vec3 position_in_world;\nvoid main() {{\n    {bad}gl_Position = u.clip_from_world * vec4(position_in_world, 1.0);\n}}\n"
+        );
+        let e = refused(&vertex, FRAG);
+        assert_eq!((e.line, e.column), (Some(4), Some(5)), "{bad}: {e}");
+        assert!(e.to_string().contains(c), "{e}");
+        assert!(
+            e.to_string().starts_with("vertex shader, line 4, column 5"),
+            "{e}"
+        );
+    }
+}
+
 #[test]
 fn an_undeclared_name_points_at_its_line() {
     let fragment = "layout(location = 0) out vec4 frag_color;\n\nvoid main() {\n    frag_color = vec4(colour, 1.0);\n}\n";

@@ -101,6 +101,40 @@ pub fn joined_source(source: &str) -> (String, u32) {
     (joined, offset)
 }
 
+/// The first character of `source` outside GLSL's character set (letters, digits, white
+/// space, its punctuation and the line continuation `\`), ignoring comments: its
+/// 1-based line and column, and itself.
+fn first_foreign_character(source: &str) -> Option<(u32, u32, char)> {
+    let allowed = |c: char| {
+        c.is_ascii_alphanumeric()
+            || c.is_ascii_whitespace()
+            || "_.,;:()[]{}+-*/%<>=!&|^~?#\\".contains(c)
+    };
+    let mut in_block_comment = false;
+    for (n, line) in source.lines().enumerate() {
+        let chars: Vec<char> = line.chars().collect();
+        let mut k = 0;
+        while k < chars.len() {
+            let next = chars.get(k + 1).copied();
+            if in_block_comment {
+                if chars[k] == '*' && next == Some('/') {
+                    in_block_comment = false;
+                    k += 1;
+                }
+            } else if chars[k] == '/' && next == Some('/') {
+                break;
+            } else if chars[k] == '/' && next == Some('*') {
+                in_block_comment = true;
+                k += 1;
+            } else if !allowed(chars[k]) {
+                return Some((n as u32 + 1, k as u32 + 1, chars[k]));
+            }
+            k += 1;
+        }
+    }
+    None
+}
+
 /// Where `span` of the joined source is in the student's file (None: in the prelude, or
 /// unknown).
 fn student_location(span: naga::Span, joined: &str, offset: u32) -> (Option<u32>, Option<u32>) {
@@ -131,14 +165,24 @@ pub fn compile_stage(stage: Stage, source: &str) -> Result<CompiledStage, Compil
     let options = naga::front::glsl::Options::from(stage.naga());
     let mut module = frontend.parse(&options, &joined).map_err(|errors| {
         let first = errors.errors.first();
-        error(
+        let mut e = error(
             first.map_or(naga::Span::UNDEFINED, |e| e.meta),
             first.map_or_else(
                 || "the shader does not parse".into(),
                 |e| e.kind.to_string(),
             ),
             errors.errors.len().saturating_sub(1),
-        )
+        );
+        // The preprocessor gives no position for a character it cannot read: the first
+        // character of the student's text that GLSL does not allow is that one.
+        if e.line.is_none()
+            && let Some((line, column, c)) = first_foreign_character(source)
+        {
+            e.line = Some(line);
+            e.column = Some(column);
+            e.message = format!("`{c}` is not a character of GLSL ({})", e.message);
+        }
+        e
     })?;
     if module.entry_points.is_empty() {
         return Err(error(
