@@ -58,7 +58,7 @@ pub struct SceneOverrides {
     /// Image height in pixels (per panel for `compare`); overrides [image] height.
     #[arg(long)]
     pub height: Option<u32>,
-    /// Overrides [shading] interpolation.
+    /// Overrides `[shading] interpolation`.
     #[arg(long, value_enum)]
     pub interpolation: Option<InterpolationArg>,
     /// Use the scene's `[[views]]` entry of this name as the camera.
@@ -152,7 +152,7 @@ impl ValueEnum for RendererChoice {
 pub struct RenderArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
-    /// Overrides [shading] mode.
+    /// Overrides `[shading] mode`.
     #[arg(long, value_enum)]
     pub mode: Option<ModeArg>,
     /// Draw with this GLSL vertex shader (the shader lab's; needs --fragment and a GPU).

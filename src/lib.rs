@@ -1,6 +1,16 @@
-//! The shadelab application: the command line and the viewer.
-//! Everything that knows about files, windows and input lives here; shading-core and
-//! shading-gpu know nothing of it.
+//! The shadelab application: the command line and the viewer. Everything that knows about
+//! files, windows and input lives here; shading-core and shading-gpu know nothing of it.
+//!
+//! The module families:
+//! - **One render path**: [`backend`] (a scene to an image on the GPU or the CPU, for the
+//!   command line, the viewer's exports and the benches).
+//! - **The command line's work**: [`commands`] (render, compare, and the arguments they
+//!   share), [`animate`], [`explain`], [`lab`] (the shader lab and `shadelab check`), and
+//!   natively `bench`.
+//! - **Files out**: [`png_file`] (PNGs with the scene and shaders embedded),
+//!   [`atomic_file`] (all or nothing, never over a file without asking), [`compose`] and
+//!   [`text`] (labelled comparisons), [`palette`] (one colour per mode).
+//! - **The viewer**: [`viewer`] (eframe and egui, natively and in the browser).
 
 /// mimalloc keeps freed pages for reuse: a frame's framebuffer and visibility buffer
 /// (tens of megabytes at 1024x1024) would otherwise be returned to the kernel and faulted in

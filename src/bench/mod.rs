@@ -225,7 +225,7 @@ pub struct Report {
     pub skips: Vec<skips::SkipRow>,
 }
 
-/// The files [`write`] writes.
+/// The files [`write()`] writes.
 pub const OUTPUT_FILES: [&str; 4] = ["bench.csv", "bench.md", "bench.png", "skips.csv"];
 
 fn fmt_order(o: Option<f64>) -> String {

@@ -21,7 +21,7 @@ pub struct ViewArgs {
     pub frame_stats: bool,
     /// Turn the camera by this much every frame (a scripted orbit drag).
     pub orbit_each_frame_deg: Option<f32>,
-    /// Open this built-in example scene ([`examples::EXAMPLES`]; the browser's links).
+    /// Open this built-in example scene ([`crate::viewer::examples::EXAMPLES`]; the browser's links).
     pub example: Option<String>,
     /// Open the Shader lab on exercise N (its scene, target and starter).
     pub exercise: Option<usize>,

@@ -3,9 +3,9 @@
 //! runs on OpenGL and draws with the CPU rasterizer into egui textures, and says so.
 //!
 //! The layout (see README, "Architecture"): [`state`] is the document and knows nothing of
-//! egui; [`view`] holds the pure functions from settings to panels; [`render`] draws the
-//! panels, laid out and decorated by [`panel_area`]; [`input`], [`ui`] and [`windows`]
-//! edit the settings and push [`commands`]; this file orders the frame and runs the
+//! egui; [`view`] holds the pure functions from settings to panels; `render` draws the
+//! panels, laid out and decorated by `app::panel_area`; `input`, `ui` and [`windows`]
+//! edit the settings and push `commands`; this file orders the frame and runs the
 //! commands.
 
 mod app;

@@ -110,7 +110,7 @@ fn srgb8_thresholds() -> &'static [f32; 255] {
 const BUCKET_SHIFT: u32 = 17;
 
 /// For each bucket of f32 bit patterns in [0, 1], the code of its smallest value: the
-/// number of [`srgb8_thresholds`] at or below it. The code of any value in the bucket is
+/// number of `srgb8_thresholds` at or below it. The code of any value in the bucket is
 /// that plus the thresholds between, which [`Srgb8::encode`] counts (at most
 /// `BUCKET_STEPS`).
 fn srgb8_buckets() -> &'static [u8] {
@@ -134,7 +134,7 @@ const BUCKET_STEPS: usize = 2;
 #[derive(Clone, Copy, Debug)]
 pub struct Srgb8 {
     buckets: &'static [u8],
-    /// [`srgb8_thresholds`], then `BUCKET_STEPS` times +inf, so that the thresholds after
+    /// `srgb8_thresholds`, then `BUCKET_STEPS` times +inf, so that the thresholds after
     /// code 255 stay in the table and are never reached.
     thresholds: &'static [f32; 255 + BUCKET_STEPS],
 }
@@ -154,9 +154,9 @@ impl Srgb8 {
         }
     }
 
-    /// `quantize(linear_to_srgb(linear))`, exactly: the number of [`srgb8_thresholds`] at
+    /// `quantize(linear_to_srgb(linear))`, exactly: the number of `srgb8_thresholds` at
     /// or below the clamped value, counted from its bucket's first code
-    /// ([`srgb8_buckets`]) plus the thresholds within the bucket that it reaches. The
+    /// (`srgb8_buckets`) plus the thresholds within the bucket that it reaches. The
     /// thresholds ascend, so those are the first few after the bucket's code: they are
     /// compared all at once (independent loads, not a chain of steps).
     #[must_use]

@@ -1,6 +1,17 @@
 //! shading-gpu: shadelab's flat, Gouraud and Phong modes on the GPU with wgpu and the WGSL
 //! in `shaders/`. Given a render mesh and per-panel settings it draws into a render pass it
 //! is handed or into its own textures with read-back. It knows nothing of the app.
+//!
+//! The module families:
+//! - **The device**: [`context`] (adapter, device, and what the user is told of them;
+//!   [`GpuError`]).
+//! - **Drawing**: [`renderer`] (the mesh on the GPU and a pipeline per mode, drawn into any
+//!   render pass), [`frame`] (what one frame draws and its [`uniforms`]), [`shaders`] (the
+//!   WGSL joined per mode), [`offscreen`] (frames into its own targets, read back).
+//! - **Teaching views** as compute passes handed an [`OffscreenRenderer`]: [`derivative`]
+//!   and [`error_map`].
+//! - **The shader lab**: [`glsl`] (a student's GLSL compiled by naga's front end, checked,
+//!   its loops bounded; the built-ins' twins), drawn through [`renderer`]'s lab pipelines.
 
 mod compute;
 pub mod context;

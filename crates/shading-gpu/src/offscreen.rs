@@ -1,4 +1,4 @@
-//! Offscreen rendering into the renderer's own colour and depth textures ([`crate::targets`]),
+//! Offscreen rendering into the renderer's own colour and depth textures (`targets.rs`),
 //! with read-back to memory (rows padded to 256 bytes on the GPU, unpadded here). The
 //! targets are kept between frames of the same size, and where the device has timestamp
 //! queries the render pass is timed on the GPU. The teaching passes

@@ -347,7 +347,7 @@ impl MeshRenderer {
         self.pipelines.insert(key, pipeline);
     }
 
-    /// Makes the pipelines of the shader lab program `id` (see [`LabPipelines::set`]).
+    /// Makes the pipelines of the shader lab program `id` (see `LabPipelines::set`).
     /// After the first program, call [`MeshRenderer::needs_lab_upload`]: meshes uploaded
     /// before it lack the lab programs' per-corner inputs.
     pub fn set_program(

@@ -29,7 +29,7 @@ impl ViewerApp {
         self.state.render_mesh()
     }
 
-    /// Opens a scene or a mesh (see [`ViewerState::open_path`]).
+    /// Opens a scene or a mesh (see [`crate::viewer::state::ViewerState::open_path`]).
     pub fn open_path(&mut self, path: &Path) {
         self.state.open_path(path);
     }

@@ -1,4 +1,4 @@
-//! The Utah teapot from Newell's 32 bicubic Bezier patches ([`teapot_data`]), tessellated
+//! The Utah teapot from Newell's 32 bicubic Bezier patches (`teapot_data.rs`), tessellated
 //! at any number of segments per patch side, with the exact surface normal of the patch at
 //! every vertex.
 //!

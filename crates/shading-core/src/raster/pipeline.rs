@@ -3,7 +3,7 @@
 //! The fixed-function stages around them are [`super::clip`] (clipping in homogeneous
 //! space), [`super::setup`] (the perspective divide, fixed-point edge functions and the
 //! top-left rule) and [`super::visibility`] (coverage and depth, then shading);
-//! [`super::rasterize`] runs them in order.
+//! [`super::rasterize()`] runs them in order.
 //!
 //! Conventions (WebGPU's): clip space keeps `0 <= z <= w`; NDC x and y run from -1 to 1
 //! with y up; pixel (x, y) has its centre at (x + 0.5, y + 0.5) with row 0 at the top; a

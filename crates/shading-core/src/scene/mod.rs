@@ -11,7 +11,7 @@
 //! [shading]  mode, interpolation, renormalize, cull_back_faces
 //! ```
 //!
-//! One concept a file: [`mesh_spec`] (what mesh to build), [`validate`] (every value's
+//! One concept a file: `mesh_spec.rs` (what mesh to build), `validate.rs` (every value's
 //! range), and this file (the scene itself, reading and writing it). The floating origin
 //! the renderers use is [`Scene::in_render_space`], in [`crate::render`].
 

@@ -8,7 +8,7 @@
 //! depth-tested forward renderer draws (the same winner at every pixel: the nearest, the
 //! first submitted on a tie; the same weights), but no fragment hidden by a nearer one is
 //! shaded, and panels that differ only in shading (flat, Gouraud and Phong of one mesh from
-//! one camera) share one coverage pass. The shading pass is in [`shade`].
+//! one camera) share one coverage pass. The shading pass is in `shade.rs`.
 
 mod shade;
 
