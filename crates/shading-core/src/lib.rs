@@ -46,3 +46,8 @@ pub mod verdict;
 pub mod warning;
 
 pub use glam;
+
+/// The README's example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeExample;
