@@ -9,12 +9,18 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Camera {
+    /// The eye position, in world space.
     pub eye: Vec3,
+    /// The point the eye looks at, in world space.
     pub target: Vec3,
+    /// The up direction, in world space; need not be unit length, and is replaced where it is
+    /// parallel to the view direction (see [`Camera::safe_up`]).
     pub up: Vec3,
     /// Vertical field of view, spanning the image height.
     pub fov_y_deg: f32,
+    /// Distance from the eye to the near clip plane, in world units.
     pub near: f32,
+    /// Distance from the eye to the far clip plane, in world units.
     pub far: f32,
 }
 
@@ -67,6 +73,7 @@ impl Camera {
         glam::camera::rh::proj::directx::perspective(fov_y, aspect.max(1e-6), near, far)
     }
 
+    /// World to clip space for an image `aspect` (width over height) wide.
     #[must_use]
     pub fn clip_from_world(&self, aspect: f32) -> Mat4 {
         self.clip_from_view(aspect) * self.view_from_world()
@@ -92,14 +99,19 @@ impl Camera {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct OrbitCamera {
+    /// The point orbited and looked at, in world space.
     pub target: Vec3,
     /// Angle around the world y axis, from +z towards +x.
     pub azimuth_rad: f32,
     /// Angle above the xz-plane, kept inside (-89, 89) degrees.
     pub elevation_rad: f32,
+    /// Distance from the target to the eye, in world units.
     pub distance: f32,
+    /// Vertical field of view, in degrees.
     pub fov_y_deg: f32,
+    /// Distance from the eye to the near clip plane, in world units.
     pub near: f32,
+    /// Distance from the eye to the far clip plane, in world units.
     pub far: f32,
 }
 
@@ -133,6 +145,7 @@ impl OrbitCamera {
         }
     }
 
+    /// The eye position, in world space.
     #[must_use]
     pub fn eye(&self) -> Vec3 {
         let (sa, ca) = self.azimuth_rad.sin_cos();
@@ -140,6 +153,7 @@ impl OrbitCamera {
         self.target + self.distance * Vec3::new(ce * sa, se, ce * ca)
     }
 
+    /// The look-at camera at this orbit's eye and target, with +y up.
     #[must_use]
     pub fn to_camera(&self) -> Camera {
         Camera {

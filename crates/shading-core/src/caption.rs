@@ -7,7 +7,10 @@ use crate::shading::{Interpolation, ShadingOptions};
 /// A panel's title ("Gouraud") and subtitle ("per vertex, Phong lighting, affine").
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct PanelCaption {
+    /// The mode's name, e.g. "Gouraud".
     pub title: String,
+    /// How it is shaded: the frequency, then the lighting, the interpolation and renormalization
+    /// where they apply.
     pub subtitle: String,
 }
 

@@ -140,6 +140,7 @@ pub struct Srgb8 {
 }
 
 impl Srgb8 {
+    /// The encoder, its tables built on first use and shared after.
     #[must_use]
     pub fn get() -> Self {
         static PADDED: std::sync::OnceLock<[f32; 255 + BUCKET_STEPS]> = std::sync::OnceLock::new();
@@ -187,6 +188,7 @@ pub struct Rgb8Encoder {
 }
 
 impl Rgb8Encoder {
+    /// An encoder for `gamma`.
     #[must_use]
     pub fn new(gamma: Gamma) -> Self {
         Self {
@@ -195,6 +197,8 @@ impl Rgb8Encoder {
         }
     }
 
+    /// The 8-bit codes of a linear colour, each channel clamped to [0, 1] and encoded with the
+    /// encoder's gamma.
     #[must_use]
     #[inline]
     pub fn encode(self, linear: Vec3) -> [u8; 3] {

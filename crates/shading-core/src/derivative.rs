@@ -88,6 +88,8 @@ fn percentile_bin_edge(histogram: &[u32], count: u32) -> f32 {
 
 /// The derivative view of a framebuffer and its colour scale (intensity per pixel).
 pub struct DerivativeView {
+    /// The view's colours: the heat ramp at gradient / `scale` on covered pixels, the
+    /// background elsewhere.
     pub image: Rgb8Image,
     /// The gradient that the ramp's white stands for.
     pub scale: f32,

@@ -51,6 +51,7 @@ pub fn luma_codes(rgb: [u8; 3]) -> f32 {
 /// One pixel of an A/B difference.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum PixelDifference {
+    /// Covered by neither.
     Background,
     /// Covered by both: luma of A minus luma of B, in codes.
     Covered(f32),
@@ -76,8 +77,11 @@ pub struct DifferenceSummary {
 /// The signed difference of A and B.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DifferenceMap {
+    /// Width, in pixels.
     pub width: u32,
+    /// Height, in pixels.
     pub height: u32,
+    /// The pixels, row-major.
     pub pixels: Vec<PixelDifference>,
 }
 
@@ -108,6 +112,8 @@ impl DifferenceMap {
         }
     }
 
+    /// The figures the panel prints; those over the pixels covered by both are zero where
+    /// there are none.
     #[must_use]
     pub fn summary(&self) -> DifferenceSummary {
         let mut s = DifferenceSummary::default();

@@ -58,8 +58,11 @@ impl PixelError {
 /// The per-pixel errors of a render against a reference, row-major.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ErrorMap {
+    /// Width, in pixels.
     pub width: u32,
+    /// Height, in pixels.
     pub height: u32,
+    /// One error per pixel.
     pub errors: Vec<PixelError>,
 }
 

@@ -33,6 +33,7 @@ use crate::shading::{ShadingMode, ShadingOptions};
 pub struct LightPart {
     /// Unit vector towards the light.
     pub l: Vec3,
+    /// `n.l`, unclamped: negative where the light is behind the surface.
     pub n_dot_l: f32,
     /// `v.r` (Phong) or `n.h` (Blinn-Phong).
     pub spec_cos: f32,
@@ -53,6 +54,7 @@ pub struct Evaluation {
     pub v: Vec3,
     /// The terms the scene sums (a term switched off by `[lighting] terms` is zero).
     pub terms: Terms,
+    /// Each light's part, in the scene's order.
     pub lights: Vec<LightPart>,
 }
 
@@ -72,7 +74,9 @@ pub struct VertexPart {
 /// One mode at the pixel.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ModeExplanation {
+    /// The mode explained.
     pub mode: ShadingMode,
+    /// Whether a fragment of the mesh wins the depth test at the pixel.
     pub covered: bool,
     /// The pixel as `shadelab render` writes it.
     pub rgb8: [u8; 3],
@@ -81,6 +85,7 @@ pub struct ModeExplanation {
     pub linear: Vec3,
     /// The render-mesh triangle and the polygon it belongs to.
     pub triangle: Option<u32>,
+    /// The polygon (as authored) that the triangle belongs to.
     pub polygon: Option<u32>,
     /// Flat: at the centroid; Phong: at the pixel; Gouraud: the weighted blend of the
     /// vertices' evaluations (what interpolating them would give, before each is clamped).
@@ -92,19 +97,27 @@ pub struct ModeExplanation {
 /// Every mode at one pixel.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PixelExplanation {
+    /// The explained pixel, `[x, y]` (row 0 at the top).
     pub pixel: [u32; 2],
+    /// The image's size, `[width, height]` in pixels.
     pub size: [u32; 2],
+    /// Flat, Gouraud and Phong at the pixel, in that order.
     pub modes: Vec<ModeExplanation>,
 }
 
 /// Why a pixel cannot be explained.
 #[derive(Debug, thiserror::Error, PartialEq, Eq)]
 pub enum ExplainError {
+    /// The pixel is not inside the image.
     #[error("pixel ({x}, {y}) is outside the {width}x{height} image")]
     OutsideImage {
+        /// The pixel's column.
         x: u32,
+        /// The pixel's row.
         y: u32,
+        /// The image's width, in pixels.
         width: u32,
+        /// The image's height, in pixels.
         height: u32,
     },
 }

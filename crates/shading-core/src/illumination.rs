@@ -36,6 +36,7 @@ pub enum IlluminationModel {
 }
 
 impl IlluminationModel {
+    /// Both models, Phong first.
     pub const ALL: [Self; 2] = [Self::Phong, Self::BlinnPhong];
 
     /// The model's name.
@@ -100,6 +101,7 @@ pub enum LightKind {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Light {
+    /// Point or directional.
     pub kind: LightKind,
     /// World position (point lights).
     pub position: Vec3,
@@ -145,9 +147,11 @@ impl Light {
 /// The light-dependent part of the scene: the model, the global ambient and the lights.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Lighting {
+    /// Which specular term the equation uses.
     pub model: IlluminationModel,
     /// I_A.
     pub ambient: Vec3,
+    /// The lights summed over.
     pub lights: Vec<Light>,
     /// Which terms are summed (all of them, except in the per-term view).
     pub terms: TermMask,
@@ -176,13 +180,18 @@ impl Default for Lighting {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct TermMask {
+    /// Whether I_E is summed.
     pub emissive: bool,
+    /// Whether k_A I_A is summed.
     pub ambient: bool,
+    /// Whether the lights' diffuse terms are summed.
     pub diffuse: bool,
+    /// Whether the lights' specular terms are summed.
     pub specular: bool,
 }
 
 impl TermMask {
+    /// Every term summed.
     pub const ALL: Self = Self {
         emissive: true,
         ambient: true,
@@ -249,9 +258,13 @@ impl Default for TermMask {
 /// [`Terms::total`].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Terms {
+    /// I_E, linear light.
     pub emissive: Vec3,
+    /// k_A I_A, linear light.
     pub ambient: Vec3,
+    /// The lights' diffuse terms summed, `k_D I_D max(n.l, 0)`, linear light.
     pub diffuse: Vec3,
+    /// The lights' specular terms summed, `k_S I_S (v.r)^h` or `(n.h)^h`, linear light.
     pub specular: Vec3,
 }
 

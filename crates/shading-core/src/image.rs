@@ -4,12 +4,16 @@
 /// `gamma = "none"`).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Rgb8Image {
+    /// Width, in pixels.
     pub width: u32,
+    /// Height, in pixels.
     pub height: u32,
+    /// R, G, B bytes of each pixel: `3 * width * height` of them.
     pub pixels: Vec<u8>,
 }
 
 impl Rgb8Image {
+    /// A `width` x `height` image filled with `rgb`.
     #[must_use]
     pub fn new(width: u32, height: u32, rgb: [u8; 3]) -> Self {
         let mut pixels = Vec::with_capacity(width as usize * height as usize * 3);
@@ -23,12 +27,15 @@ impl Rgb8Image {
         }
     }
 
+    /// The pixel at column `x`, row `y` (row 0 at the top), which must be inside the image.
     #[must_use]
     pub fn get(&self, x: u32, y: u32) -> [u8; 3] {
         let i = 3 * (y as usize * self.width as usize + x as usize);
         [self.pixels[i], self.pixels[i + 1], self.pixels[i + 2]]
     }
 
+    /// Writes the pixel at column `x`, row `y` (row 0 at the top), which must be inside the
+    /// image.
     pub fn set(&mut self, x: u32, y: u32, rgb: [u8; 3]) {
         let i = 3 * (y as usize * self.width as usize + x as usize);
         self.pixels[i..i + 3].copy_from_slice(&rgb);

@@ -21,6 +21,7 @@
 // `!(x > y)` is deliberate throughout: unlike `x <= y` it is true when x is NaN, which is
 // exactly the case the guards exist for.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
+#![warn(missing_docs)]
 
 pub mod camera;
 pub mod caption;

@@ -7,8 +7,11 @@ use crate::image::Rgb8Image;
 /// RMSE, max error and PSNR over one set of pixels, per channel, in 8-bit codes.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ErrorStats {
+    /// How many pixels the figures are over.
     pub pixels: usize,
+    /// Root mean square of the channel differences, in codes.
     pub rmse: f64,
+    /// The largest channel difference, in codes.
     pub max_err: u8,
     /// `20 log10(255 / rmse)`; infinite when the images are equal.
     pub psnr_db: f64,

@@ -22,8 +22,10 @@ use crate::raster::{self, FrameUniforms, Framebuffer, NO_TRIANGLE};
 use crate::scene::{MeshKind, MeshSpec};
 use crate::shading::{Interpolation, NormalWeighting, ShadingMode, ShadingOptions};
 
+/// Why a reference cannot be rendered.
 #[derive(Debug, Error, PartialEq, Eq)]
 pub enum ReferenceError {
+    /// The mesh has neither an analytic surface nor patches; the string is its kind's name.
     #[error(
         "the reference mode needs an exact surface (uv-sphere, icosphere, irregular-sphere, torus or teapot); mesh kind `{0}` has none"
     )]
@@ -63,6 +65,7 @@ impl PatchReference {
         }
     }
 
+    /// Whether there are patches to render (the mesh is the teapot).
     #[must_use]
     pub fn exists(&self) -> bool {
         self.spec.is_some()

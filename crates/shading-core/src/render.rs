@@ -65,8 +65,12 @@ impl Scene {
 /// weighting or the crease angle changes.
 #[derive(Clone, Debug)]
 pub struct PreparedMesh {
+    /// The mesh as built: polygons as authored.
     pub mesh: Mesh,
+    /// What the rasterizers draw: shading normals by the scene's weighting and crease angle,
+    /// then `[mesh] scale`.
     pub render_mesh: RenderMesh,
+    /// What building the mesh and its normals reported.
     pub warnings: Vec<MeshWarning>,
     /// The teapot's reference (its patches, finely tessellated), built on first use.
     pub patch_reference: PatchReference,

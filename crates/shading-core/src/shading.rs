@@ -19,8 +19,10 @@ pub enum ShadingMode {
 }
 
 impl ShadingMode {
+    /// The modes the rasterizers draw: flat, Gouraud and Phong, in that order.
     pub const RASTERIZED: [Self; 3] = [Self::Flat, Self::Gouraud, Self::Phong];
 
+    /// The mode's name: "Flat", "Gouraud", "Phong" or "Reference".
     #[must_use]
     pub fn label(self) -> &'static str {
         match self {
@@ -66,10 +68,13 @@ pub enum Interpolation {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ShadingOptions {
+    /// Where the illumination equation is evaluated.
     pub mode: ShadingMode,
+    /// How values are interpolated across a triangle.
     pub interpolation: Interpolation,
     /// Phong only: renormalize the interpolated normal per pixel.
     pub renormalize: bool,
+    /// Skip triangles facing away from the eye (clockwise in NDC).
     pub cull_back_faces: bool,
 }
 
@@ -107,6 +112,7 @@ pub enum NormalWeighting {
 }
 
 impl NormalWeighting {
+    /// Every weighting, in declaration order.
     pub const ALL: [Self; 7] = [
         Self::Authored,
         Self::Face,
@@ -117,6 +123,7 @@ impl NormalWeighting {
         Self::Analytic,
     ];
 
+    /// The weighting's short name: "mean (Gouraud)", "Max 1999".
     #[must_use]
     pub fn label(self) -> &'static str {
         match self {

@@ -9,9 +9,15 @@ use crate::shading::NormalWeighting;
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum MeshWarning {
     /// Authored normals were asked for but the mesh has none.
-    NormalsMissing { computed_with: NormalWeighting },
+    NormalsMissing {
+        /// The weighting the normals were computed with instead.
+        computed_with: NormalWeighting,
+    },
     /// `normals = "analytic"` on a mesh without an exact surface.
-    NoExactNormals { computed_with: NormalWeighting },
+    NoExactNormals {
+        /// The weighting the normals were computed with instead.
+        computed_with: NormalWeighting,
+    },
     /// Vertices whose incident faces were all degenerate got a fallback normal.
     VerticesWithoutNormal(usize),
     /// Faces with no area (collinear or repeated corners) were dropped.

@@ -21,15 +21,23 @@ pub enum GpuError {
 /// What the user is told about the adapter in use.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct AdapterDescription {
+    /// The adapter's name, as its driver reports it.
     pub name: String,
+    /// The graphics API in use (`Vulkan`, `Metal`, `Dx12`, `Gl`, ...), as wgpu's `Debug`
+    /// writes it.
     pub backend: String,
+    /// The kind of device (`DiscreteGpu`, `IntegratedGpu`, `Cpu`, ...), as wgpu's `Debug`
+    /// writes it.
     pub device_type: String,
+    /// The driver's name and version information, trimmed (empty where the driver gives
+    /// none).
     pub driver: String,
     /// A CPU implementation (lavapipe, llvmpipe, WARP, SwiftShader).
     pub is_software: bool,
 }
 
 impl AdapterDescription {
+    /// The description of the adapter that wgpu reports as `info`.
     #[must_use]
     pub fn from_info(info: &wgpu::AdapterInfo) -> Self {
         Self {
@@ -56,8 +64,11 @@ impl fmt::Display for AdapterDescription {
 
 /// A device and queue for offscreen rendering, with the adapter's description.
 pub struct GpuContext {
+    /// The device every buffer, texture and pipeline is created on.
     pub device: wgpu::Device,
+    /// The queue that takes the device's uploads and command buffers.
     pub queue: wgpu::Queue,
+    /// What the user is told about the adapter the device came from.
     pub adapter: AdapterDescription,
 }
 

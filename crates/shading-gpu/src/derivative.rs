@@ -20,6 +20,7 @@ use crate::shaders::derivative_source;
 
 /// The derivative view as the GPU drew it.
 pub struct GpuDerivativeView {
+    /// The view: each covered pixel's gradient on the heat ramp, at gradient over `scale`.
     pub image: Rgb8Image,
     /// The gradient that the ramp's white stands for.
     pub scale: f32,

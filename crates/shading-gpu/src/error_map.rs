@@ -21,6 +21,8 @@ use crate::shaders::error_map_source;
 
 /// The error heat map as the GPU drew it.
 pub struct GpuErrorMap {
+    /// The view: each pixel's error on the diverging map (grey where only one of the two
+    /// images covers it).
     pub image: Rgb8Image,
     /// The per-pixel errors the colours stand for.
     pub map: ErrorMap,

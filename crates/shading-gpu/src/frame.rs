@@ -13,9 +13,13 @@ use crate::uniforms::FrameUniforms;
 /// What one offscreen frame needs besides the mesh.
 #[derive(Clone, Copy, Debug)]
 pub struct FrameDescription<'a> {
+    /// The camera the frame is seen through.
     pub camera: &'a Camera,
+    /// The material the mesh is shaded with.
     pub material: &'a Material,
+    /// The illumination model, the global ambient light and the lights.
     pub lighting: &'a Lighting,
+    /// How the shaded linear colour is encoded for display (sRGB, or written linear).
     pub gamma: Gamma,
     /// Linear RGB.
     pub background: Vec3,

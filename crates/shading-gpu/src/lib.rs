@@ -13,6 +13,8 @@
 //! - **The shader lab**: [`glsl`] (a student's GLSL compiled by naga's front end, checked,
 //!   its loops bounded; the built-ins' twins), drawn through [`renderer`]'s lab pipelines.
 
+#![warn(missing_docs)]
+
 mod compute;
 pub mod context;
 pub mod derivative;

@@ -20,7 +20,9 @@ use crate::targets::{PassTimer, Targets};
 
 /// A GPU renderer for export and tests: a device, the mesh renderer and its mesh.
 pub struct OffscreenRenderer {
+    /// The device and queue it renders with, and the adapter's description.
     pub context: GpuContext,
+    /// The mesh renderer, drawing into the offscreen targets.
     pub renderer: MeshRenderer,
     targets: Option<Targets>,
     timer: Option<PassTimer>,
@@ -31,6 +33,8 @@ pub struct OffscreenRenderer {
 }
 
 impl OffscreenRenderer {
+    /// An offscreen renderer on `context`: 8-bit colour, a depth buffer, one sample per
+    /// pixel, and the render pass timed where the device has timestamps.
     #[must_use]
     pub fn new(context: GpuContext) -> Self {
         let renderer = MeshRenderer::new(&context.device, OFFSCREEN_FORMAT, Some(DEPTH_FORMAT), 1);
@@ -47,6 +51,7 @@ impl OffscreenRenderer {
         }
     }
 
+    /// Uploads the mesh every frame draws (see [`MeshRenderer::set_mesh`]).
     pub fn set_mesh(&mut self, mesh: &RenderMesh) {
         self.renderer.set_mesh(&self.context.device, mesh);
     }

@@ -39,6 +39,7 @@ pub enum Target {
 /// The colour format of offscreen targets: the shaders write sRGB-encoded values into a
 /// plain UNORM target, exactly as into egui's surface.
 pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+/// The depth format of the offscreen targets and of [`Target::Float`] pipelines.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// The format of [`Target::Float`].
@@ -47,11 +48,16 @@ pub const FLOAT_TARGET_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32
 /// What selects a pipeline.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct PipelineKey {
+    /// What the pipeline draws.
     pub pass: PassKind,
     /// Flat, Gouraud, Phong or the reference (ignored by the normal-error view).
     pub mode: ShadingMode,
+    /// Perspective-correct or affine interpolation (not read by the reference or by lab
+    /// programs).
     pub interpolation: Interpolation,
+    /// Whether back faces are culled (counter-clockwise triangles face the front).
     pub cull_back_faces: bool,
+    /// The colour target the pipeline writes.
     pub target: Target,
 }
 
@@ -105,6 +111,8 @@ struct Panel {
     mesh_slot: usize,
 }
 
+/// Draws a render mesh (a shading mode, the normal-error view or a lab program) into a
+/// render pass it is handed, with one uniform buffer per panel.
 pub struct MeshRenderer {
     bind_group_layout: wgpu::BindGroupLayout,
     pipeline_layout: wgpu::PipelineLayout,
@@ -127,6 +135,9 @@ pub struct MeshRenderer {
 }
 
 impl MeshRenderer {
+    /// A renderer for targets of `color_format`, with `depth_format` (`None`: no depth
+    /// test) and `sample_count` samples per pixel; it has no mesh, panels or pipelines
+    /// until they are set.
     #[must_use]
     pub fn new(
         device: &wgpu::Device,
@@ -197,6 +208,7 @@ impl MeshRenderer {
         self.shared_mesh().is_some_and(|m| m.surface.is_some())
     }
 
+    /// Whether the shared mesh (slot 0) has been uploaded.
     #[must_use]
     pub fn has_mesh(&self) -> bool {
         self.shared_mesh().is_some()

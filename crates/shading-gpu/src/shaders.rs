@@ -3,18 +3,33 @@
 
 use shading_core::shading::{Interpolation, ShadingMode};
 
+/// `shaders/lighting.wgsl`: the frame uniforms and the illumination equation, shared by
+/// every mode.
 pub const LIGHTING_WGSL: &str = include_str!("../../../shaders/lighting.wgsl");
+/// `shaders/color.wgsl`: the clamp and the sRGB encoding of a shaded colour.
 pub const COLOR_WGSL: &str = include_str!("../../../shaders/color.wgsl");
+/// `shaders/interpolation.wgsl`: affine interpolation made exact on top of the GPU's
+/// perspective-correct one.
 pub const INTERPOLATION_WGSL: &str = include_str!("../../../shaders/interpolation.wgsl");
+/// `shaders/flat.wgsl`: flat shading's vertex and fragment stages.
 pub const FLAT_WGSL: &str = include_str!("../../../shaders/flat.wgsl");
+/// `shaders/gouraud.wgsl`: Gouraud shading's vertex and fragment stages.
 pub const GOURAUD_WGSL: &str = include_str!("../../../shaders/gouraud.wgsl");
+/// `shaders/phong.wgsl`: Phong shading's vertex and fragment stages.
 pub const PHONG_WGSL: &str = include_str!("../../../shaders/phong.wgsl");
+/// `shaders/reference.wgsl`: the analytic reference, the exact surface ray-cast per pixel.
 pub const REFERENCE_WGSL: &str = include_str!("../../../shaders/reference.wgsl");
+/// `shaders/surface.wgsl`: the exact sphere or torus a mesh approximates, with its normals.
 pub const SURFACE_WGSL: &str = include_str!("../../../shaders/surface.wgsl");
+/// `shaders/heat.wgsl`: the teaching views' false-colour ramp.
 pub const HEAT_WGSL: &str = include_str!("../../../shaders/heat.wgsl");
+/// `shaders/diverging.wgsl`: the diverging colour map of signed differences.
 pub const DIVERGING_WGSL: &str = include_str!("../../../shaders/diverging.wgsl");
+/// `shaders/normal_error.wgsl`: the normal-error view's vertex and fragment stages.
 pub const NORMAL_ERROR_WGSL: &str = include_str!("../../../shaders/normal_error.wgsl");
+/// `shaders/derivative.wgsl`: the derivative view's three compute passes.
 pub const DERIVATIVE_WGSL: &str = include_str!("../../../shaders/derivative.wgsl");
+/// `shaders/error_map.wgsl`: the error heat map's compute pass.
 pub const ERROR_MAP_WGSL: &str = include_str!("../../../shaders/error_map.wgsl");
 
 /// What replaces `AFFINE` in the WGSL. Both settings use the default perspective-correct

@@ -23,14 +23,20 @@ pub const NO_POLYGON: u32 = u32::MAX;
 /// The exact surface a mesh approximates, for the analytic reference and normal errors.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum AnalyticSurface {
+    /// A sphere of `radius` around `center`.
     Sphere {
+        /// The sphere's centre.
         center: Vec3,
+        /// The sphere's radius.
         radius: f32,
     },
     /// A torus around the y axis through `center`.
     Torus {
+        /// The torus's centre.
         center: Vec3,
+        /// Distance from `center` to the middle of the tube.
         major_radius: f32,
+        /// The tube's radius.
         minor_radius: f32,
     },
 }
@@ -58,6 +64,7 @@ impl AnalyticSurface {
 /// triangulation of the polygons.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Mesh {
+    /// Vertex positions, in object space (before `[mesh] scale`).
     pub positions: Vec<Vec3>,
     /// Polygon `p` has corners `polygon_offsets[p]..polygon_offsets[p + 1]`.
     pub polygon_offsets: Vec<u32>,
@@ -145,11 +152,13 @@ impl Mesh {
         }
     }
 
+    /// The number of polygons.
     #[must_use]
     pub fn polygon_count(&self) -> usize {
         self.polygon_offsets.len().saturating_sub(1)
     }
 
+    /// The number of triangles in the triangulation.
     #[must_use]
     pub fn triangle_count(&self) -> usize {
         self.triangle_corners.len()

@@ -7,6 +7,7 @@
 //! out-of-range indices and empty meshes are errors; short and zero-area faces are dropped
 //! with counted warnings.
 
+use std::borrow::Cow;
 use std::io::BufReader;
 use std::path::{Path, PathBuf};
 
@@ -41,37 +42,70 @@ impl Default for ObjOptions {
 /// Why a mesh file could not be loaded. Every variant names the file.
 #[derive(Debug, Error)]
 pub enum MeshError {
+    /// The file could not be read.
     #[error("{path}: cannot read: {source}")]
     Io {
+        /// The file.
         path: PathBuf,
+        /// What the operating system said.
         source: std::io::Error,
     },
+    /// The path names a directory.
     #[error("{path}: is a directory, not an OBJ file")]
-    IsDirectory { path: PathBuf },
+    IsDirectory {
+        /// The directory.
+        path: PathBuf,
+    },
+    /// The file is larger than [`ObjOptions::max_bytes`].
     #[error("{path}: {bytes} bytes is larger than the limit of {limit} bytes")]
     TooLarge {
+        /// The file.
         path: PathBuf,
+        /// Its size in bytes.
         bytes: u64,
+        /// The limit in bytes.
         limit: u64,
     },
+    /// The data has a NUL byte or many control characters.
     #[error("{path}: not a text file (binary data found); expected a Wavefront OBJ")]
-    NotText { path: PathBuf },
+    NotText {
+        /// The file.
+        path: PathBuf,
+    },
+    /// tobj refused the text, or a face list is truncated.
     #[error("{path}: OBJ parse error: {message}")]
-    Parse { path: PathBuf, message: String },
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong, in words.
+        message: String,
+    },
+    /// A vertex coordinate is NaN, infinite or beyond [`MAX_COORDINATE`].
     #[error("{path}: vertex {vertex}{} has a coordinate that is NaN, infinite or beyond 1e18", line_suffix(*.line))]
     BadCoordinate {
+        /// The file.
         path: PathBuf,
+        /// The vertex's 1-based number, as in the file's `f` lines.
         vertex: usize,
+        /// Its 1-based line, when found in the text.
         line: Option<usize>,
     },
+    /// A face refers to a vertex the file does not have.
     #[error("{path}: face refers to vertex {index} but the file has {count} vertices")]
     IndexOutOfRange {
+        /// The file.
         path: PathBuf,
+        /// The 1-based vertex number the face uses.
         index: usize,
+        /// The number of vertices in the file.
         count: usize,
     },
+    /// No face is left once short and zero-area faces are dropped.
     #[error("{path}: no faces with area: nothing to shade")]
-    Empty { path: PathBuf },
+    Empty {
+        /// The file.
+        path: PathBuf,
+    },
 }
 
 fn line_suffix(line: Option<usize>) -> String {
@@ -102,27 +136,76 @@ pub fn load_obj(path: &Path, options: &ObjOptions) -> Result<(Mesh, Vec<MeshWarn
 }
 
 /// Parses and validates OBJ data; `path` is used only to name the source in messages.
+///
+/// The steps, each its own function below: refuse what is too large or not text, decode
+/// the text, parse it with tobj (and scan it for what tobj does not report), merge the
+/// models into one polygon list checking every value, drop the faces without area, and
+/// keep the authored normals only when every face has valid ones.
 pub fn parse_obj(
     bytes: &[u8],
     path: &Path,
     options: &ObjOptions,
 ) -> Result<(Mesh, Vec<MeshWarning>), MeshError> {
-    let path_buf = path.to_path_buf();
     if bytes.len() as u64 > options.max_bytes {
         return Err(MeshError::TooLarge {
-            path: path_buf,
+            path: path.to_path_buf(),
             bytes: bytes.len() as u64,
             limit: options.max_bytes,
         });
     }
     if looks_binary(bytes) {
-        return Err(MeshError::NotText { path: path_buf });
+        return Err(MeshError::NotText {
+            path: path.to_path_buf(),
+        });
     }
     let mut warnings = Vec::new();
-    // Checking the whole buffer first keeps the per-line count off the common path.
-    // Valid UTF-8 (the common case) is used as it is, checked once.
-    let text = match std::str::from_utf8(bytes) {
-        Ok(text) => std::borrow::Cow::Borrowed(text),
+    let text = decode_text(bytes, &mut warnings);
+    let (models, scan) = parse_with_tobj(&text, path, &mut warnings)?;
+    let mut polygons = merge_models(&models, &text, path)?;
+    let short_faces = polygons.short_faces.max(scan.short_faces);
+    if short_faces > 0 {
+        warnings.push(MeshWarning::ShortFacesDropped(short_faces));
+    }
+    let dropped = polygons.drop_faces_without_area();
+    if dropped > 0 {
+        warnings.push(MeshWarning::DegenerateFacesDropped(dropped));
+    }
+    if polygons.offsets.len() == 1 {
+        return Err(MeshError::Empty {
+            path: path.to_path_buf(),
+        });
+    }
+    let authored = match polygons.normals {
+        Ok(normals) => Some(normals),
+        Err(why) => {
+            // Files without any normals are common; only report partial or broken ones.
+            if models.iter().any(|m| !m.mesh.normals.is_empty()) {
+                warnings.push(MeshWarning::AuthoredNormalsDropped(why));
+            }
+            None
+        }
+    };
+    let unused = count_unused_vertices(polygons.positions.len(), &polygons.corners);
+    if unused > 0 {
+        warnings.push(MeshWarning::UnusedVertices(unused));
+    }
+    let mut mesh = Mesh::from_corner_list(
+        polygons.positions,
+        polygons.offsets,
+        polygons.corners,
+        authored,
+    );
+    if options.fit_unit_sphere {
+        mesh.fit_unit_sphere();
+    }
+    Ok((mesh, warnings))
+}
+
+/// The bytes as text: valid UTF-8 (the common case) as it is, checked once; otherwise with
+/// invalid sequences replaced and the lines that had them counted in a warning.
+fn decode_text<'a>(bytes: &'a [u8], warnings: &mut Vec<MeshWarning>) -> Cow<'a, str> {
+    match std::str::from_utf8(bytes) {
+        Ok(text) => Cow::Borrowed(text),
         Err(_) => {
             let invalid_lines = bytes
                 .split(|&b| b == b'\n')
@@ -131,18 +214,25 @@ pub fn parse_obj(
             warnings.push(MeshWarning::InvalidUtf8Lines(invalid_lines));
             String::from_utf8_lossy(bytes)
         }
-    };
+    }
+}
 
+/// tobj's parse of `text` (never of an MTL file, and under `catch_unwind`) and, beside it
+/// on another thread, one pass over the text for what tobj does not report: `usemtl` lines
+/// (materials are ignored) and faces with fewer than three corners (which it drops
+/// silently).
+fn parse_with_tobj(
+    text: &str,
+    path: &Path,
+    warnings: &mut Vec<MeshWarning>,
+) -> Result<(Vec<tobj::Model>, TextScan), MeshError> {
     let load_options = tobj::LoadOptions {
         single_index: false,
         triangulate: false,
         ignore_points: true,
         ignore_lines: true,
     };
-    // tobj's parse and, beside it on another thread, one pass over the text for what tobj
-    // does not report: `usemtl` lines (materials are ignored) and faces with fewer than
-    // three corners (which it drops silently).
-    let (parsed, (uses_materials, short_in_text)) = rayon::join(
+    let (parsed, scan) = rayon::join(
         || {
             std::panic::catch_unwind(|| {
                 let mut reader = BufReader::new(text.as_bytes());
@@ -152,72 +242,92 @@ pub fn parse_obj(
                 })
             })
         },
-        || {
-            let (mut uses_materials, mut short_in_text) = (false, 0usize);
-            for line in text.lines() {
-                let mut words = line.split_whitespace();
-                match words.next() {
-                    Some("usemtl") => uses_materials = true,
-                    Some("f") if words.nth(2).is_none() => short_in_text += 1,
-                    _ => {}
-                }
-            }
-            (uses_materials, short_in_text)
-        },
+        || scan_text(text),
     );
     let (models, materials) = match parsed {
         Ok(Ok(result)) => result,
         Ok(Err(e)) => {
             return Err(MeshError::Parse {
-                path: path_buf,
+                path: path.to_path_buf(),
                 message: e.to_string(),
             });
         }
         Err(_) => {
             return Err(MeshError::Parse {
-                path: path_buf,
+                path: path.to_path_buf(),
                 message: "the OBJ parser failed on this file".into(),
             });
         }
     };
-    if materials.is_err() || uses_materials {
+    if materials.is_err() || scan.uses_materials {
         warnings.push(MeshWarning::MaterialsIgnored);
     }
     if models.len() > 1 {
         warnings.push(MeshWarning::ObjectsMerged(models.len()));
     }
+    Ok((models, scan))
+}
 
-    // Merge the models into one indexed polygon list, checking every value. Every list is
-    // allocated at its final size once: grown by doubling, the corners of a million
-    // triangles would be copied again at each step, into fresh pages.
+/// What one pass over the text finds that tobj does not report.
+struct TextScan {
+    /// A `usemtl` line is present.
+    uses_materials: bool,
+    /// `f` lines with fewer than three corners.
+    short_faces: usize,
+}
+
+fn scan_text(text: &str) -> TextScan {
+    let mut scan = TextScan {
+        uses_materials: false,
+        short_faces: 0,
+    };
+    for line in text.lines() {
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("usemtl") => scan.uses_materials = true,
+            Some("f") if words.nth(2).is_none() => scan.short_faces += 1,
+            _ => {}
+        }
+    }
+    scan
+}
+
+/// tobj's models merged into one indexed polygon list: polygon `i` is
+/// `corners[offsets[i]..offsets[i + 1]]`, indices into `positions`.
+struct Polygons {
+    positions: Vec<Vec3>,
+    offsets: Vec<u32>,
+    corners: Vec<u32>,
+    /// One normal per corner when every face has valid authored normals; otherwise why not.
+    normals: Result<Vec<Vec3>, String>,
+    /// Faces with fewer than three corners, left out.
+    short_faces: usize,
+}
+
+/// Merges the models, checking every value: coordinates finite and within
+/// [`MAX_COORDINATE`], indices in range. Every list is allocated at its final size once:
+/// grown by doubling, the corners of a million triangles would be copied again at each
+/// step, into fresh pages. Polygons are one flat corner list with offsets (a million small
+/// vectors would cost a million allocations).
+fn merge_models(models: &[tobj::Model], text: &str, path: &Path) -> Result<Polygons, MeshError> {
     let total = |count: fn(&tobj::Mesh) -> usize| models.iter().map(|m| count(&m.mesh)).sum();
     let mut positions: Vec<Vec3> = Vec::with_capacity(total(|m| m.positions.len() / 3));
-    // Polygons as one flat corner list with offsets (a million small vectors would cost
-    // a million allocations).
     let mut corners: Vec<u32> = Vec::with_capacity(total(|m| m.indices.len()));
-    let mut offsets: Vec<u32> = Vec::with_capacity(
-        1 + total(|m| {
-            if m.face_arities.is_empty() {
-                m.indices.len() / 3
-            } else {
-                m.face_arities.len()
-            }
-        }),
-    );
+    let mut offsets: Vec<u32> = Vec::with_capacity(1 + total(face_count));
     offsets.push(0);
     let mut normals: Vec<Vec3> = Vec::with_capacity(total(|m| m.normal_indices.len()));
     let mut normals_ok = Ok(());
     let mut short_faces = 0usize;
-    for model in &models {
+    for model in models {
         let m = &model.mesh;
         let base = positions.len();
         for (i, xyz) in m.positions.chunks_exact(3).enumerate() {
             let p = Vec3::new(xyz[0], xyz[1], xyz[2]);
             if !p.is_finite() || p.abs().max_element() > MAX_COORDINATE {
                 // tobj renumbers vertices; find the bad one in the text itself.
-                let (vertex, line) = first_bad_vertex_line(&text).unwrap_or((base + i + 1, 0));
+                let (vertex, line) = first_bad_vertex_line(text).unwrap_or((base + i + 1, 0));
                 return Err(MeshError::BadCoordinate {
-                    path: path_buf,
+                    path: path.to_path_buf(),
                     vertex,
                     line: (line > 0).then_some(line),
                 });
@@ -230,25 +340,20 @@ pub fn parse_obj(
         }
         // tobj leaves the arities out when every face is a triangle.
         let all_triangles = m.face_arities.is_empty();
-        let face_count = if all_triangles {
-            m.indices.len() / 3
-        } else {
-            m.face_arities.len()
-        };
         let mut start = 0usize;
-        for f in 0..face_count {
+        for f in 0..face_count(m) {
             let arity = if all_triangles { 3 } else { m.face_arities[f] };
             let end = start + arity as usize;
             let Some(face) = m.indices.get(start..end) else {
                 return Err(MeshError::Parse {
-                    path: path_buf,
+                    path: path.to_path_buf(),
                     message: "face list is truncated".into(),
                 });
             };
             let count = m.positions.len() / 3;
             if let Some(&bad) = face.iter().find(|&&i| i as usize >= count) {
                 return Err(MeshError::IndexOutOfRange {
-                    path: path_buf,
+                    path: path.to_path_buf(),
                     index: bad as usize + 1,
                     count,
                 });
@@ -276,69 +381,64 @@ pub fn parse_obj(
             start = end;
         }
     }
-    let short_faces = short_faces.max(short_in_text);
-    if short_faces > 0 {
-        warnings.push(MeshWarning::ShortFacesDropped(short_faces));
-    }
+    Ok(Polygons {
+        positions,
+        offsets,
+        corners,
+        normals: normals_ok.map(|()| normals),
+        short_faces,
+    })
+}
 
-    // Drop faces with no area (measured in f64, relative to the face's size).
-    let before = offsets.len() - 1;
-    let keep: Vec<bool> = offsets
-        .par_windows(2)
-        .map(|w| polygon_has_area(&positions, &corners[w[0] as usize..w[1] as usize]))
-        .collect();
-    let had_normals = !normals.is_empty();
-    let (corners, offsets, kept_normals) = if keep.iter().all(|k| *k) {
-        // The common case: nothing to drop, nothing to copy.
-        let normals = if normals_ok.is_ok() && normals.len() >= corners.len() {
-            normals
-        } else {
-            Vec::new()
-        };
-        (corners, offsets, normals)
+/// The number of faces of a tobj mesh (which leaves the arities out when every face is a
+/// triangle).
+fn face_count(m: &tobj::Mesh) -> usize {
+    if m.face_arities.is_empty() {
+        m.indices.len() / 3
     } else {
-        let (mut kept_corners, mut kept_offsets) = (Vec::with_capacity(corners.len()), vec![0u32]);
-        let mut kept_normals = Vec::with_capacity(normals.len());
-        for (w, keep) in offsets.windows(2).zip(keep) {
+        m.face_arities.len()
+    }
+}
+
+impl Polygons {
+    /// Drops the faces with no area (measured in f64, relative to the face's size) and
+    /// their normals; returns how many.
+    fn drop_faces_without_area(&mut self) -> usize {
+        let before = self.offsets.len() - 1;
+        let keep: Vec<bool> = self
+            .offsets
+            .par_windows(2)
+            .map(|w| polygon_has_area(&self.positions, &self.corners[w[0] as usize..w[1] as usize]))
+            .collect();
+        if keep.iter().all(|k| *k) {
+            // The common case: nothing to drop, nothing to copy.
+            return 0;
+        }
+        let (mut kept_corners, mut kept_offsets) =
+            (Vec::with_capacity(self.corners.len()), vec![0u32]);
+        let mut kept_normals = self.normals.as_ref().map(|n| Vec::with_capacity(n.len()));
+        for (w, keep) in self.offsets.windows(2).zip(keep) {
             let range = w[0] as usize..w[1] as usize;
             if keep {
-                if normals_ok.is_ok() && range.end <= normals.len() {
-                    kept_normals.extend_from_slice(&normals[range.clone()]);
+                if let (Ok(kept), Ok(normals)) = (&mut kept_normals, &self.normals) {
+                    kept.extend_from_slice(&normals[range.clone()]);
                 }
-                kept_corners.extend_from_slice(&corners[range]);
+                kept_corners.extend_from_slice(&self.corners[range]);
                 kept_offsets.push(kept_corners.len() as u32);
             }
         }
-        (kept_corners, kept_offsets, kept_normals)
-    };
-    let polygon_count = offsets.len() - 1;
-    if polygon_count < before {
-        warnings.push(MeshWarning::DegenerateFacesDropped(before - polygon_count));
+        self.corners = kept_corners;
+        self.offsets = kept_offsets;
+        self.normals = kept_normals.map_err(|why| why.clone());
+        before - (self.offsets.len() - 1)
     }
-    if polygon_count == 0 {
-        return Err(MeshError::Empty { path: path_buf });
-    }
-    let authored = match normals_ok {
-        Ok(()) => Some(kept_normals),
-        Err(why) => {
-            // Files without any normals are common; only report partial or broken ones.
-            if had_normals || models.iter().any(|m| !m.mesh.normals.is_empty()) {
-                warnings.push(MeshWarning::AuthoredNormalsDropped(why));
-            }
-            None
-        }
-    };
-    let mut used = vec![false; positions.len()];
+}
+
+/// Vertices that no face uses.
+fn count_unused_vertices(vertex_count: usize, corners: &[u32]) -> usize {
+    let mut used = vec![false; vertex_count];
     corners.iter().for_each(|&i| used[i as usize] = true);
-    let unused = used.iter().filter(|u| !**u).count();
-    if unused > 0 {
-        warnings.push(MeshWarning::UnusedVertices(unused));
-    }
-    let mut mesh = Mesh::from_corner_list(positions, offsets, corners, authored);
-    if options.fit_unit_sphere {
-        mesh.fit_unit_sphere();
-    }
-    Ok((mesh, warnings))
+    used.iter().filter(|u| !**u).count()
 }
 
 /// True for data that is clearly not text: a NUL byte, or many control characters.

@@ -7,6 +7,8 @@ use glam::Vec3;
 
 use super::AnalyticSurface;
 
+/// A mesh as the rasterizers draw it: one unit shading normal per vertex, and each
+/// triangle's polygon with its face normal and centroid.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct RenderMesh {
     /// Vertex positions (a mesh position appears once per distinct shading normal).
@@ -51,11 +53,13 @@ impl RenderMesh {
         }
     }
 
+    /// The number of triangles.
     #[must_use]
     pub fn triangle_count(&self) -> usize {
         self.triangles.len()
     }
 
+    /// The number of vertices (after splitting).
     #[must_use]
     pub fn vertex_count(&self) -> usize {
         self.positions.len()

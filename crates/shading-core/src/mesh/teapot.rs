@@ -51,8 +51,11 @@ fn bernstein(t: f64) -> ([f64; 4], [f64; 4]) {
 /// A point of the patch surface and its partial derivatives.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PatchPoint {
+    /// The point, in the patches' frame (y up, unscaled).
     pub position: DVec3,
+    /// The partial derivative of the position in `u`.
     pub d_du: DVec3,
+    /// The partial derivative of the position in `v`.
     pub d_dv: DVec3,
 }
 
@@ -139,7 +142,9 @@ pub fn unit_sphere_fit() -> (DVec3, f64) {
 /// `Mesh::triangle_corners`), its patch and each corner's `(u, v)` there.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct PatchParameters {
+    /// The patch (0-based) of each triangle.
     pub triangle_patch: Vec<u16>,
+    /// The `(u, v)` on its patch of each triangle's three corners.
     pub triangle_uv: Vec<[[f64; 2]; 3]>,
 }
 
@@ -295,12 +300,16 @@ pub fn intersect_patch(
 /// then the scene's per-axis `scale`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PatchToWorld {
+    /// The point of the patches' frame that the fit moves to the origin (zero without the fit).
     pub center: DVec3,
+    /// The fit's uniform scale (1 without the fit).
     pub fit_scale: f64,
+    /// The scene's per-axis scale, applied after the fit.
     pub scale: DVec3,
 }
 
 impl PatchToWorld {
+    /// The map with the unit-sphere fit if `fit_unit_sphere`, then `scale`.
     #[must_use]
     pub fn new(fit_unit_sphere: bool, scale: Vec3) -> Self {
         let (center, fit_scale) = if fit_unit_sphere {
@@ -315,6 +324,7 @@ impl PatchToWorld {
         }
     }
 
+    /// A point of the patches' frame, in the world.
     #[must_use]
     pub fn point(&self, p: DVec3) -> DVec3 {
         self.scale * ((p - self.center) * self.fit_scale)

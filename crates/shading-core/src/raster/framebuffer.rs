@@ -30,9 +30,13 @@ pub(crate) fn refill<T: Copy + Send + Sync>(v: &mut Vec<T>, value: T, n: usize) 
 /// Marks a pixel no triangle covers.
 pub const NO_TRIANGLE: u32 = u32::MAX;
 
+/// The CPU rasterizer's render target: per pixel (row-major, top row first) a linear
+/// colour, a depth and the triangle that wrote it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Framebuffer {
+    /// Width, in pixels.
     pub width: u32,
+    /// Height, in pixels.
     pub height: u32,
     /// Linear colour, already clamped to [0, 1] (the clamp happens when a pixel is written).
     pub color: Vec<Vec3>,
@@ -43,6 +47,7 @@ pub struct Framebuffer {
 }
 
 impl Framebuffer {
+    /// A `width` x `height` framebuffer, cleared (black, depth 1, no triangle).
     #[must_use]
     pub fn new(width: u32, height: u32) -> Self {
         let n = width as usize * height as usize;
@@ -55,12 +60,14 @@ impl Framebuffer {
         }
     }
 
+    /// Clears every pixel to black, depth 1 and no triangle.
     pub fn clear(&mut self) {
         self.color.fill(Vec3::ZERO);
         self.depth.fill(1.0);
         self.triangle.fill(NO_TRIANGLE);
     }
 
+    /// Whether a triangle covers pixel `(x, y)` (row 0 at the top).
     #[must_use]
     pub fn covered(&self, x: u32, y: u32) -> bool {
         self.triangle[(y * self.width + x) as usize] != NO_TRIANGLE

@@ -35,6 +35,7 @@ impl Varying for Vec3 {
 
 /// A shader program: the vertex and fragment stages of one shading mode.
 pub trait Pipeline: Sync {
+    /// What this program's vertex stage hands to its fragment stage.
     type Varying: Varying;
 
     /// The vertex stage: clip-space position and varyings of render-mesh vertex `index`.

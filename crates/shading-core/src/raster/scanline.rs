@@ -18,7 +18,9 @@ use glam::{Vec2, Vec3};
 /// A convex polygon on screen (pixel coordinates, y down) with one shade per vertex.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ScreenPolygon {
+    /// The vertices, in pixels (y down), in order around the polygon.
     pub points: Vec<Vec2>,
+    /// The shade of each vertex (parallel to `points`).
     pub shades: Vec<Vec3>,
 }
 

@@ -14,13 +14,18 @@ use crate::mesh::RenderMesh;
 /// What every shader reads besides the mesh: the WGSL `FrameUniforms`.
 #[derive(Clone, Copy, Debug)]
 pub struct FrameUniforms<'a> {
+    /// World to clip space.
     pub clip_from_world: Mat4,
+    /// The eye position, in world space.
     pub eye_in_world: Vec3,
+    /// The surface's reflectance.
     pub material: &'a Material,
+    /// The illumination model, the ambient and the lights.
     pub lighting: &'a Lighting,
 }
 
 impl<'a> FrameUniforms<'a> {
+    /// The uniforms of `camera` for an image `aspect` (width over height) wide.
     #[must_use]
     pub fn new(
         camera: &Camera,
@@ -47,6 +52,8 @@ pub struct FlatShader<'a> {
 }
 
 impl<'a> FlatShader<'a> {
+    /// The shader for `mesh`, each polygon's colour lit once, at its centroid with its face
+    /// normal.
     #[must_use]
     pub fn new(mesh: &'a RenderMesh, u: &FrameUniforms<'_>) -> Self {
         let face_color = mesh
@@ -95,6 +102,7 @@ pub struct GouraudShader<'a> {
 }
 
 impl<'a> GouraudShader<'a> {
+    /// The shader for `mesh` under `u`.
     #[must_use]
     pub fn new(mesh: &'a RenderMesh, u: &FrameUniforms<'a>) -> Self {
         Self { mesh, u: *u }
@@ -129,7 +137,9 @@ impl Pipeline for GouraudShader<'_> {
 /// Phong shading's varyings: the interpolated world position and normal.
 #[derive(Clone, Copy, Debug)]
 pub struct PhongVarying {
+    /// The interpolated position, in world space.
     pub position_in_world: Vec3,
+    /// The interpolated normal, in world space (not renormalized).
     pub n_in_world: Vec3,
 }
 
@@ -157,6 +167,8 @@ pub struct PhongShader<'a> {
 }
 
 impl<'a> PhongShader<'a> {
+    /// The shader for `mesh` under `u`; with `renormalize`, each pixel's interpolated normal
+    /// is made unit length before lighting.
     #[must_use]
     pub fn new(mesh: &'a RenderMesh, u: &FrameUniforms<'a>, renormalize: bool) -> Self {
         Self {

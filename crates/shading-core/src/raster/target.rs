@@ -17,13 +17,17 @@ pub enum Target<'a> {
     /// Only the encoded colour: `background` (linear) where nothing covers a pixel, as
     /// [`Framebuffer::to_rgb8`] writes it.
     Rgb8 {
+        /// The image written, 8-bit RGB.
         image: &'a mut Rgb8Image,
+        /// How the linear colours are encoded.
         gamma: Gamma,
+        /// The colour of pixels nothing covers, linear.
         background: Vec3,
     },
 }
 
 impl Target<'_> {
+    /// The target's width and height, in pixels.
     #[must_use]
     pub fn size(&self) -> (u32, u32) {
         match self {

@@ -15,23 +15,38 @@ use crate::warning::MeshWarning;
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum MeshKind {
+    /// A latitude-longitude sphere (`stacks`, `slices`, `radius`, `center`).
     UvSphere,
+    /// A subdivided icosahedron with every vertex on the sphere (`subdivisions`, `radius`,
+    /// `center`).
     #[default]
     Icosphere,
     /// An icosphere with vertices moved along the sphere (`jitter`, `seed`).
     IrregularSphere,
+    /// A torus around the y axis (`major_radius`, `minor_radius`, `major_segments`,
+    /// `minor_segments`, `center`).
     Torus,
+    /// A cylinder around the y axis (`segments`, `radius`, `height`, `caps`).
     Cylinder,
+    /// An axis-aligned cube centred at the origin (`size`, default 1.5).
     Cube,
+    /// A square floor in the xz-plane at y = 0 (`size`, `subdivisions_per_side`).
     Plane,
+    /// The lecture's zig-zag strip whose averaged normals point straight up (`folds`,
+    /// `fold_width`, `fold_height`, `depth`).
     Corrugated,
+    /// The lecture's panel with a T-junction in the middle of an edge (`weld`).
     TJunction,
+    /// One quad whose vertex shades form a saddle (`diagonal`).
     Quad,
+    /// The Utah teapot from its Bezier patches (`tessellation`, `weld`, `fit_unit_sphere`).
     Teapot,
+    /// A Wavefront OBJ file (`path`, `weld`, `fit_unit_sphere`).
     Obj,
 }
 
 impl MeshKind {
+    /// Every kind, in declaration order.
     pub const ALL: [Self; 12] = [
         Self::UvSphere,
         Self::Icosphere,
@@ -47,6 +62,7 @@ impl MeshKind {
         Self::Obj,
     ];
 
+    /// The kind as a scene file writes it: "uv-sphere", "t-junction".
     #[must_use]
     pub fn name(self) -> &'static str {
         match self {
@@ -71,26 +87,35 @@ impl MeshKind {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MeshSpec {
+    /// Which mesh is built.
     pub kind: MeshKind,
     /// icosphere, irregular-sphere: subdivision level, 0 to 8.
     pub subdivisions: u32,
     /// uv-sphere: rings from pole to pole (2 to 1024) and around (3 to 2048).
     pub stacks: u32,
+    /// uv-sphere: segments around (3 to 2048).
     pub slices: u32,
     /// Sphere kinds, cylinder: radius. Sphere kinds are centred at `center`.
     pub radius: f32,
+    /// Sphere kinds, torus: the centre.
     pub center: Vec3,
     /// irregular-sphere: how far vertices move along the sphere, in edge lengths (0 to 0.45).
     pub jitter: f32,
+    /// irregular-sphere: the seed that fixes the directions the vertices move in.
     pub seed: u64,
     /// torus (around the y axis).
     pub major_radius: f32,
+    /// torus: the tube's radius.
     pub minor_radius: f32,
+    /// torus: segments around the ring (3 to 2048).
     pub major_segments: u32,
+    /// torus: segments around the tube (3 to 2048).
     pub minor_segments: u32,
     /// cylinder: side quads (3 to 4096), height, end caps as n-gons.
     pub segments: u32,
+    /// cylinder: its extent along y, centred at y = 0.
     pub height: f32,
+    /// cylinder: close each end with one n-gon.
     pub caps: bool,
     /// cube: edge length; plane: side length (default 10).
     pub size: Option<f32>,
@@ -98,8 +123,11 @@ pub struct MeshSpec {
     pub subdivisions_per_side: u32,
     /// corrugated: number of slanted quads, their width and rise, the strip's depth.
     pub folds: u32,
+    /// corrugated: each quad's width along x.
     pub fold_width: f32,
+    /// corrugated: how far each quad rises or falls, in y.
     pub fold_height: f32,
+    /// corrugated: the strip's extent along z.
     pub depth: f32,
     /// teapot: segments per Bezier patch side (1 to 128).
     pub tessellation: u32,

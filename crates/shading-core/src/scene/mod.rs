@@ -40,36 +40,59 @@ pub const MAX_IMAGE_SIDE: u32 = 16_384;
 /// Largest scene file read (bytes): anything bigger is not a scene file.
 pub const MAX_SCENE_FILE_BYTES: u64 = 16 << 20;
 
+/// Why a scene could not be read, or is not valid.
 #[derive(Debug, Error)]
 pub enum SceneError {
+    /// The file could not be read.
     #[error("{path}: cannot read: {source}")]
     Io {
+        /// Where the scene came from, as the message names it.
         path: PathBuf,
+        /// The I/O error.
         source: std::io::Error,
     },
+    /// The text is not a scene: too large, not UTF-8, or not a scene's TOML.
     #[error("{path}: {message}")]
-    Parse { path: PathBuf, message: String },
+    Parse {
+        /// Where the scene came from, as the message names it.
+        path: PathBuf,
+        /// What is wrong, on one line.
+        message: String,
+    },
+    /// A value is outside what its field accepts.
     #[error("{path}: {field} = {value} is invalid: {expected}")]
     Invalid {
+        /// Where the scene came from, as the message names it.
         path: PathBuf,
+        /// The field, as `section.name`.
         field: &'static str,
+        /// The value, as the message shows it.
         value: String,
+        /// What the field accepts.
         expected: String,
     },
+    /// The mesh could not be loaded.
     #[error(transparent)]
     Mesh(#[from] MeshError),
+    /// No view of the scene has that name.
     #[error("{path}: no view named \"{name}\"; {known}")]
     UnknownView {
+        /// Where the scene came from, as the message names it.
         path: PathBuf,
+        /// The name asked for.
         name: String,
+        /// The views there are, as the message lists them.
         known: String,
     },
 }
 
+/// `[image]`: the image's size and background.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ImageSettings {
+    /// Width, in pixels.
     pub width: u32,
+    /// Height, in pixels.
     pub height: u32,
     /// Linear RGB.
     pub background: Vec3,
@@ -89,9 +112,11 @@ impl Default for ImageSettings {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct LightingSettings {
+    /// Which specular term the equation uses.
     pub model: IlluminationModel,
     /// I_A.
     pub ambient: Vec3,
+    /// How linear values are encoded when written to a pixel.
     pub gamma: Gamma,
     /// The terms summed (all by default; the per-term view shows one at a time).
     pub terms: TermMask,
@@ -115,7 +140,9 @@ impl Default for LightingSettings {
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct LabShaders {
+    /// The vertex shader's GLSL source.
     pub vertex: String,
+    /// The fragment shader's GLSL source.
     pub fragment: String,
 }
 
@@ -123,12 +150,19 @@ pub struct LabShaders {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Scene {
+    /// `[image]`: size and background.
     pub image: ImageSettings,
+    /// `[mesh]`: the mesh and how its shading normals are made.
     pub mesh: MeshSpec,
+    /// `[camera]`.
     pub camera: Camera,
+    /// `[material]`: the surface's reflectance.
     pub material: Material,
+    /// `[lighting]`: the model, the global ambient, the gamma and the terms summed.
     pub lighting: LightingSettings,
+    /// `[[lights]]`: the lights the equation sums over.
     pub lights: Vec<Light>,
+    /// `[shading]`: the mode, the interpolation, renormalization and culling.
     pub shading: ShadingOptions,
     /// Named cameras (`[[views]]`).
     #[serde(skip_serializing_if = "Vec::is_empty")]

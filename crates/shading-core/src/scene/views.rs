@@ -12,15 +12,22 @@ use crate::camera::Camera;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct NamedView {
+    /// The name the view is picked by.
     pub name: String,
+    /// The eye position, in world space.
     pub eye: Vec3,
+    /// The point looked at, in world space.
     pub target: Vec3,
+    /// The up direction, in world space; `[camera]`'s where absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub up: Option<Vec3>,
+    /// Vertical field of view, in degrees; `[camera]`'s where absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fov_y_deg: Option<f32>,
+    /// Distance from the eye to the near clip plane, in world units; `[camera]`'s where absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub near: Option<f32>,
+    /// Distance from the eye to the far clip plane, in world units; `[camera]`'s where absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub far: Option<f32>,
 }

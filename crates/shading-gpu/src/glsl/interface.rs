@@ -6,11 +6,16 @@ use naga::{AddressSpace, Binding, Module, Scalar, ScalarKind, Span, TypeInner, V
 
 use super::stage::Stage;
 
-/// One vertex input a lab vertex shader may declare: all `vec3`, in world space.
+/// One vertex input a lab vertex shader may declare: all `vec3`, in world space except the
+/// object-space `position_in_object` and `n_in_object`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct VertexInput {
+    /// Its `layout(location = ...)` in the vertex shader.
     pub location: u32,
+    /// The name error messages and the built-in twins give it (a student may declare it
+    /// under any name).
     pub name: &'static str,
+    /// What it holds, in words, for error messages.
     pub meaning: &'static str,
 }
 

@@ -29,9 +29,14 @@ const VERSION_LINE: &str = "#version 450\n";
 /// the compiler knows) and what.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct CompileError {
+    /// The shader the error is in.
     pub stage: Stage,
+    /// The 1-based line in the student's file; `None` where the error is in the prelude or
+    /// has no position.
     pub line: Option<u32>,
+    /// The 1-based column on `line`; `None` where the line is unknown.
     pub column: Option<u32>,
+    /// What is wrong, as the compiler or shadelab's checks say it.
     pub message: String,
     /// How many further errors the compiler reported after this one.
     pub more: usize,
@@ -59,6 +64,7 @@ impl std::error::Error for CompileError {}
 /// One stage compiled: its naga module, validated, with its loops bounded.
 #[derive(Clone, Debug)]
 pub struct CompiledStage {
+    /// The naga module: parsed, validated, and its loops bounded.
     pub module: naga::Module,
     /// How many loops were given the iteration budget.
     pub bounded_loops: usize,
@@ -68,7 +74,9 @@ pub struct CompiledStage {
 /// [`crate::MeshRenderer::set_program`].
 #[derive(Clone, Debug)]
 pub struct ShaderProgram {
+    /// The compiled vertex shader.
     pub vertex: CompiledStage,
+    /// The compiled fragment shader.
     pub fragment: CompiledStage,
     /// Which of [`VERTEX_INPUTS`] the vertex shader reads.
     pub inputs: Vec<VertexInput>,

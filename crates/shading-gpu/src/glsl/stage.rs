@@ -3,11 +3,14 @@
 /// Which of the two shaders.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Stage {
+    /// The vertex shader.
     Vertex,
+    /// The fragment shader.
     Fragment,
 }
 
 impl Stage {
+    /// The stage's name in error messages: "vertex shader" or "fragment shader".
     #[must_use]
     pub fn label(self) -> &'static str {
         match self {

@@ -7,12 +7,18 @@ use shading_core::shading::ShadingMode;
 /// A vertex and a fragment shader, with the file names they are shown and saved under.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct GlslPair {
+    /// The vertex shader's GLSL source.
     pub vertex: &'static str,
+    /// The fragment shader's GLSL source.
     pub fragment: &'static str,
+    /// The vertex shader's file name in `shaders/glsl/`.
     pub vertex_file: &'static str,
+    /// The fragment shader's file name in `shaders/glsl/`.
     pub fragment_file: &'static str,
 }
 
+/// The lecture's flat shading: one colour per polygon, computed at its centroid with its
+/// face normal.
 pub const FLAT: GlslPair = GlslPair {
     vertex: include_str!("../../../../shaders/glsl/flat.vert"),
     fragment: include_str!("../../../../shaders/glsl/flat.frag"),
@@ -28,6 +34,7 @@ pub const FLAT_PROVOKING: GlslPair = GlslPair {
     fragment_file: "flat.frag",
 };
 
+/// Gouraud shading: the colour computed per vertex, clamped to [0, 1], and interpolated.
 pub const GOURAUD: GlslPair = GlslPair {
     vertex: include_str!("../../../../shaders/glsl/gouraud.vert"),
     fragment: include_str!("../../../../shaders/glsl/gouraud.frag"),

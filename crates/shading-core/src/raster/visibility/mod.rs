@@ -25,7 +25,9 @@ const BAND_ROWS: u32 = 16;
 
 /// Coverage and depth of one frame's geometry, and what they were computed from.
 pub struct Visibility {
+    /// The frame's width, in pixels.
     pub width: u32,
+    /// The frame's height, in pixels.
     pub height: u32,
     /// The triangles after clipping and setup, in submission order.
     setups: Vec<TriangleSetup>,
