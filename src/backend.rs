@@ -5,7 +5,9 @@
 //! origin, [`Scene::in_render_space`]), as [`PreparedMesh::new`] builds the mesh. The
 //! analytic reference is ray-cast by whichever draws (`shaders/reference.wgsl` on the GPU).
 
-use anyhow::{Result, bail};
+use crate::compose::LabelledPanel;
+use anyhow::{Context, Result, anyhow, bail};
+use shading_core::caption::panel_caption;
 use shading_core::derivative::{derivative_caption, derivative_view};
 use shading_core::error_map::error_heatmap;
 use shading_core::image::Rgb8Image;
@@ -16,7 +18,7 @@ use shading_core::scene::Scene;
 use shading_core::shading::{ShadingMode, ShadingOptions};
 use shading_gpu::{DerivativePass, ErrorMapPass, FrameDescription, GpuContext, OffscreenRenderer};
 
-/// What draws: the command line's `--renderer` (its parser is in [`crate::commands`]).
+/// What draws: the command line's `--renderer` (its parser is in `cli::args`, native only).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum RendererChoice {
     /// The GPU if an adapter is found, else the CPU rasterizer.
@@ -370,4 +372,70 @@ impl Backend {
 /// the CPU rasterizer: the GPU's reference pass ray-casts analytic surfaces only.
 fn needs_cpu_reference(options: &ShadingOptions, prepared: &PreparedMesh) -> bool {
     options.mode == ShadingMode::Reference && prepared.render_mesh.analytic.is_none()
+}
+
+/// The scene's mesh built and prepared, each warning printed on stderr naming the mesh.
+pub fn prepare(scene: &Scene) -> Result<PreparedMesh> {
+    let prepared = PreparedMesh::new(scene).map_err(|e| anyhow!("{e}"))?;
+    let name = scene.mesh.path.as_deref().map_or_else(
+        || scene.mesh.kind.name().to_string(),
+        |p| p.display().to_string(),
+    );
+    for warning in &prepared.warnings {
+        eprintln!("warning: {name}: {warning}");
+    }
+    if scene.lights.len() > shading_gpu::uniforms::MAX_LIGHTS {
+        eprintln!(
+            "warning: the GPU evaluates the first {} of {} lights",
+            shading_gpu::uniforms::MAX_LIGHTS,
+            scene.lights.len()
+        );
+    }
+    Ok(prepared)
+}
+
+/// The labelled panels of `shadelab compare`: flat, Gouraud and Phong (and the analytic
+/// reference), each at the scene's image size, drawn by `backend` (its mesh set), and each
+/// panel's coverage.
+pub fn compare_panels(
+    scene: &Scene,
+    prepared: &PreparedMesh,
+    backend: &mut Backend,
+    with_reference: bool,
+) -> Result<(Vec<LabelledPanel>, Vec<Vec<bool>>)> {
+    let mut modes = ShadingMode::RASTERIZED.to_vec();
+    if with_reference {
+        if !prepared.has_reference() {
+            bail!(
+                "--with-reference: mesh kind `{}` has no exact surface",
+                scene.mesh.kind.name()
+            );
+        }
+        modes.push(ShadingMode::Reference);
+    }
+    let mut panels = Vec::new();
+    let mut coverages = Vec::new();
+    for mode in modes {
+        let options = ShadingOptions {
+            mode,
+            ..scene.shading
+        };
+        let (image, coverage) = backend
+            .render_with_coverage(
+                scene,
+                prepared,
+                &options,
+                scene.image.width,
+                scene.image.height,
+            )
+            .with_context(|| format!("rendering the {} panel", mode.label()))?;
+        let caption = panel_caption(&options, scene.lighting.model, false);
+        panels.push(LabelledPanel {
+            title: caption.title,
+            subtitle: caption.subtitle,
+            image,
+        });
+        coverages.push(coverage);
+    }
+    Ok((panels, coverages))
 }

@@ -2,47 +2,13 @@
 //! in each mode, as the lecture's equation with the numbers filled in (text), or as one
 //! JSON object in the documented format (`--json`).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use anyhow::{Result, anyhow};
 use serde_json::{Value, json};
-use shading_core::explain::{Evaluation, ModeExplanation, PixelExplanation, explain_pixel};
+use shading_core::explain::{Evaluation, ModeExplanation, PixelExplanation};
 use shading_core::glam::Vec3;
-use shading_core::render::PreparedMesh;
 use shading_core::scene::Scene;
 use shading_core::shading::ShadingMode;
-
-use crate::commands::SceneOverrides;
-
-#[derive(clap::Args)]
-pub struct ExplainArgs {
-    /// The scene file (.toml).
-    pub scene: PathBuf,
-    /// The pixel: column X and row Y (row 0 at the top, centre at x + 0.5), as in the
-    /// scene's image.
-    #[arg(long, num_args = 2, value_names = ["X", "Y"], required = true)]
-    pub pixel: Vec<u32>,
-    /// Print one JSON object instead of text.
-    #[arg(long)]
-    pub json: bool,
-    #[command(flatten)]
-    pub overrides: SceneOverrides,
-}
-
-/// Runs `shadelab explain`; returns what to print.
-pub fn explain(args: &ExplainArgs) -> Result<String> {
-    let scene = Scene::load(&args.scene).map_err(|e| anyhow!("{e}"))?;
-    let scene = args.overrides.apply(scene, &args.scene)?;
-    let prepared = PreparedMesh::new(&scene).map_err(|e| anyhow!("{e}"))?;
-    let [x, y] = [args.pixel[0], args.pixel[1]];
-    let explained = explain_pixel(&scene, &prepared, x, y)
-        .map_err(|e| anyhow!("{}: {e}", args.scene.display()))?;
-    Ok(if args.json {
-        to_json(&explained).to_string()
-    } else {
-        to_text(&explained, &scene, &args.scene)
-    })
-}
 
 fn v3(v: Vec3) -> Value {
     json!([v.x, v.y, v.z])

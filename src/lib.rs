@@ -3,10 +3,12 @@
 //!
 //! The module families:
 //! - **One render path**: [`backend`] (a scene to an image on the GPU or the CPU, for the
-//!   command line, the viewer's exports and the benches).
-//! - **The command line's work**: [`commands`] (render, compare, and the arguments they
-//!   share), [`animate`], [`explain`], [`lab`] (the shader lab and `shadelab check`), and
-//!   natively `bench`.
+//!   command line, the viewer's exports and the benches), and what the command line and
+//!   the viewer both use beside it: [`animate`] (the animation engine), [`explain`]
+//!   (explain-a-pixel as text and JSON), [`lab`] (the shader lab's targets, programs and
+//!   exercises), and natively `bench`.
+//! - **The command line** (native only): `cli`, the one module that knows `clap`
+//!   (`cli::args` holds every argument); each subcommand's work in a file of its name.
 //! - **Files out**: [`png_file`] (PNGs with the scene and shaders embedded),
 //!   [`atomic_file`] (all or nothing, never over a file without asking), [`compose`] and
 //!   [`text`] (labelled comparisons), [`palette`] (one colour per mode).
@@ -24,7 +26,8 @@ pub mod atomic_file;
 pub mod backend;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod bench;
-pub mod commands;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod cli;
 pub mod compose;
 pub mod explain;
 pub mod lab;

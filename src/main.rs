@@ -1,12 +1,10 @@
 //! `shadelab`: flat, Gouraud and Phong shading side by side, measured against the exact
-//! surface. Natively, the command line (`cli.rs`); in the browser (wasm32), the viewer.
-
-#[cfg(not(target_arch = "wasm32"))]
-mod cli;
+//! surface. Natively, the command line (`shadelab::cli`); in the browser (wasm32), the
+//! viewer.
 
 #[cfg(not(target_arch = "wasm32"))]
 fn main() -> std::process::ExitCode {
-    cli::main()
+    shadelab::cli::main()
 }
 
 #[cfg(target_arch = "wasm32")]

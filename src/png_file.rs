@@ -6,7 +6,7 @@ use std::path::Path;
 
 use anyhow::{Context, Result, bail};
 use shading_core::image::Rgb8Image;
-use shading_core::scene::Scene;
+use shading_core::scene::{MeshKind, Scene};
 
 /// The iTXt keyword holding the scene's TOML.
 pub const SCENE_KEYWORD: &str = "shadelab:scene";
@@ -161,4 +161,15 @@ pub fn read_rgb8(path: &Path) -> Result<Rgb8Image> {
         height: frame.height,
         pixels,
     })
+}
+
+/// The scene as embedded in a PNG: an OBJ path made absolute, so `--from-png` works from
+/// any folder.
+pub fn embeddable(scene: &Scene) -> Scene {
+    let mut embedded = scene.clone();
+    if let (MeshKind::Obj, Some(path)) = (embedded.mesh.kind, &scene.mesh.path) {
+        let full = scene.base_dir().join(path);
+        embedded.mesh.path = Some(full.canonicalize().unwrap_or(full));
+    }
+    embedded
 }

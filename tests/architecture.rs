@@ -10,7 +10,9 @@
 //! - no source file over 600 lines, tests excepted (`tests/`, `benches/`, and a file's
 //!   `#[cfg(test)] mod tests` at its end);
 //! - the layers: shading-core names neither wgpu nor egui nor eframe, and shading-gpu
-//!   names neither the app (`shadelab`) nor egui nor eframe.
+//!   names neither the app (`shadelab`) nor egui nor eframe; in the app only `src/cli/`
+//!   names clap, and the render path (`backend.rs` and what the command line and the
+//!   viewer share) names neither the viewer, egui nor the command line.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -501,6 +503,46 @@ fn each_layer_names_only_what_is_below_it() {
                 if text.contains(name) {
                     found.push(format!("{} names {name}", short(&file)));
                 }
+            }
+        }
+    }
+    // The command line is the one place in the app that knows clap: the render path, the
+    // viewer and the browser build take plain types.
+    let mut files = Vec::new();
+    rust_files(&Path::new(ROOT).join("src"), &mut files);
+    let cli = Path::new(ROOT).join("src/cli");
+    for file in files.iter().filter(|f| !f.starts_with(&cli)) {
+        let text = std::fs::read_to_string(file).unwrap();
+        if text.contains("clap::") || text.contains("use clap") {
+            found.push(format!("{} names clap (only src/cli/ may)", short(file)));
+        }
+    }
+    // The render path and what the command line and the viewer share know neither: they
+    // could be a crate of their own (as re_renderer is rerun's) without a change.
+    let shared = [
+        "src/backend.rs",
+        "src/compose.rs",
+        "src/png_file.rs",
+        "src/atomic_file.rs",
+        "src/text.rs",
+        "src/palette.rs",
+        "src/explain.rs",
+        "src/animate",
+        "src/lab",
+        "src/bench",
+    ];
+    for file in files.iter().filter(|f| {
+        shared
+            .iter()
+            .any(|s| f.starts_with(Path::new(ROOT).join(s)))
+    }) {
+        let text = std::fs::read_to_string(file).unwrap();
+        for name in ["egui::", "eframe::", "crate::viewer", "crate::cli"] {
+            if text.contains(name) {
+                found.push(format!(
+                    "{} names {name} (the render path knows no UI)",
+                    short(file)
+                ));
             }
         }
     }

@@ -7,28 +7,23 @@
 
 mod output;
 
-pub use output::{Frame, Output, encode_apng};
-use output::{has_program, write_video};
+pub use output::{Frame, Output, encode_apng, has_program, write_video};
 
 use std::ops::ControlFlow;
-use std::path::PathBuf;
 
-use anyhow::{Context, Result, bail};
-use clap::ValueEnum;
+use anyhow::{Result, bail};
 use shading_core::glam::{Quat, Vec3};
 use shading_core::image::Rgb8Image;
 use shading_core::scene::{MeshKind, Scene};
 use shading_core::shading::{ShadingMode, ShadingOptions};
 
-use crate::atomic_file::write_atomically;
 use crate::backend::Backend;
-use crate::commands::{ModeArg, SceneArgs, compare_panels, embeddable, load_scene, prepare};
+use crate::backend::{compare_panels, prepare};
 use crate::compose::{LabelledPanel, compose, compose_alpha};
-use crate::png_file::{Embedded, encode_png_with_text};
 use crate::text::{draw_text, text_width};
 
 /// What changes from frame to frame.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Sweep {
     /// The camera turns about its target (degrees; a full turn by default).
     Orbit,
@@ -40,47 +35,13 @@ pub enum Sweep {
     Shininess,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+/// How the frames are laid out.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Layout {
     /// Flat, Gouraud and Phong side by side, labelled (as `shadelab compare`).
     Compare,
     /// One mode (`--mode`, or the scene's).
     Single,
-}
-
-#[derive(clap::Args)]
-pub struct AnimateArgs {
-    #[command(flatten)]
-    pub scene: SceneArgs,
-    #[arg(long, value_enum)]
-    pub sweep: Sweep,
-    /// Frames (orbit, light, shininess; the tessellation sweep has one per value).
-    #[arg(long, default_value_t = 60)]
-    pub frames: u32,
-    /// Frames per second of the animation.
-    #[arg(long, default_value_t = 30.0)]
-    pub fps: f32,
-    /// The sweep's first value (degrees, a tessellation value, or h).
-    #[arg(long, allow_hyphen_values = true)]
-    pub from: Option<f32>,
-    /// The sweep's last value.
-    #[arg(long, allow_hyphen_values = true)]
-    pub to: Option<f32>,
-    #[arg(long, value_enum, default_value_t = Layout::Compare)]
-    pub layout: Layout,
-    /// The mode of `--layout single`.
-    #[arg(long, value_enum)]
-    pub mode: Option<ModeArg>,
-    /// Add the analytic reference as a fourth panel (compare layout).
-    #[arg(long)]
-    pub with_reference: bool,
-    /// Add a "My shader" panel drawn by this GLSL vertex shader (the shader lab's; needs
-    /// --fragment, the compare layout and a GPU).
-    #[arg(long, value_name = "V.vert", requires = "fragment")]
-    pub vertex: Option<PathBuf>,
-    /// The fragment shader of --vertex.
-    #[arg(long, value_name = "F.frag", requires = "vertex")]
-    pub fragment: Option<PathBuf>,
 }
 
 /// What an animation sweeps and how (the command line's options without the files).
@@ -96,23 +57,6 @@ pub struct Animation {
     pub transparent: bool,
     /// A shader lab program drawn as a "My shader" panel after the compare layout's.
     pub lab: Option<crate::lab::LabProgramRef>,
-}
-
-impl AnimateArgs {
-    #[must_use]
-    pub fn animation(&self) -> Animation {
-        Animation {
-            sweep: self.sweep,
-            frames: self.frames,
-            fps: self.fps,
-            from: self.from,
-            to: self.to,
-            layout: self.layout,
-            with_reference: self.with_reference,
-            transparent: self.scene.transparent,
-            lab: None,
-        }
-    }
 }
 
 /// The swept values, one per frame.
@@ -343,109 +287,4 @@ pub fn render_frames(
         frames,
         sweep,
     })
-}
-
-/// `shadelab animate`.
-pub fn animate(args: &AnimateArgs) -> Result<String> {
-    let output = Output::of(&args.scene.output)?;
-    let force = args.scene.force;
-    match &output {
-        Output::AnimatedPng(path) | Output::Video(path) if path.exists() && !force => {
-            bail!(
-                "{}: already exists (use --force to overwrite)",
-                path.display()
-            )
-        }
-        Output::Video(path) if args.scene.transparent => bail!(
-            "{}: --transparent needs an animated .png or a folder of PNGs (videos here have no alpha)",
-            path.display()
-        ),
-        Output::Video(path) if !has_program("ffmpeg") => bail!(
-            "{}: writing video needs the program `ffmpeg`, which was not found (install it, e.g. `apt install ffmpeg`, or write an animated .png)",
-            path.display()
-        ),
-        _ => {}
-    }
-    let (mut scene, _) = load_scene(&args.scene)?;
-    if let Some(mode) = args.mode {
-        scene.shading.mode = mode.into();
-    }
-    let mut backend = args.scene.backend()?.sharing_visibility();
-    let mut animation = args.animation();
-    if let (Some(vertex), Some(fragment)) = (&args.vertex, &args.fragment) {
-        if args.layout != Layout::Compare {
-            bail!(
-                "--vertex and --fragment add a panel to the compare layout, not to --layout single"
-            );
-        }
-        animation.lab = Some(crate::commands::lab_program(vertex, fragment, &backend)?);
-    }
-    let started = web_time::Instant::now();
-    let mut progress = |done: usize, total: usize| {
-        if done.is_multiple_of(10) || done == total {
-            eprintln!(
-                "shadelab animate: frame {done}/{total} ({:.0} ms a frame)",
-                started.elapsed().as_secs_f64() * 1000.0 / done as f64
-            );
-        }
-        ControlFlow::Continue(())
-    };
-    let Rendered {
-        scene,
-        frames,
-        sweep,
-    } = render_frames(&scene, &animation, &mut backend, &mut progress)?;
-    let embedded = |frame_scene: &Scene| Embedded {
-        scene_toml: embeddable(frame_scene).to_toml_string(),
-        command: "animate".into(),
-        description: sweep.clone(),
-    };
-    let (width, height) = frames
-        .first()
-        .map_or((0, 0), |f| (f.image.width, f.image.height));
-    let lab_text = animation
-        .lab
-        .as_ref()
-        .map(crate::lab::LabProgramRef::png_text);
-    let extra = lab_text.as_ref().map_or(&[][..], |t| t.as_slice());
-    match output {
-        Output::AnimatedPng(path) => {
-            let bytes = encode_apng(&frames, args.fps, &embedded(&scene), extra)?;
-            write_atomically(&path, &bytes, force)?;
-            Ok(format!(
-                "wrote {} ({} frames, {width}x{height}, animated PNG)",
-                path.display(),
-                frames.len()
-            ))
-        }
-        Output::Folder(dir) => {
-            std::fs::create_dir_all(&dir)
-                .with_context(|| format!("{}: cannot create the folder", dir.display()))?;
-            let names: Vec<PathBuf> = (1..=frames.len())
-                .map(|k| dir.join(format!("frame-{k:04}.png")))
-                .collect();
-            if !force && let Some(existing) = names.iter().find(|p| p.exists()) {
-                bail!(
-                    "{}: already exists (use --force to overwrite)",
-                    existing.display()
-                );
-            }
-            // Encoded before the first is written, so that a failure writes nothing.
-            let encoded: Vec<Vec<u8>> = frames
-                .iter()
-                .map(|f| {
-                    encode_png_with_text(&f.image, f.alpha.as_deref(), &embedded(&f.scene), extra)
-                })
-                .collect::<Result<_>>()?;
-            for (name, bytes) in names.iter().zip(&encoded) {
-                write_atomically(name, bytes, force)?;
-            }
-            Ok(format!(
-                "wrote {} frames ({width}x{height}) to {}",
-                names.len(),
-                dir.display()
-            ))
-        }
-        Output::Video(path) => write_video(&path, &frames, args.fps, force),
-    }
 }

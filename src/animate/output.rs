@@ -103,7 +103,7 @@ pub fn encode_apng(
 }
 
 /// Whether `program` runs (`program -version`).
-pub(super) fn has_program(program: &str) -> bool {
+pub fn has_program(program: &str) -> bool {
     Command::new(program)
         .arg("-version")
         .output()
@@ -112,7 +112,7 @@ pub(super) fn has_program(program: &str) -> bool {
 
 /// Runs ffmpeg on the frames in a temporary folder, into a temporary file beside `path`,
 /// then renames it into place.
-pub(super) fn write_video(path: &Path, frames: &[Frame], fps: f32, force: bool) -> Result<String> {
+pub fn write_video(path: &Path, frames: &[Frame], fps: f32, force: bool) -> Result<String> {
     let dir = tempfile::Builder::new()
         .prefix("shadelab-frames-")
         .tempdir()

@@ -1,10 +1,9 @@
 //! The shader lab: a student's GLSL drawn beside a built-in target and judged against it.
 //! [`LabTarget`] names what a program is checked against, [`check_program`] renders both
 //! and gives the verdict (shading-core's [`Verdict`]), [`exercises`] holds the exercises,
-//! [`check_command`] is `shadelab check`; [`program`] the compiled program itself.
+//! [`program`] the compiled program itself. `shadelab check` is in the command line
+//! (`cli/check.rs`).
 
-#[cfg(not(target_arch = "wasm32"))]
-pub mod check_command;
 pub mod exercises;
 pub mod program;
 

@@ -84,7 +84,7 @@ pub fn record(
         sweep,
     } = render_frames(scene, animation, &mut backend, progress)?;
     let embedded = Embedded {
-        scene_toml: crate::commands::embeddable(&scene).to_toml_string(),
+        scene_toml: crate::png_file::embeddable(&scene).to_toml_string(),
         command: "animate".into(),
         description: sweep,
     };

@@ -8,53 +8,14 @@ use std::process::ExitCode;
 use anyhow::{Context, Result, anyhow, bail};
 use shading_core::render::PreparedMesh;
 use shading_core::scene::Scene;
-use shading_core::verdict::{DEFAULT_THRESHOLD, Verdict};
+use shading_core::verdict::Verdict;
 use shading_gpu::glsl::Stage;
 
-use super::exercises::{EXERCISES, exercise};
-use super::{CHECK_PROGRAM_ID, LabSources, LabTarget, check_program, located};
+use super::args::CheckArgs;
 use crate::atomic_file::write_atomically;
-use crate::backend::{Backend, RendererChoice};
-use crate::commands::{SceneOverrides, prepare};
-
-#[derive(clap::Args, Clone, Debug)]
-pub struct CheckArgs {
-    /// The scene (.toml) to check on; optional with --exercise, which has its own.
-    pub scene: Option<PathBuf>,
-    /// The student's vertex shader (GLSL 4.50; shaders/glsl/shadelab.glsl is joined in front).
-    #[arg(long, value_name = "V.vert", required_unless_present = "submissions")]
-    pub vertex: Option<PathBuf>,
-    /// The student's fragment shader.
-    #[arg(long, value_name = "F.frag", required_unless_present = "submissions")]
-    pub fragment: Option<PathBuf>,
-    /// The built-in target: flat, gouraud, phong or blinn-phong (with --exercise: the
-    /// exercise's).
-    #[arg(long, value_name = "MODE", value_parser = LabTarget::from_name)]
-    pub against: Option<LabTarget>,
-    /// Take the scene and the target of exercise N (1 to 9).
-    #[arg(long, value_name = "N")]
-    pub exercise: Option<usize>,
-    /// A folder with one subfolder per submission, each holding one .vert and one .frag.
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["vertex", "fragment"])]
-    pub submissions: Option<PathBuf>,
-    /// With --submissions: write the results as CSV here.
-    #[arg(long, value_name = "OUT.csv", requires = "submissions")]
-    pub csv: Option<PathBuf>,
-    /// Overwrite the CSV file if it exists.
-    #[arg(long)]
-    pub force: bool,
-    /// Print one JSON object (with --submissions: one per line).
-    #[arg(long)]
-    pub json: bool,
-    /// The share of covered pixels within 1 code that counts as matching (0 to 1).
-    #[arg(long, default_value_t = DEFAULT_THRESHOLD)]
-    pub threshold: f64,
-    /// Custom shaders need the GPU; `cpu` is refused with exit status 2.
-    #[arg(long, value_enum, default_value_t = RendererChoice::Auto)]
-    pub renderer: RendererChoice,
-    #[command(flatten)]
-    pub overrides: SceneOverrides,
-}
+use crate::backend::{Backend, RendererChoice, prepare};
+use crate::lab::exercises::{EXERCISES, exercise};
+use crate::lab::{CHECK_PROGRAM_ID, LabSources, LabTarget, check_program, located};
 
 /// What happened to one program.
 enum Outcome {
@@ -97,7 +58,7 @@ struct Session {
 impl Session {
     /// Compiles and checks one program.
     fn check(&mut self, sources: &LabSources, vertex: &Path, fragment: &Path) -> Result<Outcome> {
-        let program = match super::compile(sources) {
+        let program = match crate::lab::compile(sources) {
             Ok(program) => program,
             Err(e) => {
                 let file = match e.stage {
