@@ -801,3 +801,134 @@ fn transparent_output_has_alpha_from_coverage_and_no_halo() {
         stderr(&o)
     );
 }
+
+/// Whether ffmpeg runs here; where `SHADELAB_REQUIRE_FFMPEG=1` (CI installs it) its absence
+/// fails the test instead of skipping the video checks.
+fn ffmpeg_available() -> bool {
+    let found = Command::new("ffmpeg").arg("-version").output().is_ok();
+    if !found {
+        assert!(
+            std::env::var("SHADELAB_REQUIRE_FFMPEG").as_deref() != Ok("1"),
+            "SHADELAB_REQUIRE_FFMPEG=1 but ffmpeg is not installed"
+        );
+        eprintln!("ffmpeg not installed: the video checks are skipped");
+    }
+    found
+}
+
+/// ffprobe's `codec_name,profile,pix_fmt,width,height` of a video's first stream.
+fn probe(video: &Path) -> String {
+    let o = Command::new("ffprobe")
+        .args(["-v", "error", "-select_streams", "v:0", "-show_entries"])
+        .args([
+            "stream=codec_name,profile,pix_fmt,width,height",
+            "-of",
+            "csv=p=0",
+        ])
+        .arg(video)
+        .output()
+        .expect("run ffprobe");
+    String::from_utf8_lossy(&o.stdout).trim().to_string()
+}
+
+/// MP4 and WebM play everywhere by default: 4:2:0 chroma (H.264 High, not High 4:4:4),
+/// odd sizes padded to even, the MP4's index at the front (`+faststart`: `moov` before
+/// `mdat`); `--lossless` keeps exact 4:4:4 colour.
+#[test]
+fn videos_play_everywhere_unless_lossless() {
+    if !ffmpeg_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let path = scene("sphere.toml");
+    let animate = |name: &str, extra: &[&str]| {
+        let video = out(&dir, name);
+        let mut args = vec!["animate", &path, "-o", video.to_str().unwrap()];
+        args.extend(["--width", "65", "--height", "47", "--renderer", "cpu"]);
+        args.extend(["--layout", "single", "--sweep", "orbit", "--frames", "3"]);
+        args.extend(extra);
+        let o = shadelab(&args);
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+        video
+    };
+    // The lossless video is the frames' exact size (65 wide, the caption bar under 47
+    // rows making the height odd too); the playable ones are padded to even sizes.
+    let exact = animate("exact.mp4", &["--lossless"]);
+    let fields = |p: &Path| probe(p).split(',').map(String::from).collect::<Vec<_>>();
+    let e = fields(&exact);
+    assert_eq!(
+        (e[0].as_str(), e[1].as_str(), e[4].as_str()),
+        ("h264", "High 4:4:4 Predictive", "yuv444p"),
+        "{e:?}"
+    );
+    let (width, height): (u32, u32) = (e[2].parse().unwrap(), e[3].parse().unwrap());
+    assert_eq!((width % 2, height % 2), (1, 1), "{e:?}");
+    let even = [(width + 1).to_string(), (height + 1).to_string()];
+    let mp4 = animate("slides.mp4", &[]);
+    assert_eq!(
+        fields(&mp4),
+        ["h264", "High", &even[0], &even[1], "yuv420p"]
+    );
+    let bytes = std::fs::read(&mp4).unwrap();
+    let at = |tag: &[u8]| bytes.windows(4).position(|w| w == tag).unwrap();
+    assert!(at(b"moov") < at(b"mdat"), "+faststart puts the index first");
+    let webm = animate("slides.webm", &[]);
+    let w = fields(&webm);
+    assert_eq!(
+        (w[0].as_str(), &w[2..]),
+        (
+            "vp9",
+            &[even[0].clone(), even[1].clone(), "yuv420p".into()][..]
+        ),
+        "{w:?}"
+    );
+    let names: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names.len(), 3, "no partial file is left: {names:?}");
+}
+
+/// Every file the command line writes gets the permissions a file the user creates
+/// gets (0666 less the umask; here 027 gives 0640), whatever the format: a colleague in the
+/// group, or a web server, can read it.
+#[cfg(unix)]
+#[test]
+fn every_output_gets_the_users_permissions() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().unwrap();
+    let path = scene("sphere.toml");
+    let with_umask = |args: &[&str]| {
+        let o = Command::new("sh")
+            .arg("-c")
+            .arg("umask 027 && exec \"$0\" \"$@\"")
+            .arg(env!("CARGO_BIN_EXE_shadelab"))
+            .args(args)
+            .args(["--width", "32", "--height", "32", "--renderer", "cpu"])
+            .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+            .output()
+            .expect("run shadelab");
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    };
+    let name = |n: &str| out(&dir, n).display().to_string();
+    with_umask(&["render", &path, "-o", &name("render.png")]);
+    with_umask(&["compare", &path, "-o", &name("compare.png")]);
+    let sweep = ["--sweep", "orbit", "--frames", "2"];
+    with_umask(&[&["animate", &path, "-o", &name("orbit.png")], &sweep[..]].concat());
+    let frames = format!("{}/", name("frames"));
+    with_umask(&[&["animate", &path, "-o", &frames], &sweep[..]].concat());
+    let mut files = vec![
+        out(&dir, "render.png"),
+        out(&dir, "compare.png"),
+        out(&dir, "orbit.png"),
+        out(&dir, "frames/frame-0001.png"),
+    ];
+    if ffmpeg_available() {
+        with_umask(&[&["animate", &path, "-o", &name("orbit.mp4")], &sweep[..]].concat());
+        files.push(out(&dir, "orbit.mp4"));
+    }
+    for file in files {
+        let mode = std::fs::metadata(&file).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode, 0o640, "{}: mode {mode:o}", file.display());
+    }
+}

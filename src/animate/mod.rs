@@ -7,7 +7,7 @@
 
 mod output;
 
-pub use output::{Frame, Output, encode_apng, has_program, write_video};
+pub use output::{Frame, Output, VideoQuality, encode_apng, has_program, write_video};
 
 use std::ops::ControlFlow;
 

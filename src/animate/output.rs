@@ -16,7 +16,7 @@ use crate::png_file::{COMMAND_KEYWORD, Embedded, SCENE_KEYWORD, encode_png, with
 pub enum Output {
     AnimatedPng(PathBuf),
     Folder(PathBuf),
-    /// Through ffmpeg: MP4 (H.264, 4:4:4) or WebM (VP9, lossless).
+    /// Through ffmpeg: MP4 (H.264) or WebM (VP9), as [`VideoQuality`] says.
     Video(PathBuf),
 }
 
@@ -110,9 +110,74 @@ pub fn has_program(program: &str) -> bool {
         .is_ok_and(|o| o.status.success())
 }
 
-/// Runs ffmpeg on the frames in a temporary folder, into a temporary file beside `path`,
-/// then renames it into place.
-pub fn write_video(path: &Path, frames: &[Frame], fps: f32, force: bool) -> Result<String> {
+/// How a video is encoded.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum VideoQuality {
+    /// What every player and slide program plays: H.264 4:2:0 (`yuv420p`, sizes padded to
+    /// even, `+faststart`) for MP4, VP9 4:2:0 for WebM, both at a high quality.
+    #[default]
+    Playable,
+    /// Exact colours for analysis: H.264 4:4:4 lossless (High 4:4:4 Predictive, which
+    /// QuickTime, Safari and hardware decoders do not play) or lossless VP9.
+    Lossless,
+}
+
+impl VideoQuality {
+    /// ffmpeg's arguments for the codec of a file with this extension.
+    fn codec_args(self, extension: &str) -> &'static [&'static str] {
+        let webm = extension.eq_ignore_ascii_case("webm");
+        // Padding to even sizes: 4:2:0 halves the chroma in both directions.
+        match (self, webm) {
+            (Self::Playable, false) => &[
+                "-c:v",
+                "libx264",
+                "-pix_fmt",
+                "yuv420p",
+                "-crf",
+                "16",
+                "-vf",
+                "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                "-movflags",
+                "+faststart",
+            ],
+            (Self::Playable, true) => &[
+                "-c:v",
+                "libvpx-vp9",
+                "-pix_fmt",
+                "yuv420p",
+                "-crf",
+                "20",
+                "-b:v",
+                "0",
+                "-vf",
+                "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+            ],
+            (Self::Lossless, false) => &["-c:v", "libx264", "-pix_fmt", "yuv444p", "-qp", "0"],
+            (Self::Lossless, true) => &["-c:v", "libvpx-vp9", "-lossless", "1"],
+        }
+    }
+}
+
+/// A file that is removed when dropped unless kept: the partial video, so that a failed or
+/// interrupted run leaves nothing.
+struct Partial(PathBuf);
+
+impl Drop for Partial {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.0);
+    }
+}
+
+/// Runs ffmpeg on the frames in a temporary folder, into a file beside `path` that ffmpeg
+/// creates (so it gets the user's usual permissions, as every other output does), then
+/// renames it into place.
+pub fn write_video(
+    path: &Path,
+    frames: &[Frame],
+    fps: f32,
+    quality: VideoQuality,
+    force: bool,
+) -> Result<String> {
     let dir = tempfile::Builder::new()
         .prefix("shadelab-frames-")
         .tempdir()
@@ -126,18 +191,15 @@ pub fn write_video(path: &Path, frames: &[Frame], fps: f32, force: bool) -> Resu
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
     let extension = path.extension().and_then(|e| e.to_str()).unwrap_or("mp4");
-    let partial = tempfile::Builder::new()
-        .prefix(".shadelab-video-")
-        .suffix(&format!(".{extension}"))
-        .tempfile_in(parent)
-        .with_context(|| format!("{}: cannot write beside it", path.display()))?;
-    let codec: &[&str] = if extension.eq_ignore_ascii_case("webm") {
-        &["-c:v", "libvpx-vp9", "-lossless", "1"]
-    } else {
-        // 4:4:4 and a low CRF: 4:2:0 chroma and heavy quantization would blur the very
-        // edges and bands the animation shows.
-        &["-c:v", "libx264", "-pix_fmt", "yuv444p", "-crf", "12"]
-    };
+    let file_name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let partial = Partial(parent.join(format!(
+        ".{file_name}.{}.partial.{extension}",
+        std::process::id()
+    )));
+    let _ = std::fs::remove_file(&partial.0);
     let status = Command::new("ffmpeg")
         .args([
             "-y",
@@ -148,8 +210,8 @@ pub fn write_video(path: &Path, frames: &[Frame], fps: f32, force: bool) -> Resu
             "-i",
         ])
         .arg(dir.path().join("frame-%04d.png"))
-        .args(codec)
-        .arg(partial.path())
+        .args(quality.codec_args(extension))
+        .arg(&partial.0)
         .status()
         .context("running ffmpeg")?;
     if !status.success() {
@@ -164,12 +226,15 @@ pub fn write_video(path: &Path, frames: &[Frame], fps: f32, force: bool) -> Resu
             path.display()
         );
     }
-    partial
-        .persist(path)
-        .map_err(|e| anyhow::anyhow!("{}: {}", path.display(), e.error))?;
+    std::fs::rename(&partial.0, path)
+        .with_context(|| format!("{}: cannot write", path.display()))?;
     Ok(format!(
-        "wrote {} ({} frames, ffmpeg)",
+        "wrote {} ({} frames, ffmpeg{})",
         path.display(),
-        frames.len()
+        frames.len(),
+        match quality {
+            VideoQuality::Playable => "",
+            VideoQuality::Lossless => ", lossless",
+        }
     ))
 }

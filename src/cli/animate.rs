@@ -10,7 +10,7 @@ use shading_core::scene::Scene;
 use super::args::AnimateArgs;
 use super::render::load_scene;
 use crate::animate::{
-    Layout, Output, Rendered, encode_apng, has_program, render_frames, write_video,
+    Layout, Output, Rendered, VideoQuality, encode_apng, has_program, render_frames, write_video,
 };
 use crate::atomic_file::write_atomically;
 use crate::png_file::{Embedded, embeddable, encode_png_with_text};
@@ -116,6 +116,13 @@ pub fn run(args: &AnimateArgs) -> Result<String> {
                 dir.display()
             ))
         }
-        Output::Video(path) => write_video(&path, &frames, args.fps, force),
+        Output::Video(path) => {
+            let quality = if args.lossless {
+                VideoQuality::Lossless
+            } else {
+                VideoQuality::Playable
+            };
+            write_video(&path, &frames, args.fps, quality, force)
+        }
     }
 }

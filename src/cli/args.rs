@@ -191,6 +191,10 @@ pub struct AnimateArgs {
     /// The fragment shader of --vertex.
     #[arg(long, value_name = "F.frag", requires = "vertex")]
     pub fragment: Option<PathBuf>,
+    /// Video only: exact colours (H.264 4:4:4 lossless, or lossless VP9) instead of the
+    /// 4:2:0 that every player and slide program plays; for analysis, not for slides.
+    #[arg(long)]
+    pub lossless: bool,
 }
 
 impl AnimateArgs {

@@ -15,6 +15,14 @@
 
 #![warn(missing_docs)]
 
+/// The text of a file of the repository's `shaders/` (`shader_source!("phong.wgsl")`),
+/// from where `build.rs` found it.
+macro_rules! shader_source {
+    ($name:literal) => {
+        include_str!(concat!(env!("SHADELAB_SHADERS_DIR"), "/", $name))
+    };
+}
+
 mod compute;
 pub mod context;
 pub mod derivative;
@@ -38,3 +46,8 @@ pub use offscreen::OffscreenRenderer;
 pub use renderer::{MeshRenderer, PassKind, PipelineKey, Target};
 pub use uniforms::FrameUniforms;
 pub use wgpu;
+
+/// The README's example, compiled as a doctest (not run: it needs an adapter).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeExample;

@@ -20,7 +20,7 @@ pub use stage::Stage;
 
 /// What every lab shader is given: the uniform block, its structs and two helpers. It is
 /// joined in front of the student's source (a `#version` line of theirs is dropped).
-pub const PRELUDE_GLSL: &str = include_str!("../../../../shaders/glsl/shadelab.glsl");
+pub const PRELUDE_GLSL: &str = shader_source!("glsl/shadelab.glsl");
 
 /// The GLSL version the lab compiles (naga's front end reads 440 to 460).
 const VERSION_LINE: &str = "#version 450\n";

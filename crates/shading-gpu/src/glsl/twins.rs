@@ -20,15 +20,15 @@ pub struct GlslPair {
 /// The lecture's flat shading: one colour per polygon, computed at its centroid with its
 /// face normal.
 pub const FLAT: GlslPair = GlslPair {
-    vertex: include_str!("../../../../shaders/glsl/flat.vert"),
-    fragment: include_str!("../../../../shaders/glsl/flat.frag"),
+    vertex: shader_source!("glsl/flat.vert"),
+    fragment: shader_source!("glsl/flat.frag"),
     vertex_file: "flat.vert",
     fragment_file: "flat.frag",
 };
 
 /// The cookbook's flat shading: `flat` takes the provoking vertex's own colour.
 pub const FLAT_PROVOKING: GlslPair = GlslPair {
-    vertex: include_str!("../../../../shaders/glsl/flat_provoking.vert"),
+    vertex: shader_source!("glsl/flat_provoking.vert"),
     fragment: FLAT.fragment,
     vertex_file: "flat_provoking.vert",
     fragment_file: "flat.frag",
@@ -36,16 +36,16 @@ pub const FLAT_PROVOKING: GlslPair = GlslPair {
 
 /// Gouraud shading: the colour computed per vertex, clamped to [0, 1], and interpolated.
 pub const GOURAUD: GlslPair = GlslPair {
-    vertex: include_str!("../../../../shaders/glsl/gouraud.vert"),
-    fragment: include_str!("../../../../shaders/glsl/gouraud.frag"),
+    vertex: shader_source!("glsl/gouraud.vert"),
+    fragment: shader_source!("glsl/gouraud.frag"),
     vertex_file: "gouraud.vert",
     fragment_file: "gouraud.frag",
 };
 
 /// Phong shading; the same shaders compute Blinn-Phong when the scene's model is.
 pub const PHONG: GlslPair = GlslPair {
-    vertex: include_str!("../../../../shaders/glsl/phong.vert"),
-    fragment: include_str!("../../../../shaders/glsl/phong.frag"),
+    vertex: shader_source!("glsl/phong.vert"),
+    fragment: shader_source!("glsl/phong.frag"),
     vertex_file: "phong.vert",
     fragment_file: "phong.frag",
 };
