@@ -29,10 +29,16 @@ fn has_xvfb() -> bool {
 /// Runs `shadelab view ARGS` under Xvfb at 1280x800 until it takes its screenshot after 8
 /// frames; returns what it printed and the screenshot.
 fn run_viewer(args: &[&str]) -> (String, Rgb8Image) {
+    run_viewer_scaled("1280x800", None, args)
+}
+
+/// As [`run_viewer`], on a screen of `screen` pixels with winit's X11 scale factor set.
+fn run_viewer_scaled(screen: &str, scale: Option<&str>, args: &[&str]) -> (String, Rgb8Image) {
     let dir = tempfile::tempdir().unwrap();
     let shot = dir.path().join("viewer.png");
-    let output = Command::new("xvfb-run")
-        .args(["-a", "-s", "-screen 0 1280x800x24"])
+    let mut command = Command::new("xvfb-run");
+    command
+        .args(["-a", "-s", &format!("-screen 0 {screen}x24")])
         .arg(env!("CARGO_BIN_EXE_shadelab"))
         .arg("view")
         .args(args)
@@ -41,9 +47,11 @@ fn run_viewer(args: &[&str]) -> (String, Rgb8Image) {
         .args(["--exit-after-frames", "8"])
         .env("XDG_RUNTIME_DIR", dir.path())
         .env("HOME", dir.path())
-        .env_remove("WAYLAND_DISPLAY")
-        .output()
-        .expect("run xvfb-run");
+        .env_remove("WAYLAND_DISPLAY");
+    if let Some(scale) = scale {
+        command.env("WINIT_X11_SCALE_FACTOR", scale);
+    }
+    let output = command.output().expect("run xvfb-run");
     let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
     assert!(
         output.status.success(),
@@ -339,4 +347,110 @@ fn a_runaway_loop_does_not_freeze_the_viewer() {
         &endless.display().to_string(),
     ]);
     assert!(stdout.contains("panel \"My shader\""), "{stdout}");
+}
+
+/// At scale factors 1, 1.5 and 2 (a projector at 150%, a HiDPI screen) each of the three
+/// panels on screen equals `shadelab render` of its scene at its pixel size: at least 99%
+/// of its pixels within 2 codes (panels between pixels were resampled and differed along
+/// every polygon edge).
+#[test]
+fn at_every_scale_factor_the_panels_equal_shadelab_render() {
+    use shadelab::viewer::settings::Settings;
+    use shadelab::viewer::view::panel_scene;
+    if !has_xvfb() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    for (screen, scale) in [("1280x800", "1"), ("1920x1200", "1.5"), ("2560x1600", "2")] {
+        let (stdout, image) = run_viewer_scaled(screen, Some(scale), &[]);
+        let panels = parse(&stdout);
+        for (i, mode) in ["flat", "gouraud", "phong"].into_iter().enumerate() {
+            let [x, y, w, h] = panels[i].viewport;
+            let mut scene = panel_scene(&Settings::default(), i, w as f32 / h as f32);
+            scene.image.width = w;
+            scene.image.height = h;
+            let scene_path = dir.path().join(format!("{mode}-{scale}.toml"));
+            std::fs::write(&scene_path, scene.to_toml_string()).unwrap();
+            let out = dir.path().join(format!("{mode}-{scale}.png"));
+            let o = Command::new(env!("CARGO_BIN_EXE_shadelab"))
+                .args(["render", "--mode", mode, "--force"])
+                .arg(&scene_path)
+                .arg("-o")
+                .arg(&out)
+                .env("XDG_RUNTIME_DIR", dir.path())
+                .output()
+                .unwrap();
+            assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+            let rendered = read_rgb8(&out).unwrap();
+            let on_screen = region(&image, [x, y, w, h]);
+            assert_eq!(on_screen.len(), (w * h) as usize, "the panel is on screen");
+            let close = on_screen
+                .iter()
+                .zip(rendered.pixels.chunks_exact(3))
+                .filter(|(a, b)| a.iter().zip(b.iter()).all(|(a, b)| a.abs_diff(*b) <= 2))
+                .count();
+            let share = close as f64 / on_screen.len() as f64;
+            println!(
+                "scale {scale}: {mode} {w}x{h}, {:.2}% within 2 codes",
+                share * 100.0
+            );
+            assert!(
+                share >= 0.99,
+                "scale {scale}: {mode} panel {w}x{h} at ({x}, {y}): only {:.2}% within 2 codes",
+                share * 100.0
+            );
+        }
+    }
+}
+
+/// A panic in the viewer leaves a report in the user's data folder and says where: the
+/// hidden test hook `--panic-after-frames 3` panics in the fourth frame; the run fails, a line
+/// on stderr names the report, and the report (under `XDG_DATA_HOME`, where eframe
+/// keeps the settings) holds the panic's message, a backtrace, the version and the scene.
+#[test]
+fn a_panic_leaves_a_crash_report_and_says_where() {
+    if !has_xvfb() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let data = dir.path().join("data");
+    let output = Command::new("xvfb-run")
+        .args(["-a", "-s", "-screen 0 1280x800x24"])
+        .arg(env!("CARGO_BIN_EXE_shadelab"))
+        .args(["view", "--panic-after-frames", "3"])
+        .env("XDG_RUNTIME_DIR", dir.path())
+        .env("HOME", dir.path())
+        .env("XDG_DATA_HOME", &data)
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("run xvfb-run");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        !output.status.success(),
+        "the panic fails the run: {stderr}"
+    );
+    let path = stderr
+        .lines()
+        .find_map(|l| {
+            l.strip_prefix("shadelab: the viewer stopped on an internal error; a report is in ")
+        })
+        .and_then(|rest| rest.strip_suffix(" (please send it with a description of what you did)"))
+        .unwrap_or_else(|| panic!("no line names the report: {stderr}"));
+    let path = std::path::Path::new(path);
+    assert!(
+        path.starts_with(data.join("shadelab/crash-reports")),
+        "in the data folder: {}",
+        path.display()
+    );
+    let report = std::fs::read_to_string(path).expect("the report was written");
+    for expected in [
+        "--panic-after-frames 3: the test hook's panic",
+        "backtrace:",
+        &format!("shadelab {}", env!("CARGO_PKG_VERSION")),
+        "renderer: ",
+        "[mesh]",
+        "kind = ",
+    ] {
+        assert!(report.contains(expected), "no {expected:?} in:\n{report}");
+    }
 }

@@ -1014,69 +1014,78 @@ fn the_teapot_has_a_patch_reference_and_a_tessellation() {
     assert!(harness.state().state.error.is_none());
 }
 
-/// On a HiDPI screen (2 pixels a point) the panels are drawn at their pixel size, a 1x
-/// export has that size, and Alt + click explains the pixel under the pointer of that
-/// grid (the zoom factor alone, 1 here, taken for the pixels per point, would export the
-/// panels at half their size).
+/// At 1.25, 1.5 and 2 pixels a point (a projector at 125% or 150%, a HiDPI screen) the
+/// panels lie on whole pixels and are drawn at their pixel size, a 1x export has that
+/// size, and Alt + click explains exactly the pixel under the pointer (the zoom factor
+/// alone, 1 here, taken for the pixels per point, would export the panels at their size in
+/// points).
 #[test]
-fn at_two_pixels_per_point_the_export_and_explain_use_the_panels_pixels() {
-    let mut harness = Harness::builder()
-        .with_size(egui::vec2(1280.0, 800.0))
-        .with_pixels_per_point(2.0)
-        .build_eframe(|cc| ViewerApp::new(cc, ViewArgs::default(), Arc::new(Mutex::new(None))));
-    harness.run_steps(3);
-    let viewport = harness.state().layouts()[2].viewport;
-    let panel = harness
-        .state()
-        .cpu_panel_pixels(2)
-        .expect("a CPU panel")
-        .clone();
-    assert_eq!(
-        [panel.width, panel.height],
-        shadelab::viewer::view::panel_pixels(viewport, 2.0),
-        "the panel is drawn at its size in pixels"
-    );
-    assert_eq!(
-        panel.width,
-        (viewport.width() * 2.0).round() as u32,
-        "twice its size in points"
-    );
-    // A 1x export: each panel at its on-screen pixel size (two columns of panels).
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("hidpi.png");
-    harness
-        .state_mut()
-        .export_comparison(&path, 1)
-        .expect("export");
-    let image = read_rgb8(&path).unwrap();
-    assert!(
-        image.width >= 2 * panel.width && image.width < 2 * panel.width + 64,
-        "two panels of {} pixels across: {}",
-        panel.width,
-        image.width
-    );
-    // Alt + click a point: the pixel explained is the one under it in the panel's grid.
-    let pos = viewport.min + egui::vec2(viewport.width() * 0.55, viewport.height() * 0.4);
-    alt_click(&mut harness, pos);
-    let explained = harness
-        .state()
-        .explained_pixel()
-        .expect("a pixel is pinned")
-        .clone();
-    assert_eq!(explained.size, [panel.width, panel.height]);
-    let expected = [
-        ((pos.x - viewport.min.x) * 2.0) as u32,
-        ((pos.y - viewport.min.y) * 2.0) as u32,
-    ];
-    let [x, y] = explained.pixel;
-    assert!(
-        x.abs_diff(expected[0]) <= 1 && y.abs_diff(expected[1]) <= 1,
-        "explained {:?}, clicked {expected:?}",
-        explained.pixel
-    );
-    assert_eq!(
-        explained.modes[2].rgb8,
-        panel.get(x, y),
-        "the panel's own pixel"
-    );
+fn at_every_scale_the_export_and_explain_use_the_panels_pixels() {
+    for ppp in [1.25f32, 1.5, 2.0] {
+        let mut harness = Harness::builder()
+            .with_size(egui::vec2(1280.0, 800.0))
+            .with_pixels_per_point(ppp)
+            .build_eframe(|cc| ViewerApp::new(cc, ViewArgs::default(), Arc::new(Mutex::new(None))));
+        harness.run_steps(3);
+        let viewport = harness.state().layouts()[2].viewport;
+        for v in [
+            viewport.min.x,
+            viewport.min.y,
+            viewport.max.x,
+            viewport.max.y,
+        ] {
+            assert!(
+                (v * ppp - (v * ppp).round()).abs() < 1e-3,
+                "at {ppp}: a corner at {v} points lies between pixels"
+            );
+        }
+        let panel = harness
+            .state()
+            .cpu_panel_pixels(2)
+            .expect("a CPU panel")
+            .clone();
+        assert_eq!(
+            [panel.width, panel.height],
+            shadelab::viewer::view::panel_pixels(viewport, ppp),
+            "at {ppp}: the panel is drawn at its size in pixels"
+        );
+        assert_eq!(
+            panel.width,
+            (viewport.width() * ppp).round() as u32,
+            "at {ppp}: its size in points times the scale"
+        );
+        // A 1x export: each panel at its on-screen pixel size (two columns of panels).
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("scaled.png");
+        harness
+            .state_mut()
+            .export_comparison(&path, 1)
+            .expect("export");
+        let image = read_rgb8(&path).unwrap();
+        assert!(
+            image.width >= 2 * panel.width && image.width < 2 * panel.width + 64,
+            "at {ppp}: two panels of {} pixels across: {}",
+            panel.width,
+            image.width
+        );
+        // Alt + click the centre of pixel (k, m) of the panel: that pixel is explained.
+        let (k, m) = (
+            (panel.width as f32 * 0.55) as u32,
+            (panel.height as f32 * 0.4) as u32,
+        );
+        let pos = viewport.min + egui::vec2((k as f32 + 0.5) / ppp, (m as f32 + 0.5) / ppp);
+        alt_click(&mut harness, pos);
+        let explained = harness
+            .state()
+            .explained_pixel()
+            .expect("a pixel is pinned")
+            .clone();
+        assert_eq!(explained.size, [panel.width, panel.height]);
+        assert_eq!(explained.pixel, [k, m], "at {ppp}: the clicked pixel");
+        assert_eq!(
+            explained.modes[2].rgb8,
+            panel.get(k, m),
+            "at {ppp}: the panel's own pixel"
+        );
+    }
 }

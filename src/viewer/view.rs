@@ -29,6 +29,18 @@ pub fn to_pixels(points: f32, pixels_per_point: f32) -> f32 {
     (points * pixels_per_point).round()
 }
 
+/// `rect` with its corners moved to the nearest physical pixel: a panel whose corners lie
+/// between pixels would be drawn resampled, its polygon edges smeared over two pixels, and
+/// would no longer equal `shadelab render` at its size (at 1.25 or 1.5 pixels a point).
+#[must_use]
+pub fn snap_to_pixels(rect: Rect, pixels_per_point: f32) -> Rect {
+    let snap = |points: f32| to_pixels(points, pixels_per_point) / pixels_per_point;
+    Rect::from_min_max(
+        pos2(snap(rect.min.x), snap(rect.min.y)),
+        pos2(snap(rect.max.x), snap(rect.max.y)),
+    )
+}
+
 /// The pixel grid a panel is rendered at on screen: its viewport in pixels, at least 1 and
 /// at most [`MAX_PANEL_SIDE`] a side.
 #[must_use]
@@ -276,6 +288,7 @@ pub fn layout_panels(
     area: Rect,
     n: usize,
     label_height: f32,
+    pixels_per_point: f32,
 ) -> Vec<PanelLayout> {
     let (rows, columns) = grid_of(settings.arrangement, area, n, label_height);
     let width = ((area.width() - PANEL_GAP * (columns as f32 - 1.0)) / columns as f32).max(0.0);
@@ -293,8 +306,8 @@ pub fn layout_panels(
             );
             PanelLayout {
                 caption: panel_caption_of(settings, i),
-                label_rect,
-                viewport,
+                label_rect: snap_to_pixels(label_rect, pixels_per_point),
+                viewport: snap_to_pixels(viewport, pixels_per_point),
             }
         })
         .collect()
@@ -331,7 +344,7 @@ mod tests {
             ..Settings::default()
         };
         settings.arrangement = Arrangement::Grid;
-        let layouts = layout_panels(&settings, area, 4, 40.0);
+        let layouts = layout_panels(&settings, area, 4, 40.0, 1.0);
         assert_eq!(columns_of(&layouts), 2);
         // No two panels overlap, and all lie inside the area.
         for (i, a) in layouts.iter().enumerate() {
@@ -410,7 +423,7 @@ mod tests {
     fn layouts_tile_the_area_without_overlap() {
         let settings = Settings::default();
         let area = Rect::from_min_size(pos2(10.0, 20.0), vec2(900.0, 500.0));
-        let layouts = layout_panels(&settings, area, 3, 40.0);
+        let layouts = layout_panels(&settings, area, 3, 40.0, 1.0);
         assert_eq!(layouts.len(), 3);
         for pair in layouts.windows(2) {
             assert!((pair[1].viewport.left() - pair[0].viewport.right() - PANEL_GAP).abs() < 1e-3);
@@ -424,7 +437,34 @@ mod tests {
             Rect::from_min_size(area.min, vec2(0.0, 0.0)),
             4,
             0.0,
+            1.5,
         );
         assert!(none.iter().all(|l| l.viewport.width() >= 0.0));
+    }
+
+    /// At every scale factor a classroom screen has, each panel's corners lie on whole
+    /// physical pixels, and its pixel size is its size in points times the scale exactly.
+    #[test]
+    fn panels_are_snapped_to_whole_pixels_at_every_scale() {
+        let settings = Settings {
+            fourth_panel: FourthPanel::Reference,
+            ..Settings::default()
+        };
+        // An area whose edges fall between pixels at every scale.
+        let area = Rect::from_min_size(pos2(7.3, 31.7), vec2(1021.9, 687.35));
+        for ppp in [1.0, 1.25, 1.5, 1.75, 2.0, 3.0] {
+            for layout in layout_panels(&settings, area, 4, 41.3, ppp) {
+                for rect in [layout.viewport, layout.label_rect] {
+                    for v in [rect.min.x, rect.min.y, rect.max.x, rect.max.y] {
+                        let px = v * ppp;
+                        assert!((px - px.round()).abs() < 1e-3, "{v} points at {ppp}");
+                    }
+                }
+                let [w, h] = panel_pixels(layout.viewport, ppp);
+                assert_eq!(w as f32, (layout.viewport.width() * ppp).round());
+                assert_eq!(h as f32, (layout.viewport.height() * ppp).round());
+                assert!(layout.label_rect.bottom() <= layout.viewport.top() + 1e-4);
+            }
+        }
     }
 }

@@ -56,9 +56,9 @@ impl ViewerApp {
         let n = view::panel_count(&self.state.settings, self.state.exact_surface());
         let label_height =
             (ui.text_style_height(&egui::TextStyle::Heading) * 2.3).min(area.height() * 0.3);
-        self.layouts = view::layout_panels(&self.state.settings, area, n, label_height);
-        ui::panels::paint_gaps(ui.painter(), ui.max_rect(), area, &self.layouts);
         let ppp = ui.ctx().pixels_per_point();
+        self.layouts = view::layout_panels(&self.state.settings, area, n, label_height, ppp);
+        ui::panels::paint_gaps(ui.painter(), ui.max_rect(), area, &self.layouts);
         for i in 0..n {
             let layout = self.layouts[i].clone();
             let settings = &self.state.settings;
