@@ -7,6 +7,25 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 
+/// Checks that a file can be created in `folder` (one is created there and removed), so
+/// that a long run says at once that its output `target` cannot be written (a read-only
+/// folder, a full disk) instead of after its work.
+pub fn check_can_create_in(folder: &Path, target: &Path) -> Result<()> {
+    let probe = folder.join(format!(".shadelab-probe.{}.tmp", std::process::id()));
+    std::fs::File::create(&probe)
+        .and_then(|f| {
+            use std::io::Write as _;
+            (&f).write_all(b"shadelab")?;
+            f.sync_all()
+        })
+        .with_context(|| format!("{}: cannot write", target.display()))
+        .inspect_err(|_| {
+            let _ = std::fs::remove_file(&probe);
+        })?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
+}
+
 /// Writes `bytes` to `path` atomically. Without `force` an existing file is an error and
 /// is left untouched; with it, the file is replaced in one rename.
 pub fn write_atomically(path: &Path, bytes: &[u8], force: bool) -> Result<()> {

@@ -932,3 +932,190 @@ fn every_output_gets_the_users_permissions() {
         assert_eq!(mode, 0o640, "{}: mode {mode:o}", file.display());
     }
 }
+
+/// `shadelab animate` to `output`, sent SIGINT (what Ctrl+C sends) once its first progress
+/// line says frames are being rendered: by then its Ctrl+C handler is installed. Returns
+/// its exit status and stderr. A run that finished before the signal arrived is run again
+/// with more frames; never passed off as interrupted.
+#[cfg(unix)]
+fn animate_interrupted(output: &Path) -> (std::process::ExitStatus, String) {
+    use std::io::{BufRead, BufReader};
+    for frames in [400, 2000] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_shadelab"))
+            .args(["animate", &scene("sphere.toml"), "-o"])
+            .arg(output)
+            .args(["--sweep", "orbit", "--renderer", "cpu", "--frames"])
+            .arg(frames.to_string())
+            .args(["--width", "256", "--height", "256"])
+            .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("run shadelab");
+        let mut lines = BufReader::new(child.stderr.take().unwrap()).lines();
+        let mut log = String::new();
+        let mut rendering = false;
+        for line in lines.by_ref() {
+            let line = line.unwrap();
+            log.push_str(&line);
+            log.push('\n');
+            if line.starts_with("shadelab animate: frame ") {
+                rendering = true;
+                break;
+            }
+        }
+        assert!(
+            rendering,
+            "no progress line on stderr before the end:\n{log}"
+        );
+        let kill = Command::new("kill")
+            .args(["-INT", &child.id().to_string()])
+            .status()
+            .expect("run kill");
+        assert!(kill.success(), "kill -INT failed");
+        for line in lines {
+            log.push_str(&line.unwrap());
+            log.push('\n');
+        }
+        let status = child.wait().unwrap();
+        if status.success() {
+            eprintln!("{frames} frames were done before SIGINT arrived; again with more");
+            continue;
+        }
+        return (status, log);
+    }
+    panic!("shadelab animate finished before SIGINT arrived every time, even with 2000 frames");
+}
+
+/// Every name in `dir`, hidden ones (a partial file's) included.
+#[cfg(unix)]
+fn names_in(dir: &Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect()
+}
+
+#[cfg(unix)]
+#[test]
+fn ctrl_c_stops_animate_with_130_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let apng = out(&dir, "orbit.png");
+    let (status, log) = animate_interrupted(&apng);
+    assert_eq!(status.code(), Some(130), "{status}:\n{log}");
+    let line = log
+        .lines()
+        .find(|l| l.contains("interrupted"))
+        .unwrap_or_else(|| panic!("no line says it was interrupted:\n{log}"));
+    assert!(
+        line.starts_with("shadelab animate: interrupted after ")
+            && line.ends_with("frames; nothing was written"),
+        "{line}"
+    );
+    assert!(!apng.exists());
+    assert_eq!(
+        names_in(dir.path()),
+        Vec::<String>::new(),
+        "no partial file"
+    );
+
+    // A folder of numbered frames is complete or absent: here absent, as nothing was written.
+    let folder = out(&dir, "frames");
+    let (status, log) = animate_interrupted(Path::new(&format!("{}/", folder.display())));
+    assert_eq!(status.code(), Some(130), "{status}:\n{log}");
+    assert!(log.contains("interrupted"), "{log}");
+    assert!(
+        !folder.exists() || names_in(&folder).is_empty(),
+        "{:?}",
+        names_in(&folder)
+    );
+    assert!(
+        names_in(dir.path()).iter().all(|n| n == "frames"),
+        "{:?}",
+        names_in(dir.path())
+    );
+}
+
+/// A tmpfs mounted for one test (read-only, or tiny to be full), unmounted when dropped;
+/// `None`, with a message, where this machine does not allow mounting.
+#[cfg(target_os = "linux")]
+struct Mount(tempfile::TempDir);
+
+#[cfg(target_os = "linux")]
+impl Mount {
+    fn tmpfs(options: &str) -> Option<Self> {
+        let dir = tempfile::tempdir().unwrap();
+        let mounted = Command::new("mount")
+            .args(["-t", "tmpfs", "-o", options, "tmpfs"])
+            .arg(dir.path())
+            .output()
+            .is_ok_and(|o| o.status.success());
+        if !mounted {
+            eprintln!("NOT RUN: mounting a tmpfs ({options}) is not allowed here");
+            return None;
+        }
+        Some(Self(dir))
+    }
+
+    fn path(&self, name: &str) -> String {
+        self.0.path().join(name).display().to_string()
+    }
+
+    fn is_empty(&self) -> bool {
+        std::fs::read_dir(self.0.path()).unwrap().next().is_none()
+    }
+}
+
+#[cfg(target_os = "linux")]
+impl Drop for Mount {
+    fn drop(&mut self) {
+        let _ = Command::new("umount").arg(self.0.path()).output();
+    }
+}
+
+/// Into a read-only folder or onto a full disk, `render`, `compare` and `animate` (animated
+/// PNG, numbered frames, video) fail with one error line naming the path they were given,
+/// and leave no file, not even a hidden partial one (ffmpeg exits with 0 when it cannot
+/// write a video's trailer; that is caught). Skipped, saying so, where mounting a tmpfs is
+/// not allowed.
+#[cfg(target_os = "linux")]
+#[test]
+fn read_only_folders_and_full_disks_fail_naming_the_path_and_leave_nothing() {
+    let path = scene("sphere.toml");
+    let small = ["--width", "256", "--height", "256", "--renderer", "cpu"];
+    let sweep = ["--sweep", "orbit", "--frames", "4"];
+    let mut outputs = vec![("render", "one.png"), ("compare", "three.png")];
+    outputs.extend([("animate", "orbit.png"), ("animate", "frames/")]);
+    if ffmpeg_available() {
+        outputs.push(("animate", "orbit.mp4"));
+    }
+    // Read-only, and full: 16 KiB holds no 256x256 image or video.
+    for (options, why) in [("ro,size=1m", "Read-only"), ("size=16k", "No space left")] {
+        let Some(mount) = Mount::tmpfs(options) else {
+            return;
+        };
+        for (command, name) in &outputs {
+            let target = mount.path(name);
+            let mut args = vec![*command, &path, "-o", &target];
+            args.extend(small);
+            if *command == "animate" {
+                args.extend(sweep);
+            }
+            let o = shadelab(&args);
+            assert!(
+                !o.status.success(),
+                "{command} -o {name} ({options}) succeeded"
+            );
+            let line = error_line(&o);
+            assert!(
+                line.lines().count() == 1 && line.contains(&target) && line.contains(why),
+                "{command} -o {name} ({options}): {}",
+                stderr(&o)
+            );
+            assert!(
+                mount.is_empty(),
+                "{command} -o {name} ({options}) left a file"
+            );
+        }
+    }
+}

@@ -88,6 +88,29 @@ fn parse(stdout: &str) -> Vec<Panel> {
         .collect()
 }
 
+/// At least a tenth of the panel's pixels differ from its background (its top-left
+/// pixel) by more than 30 codes summed over the channels: the mesh is drawn.
+fn assert_shows_the_mesh(image: &Rgb8Image, panel: &Panel) {
+    let pixels = region(image, panel.viewport);
+    let background = pixels[0];
+    let lit = pixels
+        .iter()
+        .filter(|p| {
+            p.iter()
+                .zip(background)
+                .map(|(a, b)| u32::from(a.abs_diff(b)))
+                .sum::<u32>()
+                > 30
+        })
+        .count();
+    assert!(
+        lit * 10 > pixels.len(),
+        "{}: only {lit} of {} pixels show the mesh",
+        panel.title,
+        pixels.len()
+    );
+}
+
 fn region(image: &Rgb8Image, [x, y, w, h]: [u32; 4]) -> Vec<[u8; 3]> {
     let mut out = Vec::new();
     for yy in y..(y + h).min(image.height) {
@@ -119,24 +142,8 @@ fn the_first_screen_shows_the_three_methods_and_the_exact_surface() {
     assert!(a[0] == c[0] && b[0] == d[0] && a[0] < b[0], "two columns");
     let mut contents = Vec::new();
     for panel in &panels {
+        assert_shows_the_mesh(&image, panel);
         let pixels = region(&image, panel.viewport);
-        let background = pixels[0];
-        let lit = pixels
-            .iter()
-            .filter(|p| {
-                p.iter()
-                    .zip(background)
-                    .map(|(a, b)| a.abs_diff(b) as u32)
-                    .sum::<u32>()
-                    > 30
-            })
-            .count();
-        assert!(
-            lit * 10 > pixels.len(),
-            "{}: only {lit} of {} pixels show the mesh",
-            panel.title,
-            pixels.len()
-        );
         // Label text: bright glyph pixels on the dark label bar.
         let text = region(&image, panel.label)
             .iter()
@@ -452,5 +459,99 @@ fn a_panic_leaves_a_crash_report_and_says_where() {
         "kind = ",
     ] {
         assert!(report.contains(expected), "no {expected:?} in:\n{report}");
+    }
+}
+
+/// The viewer on Wayland: under a headless weston (no X server, `DISPLAY` unset), the first
+/// screen shows its four labelled panels with the mesh in each. Needs `weston` (package
+/// weston); without it the test says it did not run, and fails with
+/// `SHADELAB_REQUIRE_GPU=1`.
+#[test]
+fn the_viewer_runs_under_a_wayland_compositor() {
+    let found = Command::new("sh")
+        .args(["-c", "command -v weston"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !found {
+        assert!(
+            std::env::var("SHADELAB_REQUIRE_GPU").as_deref() != Ok("1"),
+            "SHADELAB_REQUIRE_GPU=1 but weston is missing"
+        );
+        eprintln!("NOT RUN: weston not found (apt-get install weston)");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let runtime = dir.path().join("runtime");
+    std::fs::create_dir(&runtime).unwrap();
+    let socket = "wayland-shadelab-test";
+    let mut weston = Command::new("weston")
+        .args([
+            "--backend=headless-backend.so",
+            "--width=1280",
+            "--height=800",
+        ])
+        .arg(format!("--socket={socket}"))
+        .arg("--idle-time=0")
+        .env("XDG_RUNTIME_DIR", &runtime)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("start weston");
+    // The compositor is ready when its socket exists.
+    for _ in 0..200 {
+        if runtime.join(socket).exists() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let shot = dir.path().join("wayland.png");
+    let output = Command::new(env!("CARGO_BIN_EXE_shadelab"))
+        .arg("view")
+        .arg("--screenshot")
+        .arg(&shot)
+        .args(["--exit-after-frames", "8"])
+        .env("XDG_RUNTIME_DIR", &runtime)
+        .env("WAYLAND_DISPLAY", socket)
+        .env("HOME", dir.path())
+        .env_remove("DISPLAY")
+        .output()
+        .expect("run the viewer");
+    let _ = weston.kill();
+    let _ = weston.wait();
+    let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
+    assert!(
+        output.status.success(),
+        "the viewer on Wayland failed: {stdout}\n{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let image = read_rgb8(&shot).expect("the screenshot was written");
+    assert_eq!((image.width, image.height), (1280, 800));
+    let panels = parse(&stdout);
+    let titles: Vec<&str> = panels.iter().map(|p| p.title.as_str()).collect();
+    assert_eq!(titles, ["Flat", "Gouraud", "Phong", "Reference"]);
+    for panel in &panels {
+        assert_shows_the_mesh(&image, panel);
+    }
+    println!("{stdout}");
+}
+
+/// A GPU error no error scope catches (the hidden test hook `--gpu-error-after-frames 3`
+/// makes one on the real device, as a failing driver would): the panels of the next frames
+/// are drawn by the CPU rasterizer, the renderer line and the status line say why, stderr
+/// has one line about it, and the viewer runs on to its screenshot with four drawn panels.
+#[test]
+fn after_a_gpu_error_the_panels_are_drawn_by_the_cpu() {
+    if !has_xvfb() {
+        return;
+    }
+    let (stdout, image) = run_viewer(&["--gpu-error-after-frames", "3"]);
+    assert!(
+        stdout.contains("renderer: CPU rasterizer (after a GPU error)"),
+        "{stdout}"
+    );
+    let panels = parse(&stdout);
+    assert_eq!(panels.len(), 4, "{stdout}");
+    for panel in &panels {
+        assert_shows_the_mesh(&image, panel);
     }
 }

@@ -1089,3 +1089,54 @@ fn at_every_scale_the_export_and_explain_use_the_panels_pixels() {
         );
     }
 }
+
+/// Ctrl+S with `--export-dir DIR` (the no-dialog path for scripts and classrooms' shared
+/// folders): the comparison goes into DIR under a fresh name, the status line names its
+/// full path and offers to show the folder, the folder is remembered for the next export's
+/// dialog, and a second export takes a second name instead of overwriting the first.
+#[test]
+fn ctrl_s_into_an_export_folder_names_the_full_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let folder = dir.path().to_path_buf();
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_eframe(move |cc| {
+            let args = ViewArgs {
+                export_dir: Some(folder),
+                ..ViewArgs::default()
+            };
+            ViewerApp::new(cc, args, Arc::new(Mutex::new(None)))
+        });
+    harness.run_steps(3);
+    for expected in 1..=2 {
+        harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::S);
+        harness.run_steps(2);
+        let mut files: Vec<PathBuf> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .collect();
+        files.sort();
+        assert_eq!(files.len(), expected, "{files:?}");
+        let newest = files
+            .iter()
+            .find(|f| {
+                harness
+                    .state()
+                    .state
+                    .status
+                    .as_deref()
+                    .is_some_and(|s| s.contains(&f.display().to_string()))
+            })
+            .expect("the status line names the file's full path");
+        assert!(newest.is_absolute());
+        let name = newest.file_name().unwrap().to_string_lossy().into_owned();
+        assert!(name.starts_with("shadelab-compare-") && name.ends_with(".png"));
+        read_rgb8(newest).expect("a PNG");
+    }
+    assert_eq!(
+        harness.state().state.settings.export_folder.as_deref(),
+        Some(dir.path()),
+        "the folder is remembered"
+    );
+    harness.get_by_label("Show folder");
+}

@@ -170,14 +170,17 @@ impl Drop for Partial {
 
 /// Runs ffmpeg on the frames in a temporary folder, into a file beside `path` that ffmpeg
 /// creates (so it gets the user's usual permissions, as every other output does), then
-/// renames it into place.
+/// renames it into place. `stop()` is asked after each frame written to the folder and
+/// before the video is put in place: when it says yes, nothing is written (an error).
 pub fn write_video(
     path: &Path,
     frames: &[Frame],
     fps: f32,
     quality: VideoQuality,
     force: bool,
+    stop: &dyn Fn() -> bool,
 ) -> Result<String> {
+    let stopped = || anyhow::anyhow!("{}: stopped; nothing was written", path.display());
     let dir = tempfile::Builder::new()
         .prefix("shadelab-frames-")
         .tempdir()
@@ -185,6 +188,9 @@ pub fn write_video(
     for (k, frame) in frames.iter().enumerate() {
         let bytes = encode_png(&frame.image, &Embedded::default())?;
         std::fs::write(dir.path().join(format!("frame-{:04}.png", k + 1)), bytes)?;
+        if stop() {
+            return Err(stopped());
+        }
     }
     let parent = path
         .parent()
@@ -200,7 +206,7 @@ pub fn write_video(
         std::process::id()
     )));
     let _ = std::fs::remove_file(&partial.0);
-    let status = Command::new("ffmpeg")
+    let output = Command::new("ffmpeg")
         .args([
             "-y",
             "-loglevel",
@@ -212,11 +218,23 @@ pub fn write_video(
         .arg(dir.path().join("frame-%04d.png"))
         .args(quality.codec_args(extension))
         .arg(&partial.0)
-        .status()
+        .stdin(std::process::Stdio::null())
+        .output()
         .context("running ffmpeg")?;
-    if !status.success() {
+    if stop() {
+        return Err(stopped());
+    }
+    // At `-loglevel error` anything on stderr is an error: ffmpeg exits with 0 when it
+    // cannot write the file's trailer (a full disk), leaving a truncated video.
+    let errors = String::from_utf8_lossy(&output.stderr);
+    let first_error = errors.lines().map(str::trim).find(|l| !l.is_empty());
+    if !output.status.success() || first_error.is_some() {
+        // ffmpeg names the partial file; the user knows the one asked for.
+        let why = first_error
+            .map(|l| l.replace(&partial.0.display().to_string(), "the file"))
+            .unwrap_or_else(|| output.status.to_string());
         bail!(
-            "{}: ffmpeg failed ({status}); nothing was written",
+            "{}: ffmpeg failed ({why}); nothing was written",
             path.display()
         );
     }

@@ -87,12 +87,26 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-/// Runs the sweep and then the skips: everything `shadelab bench` writes.
-pub fn run_all(quick: bool, mut progress: impl FnMut(usize, usize, &Row)) -> Result<Report> {
+/// Runs the sweep and then the skips: everything `shadelab bench` writes. `progress` is
+/// told each finished configuration and may stop the run there (an error then).
+pub fn run_all(
+    quick: bool,
+    mut progress: impl FnMut(usize, usize, &Row) -> ControlFlow<()>,
+) -> Result<Report> {
+    let mut stopped = None;
     let (rows, renderer_note, mut gpu) = run(quick, |done, total, row| {
-        progress(done, total, row);
-        ControlFlow::Continue(())
+        let flow = progress(done, total, row);
+        if flow.is_break() {
+            stopped = Some(total);
+        }
+        flow
     })?;
+    if let Some(total) = stopped {
+        anyhow::bail!(
+            "stopped after {} of {total} configurations; nothing was written",
+            rows.len()
+        );
+    }
     let skips = skips::run(sweep_settings(quick).1, gpu.as_mut())?;
     Ok(Report {
         rows,

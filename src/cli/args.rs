@@ -318,6 +318,15 @@ pub struct ViewCommandArgs {
     /// `cpu` draws the panels with shading-core's rasterizer (on an OpenGL window).
     #[arg(long, value_enum, default_value_t = RendererChoice::Auto)]
     pub renderer: RendererChoice,
+    /// For the test of the crash report: panic in the frame after N frames.
+    #[arg(long, value_name = "N", hide = true)]
+    pub panic_after_frames: Option<u64>,
+    /// For the tests of the GPU fallback: a GPU error after N frames.
+    #[arg(long, value_name = "N", hide = true)]
+    pub gpu_error_after_frames: Option<u64>,
+    /// Export (Ctrl+S) into this folder with a fresh name, without a save dialog.
+    #[arg(long, value_name = "DIR")]
+    pub export_dir: Option<PathBuf>,
 }
 
 /// A `ValueEnum` for a type of the render path: its variants with their names and help.

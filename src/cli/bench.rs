@@ -1,6 +1,9 @@
 //! `shadelab bench`: runs [`crate::bench`] with progress on stderr and writes its files.
 
+use std::ops::ControlFlow;
+
 use super::args::BenchArgs;
+use super::progress::{Interrupted, Progress, interrupted};
 
 /// Runs the bench; returns what to print.
 pub fn run(b: &BenchArgs) -> anyhow::Result<String> {
@@ -13,14 +16,20 @@ pub fn run(b: &BenchArgs) -> anyhow::Result<String> {
             );
         }
     }
+    super::progress::catch_interrupts();
+    let mut bar: Option<Progress> = None;
+    let mut measured = (0, 0);
     let report = crate::bench::run_all(b.quick, |done, total, row| {
-        if done == 1 {
-            eprintln!(
+        measured = (done, total);
+        let bar = bar.get_or_insert_with(|| {
+            let bar = Progress::new("shadelab bench", total, "configurations");
+            bar.println(&format!(
                 "shadelab bench: {total} configurations ({}), then the skips",
                 if b.quick { "--quick" } else { "full sweep" }
-            );
-        }
-        eprintln!(
+            ));
+            bar
+        });
+        bar.println(&format!(
             "[{done}/{total}] {} level {} {} {} {}x{}: {:.2} ms, RMSE {:.3}",
             row.mesh,
             row.level,
@@ -30,8 +39,33 @@ pub fn run(b: &BenchArgs) -> anyhow::Result<String> {
             row.height,
             row.time_ms,
             row.rmse
-        );
-    })?;
+        ));
+        bar.advance(done);
+        if done == total {
+            bar.message("timing the skips");
+        }
+        if interrupted() {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    });
+    // Ctrl+C during the skips is seen here, before any file is written.
+    if interrupted() {
+        let (done, total) = measured;
+        let when = if done == total {
+            " while timing the skips".to_string()
+        } else {
+            format!(" after {done} of {total} configurations")
+        };
+        return Err(Interrupted {
+            command: "bench",
+            when,
+        }
+        .into());
+    }
+    let report = report?;
+    drop(bar);
     let orders = crate::bench::write(&b.out, &report, b.force)?;
     for line in &orders {
         println!("convergence order, {line}");

@@ -1,6 +1,7 @@
 //! `shadelab check`: a student's shaders (or a folder of submissions) rendered beside the
 //! built-in target on a scene, with the verdict. Exit status: 0 matches, 1 does not match,
-//! 2 does not compile or cannot run (no GPU adapter, a missing file).
+//! 2 does not compile or cannot run (no GPU adapter, a missing file), 130 a `--submissions`
+//! run stopped by Ctrl+C (no CSV written).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -12,6 +13,7 @@ use shading_core::verdict::Verdict;
 use shading_gpu::glsl::Stage;
 
 use super::args::CheckArgs;
+use super::progress::{Interrupted, Progress, interrupted};
 use crate::atomic_file::write_atomically;
 use crate::backend::{Backend, RendererChoice, prepare};
 use crate::lab::exercises::{EXERCISES, exercise};
@@ -171,6 +173,10 @@ pub fn run(args: &CheckArgs) -> ExitCode {
     match run_checks(args) {
         Ok(code) => ExitCode::from(code),
         Err(e) => {
+            if let Some(interrupted) = e.downcast_ref::<Interrupted>() {
+                eprintln!("{interrupted}");
+                return ExitCode::from(Interrupted::EXIT_STATUS);
+            }
             eprintln!("shadelab check: error: {e:#}");
             ExitCode::from(2)
         }
@@ -296,8 +302,17 @@ fn check_submissions(
     let mut csv = String::from(
         "name,verdict,share_within_one,max_difference,coverage_mismatch,target_covered_pixels,first_error\n",
     );
+    super::progress::catch_interrupts();
+    let bar = Progress::new("shadelab check", folders.len(), "submissions");
     let mut all_match = true;
-    for folder in &folders {
+    for (k, folder) in folders.iter().enumerate() {
+        if interrupted() {
+            return Err(Interrupted {
+                command: "check",
+                when: format!(" after {k} of {} submissions", folders.len()),
+            }
+            .into());
+        }
         let name = folder
             .file_name()
             .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
@@ -321,11 +336,14 @@ fn check_submissions(
             },
         };
         all_match &= outcome.exit_code() == 0;
-        if args.json {
-            println!("{}", json_line(Some(&name), &outcome, session, origin));
-        } else {
-            println!("{name}: {}", text_line(&outcome));
-        }
+        bar.suspend(|| {
+            if args.json {
+                println!("{}", json_line(Some(&name), &outcome, session, origin));
+            } else {
+                println!("{name}: {}", text_line(&outcome));
+            }
+        });
+        bar.advance(k + 1);
         let row = match &outcome {
             Outcome::Checked(v) => format!(
                 "{},{},{:.6},{},{},{},\n",
@@ -344,6 +362,14 @@ fn check_submissions(
             ),
         };
         csv.push_str(&row);
+    }
+    drop(bar);
+    if interrupted() {
+        return Err(Interrupted {
+            command: "check",
+            when: " before writing".into(),
+        }
+        .into());
     }
     if let Some(path) = &args.csv {
         write_atomically(path, csv.as_bytes(), args.force)?;

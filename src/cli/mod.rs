@@ -7,6 +7,7 @@ pub mod args;
 mod bench;
 mod check;
 mod explain;
+mod progress;
 mod render;
 
 use std::process::ExitCode;
@@ -16,6 +17,7 @@ use clap::{Parser, Subcommand};
 use args::{
     AnimateArgs, BenchArgs, CheckArgs, CompareArgs, ExplainArgs, RenderArgs, ViewCommandArgs,
 };
+use progress::Interrupted;
 pub use render::LabRefused;
 
 #[derive(Parser)]
@@ -50,7 +52,8 @@ enum Command {
 }
 
 /// Parses the command line, runs the subcommand and prints its result or error; the exit
-/// status is 2 for a custom shader that cannot run, 1 for any other error.
+/// status is 2 for a custom shader that cannot run, 130 for a run stopped by Ctrl+C (one
+/// line saying so), 1 for any other error.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -75,6 +78,9 @@ pub fn main() -> ExitCode {
                 example: None,
                 exercise: v.exercise,
                 shaders: v.vertex.zip(v.fragment),
+                panic_after_frames: v.panic_after_frames,
+                gpu_error_after_frames: v.gpu_error_after_frames,
+                export_dir: v.export_dir,
             };
             crate::viewer::run(args).map(|()| String::new())
         }
@@ -93,6 +99,10 @@ pub fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => {
+            if let Some(interrupted) = e.downcast_ref::<Interrupted>() {
+                eprintln!("{interrupted}");
+                return ExitCode::from(Interrupted::EXIT_STATUS);
+            }
             eprintln!("shadelab: error: {e:#}");
             // A custom shader that does not compile or finds no GPU: as `shadelab check`.
             if e.downcast_ref::<LabRefused>().is_some() {

@@ -27,4 +27,10 @@ pub struct ViewArgs {
     pub exercise: Option<usize>,
     /// Load these GLSL files (vertex, fragment) as "my shader", drawn in the fourth panel.
     pub shaders: Option<(PathBuf, PathBuf)>,
+    /// A test hook (the crash report's test): panic in the frame after this many frames.
+    pub panic_after_frames: Option<u64>,
+    /// Export (Ctrl+S) into this folder without a dialog.
+    pub export_dir: Option<PathBuf>,
+    /// A test hook (the GPU fallback's test): a GPU error after this many frames.
+    pub gpu_error_after_frames: Option<u64>,
 }

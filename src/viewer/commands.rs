@@ -31,6 +31,8 @@ pub enum Command {
     /// Save the Shader lab's two shaders as `NAME.vert` and `NAME.frag`.
     SaveShaderDialog,
     ExportPng,
+    /// Open the last export's folder in the file manager.
+    ShowExportFolder,
     ResetDefaults,
     FrameMesh,
     ResetCamera,

@@ -413,6 +413,14 @@ pub fn view_ui(ui: &mut Ui, settings: &mut Settings, commands: &mut Vec<Command>
         &mut settings.export_transparent,
         "transparent background (RGBA; mesh and labels opaque)",
     );
+    if !cfg!(target_arch = "wasm32") {
+        let folder = settings.export_folder.as_ref().map_or_else(
+            || "the current folder".to_string(),
+            |f| f.display().to_string(),
+        );
+        ui.checkbox(&mut settings.export_asks_where, "ask where to save")
+            .on_hover_text(format!("off: a new file in {folder}, without a dialog"));
+    }
     let mut button = |ui: &mut Ui, label: &str, command: Command| {
         if ui.button(label).clicked() {
             commands.push(command);

@@ -19,18 +19,19 @@ use crate::backend::Backend;
 use crate::compose::{LabelledPanel, compose_grid, compose_grid_alpha};
 use crate::png_file::{Embedded, encode_png};
 
-/// A file name in the current folder that does not exist yet.
+/// A file in `folder` that does not exist yet, named by the time
+/// (`shadelab-compare-<seconds>.png`, then `-2`, `-3`...).
 #[cfg(not(target_arch = "wasm32"))]
 #[must_use]
-pub fn fresh_export_path() -> PathBuf {
+pub fn fresh_export_path(folder: &Path) -> PathBuf {
     let stamp = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map(|d| d.as_secs())
         .unwrap_or(0);
-    let mut path = PathBuf::from(format!("shadelab-compare-{stamp}.png"));
+    let mut path = folder.join(format!("shadelab-compare-{stamp}.png"));
     let mut n = 2;
     while path.exists() {
-        path = PathBuf::from(format!("shadelab-compare-{stamp}-{n}.png"));
+        path = folder.join(format!("shadelab-compare-{stamp}-{n}.png"));
         n += 1;
     }
     path

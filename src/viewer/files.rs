@@ -77,11 +77,43 @@ pub fn pick_paths(kind: FileKind) -> Vec<std::path::PathBuf> {
 #[cfg(not(target_arch = "wasm32"))]
 #[must_use]
 pub fn save_path(kind: FileKind, file_name: &str) -> Option<std::path::PathBuf> {
+    save_path_in(kind, file_name, None)
+}
+
+/// The desktop's save dialog, opened in `folder` where one is given.
+#[cfg(not(target_arch = "wasm32"))]
+#[must_use]
+pub fn save_path_in(
+    kind: FileKind,
+    file_name: &str,
+    folder: Option<&std::path::Path>,
+) -> Option<std::path::PathBuf> {
     let (name, extensions) = kind.filter();
-    rfd::FileDialog::new()
+    let mut dialog = rfd::FileDialog::new()
         .add_filter(name, extensions)
-        .set_file_name(file_name)
-        .save_file()
+        .set_file_name(file_name);
+    if let Some(folder) = folder {
+        dialog = dialog.set_directory(folder);
+    }
+    dialog.save_file()
+}
+
+/// Opens `folder` in the desktop's file manager (xdg-open, open, explorer); an error
+/// names the folder.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn show_folder(folder: &std::path::Path) -> Result<(), String> {
+    let program = if cfg!(target_os = "windows") {
+        "explorer"
+    } else if cfg!(target_os = "macos") {
+        "open"
+    } else {
+        "xdg-open"
+    };
+    std::process::Command::new(program)
+        .arg(folder)
+        .spawn()
+        .map(drop)
+        .map_err(|e| format!("{}: cannot open ({program}: {e})", folder.display()))
 }
 
 /// Asks whether to replace `path`, which exists (a second file a save writes beside the

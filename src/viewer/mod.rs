@@ -12,6 +12,8 @@ mod app;
 mod args;
 mod commands;
 mod controls;
+#[cfg(not(target_arch = "wasm32"))]
+mod crash_report;
 pub mod examples;
 mod export;
 pub mod files;
@@ -44,9 +46,15 @@ pub use self::app::ViewerApp;
 pub use self::args::ViewArgs;
 
 /// Starts the viewer. Tries wgpu first; if no adapter works, OpenGL with the CPU
-/// rasterizer.
+/// rasterizer. A panic leaves a report (`crash_report.rs`) and says where.
 #[cfg(not(target_arch = "wasm32"))]
 pub fn run(args: ViewArgs) -> anyhow::Result<()> {
+    crash_report::install();
+    crash_report::run_caught(|| run_window(args))
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+fn run_window(args: ViewArgs) -> anyhow::Result<()> {
     let outcome = Arc::new(Mutex::new(None::<String>));
     let options = |renderer| eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()

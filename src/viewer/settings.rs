@@ -143,6 +143,12 @@ pub struct Settings {
     pub export_scale: u32,
     /// Export with a transparent background (RGBA; the mesh and the labels opaque).
     pub export_transparent: bool,
+    /// Export (Ctrl+S) asks where to save; off, it writes a fresh name into
+    /// `export_folder` (or the current folder) without asking (the desktop's choice; the
+    /// browser always downloads).
+    pub export_asks_where: bool,
+    /// The folder of the last export, where the next one's dialog opens.
+    pub export_folder: Option<std::path::PathBuf>,
     pub probe: Option<Probe>,
     /// The lesson last opened from the Lessons menu (its explanation is shown).
     pub lesson: Option<LessonId>,
@@ -271,6 +277,8 @@ impl Default for Settings {
             ui_scale: 1.0,
             export_scale: 2,
             export_transparent: false,
+            export_asks_where: true,
+            export_folder: None,
             probe: None,
             lesson: None,
         }

@@ -24,6 +24,7 @@ impl ViewerApp {
                 self.export_png();
                 ctx.request_repaint();
             }
+            Command::ShowExportFolder => self.show_export_folder(),
             Command::ResetDefaults => self.state.reset_defaults(),
             Command::FrameMesh => self.state.frame_mesh(),
             Command::ResetCamera => self.state.reset_camera(),
@@ -57,6 +58,16 @@ impl ViewerApp {
 }
 
 impl ViewerApp {
+    /// Shows the last export's folder in the file manager.
+    fn show_export_folder(&mut self) {
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Some(folder) = self.last_export.as_ref().and_then(|(p, _)| p.parent())
+            && let Err(e) = files::show_folder(folder)
+        {
+            self.state.error = Some(e);
+        }
+    }
+
     /// Opens a file the user picks: at once on the desktop, on a later frame in the
     /// browser (its picker is asynchronous).
     fn pick(&mut self, kind: FileKind, ctx: &egui::Context) {
@@ -154,17 +165,51 @@ impl ViewerApp {
         }
     }
 
-    /// Exports the comparison: a new file in the current folder on the desktop, a download
-    /// in the browser.
+    /// Exports the comparison. On the desktop: where the save dialog says (opened in the
+    /// last export's folder, with a fresh name), or without a dialog a fresh name in
+    /// `--export-dir` or the last folder; the status line names the full path. In the
+    /// browser: a download.
     fn export_png(&mut self) {
         let scale = self.state.settings.export_scale;
         #[cfg(not(target_arch = "wasm32"))]
         {
-            let path = crate::viewer::export::fresh_export_path();
-            self.state.status = Some(match self.export_comparison(&path, scale) {
-                Ok(size) => format!("exported {} ({size})", path.display()),
-                Err(e) => format!("export failed: {e:#}"),
-            });
+            let settings = &self.state.settings;
+            let folder = self
+                .export_dir
+                .clone()
+                .or_else(|| settings.export_folder.clone())
+                .filter(|f| f.is_dir());
+            let fresh = crate::viewer::export::fresh_export_path(
+                folder.as_deref().unwrap_or(std::path::Path::new(".")),
+            );
+            let asked = self.export_dir.is_none() && settings.export_asks_where;
+            let path = if asked {
+                let name = fresh.file_name().map(|n| n.to_string_lossy().into_owned());
+                let picked = files::save_path_in(
+                    FileKind::Png,
+                    &name.unwrap_or_default(),
+                    folder.as_deref(),
+                );
+                let Some(path) = picked else {
+                    self.state.status = Some("export cancelled".into());
+                    return;
+                };
+                path
+            } else {
+                fresh
+            };
+            let path = std::path::absolute(&path).unwrap_or(path);
+            // The dialog asked before replacing an existing file.
+            match self.write_comparison(&path, scale, asked) {
+                Ok(size) => {
+                    let line = format!("exported {} ({size})", path.display());
+                    self.state.settings.export_folder = path.parent().map(Into::into);
+                    self.state.status = Some(line.clone());
+                    self.state.error = None;
+                    self.last_export = Some((path, line));
+                }
+                Err(e) => self.state.error = Some(format!("export failed: {e:#}")),
+            }
         }
         #[cfg(target_arch = "wasm32")]
         {

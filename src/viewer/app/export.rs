@@ -15,8 +15,19 @@ impl ViewerApp {
     /// command line's render path, draws the overlays and labels, and writes one PNG with
     /// the scene embedded (never over an existing file). Returns the image size.
     pub fn export_comparison(&mut self, path: &Path, scale: u32) -> Result<String> {
+        self.write_comparison(path, scale, false)
+    }
+
+    /// [`ViewerApp::export_comparison`], replacing `path` if `replace` (a save dialog has
+    /// asked), in one rename: a failed export keeps the old file.
+    pub(super) fn write_comparison(
+        &mut self,
+        path: &Path,
+        scale: u32,
+        replace: bool,
+    ) -> Result<String> {
         let (png, size) = self.export_comparison_png(scale)?;
-        write_atomically(path, &png, false)?;
+        write_atomically(path, &png, replace)?;
         Ok(size)
     }
 

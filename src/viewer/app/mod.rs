@@ -58,6 +58,16 @@ pub struct ViewerApp {
     normal_error_captions: Vec<(u64, String)>,
     /// `--orbit-each-frame`: the camera turns by this much every frame (radians).
     orbit_each_frame_rad: Option<f32>,
+    /// `--panic-after-frames`, a test hook: the frame after this many panics.
+    panic_after_frames: Option<u64>,
+    /// `--gpu-error-after-frames`, a test hook: a GPU error after this many frames.
+    gpu_error_after_frames: Option<u64>,
+    /// `--export-dir`: exports go into this folder without a dialog (scripts, tests).
+    #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
+    export_dir: Option<std::path::PathBuf>,
+    /// The last export's file and the status line it wrote (its "Show folder" button
+    /// stays while that line does).
+    last_export: Option<(std::path::PathBuf, String)>,
     applied_zoom: f32,
     /// The context's pixels per point in the last frame (the screen's scale times the zoom):
     /// what the export turns the panels' points into pixels with.
@@ -102,6 +112,10 @@ impl ViewerApp {
             },
             normal_error_captions: Vec::new(),
             orbit_each_frame_rad: args.orbit_each_frame_deg.map(f32::to_radians),
+            panic_after_frames: args.panic_after_frames,
+            gpu_error_after_frames: args.gpu_error_after_frames,
+            export_dir: args.export_dir.clone(),
+            last_export: None,
             applied_zoom: 0.0,
             pixels_per_point: 1.0,
             outcome,
@@ -231,6 +245,14 @@ impl eframe::App for ViewerApp {
         }
         self.stats.last_frame = Some(started);
         self.stats.count += 1;
+        if let Some(n) = self.panic_after_frames
+            && self.stats.count > n
+        {
+            panic!("--panic-after-frames {n}: the test hook's panic");
+        }
+        if self.gpu_error_after_frames == Some(self.stats.count) {
+            self.renderer.inject_gpu_error();
+        }
         let ctx = ui.ctx().clone();
         if let Some(why) = self.renderer.check_gpu_failure() {
             self.state.status = Some(format!("{why}: drawing with the CPU rasterizer"));
@@ -263,9 +285,15 @@ impl eframe::App for ViewerApp {
             frame_ms: self.stats.frame_ms,
             ui_ms: self.stats.ui_ms,
             status: self.state.status.as_deref(),
+            exported: self
+                .last_export
+                .as_ref()
+                .filter(|(_, line)| self.state.status.as_ref() == Some(line))
+                .is_some(),
             error: self.state.error.as_deref(),
         };
-        egui::Panel::bottom("status").show(ui, |ui| ui::status::status_ui(ui, &status));
+        egui::Panel::bottom("status")
+            .show(ui, |ui| ui::status::status_ui(ui, &status, &mut commands));
         ui::lesson_bar::lesson_bar(
             ui,
             &mut self.state.settings,
@@ -339,6 +367,8 @@ impl eframe::App for ViewerApp {
             println!("{summary}");
         }
         let scene = self.state.scene_to_save();
+        #[cfg(not(target_arch = "wasm32"))]
+        super::crash_report::remember(&renderer_line, &scene);
         if let Some(result) = self.script.update(
             &ctx,
             self.stats.count,

@@ -56,6 +56,8 @@ impl PanelRenderer {
         let kind = match render_state {
             Some(rs) => {
                 let report = |slot: &Arc<Mutex<Option<String>>>, why: String| {
+                    // wgpu's messages run over several lines; the status line has one.
+                    let why = why.split_whitespace().collect::<Vec<_>>().join(" ");
                     eprintln!("shadelab: {why}; the panels fall back to the CPU rasterizer");
                     if let Ok(mut s) = slot.lock() {
                         s.get_or_insert(why);
@@ -142,14 +144,35 @@ impl PanelRenderer {
         }
     }
 
+    /// A test hook: makes a GPU error no error scope catches (a buffer both mapped for
+    /// reading and for writing, which wgpu's validation refuses), as a failing driver
+    /// would, so that the fallback to the CPU runs on a real device.
+    pub fn inject_gpu_error(&self) {
+        if let Kind::Gpu { render_state, .. } = &self.kind {
+            use eframe::egui_wgpu::wgpu;
+            let _invalid = render_state.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("shadelab's test hook: an invalid buffer"),
+                size: 4,
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::MAP_WRITE,
+                mapped_at_creation: false,
+            });
+        }
+    }
+
     /// Switches to the CPU if the device was lost or failed; returns why, once.
     pub fn check_gpu_failure(&mut self) -> Option<String> {
         if !self.uses_gpu() {
             return None;
         }
         let why = self.gpu_failure.lock().ok()?.clone()?;
+        // The renderer's words stay short; the status line gets the whole message.
+        let reason = if why.starts_with("the GPU device was lost") {
+            "the GPU device was lost"
+        } else {
+            "after a GPU error"
+        };
         self.kind = Kind::Cpu {
-            reason: why.clone(),
+            reason: reason.into(),
         };
         Some(why)
     }

@@ -3,6 +3,8 @@
 
 use eframe::egui::{Color32, Ui};
 
+use super::super::commands::Command;
+
 /// What the status line says.
 pub struct StatusInfo<'a> {
     pub renderer: &'a str,
@@ -12,6 +14,8 @@ pub struct StatusInfo<'a> {
     pub frame_ms: f32,
     pub ui_ms: f32,
     pub status: Option<&'a str>,
+    /// The status line is an export's: it gets a button that shows the file's folder.
+    pub exported: bool,
     pub error: Option<&'a str>,
 }
 
@@ -20,7 +24,7 @@ pub const SOFTWARE_COLOR: Color32 = Color32::from_rgb(240, 180, 80);
 /// Red, for errors.
 pub const ERROR_COLOR: Color32 = Color32::from_rgb(255, 110, 100);
 
-pub fn status_ui(ui: &mut Ui, info: &StatusInfo<'_>) {
+pub fn status_ui(ui: &mut Ui, info: &StatusInfo<'_>, commands: &mut Vec<Command>) {
     ui.horizontal_wrapped(|ui| {
         let color = if info.software {
             SOFTWARE_COLOR
@@ -41,6 +45,9 @@ pub fn status_ui(ui: &mut Ui, info: &StatusInfo<'_>) {
         if let Some(status) = info.status {
             ui.separator();
             ui.label(status);
+            if info.exported && ui.small_button("Show folder").clicked() {
+                commands.push(Command::ShowExportFolder);
+            }
         }
         if let Some(error) = info.error {
             ui.separator();
