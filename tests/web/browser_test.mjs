@@ -8,7 +8,8 @@
 //   - `#lesson=1` opens lesson 1 with its fourth panel, `#scene=teapot` the teapot;
 //   - an OBJ dropped on the page opens (the bunny's 3,674 triangles), and Export PNG
 //     (Ctrl+S) offers a PNG download of the panels with their labels;
-//   - the settings survive a reload, and a new `#lesson=2` in the address opens lesson 2;
+//   - the settings survive a reload (a dropped OBJ is asked for again), and a new
+//     `#lesson=2` in the address opens lesson 2;
 //   - `#exercise=2` opens the Shader lab with its "My shader" panel showing the mesh; a
 //     keystroke that breaks the shader shows its error and keeps the last program, and
 //     undoing it compiles a new one.
@@ -284,6 +285,9 @@ if (first.state) {
   }
   check(reloaded !== null && reloaded.wireframe === true,
     `the settings survive a reload (wireframe ${reloaded?.wireframe})`);
+  // The dropped bunny is not kept by the browser: the page says to drop it again.
+  check(reloaded !== null && reloaded.mesh !== 'obj' && (reloaded.error ?? '').includes('drop it again'),
+    `after a reload the dropped OBJ is asked for again (mesh ${reloaded?.mesh}, error ${reloaded?.error})`);
 
   // A link followed while the viewer is open: the fragment changes, the lesson opens.
   await first.page.evaluate(() => { window.location.hash = '#lesson=2'; });

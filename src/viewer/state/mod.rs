@@ -45,6 +45,16 @@ pub struct ViewerState {
     pub lab_verdict: Option<(crate::lab::LabTarget, shading_core::verdict::Verdict)>,
 }
 
+/// What the browser says on a visit after an OBJ was dropped: the page keeps the
+/// settings, not the file.
+#[must_use]
+pub fn dropped_file_not_kept(name: &Path) -> String {
+    format!(
+        "{}: the browser does not keep a dropped file between visits; drop it again (the default mesh is shown)",
+        name.display()
+    )
+}
+
 impl ViewerState {
     /// The state for `settings`; if their mesh no longer builds (a moved OBJ), the default
     /// scene's mesh instead, and the error says why.
@@ -77,7 +87,15 @@ impl ViewerState {
             lab_verdict: None,
         };
         if !state.rebuild_mesh() {
-            let error = state.error.clone();
+            // In the browser an OBJ comes only from a drop or the picker, and its bytes are
+            // not kept between visits: say so, rather than "cannot read".
+            let dropped = state.settings.scene.mesh.path.as_deref().filter(|_| {
+                cfg!(target_arch = "wasm32") && state.settings.scene.mesh.kind == MeshKind::Obj
+            });
+            let error = match dropped {
+                Some(name) => Some(dropped_file_not_kept(name)),
+                None => state.error.clone(),
+            };
             state.settings.scene.mesh = settings::default_scene().mesh;
             state.rebuild_mesh();
             state.error = error;
