@@ -7,6 +7,10 @@ use std::process::{Command, Output};
 
 use shadelab::png_file::{read_embedded, read_rgb8};
 
+mod common;
+#[cfg(target_os = "linux")]
+use common::Mount;
+
 fn shadelab(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_shadelab"))
         .args(args)
@@ -1034,43 +1038,6 @@ fn ctrl_c_stops_animate_with_130_and_writes_nothing() {
         "{:?}",
         names_in(dir.path())
     );
-}
-
-/// A tmpfs mounted for one test (read-only, or tiny to be full), unmounted when dropped;
-/// `None`, with a message, where this machine does not allow mounting.
-#[cfg(target_os = "linux")]
-struct Mount(tempfile::TempDir);
-
-#[cfg(target_os = "linux")]
-impl Mount {
-    fn tmpfs(options: &str) -> Option<Self> {
-        let dir = tempfile::tempdir().unwrap();
-        let mounted = Command::new("mount")
-            .args(["-t", "tmpfs", "-o", options, "tmpfs"])
-            .arg(dir.path())
-            .output()
-            .is_ok_and(|o| o.status.success());
-        if !mounted {
-            eprintln!("NOT RUN: mounting a tmpfs ({options}) is not allowed here");
-            return None;
-        }
-        Some(Self(dir))
-    }
-
-    fn path(&self, name: &str) -> String {
-        self.0.path().join(name).display().to_string()
-    }
-
-    fn is_empty(&self) -> bool {
-        std::fs::read_dir(self.0.path()).unwrap().next().is_none()
-    }
-}
-
-#[cfg(target_os = "linux")]
-impl Drop for Mount {
-    fn drop(&mut self) {
-        let _ = Command::new("umount").arg(self.0.path()).output();
-    }
 }
 
 /// Into a read-only folder or onto a full disk, `render`, `compare` and `animate` (animated

@@ -12,6 +12,8 @@ use shadelab::png_file::{read_embedded, read_rgb8};
 use shadelab::viewer::settings::Settings;
 use shadelab::viewer::{ViewArgs, ViewerApp};
 
+mod common;
+
 fn harness(path: Option<PathBuf>) -> Harness<'static, ViewerApp> {
     let mut harness = Harness::builder()
         .with_size(egui::vec2(1280.0, 800.0))
@@ -1139,4 +1141,51 @@ fn ctrl_s_into_an_export_folder_names_the_full_path() {
         "the folder is remembered"
     );
     harness.get_by_label("Show folder");
+}
+
+/// Export and Record into a read-only folder: each fails with a message naming the file it
+/// was given, and leaves nothing there (Linux, where a tmpfs can be mounted; else skipped,
+/// saying so).
+#[cfg(target_os = "linux")]
+#[test]
+fn export_and_record_into_a_read_only_folder_name_the_path_and_leave_nothing() {
+    let Some(mount) = common::Mount::tmpfs("ro,size=1m") else {
+        return;
+    };
+    let mut harness = harness(None);
+    let target = mount.path("export.png");
+    let error = harness
+        .state_mut()
+        .export_comparison(Path::new(&target), 1)
+        .expect_err("a read-only folder");
+    let message = format!("{error:#}");
+    assert!(
+        message.contains(&target) && message.contains("Read-only"),
+        "{message}"
+    );
+    assert!(mount.is_empty());
+    {
+        let app = harness.state_mut();
+        app.state.settings.scene.image.width = 48;
+        app.state.settings.scene.image.height = 40;
+        let record = app.record_window();
+        record.open = true;
+        record.folder = PathBuf::from(mount.path(""));
+        record.animation.frames = 3;
+    }
+    harness.run_steps(2);
+    harness.get_by_label("Record").click();
+    let mut steps = 0;
+    while harness.state().recording().0.is_some() || harness.state().recording().1.is_none() {
+        harness.run_steps(1);
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        steps += 1;
+        assert!(steps < 3000, "the recording never finished");
+    }
+    let message = harness.state().recording().1.unwrap().to_string();
+    assert!(
+        message.contains(&mount.path("")) && message.contains("Read-only"),
+        "{message}"
+    );
+    assert!(mount.is_empty(), "nothing written");
 }

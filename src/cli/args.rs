@@ -324,6 +324,10 @@ pub struct ViewCommandArgs {
     /// For the tests of the GPU fallback: a GPU error after N frames.
     #[arg(long, value_name = "N", hide = true)]
     pub gpu_error_after_frames: Option<u64>,
+    /// For the soak run (tests/soak.sh): scripted input moves sliders, opens lessons,
+    /// switches panels and meshes, frame after frame.
+    #[arg(long, hide = true)]
+    pub soak: bool,
     /// Export (Ctrl+S) into this folder with a fresh name, without a save dialog.
     #[arg(long, value_name = "DIR")]
     pub export_dir: Option<PathBuf>,

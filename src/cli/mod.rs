@@ -80,6 +80,7 @@ pub fn main() -> ExitCode {
                 shaders: v.vertex.zip(v.fragment),
                 panic_after_frames: v.panic_after_frames,
                 gpu_error_after_frames: v.gpu_error_after_frames,
+                soak: v.soak,
                 export_dir: v.export_dir,
             };
             crate::viewer::run(args).map(|()| String::new())

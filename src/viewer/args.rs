@@ -33,4 +33,6 @@ pub struct ViewArgs {
     pub export_dir: Option<PathBuf>,
     /// A test hook (the GPU fallback's test): a GPU error after this many frames.
     pub gpu_error_after_frames: Option<u64>,
+    /// Drive the viewer with the soak run's scripted input (`tests/soak.sh`).
+    pub soak: bool,
 }

@@ -26,6 +26,7 @@ mod panel_meshes;
 mod render;
 mod screenshot;
 pub mod settings;
+mod soak;
 pub mod state;
 mod teaching;
 mod ui;

@@ -62,6 +62,8 @@ pub struct ViewerApp {
     panic_after_frames: Option<u64>,
     /// `--gpu-error-after-frames`, a test hook: a GPU error after this many frames.
     gpu_error_after_frames: Option<u64>,
+    /// `--soak`: the soak run's scripted input drives the viewer.
+    soak: bool,
     /// `--export-dir`: exports go into this folder without a dialog (scripts, tests).
     #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
     export_dir: Option<std::path::PathBuf>,
@@ -114,6 +116,7 @@ impl ViewerApp {
             orbit_each_frame_rad: args.orbit_each_frame_deg.map(f32::to_radians),
             panic_after_frames: args.panic_after_frames,
             gpu_error_after_frames: args.gpu_error_after_frames,
+            soak: args.soak,
             export_dir: args.export_dir.clone(),
             last_export: None,
             applied_zoom: 0.0,
@@ -258,6 +261,10 @@ impl eframe::App for ViewerApp {
             self.state.status = Some(format!("{why}: drawing with the CPU rasterizer"));
         }
         let before = self.state.settings.clone();
+        if self.soak {
+            crate::viewer::soak::step(&mut self.state, self.stats.count);
+            ui.ctx().request_repaint();
+        }
         let mut commands = Vec::new();
         commands::collect_shortcuts(&ctx, &mut commands);
         #[cfg(not(target_arch = "wasm32"))]
