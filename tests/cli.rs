@@ -1012,8 +1012,10 @@ fn ctrl_c_stops_animate_with_130_and_writes_nothing() {
         .find(|l| l.contains("interrupted"))
         .unwrap_or_else(|| panic!("no line says it was interrupted:\n{log}"));
     assert!(
-        line.starts_with("shadelab animate: interrupted after ")
-            && line.ends_with("frames; nothing was written"),
+        // While rendering ("after k of n frames"), or while encoding (before writing).
+        (line.starts_with("shadelab animate: interrupted after ")
+            && line.ends_with("frames; nothing was written"))
+            || line == "shadelab animate: interrupted before writing; nothing was written",
         "{line}"
     );
     assert!(!apng.exists());

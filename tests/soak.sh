@@ -20,6 +20,7 @@ warmup="${WARMUP:-60}"
 limit_mib="${LIMIT_MIB:-64}"
 out="${OUT:-target/soak/rss.csv}"
 [ -x "$binary" ] || { echo "soak: $binary not found (cargo build --release)"; exit 2; }
+[ "$seconds" -gt "$warmup" ] || { echo "soak: $seconds s is no longer than the warm-up ($warmup s)"; exit 2; }
 mkdir -p "$(dirname "$out")"
 
 home="$(mktemp -d)"
@@ -27,11 +28,12 @@ mkdir -m 700 "$home/runtime"
 HOME="$home" XDG_RUNTIME_DIR="$home/runtime" xvfb-run -a -s "-screen 0 1280x800x24" \
   "$binary" view --soak >"$home/viewer.log" 2>&1 &
 runner=$!
-trap 'kill "$runner" 2>/dev/null || true; pkill -f -- "$binary view --soak" || true' EXIT
-
 pid=""
+trap 'kill "$pid" "$runner" 2>/dev/null || true' EXIT
+
+# The viewer is xvfb-run's child (beside Xvfb): this run's, not another soak's.
 for _ in $(seq 100); do
-  pid="$(pgrep -n -f -- "^$binary view --soak" || true)"
+  pid="$(pgrep -P "$runner" -f -- "^$binary view --soak" || true)"
   [ -n "$pid" ] && [ -r "/proc/$pid/status" ] && break
   sleep 0.1
 done

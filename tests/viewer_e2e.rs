@@ -174,8 +174,9 @@ fn the_first_screen_shows_the_three_methods_and_the_exact_surface() {
     println!("{stdout}");
 }
 
-/// Lesson 8 on the GPU: four panels, each drawing the irregular sphere's normal error with
-/// its own vertex normals (the renderer's per-panel mesh slots). Mean, area and angle
+/// Lesson 8 on the GPU (`--renderer gpu`, which keeps the panels on a software adapter
+/// too): four panels, each drawing the irregular sphere's normal error with its own vertex
+/// normals (the renderer's per-panel mesh slots). Mean, area and angle
 /// weighting light up (errors of degrees); Max's panel stays dark (exact normals), which
 /// it could not if the panels shared one mesh.
 #[test]
@@ -183,7 +184,8 @@ fn lesson_8_draws_four_weightings_with_their_own_meshes() {
     if !has_xvfb() {
         return;
     }
-    let (stdout, image) = run_viewer(&["--lesson", "8"]);
+    let (stdout, image) = run_viewer(&["--lesson", "8", "--renderer", "gpu"]);
+    assert!(stdout.contains("renderer: GPU: "), "{stdout}");
     let panels = parse(&stdout);
     let titles: Vec<&str> = panels.iter().map(|p| p.title.as_str()).collect();
     assert_eq!(
@@ -209,10 +211,9 @@ fn lesson_8_draws_four_weightings_with_their_own_meshes() {
     println!("{stdout}");
 }
 
-/// A mesh of 250,000 triangles, over the software adapter's limit: on lavapipe the viewer
-/// shades it with the CPU rasterizer (one visibility pass for the three panels), the status
-/// line says so, and the three panels still show the mesh. On a hardware GPU the GPU keeps
-/// it.
+/// A mesh of 250,000 triangles: on a software adapter (lavapipe) the viewer shades the
+/// panels with the CPU rasterizer (one visibility pass for the three panels), the status
+/// line says so, and the panels show the mesh. On a hardware GPU the GPU keeps them.
 #[test]
 fn a_big_mesh_on_a_software_adapter_is_shaded_by_the_cpu_and_says_so() {
     if !has_xvfb() {
@@ -230,11 +231,9 @@ fn a_big_mesh_on_a_software_adapter_is_shaded_by_the_cpu_and_says_so() {
         .lines()
         .find_map(|l| l.split(" renderer: ").nth(1))
         .expect("the screenshot line names the renderer");
-    if renderer.contains("software rasterizer") || renderer.contains("CPU rasterizer for this") {
+    if renderer.contains("software rasterizer") || renderer.contains("CPU rasterizer for the") {
         assert!(
-            renderer.starts_with(
-                "CPU rasterizer for this 250,000-triangle mesh (faster than the software GPU"
-            ),
+            renderer.starts_with("CPU rasterizer for the panels (faster than the software GPU"),
             "{renderer}"
         );
     } else {
@@ -274,8 +273,11 @@ fn a_custom_panel_draws_the_students_shader() {
     };
     let scene = exercise("scene.toml");
     let agreement = |vertex: &str, fragment: &str| {
+        // The built-in Phong panel on the GPU too, so that the two differ only by the GLSL.
         let (stdout, image) = run_viewer(&[
             &scene,
+            "--renderer",
+            "gpu",
             "--vertex",
             &exercise(vertex),
             "--fragment",
@@ -358,7 +360,7 @@ fn a_runaway_loop_does_not_freeze_the_viewer() {
 
 /// At scale factors 1, 1.5 and 2 (a projector at 150%, a HiDPI screen) each of the three
 /// panels on screen equals `shadelab render` of its scene at its pixel size: at least 99%
-/// of its pixels within 2 codes (panels between pixels were resampled and differed along
+/// of its pixels within 2 codes (a panel between pixels would be resampled and differ along
 /// every polygon edge).
 #[test]
 fn at_every_scale_factor_the_panels_equal_shadelab_render() {
@@ -368,19 +370,31 @@ fn at_every_scale_factor_the_panels_equal_shadelab_render() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
-    for (screen, scale) in [("1280x800", "1"), ("1920x1200", "1.5"), ("2560x1600", "2")] {
-        let (stdout, image) = run_viewer_scaled(screen, Some(scale), &[]);
+    // The panels as the viewer chooses to draw them (on a software adapter: textures from
+    // the CPU rasterizer), and as GPU paint callbacks (`--renderer gpu`).
+    let scales = [("1280x800", "1"), ("1920x1200", "1.5"), ("2560x1600", "2")];
+    for (viewer_args, (screen, scale)) in [&[][..], &["--renderer", "gpu"][..]]
+        .into_iter()
+        .flat_map(|a| scales.map(|s| (a, s)))
+    {
+        let (stdout, image) = run_viewer_scaled(screen, Some(scale), viewer_args);
+        // `shadelab render` on the renderer that drew the panels.
+        let renderer = if stdout.contains("renderer: CPU rasterizer") {
+            "cpu"
+        } else {
+            "gpu"
+        };
         let panels = parse(&stdout);
         for (i, mode) in ["flat", "gouraud", "phong"].into_iter().enumerate() {
             let [x, y, w, h] = panels[i].viewport;
             let mut scene = panel_scene(&Settings::default(), i, w as f32 / h as f32);
             scene.image.width = w;
             scene.image.height = h;
-            let scene_path = dir.path().join(format!("{mode}-{scale}.toml"));
+            let scene_path = dir.path().join(format!("{mode}-{scale}-{renderer}.toml"));
             std::fs::write(&scene_path, scene.to_toml_string()).unwrap();
-            let out = dir.path().join(format!("{mode}-{scale}.png"));
+            let out = dir.path().join(format!("{mode}-{scale}-{renderer}.png"));
             let o = Command::new(env!("CARGO_BIN_EXE_shadelab"))
-                .args(["render", "--mode", mode, "--force"])
+                .args(["render", "--mode", mode, "--force", "--renderer", renderer])
                 .arg(&scene_path)
                 .arg("-o")
                 .arg(&out)
@@ -398,12 +412,12 @@ fn at_every_scale_factor_the_panels_equal_shadelab_render() {
                 .count();
             let share = close as f64 / on_screen.len() as f64;
             println!(
-                "scale {scale}: {mode} {w}x{h}, {:.2}% within 2 codes",
+                "scale {scale}, {renderer} panels: {mode} {w}x{h}, {:.2}% within 2 codes",
                 share * 100.0
             );
             assert!(
                 share >= 0.99,
-                "scale {scale}: {mode} panel {w}x{h} at ({x}, {y}): only {:.2}% within 2 codes",
+                "scale {scale}, {renderer} panels: {mode} {w}x{h} at ({x}, {y}): only {:.2}% within 2 codes",
                 share * 100.0
             );
         }
@@ -537,8 +551,8 @@ fn the_viewer_runs_under_a_wayland_compositor() {
 
 /// A GPU error no error scope catches (the hidden test hook `--gpu-error-after-frames 3`
 /// makes one on the real device, as a failing driver would): the panels of the next frames
-/// are drawn by the CPU rasterizer, the renderer line and the status line say why, stderr
-/// has one line about it, and the viewer runs on to its screenshot with four drawn panels.
+/// are drawn by the CPU rasterizer, the renderer line says why, and the viewer runs on to
+/// its screenshot with four drawn panels.
 #[test]
 fn after_a_gpu_error_the_panels_are_drawn_by_the_cpu() {
     if !has_xvfb() {

@@ -1051,10 +1051,9 @@ fn at_every_scale_the_export_and_explain_use_the_panels_pixels() {
             shadelab::viewer::view::panel_pixels(viewport, ppp),
             "at {ppp}: the panel is drawn at its size in pixels"
         );
-        assert_eq!(
-            panel.width,
-            (viewport.width() * ppp).round() as u32,
-            "at {ppp}: its size in points times the scale"
+        assert!(
+            (viewport.width() * ppp - panel.width as f32).abs() < 1e-3,
+            "at {ppp}: its size in points times the scale, a whole number of pixels"
         );
         // A 1x export: each panel at its on-screen pixel size (two columns of panels).
         let dir = tempfile::tempdir().unwrap();

@@ -117,8 +117,9 @@ pub enum VideoQuality {
     /// even, `+faststart`) for MP4, VP9 4:2:0 for WebM, both at a high quality.
     #[default]
     Playable,
-    /// Exact colours for analysis: H.264 4:4:4 lossless (High 4:4:4 Predictive, which
-    /// QuickTime, Safari and hardware decoders do not play) or lossless VP9.
+    /// The full chroma without loss, for analysis: H.264 4:4:4 at `-qp 0` (High 4:4:4
+    /// Predictive, which QuickTime, Safari and hardware decoders do not play; its YUV
+    /// differs from the frames' RGB by rounding) or lossless VP9.
     Lossless,
 }
 
@@ -158,8 +159,8 @@ impl VideoQuality {
     }
 }
 
-/// A file that is removed when dropped unless kept: the partial video, so that a failed or
-/// interrupted run leaves nothing.
+/// A file that is removed when dropped: the partial video, so that a failed or interrupted
+/// run leaves nothing (once in place under its own name, nothing is left to remove).
 struct Partial(PathBuf);
 
 impl Drop for Partial {
@@ -187,7 +188,14 @@ pub fn write_video(
         .context("cannot create a temporary folder")?;
     for (k, frame) in frames.iter().enumerate() {
         let bytes = encode_png(&frame.image, &Embedded::default())?;
-        std::fs::write(dir.path().join(format!("frame-{:04}.png", k + 1)), bytes)?;
+        let frame_path = dir.path().join(format!("frame-{:04}.png", k + 1));
+        std::fs::write(&frame_path, bytes).with_context(|| {
+            format!(
+                "{}: cannot write its frames to {}",
+                path.display(),
+                frame_path.display()
+            )
+        })?;
         if stop() {
             return Err(stopped());
         }
@@ -244,8 +252,21 @@ pub fn write_video(
             path.display()
         );
     }
-    std::fs::rename(&partial.0, path)
-        .with_context(|| format!("{}: cannot write", path.display()))?;
+    if force {
+        std::fs::rename(&partial.0, path)
+            .with_context(|| format!("{}: cannot write", path.display()))?;
+    } else {
+        // A hard link fails if the file appeared meanwhile: no race can clobber it.
+        match std::fs::hard_link(&partial.0, path) {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => bail!(
+                "{}: already exists (use --force to overwrite)",
+                path.display()
+            ),
+            Err(_) => std::fs::rename(&partial.0, path)
+                .with_context(|| format!("{}: cannot write", path.display()))?,
+        }
+    }
     Ok(format!(
         "wrote {} ({} frames, ffmpeg{})",
         path.display(),

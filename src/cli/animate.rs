@@ -156,8 +156,9 @@ pub fn run(args: &AnimateArgs) -> Result<String> {
                 .with_context(|| format!("{}: cannot create the folder", dir.display()))?;
             for (k, (name, bytes)) in names.iter().zip(&encoded).enumerate() {
                 if let Err(e) = write_atomically(name, bytes, force) {
-                    // A failed write (a full disk) leaves the folder as it was: the frames
-                    // written so far and the folders made for them are removed.
+                    // A failed write (a full disk) leaves no frame of this run: the frames
+                    // written so far (with --force, ones they replaced are gone too) and
+                    // the folders made for them are removed.
                     for written in &names[..k] {
                         let _ = std::fs::remove_file(written);
                     }

@@ -191,8 +191,8 @@ pub struct AnimateArgs {
     /// The fragment shader of --vertex.
     #[arg(long, value_name = "F.frag", requires = "vertex")]
     pub fragment: Option<PathBuf>,
-    /// Video only: exact colours (H.264 4:4:4 lossless, or lossless VP9) instead of the
-    /// 4:2:0 that every player and slide program plays; for analysis, not for slides.
+    /// Video only: the full chroma without loss (H.264 4:4:4 at -qp 0, or lossless VP9)
+    /// instead of the 4:2:0 that players and slide programs play; for analysis, not slides.
     #[arg(long)]
     pub lossless: bool,
 }

@@ -72,6 +72,7 @@ pub fn main() -> ExitCode {
                 exit_after_frames: v.exit_after_frames,
                 force: v.force,
                 cpu: v.renderer == crate::backend::RendererChoice::Cpu,
+                gpu_panels: v.renderer == crate::backend::RendererChoice::Gpu,
                 lesson: v.lesson.map(|n| n as usize),
                 frame_stats: v.frame_stats,
                 orbit_each_frame_deg: v.orbit_each_frame,

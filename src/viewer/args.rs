@@ -15,6 +15,9 @@ pub struct ViewArgs {
     pub force: bool,
     /// Draw the panels with the CPU rasterizer (the window then uses OpenGL).
     pub cpu: bool,
+    /// Draw the panels on the GPU even when it is a software adapter (which otherwise
+    /// leaves them to the CPU rasterizer).
+    pub gpu_panels: bool,
     /// Open this lesson of the Lessons menu (1-based).
     pub lesson: Option<usize>,
     /// Print frame-time statistics when the run ends.

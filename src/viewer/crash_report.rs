@@ -1,8 +1,9 @@
 //! What the viewer leaves behind when it stops on an internal error (a panic): a report
 //! with the message and where it happened, a backtrace, shadelab's version, the system,
 //! the renderer and the scene on screen as TOML, written to `crash-reports/` in the folder
-//! eframe keeps the settings in (`eframe::storage_dir`, the `directories` crate's data
-//! folder), or to the temporary folder where there is none; one line on stderr says where.
+//! eframe keeps the settings in (`eframe::storage_dir`: on Linux `$XDG_DATA_HOME` or
+//! `~/.local/share`, then `shadelab`), or to the temporary folder where there is none; one
+//! line on stderr says where.
 //!
 //! The panic hook cannot reach the app, so the app hands over what a report needs with
 //! [`remember`] every frame; the scene is cloned only when it changed, and written as TOML

@@ -109,11 +109,13 @@ pub fn show_folder(folder: &std::path::Path) -> Result<(), String> {
     } else {
         "xdg-open"
     };
-    std::process::Command::new(program)
+    let mut child = std::process::Command::new(program)
         .arg(folder)
         .spawn()
-        .map(drop)
-        .map_err(|e| format!("{}: cannot open ({program}: {e})", folder.display()))
+        .map_err(|e| format!("{}: cannot open ({program}: {e})", folder.display()))?;
+    // Reaped when it exits, so that no finished opener stays behind as a zombie.
+    std::thread::spawn(move || child.wait());
+    Ok(())
 }
 
 /// Asks whether to replace `path`, which exists (a second file a save writes beside the

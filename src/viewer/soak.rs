@@ -76,7 +76,7 @@ pub fn step(state: &mut ViewerState, frame: u64) -> Option<&'static str> {
         4 => {
             if state.settings.lesson.is_some() {
                 state.settings.lesson = None;
-            } else if let Some(id) = lessons::by_number(1 + turn % 10) {
+            } else if let Some(id) = lessons::by_number(1 + (turn / 2) % 10) {
                 state.open_lesson(id);
             }
         }

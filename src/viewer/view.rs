@@ -460,9 +460,10 @@ mod tests {
                         assert!((px - px.round()).abs() < 1e-3, "{v} points at {ppp}");
                     }
                 }
+                // Its size in pixels is whole too: the image drawn fills it one to one.
                 let [w, h] = panel_pixels(layout.viewport, ppp);
-                assert_eq!(w as f32, (layout.viewport.width() * ppp).round());
-                assert_eq!(h as f32, (layout.viewport.height() * ppp).round());
+                assert!((layout.viewport.width() * ppp - w as f32).abs() < 1e-3);
+                assert!((layout.viewport.height() * ppp - h as f32).abs() < 1e-3);
                 assert!(layout.label_rect.bottom() <= layout.viewport.top() + 1e-4);
             }
         }

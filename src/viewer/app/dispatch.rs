@@ -174,11 +174,12 @@ impl ViewerApp {
         #[cfg(not(target_arch = "wasm32"))]
         {
             let settings = &self.state.settings;
+            // `--export-dir` as given (a missing folder is the write's error, naming it);
+            // the remembered folder only while it exists.
             let folder = self
                 .export_dir
                 .clone()
-                .or_else(|| settings.export_folder.clone())
-                .filter(|f| f.is_dir());
+                .or_else(|| settings.export_folder.clone().filter(|f| f.is_dir()));
             let fresh = crate::viewer::export::fresh_export_path(
                 folder.as_deref().unwrap_or(std::path::Path::new(".")),
             );

@@ -101,7 +101,7 @@ impl ViewerApp {
         };
         let mut app = Self {
             state: ViewerState::new(settings),
-            renderer: PanelRenderer::new(cc.wgpu_render_state.as_ref(), args.cpu),
+            renderer: PanelRenderer::new(cc.wgpu_render_state.as_ref(), args.cpu, args.gpu_panels),
             texture_panels: TexturePanels::default(),
             input: PanelInput::default(),
             layouts: Vec::new(),
@@ -253,6 +253,7 @@ impl eframe::App for ViewerApp {
         {
             panic!("--panic-after-frames {n}: the test hook's panic");
         }
+        self.renderer.maintain();
         if self.gpu_error_after_frames == Some(self.stats.count) {
             self.renderer.inject_gpu_error();
         }

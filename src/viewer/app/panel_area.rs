@@ -185,7 +185,12 @@ impl ViewerApp {
             (_, settings::FourthPanel::NormalError) => Some(PassKind::NormalError),
             _ => None,
         };
-        if let Some(pass) = pass.filter(|_| self.renderer.shades_on_gpu()) {
+        // A student's GLSL runs only on the GPU, a software one included.
+        let on_gpu = |pass: &PassKind| {
+            self.renderer.shades_on_gpu()
+                || (matches!(pass, PassKind::Lab(_)) && self.renderer.uses_gpu())
+        };
+        if let Some(pass) = pass.filter(on_gpu) {
             self.texture_panels.clear(i);
             if pass == PassKind::NormalError {
                 let [r, g, b] = shading_core::normal_error::NORMAL_ERROR_BACKGROUND;

@@ -31,12 +31,6 @@ enum Kind {
     },
 }
 
-/// On a software adapter, meshes with at least this many triangles are shaded by the CPU
-/// rasterizer instead: lavapipe runs the vertex stage and setup of every triangle once per
-/// panel, the CPU rasterizer once for all three (one visibility pass), and a panel is only
-/// redrawn when what it shows changes (see README, "Big meshes in the viewer").
-pub const CPU_FOR_SOFTWARE_ADAPTER_TRIANGLES: usize = 100_000;
-
 /// The panels' renderer, chosen at start.
 pub struct PanelRenderer {
     kind: Kind,
@@ -46,12 +40,18 @@ pub struct PanelRenderer {
     gpu_failure: Arc<Mutex<Option<String>>>,
     /// The CPU exports' backend.
     cpu_backend: Backend,
+    /// `--renderer gpu`: the panels stay on a software adapter too.
+    gpu_panels: bool,
 }
 
 impl PanelRenderer {
     /// The GPU of eframe's wgpu state where there is one; else the CPU, and why.
     #[must_use]
-    pub fn new(render_state: Option<&egui_wgpu::RenderState>, cpu_requested: bool) -> Self {
+    pub fn new(
+        render_state: Option<&egui_wgpu::RenderState>,
+        cpu_requested: bool,
+        gpu_panels: bool,
+    ) -> Self {
         let gpu_failure = Arc::new(Mutex::new(None::<String>));
         let kind = match render_state {
             Some(rs) => {
@@ -93,6 +93,7 @@ impl PanelRenderer {
             triangles: 0,
             gpu_failure,
             cpu_backend: Backend::cpu().sharing_visibility(),
+            gpu_panels,
         }
     }
 
@@ -108,27 +109,30 @@ impl PanelRenderer {
     }
 
     /// Whether the shaded panels (and the reference and normal-error views) are drawn by
-    /// the GPU: it is there and working, and not a software adapter given a mesh of
-    /// [`CPU_FOR_SOFTWARE_ADAPTER_TRIANGLES`] or more, which the CPU rasterizer draws
-    /// faster.
+    /// the GPU: it is there and working, and not a software adapter (unless
+    /// `--renderer gpu`). On a software adapter the CPU rasterizer draws them: it is
+    /// faster (one visibility pass for the three panels, where lavapipe runs the vertex
+    /// stage and setup once per panel, and a panel is redrawn only when what it shows
+    /// changes), and lavapipe's draws of the panels grow the process's memory by megabytes
+    /// a second while they are redrawn (see docs/performance.md, "Hours of use").
     #[must_use]
     pub fn shades_on_gpu(&self) -> bool {
-        self.uses_gpu() && !self.big_mesh_on_cpu()
+        self.uses_gpu() && !self.software_panels_on_cpu()
     }
 
-    fn big_mesh_on_cpu(&self) -> bool {
-        self.is_software() && self.triangles >= CPU_FOR_SOFTWARE_ADAPTER_TRIANGLES
+    /// Natively only: in the browser the CPU rasterizer has one thread, and the page's
+    /// software GPU (SwiftShader) is the faster of the two there.
+    fn software_panels_on_cpu(&self) -> bool {
+        !cfg!(target_arch = "wasm32") && self.is_software() && !self.gpu_panels
     }
 
     /// The status line's words: what renders, and why.
     #[must_use]
     pub fn description(&self) -> String {
         match &self.kind {
-            Kind::Gpu { adapter, .. } if self.big_mesh_on_cpu() => format!(
-                "CPU rasterizer for this {}-triangle mesh (faster than the software GPU, {}, from {} triangles)",
-                thousands(self.triangles),
+            Kind::Gpu { adapter, .. } if self.software_panels_on_cpu() => format!(
+                "CPU rasterizer for the panels (faster than the software GPU, {}; --renderer gpu to use it)",
                 adapter.name.split(" (").next().unwrap_or(&adapter.name),
-                thousands(CPU_FOR_SOFTWARE_ADAPTER_TRIANGLES)
             ),
             Kind::Gpu { adapter, .. } => format!("GPU: {adapter}"),
             Kind::Cpu { reason } => format!("CPU rasterizer ({reason})"),
@@ -141,6 +145,18 @@ impl PanelRenderer {
         match &self.kind {
             Kind::Gpu { adapter, .. } => adapter.is_software,
             Kind::Cpu { .. } => true,
+        }
+    }
+
+    /// Lets wgpu free what finished frames used: neither eframe nor egui-wgpu polls the
+    /// device, and without a poll the staging memory of every frame's uploads stays
+    /// allocated (on lavapipe, megabytes a second while the panels redraw). Does not wait.
+    pub fn maintain(&self) {
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Kind::Gpu { render_state, .. } = &self.kind {
+            let _ = render_state
+                .device
+                .poll(eframe::egui_wgpu::wgpu::PollType::wait_indefinitely());
         }
     }
 
@@ -205,17 +221,4 @@ impl PanelRenderer {
             Kind::Cpu { .. } => &mut self.cpu_backend,
         }
     }
-}
-
-/// `1234567` as `1,234,567`.
-fn thousands(n: usize) -> String {
-    let digits = n.to_string();
-    let mut out = String::new();
-    for (i, d) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i).is_multiple_of(3) {
-            out.push(',');
-        }
-        out.push(d);
-    }
-    out
 }
