@@ -233,7 +233,7 @@ fn a_big_mesh_on_a_software_adapter_is_shaded_by_the_cpu_and_says_so() {
         .expect("the screenshot line names the renderer");
     if renderer.contains("software rasterizer") || renderer.contains("CPU rasterizer for the") {
         assert!(
-            renderer.starts_with("CPU rasterizer for the panels (faster than the software GPU"),
+            renderer.starts_with("CPU rasterizer for the panels (the software GPU, "),
             "{renderer}"
         );
     } else {

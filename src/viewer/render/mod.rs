@@ -110,11 +110,11 @@ impl PanelRenderer {
 
     /// Whether the shaded panels (and the reference and normal-error views) are drawn by
     /// the GPU: it is there and working, and not a software adapter (unless
-    /// `--renderer gpu`). On a software adapter the CPU rasterizer draws them: it is
+    /// `--renderer gpu`). On a software adapter the CPU rasterizer draws them: lavapipe's
+    /// draws of the panels grow the process's memory by megabytes a second while they are
+    /// redrawn (see docs/performance.md, "Hours of use"), and for big meshes it is also the
     /// faster (one visibility pass for the three panels, where lavapipe runs the vertex
-    /// stage and setup once per panel, and a panel is redrawn only when what it shows
-    /// changes), and lavapipe's draws of the panels grow the process's memory by megabytes
-    /// a second while they are redrawn (see docs/performance.md, "Hours of use").
+    /// stage and setup once per panel); for small ones it is the slower.
     #[must_use]
     pub fn shades_on_gpu(&self) -> bool {
         self.uses_gpu() && !self.software_panels_on_cpu()
@@ -131,7 +131,7 @@ impl PanelRenderer {
     pub fn description(&self) -> String {
         match &self.kind {
             Kind::Gpu { adapter, .. } if self.software_panels_on_cpu() => format!(
-                "CPU rasterizer for the panels (faster than the software GPU, {}; --renderer gpu to use it)",
+                "CPU rasterizer for the panels (the software GPU, {}, grows memory drawing them; --renderer gpu to use it)",
                 adapter.name.split(" (").next().unwrap_or(&adapter.name),
             ),
             Kind::Gpu { adapter, .. } => format!("GPU: {adapter}"),
