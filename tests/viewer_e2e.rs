@@ -12,16 +12,22 @@ use shadelab::png_file::read_rgb8;
 use shading_core::image::Rgb8Image;
 
 fn has_xvfb() -> bool {
+    has_program("xvfb-run", "xvfb")
+}
+
+/// Whether `program` is installed (package `package`); without it the test says it did
+/// not run, and with `SHADELAB_REQUIRE_GPU=1` fails instead.
+fn has_program(program: &str, package: &str) -> bool {
     let found = Command::new("sh")
-        .args(["-c", "command -v xvfb-run"])
+        .args(["-c", &format!("command -v {program}")])
         .output()
         .is_ok_and(|o| o.status.success());
     if !found {
         assert!(
             std::env::var("SHADELAB_REQUIRE_GPU").as_deref() != Ok("1"),
-            "SHADELAB_REQUIRE_GPU=1 but xvfb-run is missing"
+            "SHADELAB_REQUIRE_GPU=1 but {program} is missing"
         );
-        eprintln!("NOT RUN: xvfb-run not found (apt-get install xvfb)");
+        eprintln!("NOT RUN: {program} not found (apt-get install {package})");
     }
     found
 }
@@ -482,16 +488,7 @@ fn a_panic_leaves_a_crash_report_and_says_where() {
 /// `SHADELAB_REQUIRE_GPU=1`.
 #[test]
 fn the_viewer_runs_under_a_wayland_compositor() {
-    let found = Command::new("sh")
-        .args(["-c", "command -v weston"])
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if !found {
-        assert!(
-            std::env::var("SHADELAB_REQUIRE_GPU").as_deref() != Ok("1"),
-            "SHADELAB_REQUIRE_GPU=1 but weston is missing"
-        );
-        eprintln!("NOT RUN: weston not found (apt-get install weston)");
+    if !has_program("weston", "weston") {
         return;
     }
     let dir = tempfile::tempdir().unwrap();

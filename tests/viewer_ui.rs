@@ -921,6 +921,17 @@ fn a_transparent_export_keeps_the_mesh_and_labels_and_clears_the_background() {
     assert!(opaque_mesh > (w * h / 10) as usize);
 }
 
+/// Steps the viewer until its recording has ended and left its message.
+fn wait_for_recording(harness: &mut Harness<'static, ViewerApp>) {
+    let mut steps = 0;
+    while harness.state().recording().0.is_some() || harness.state().recording().1.is_none() {
+        harness.run_steps(1);
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        steps += 1;
+        assert!(steps < 3000, "the recording never finished");
+    }
+}
+
 /// Record: the window records the current scene as an animated PNG in the background, with
 /// progress, into a new file; Cancel stops a recording and writes nothing.
 #[test]
@@ -938,13 +949,7 @@ fn record_writes_an_animation_in_the_background_and_cancel_writes_nothing() {
     }
     harness.run_steps(2);
     harness.get_by_label("Record").click();
-    let mut steps = 0;
-    while harness.state().recording().0.is_some() || harness.state().recording().1.is_none() {
-        harness.run_steps(1);
-        std::thread::sleep(std::time::Duration::from_millis(20));
-        steps += 1;
-        assert!(steps < 3000, "the recording never finished");
-    }
+    wait_for_recording(&mut harness);
     let message = harness.state().recording().1.unwrap().to_string();
     assert!(message.starts_with("wrote"), "{message}");
     let files: Vec<_> = std::fs::read_dir(dir.path()).unwrap().flatten().collect();
@@ -1174,13 +1179,7 @@ fn export_and_record_into_a_read_only_folder_name_the_path_and_leave_nothing() {
     }
     harness.run_steps(2);
     harness.get_by_label("Record").click();
-    let mut steps = 0;
-    while harness.state().recording().0.is_some() || harness.state().recording().1.is_none() {
-        harness.run_steps(1);
-        std::thread::sleep(std::time::Duration::from_millis(20));
-        steps += 1;
-        assert!(steps < 3000, "the recording never finished");
-    }
+    wait_for_recording(&mut harness);
     let message = harness.state().recording().1.unwrap().to_string();
     assert!(
         message.contains(&mount.path("")) && message.contains("Read-only"),
