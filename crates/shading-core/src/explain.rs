@@ -9,7 +9,10 @@
 //! - flat: the polygon's centroid and face normal, lit once;
 //! - Gouraud: the three vertex colours (each lit at its vertex and clamped) and the pixel's
 //!   weights (perspective-correct or affine, as the scene says), blended;
-//! - Phong: the interpolated position and (renormalized) normal, lit at the pixel.
+//! - Phong: the interpolated position and (renormalized) normal, lit at the pixel. The
+//!   pixel's colour is the one the fragment stage's lanes computed; the terms are the
+//!   scalar equation's, and sum to it within half an 8-bit code (the lanes leave out a
+//!   specular term too small to change a code: [`crate::lanes::illumination`]).
 
 use std::sync::Mutex;
 
@@ -20,6 +23,7 @@ use crate::illumination::{
     Lighting, Terms, illuminate, illuminate_terms, light_terms, specular_cosine,
 };
 use crate::mesh::RenderMesh;
+use crate::raster::pipeline::Fragment;
 use crate::raster::{
     FlatShader, FrameUniforms, Framebuffer, GouraudShader, NO_TRIANGLE, PhongShader, Pipeline,
     Varying, rasterize,
@@ -403,7 +407,17 @@ impl<P: Pipeline> Pipeline for Tracer<'_, P> {
         if frag_coord != self.frag_coord {
             return Vec3::ZERO;
         }
-        let color = self.inner.fragment(&varying.inner, triangle, frag_coord);
+        // The inner shader's own row stage, on this one fragment: Phong's lanes give the
+        // colour the image has (lanes do not depend on each other).
+        let mut colors = Vec::with_capacity(1);
+        let fragment = Fragment {
+            x: frag_coord.x as u32,
+            triangle,
+            varying: varying.inner,
+        };
+        self.inner
+            .fragment_row(&[fragment], frag_coord.y as u32, &mut colors);
+        let color = colors[0];
         // The depth test runs before the fragment stage and the pixel's fragments arrive
         // in order: the last one recorded is the one the image keeps.
         if let Ok(mut last) = self.last.lock() {

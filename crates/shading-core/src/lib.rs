@@ -33,6 +33,7 @@ pub mod explain;
 pub mod heat;
 pub mod illumination;
 pub mod image;
+pub mod lanes;
 pub mod mesh;
 pub mod metrics;
 pub mod normal_error;

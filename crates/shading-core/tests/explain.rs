@@ -94,12 +94,23 @@ fn explained_pixels_are_the_rendered_pixels_and_their_terms_add_up() {
                                     "{case}"
                                 );
                             }
-                            _ => {
+                            ShadingMode::Flat => {
                                 assert!(m.vertices.is_empty());
                                 assert_eq!(
                                     e.terms.total(),
                                     m.linear,
                                     "{case}: terms sum to linear"
+                                );
+                            }
+                            _ => {
+                                // The pixel is the lanes' colour: the scalar terms sum to
+                                // it within half a code at the sRGB encode's steepest slope
+                                // (the lanes leave out an invisible specular term).
+                                assert!(m.vertices.is_empty());
+                                let apart = (e.terms.total() - m.linear).abs().max_element();
+                                assert!(
+                                    apart <= 1.0 / (2.0 * 255.0 * 12.92),
+                                    "{case}: terms sum to linear within {apart}"
                                 );
                             }
                         }

@@ -45,4 +45,37 @@ pub trait Pipeline: Sync {
     /// WGSL's `@builtin(position)`) of `triangle`, from interpolated varyings. The caller
     /// clamps it to [0, 1] when writing the pixel.
     fn fragment(&self, varying: &Self::Varying, triangle: u32, frag_coord: Vec2) -> Vec3;
+
+    /// The fragment stage over the covered pixels of row `y`, left to right: one linear
+    /// colour per fragment pushed onto `colors` (the caller clamps them). By default
+    /// [`Pipeline::fragment`] one pixel at a time ([`fragment_row_scalar`]); a shader may
+    /// shade several at once (Phong's eight lanes, [`crate::lanes`]).
+    fn fragment_row(&self, fragments: &[Fragment<Self::Varying>], y: u32, colors: &mut Vec<Vec3>) {
+        fragment_row_scalar(self, fragments, y, colors);
+    }
+}
+
+/// A covered pixel of a row, as the shading pass hands it to the fragment stage.
+#[derive(Clone, Copy, Debug)]
+pub struct Fragment<V> {
+    /// The pixel's column.
+    pub x: u32,
+    /// The render-mesh triangle that covers it.
+    pub triangle: u32,
+    /// The interpolated varyings at its centre.
+    pub varying: V,
+}
+
+/// [`Pipeline::fragment_row`] one pixel at a time: the reference every other way of
+/// running the fragment stage is tested against.
+pub fn fragment_row_scalar<P: Pipeline + ?Sized>(
+    pipeline: &P,
+    fragments: &[Fragment<P::Varying>],
+    y: u32,
+    colors: &mut Vec<Vec3>,
+) {
+    colors.extend(fragments.iter().map(|f| {
+        let frag_coord = Vec2::new(f.x as f32 + 0.5, y as f32 + 0.5);
+        pipeline.fragment(&f.varying, f.triangle, frag_coord)
+    }));
 }

@@ -5,10 +5,12 @@
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
-use super::pipeline::{Pipeline, Varying};
+use super::pipeline::{Fragment, Pipeline, Varying, fragment_row_scalar};
 use crate::camera::Camera;
 use crate::color::saturate_rgb;
 use crate::illumination::{Lighting, Material, illuminate};
+use crate::lanes::illumination::{PreparedLighting, Vec3x8};
+use crate::lanes::{FragmentStage, illumination};
 use crate::mesh::RenderMesh;
 
 /// What every shader reads besides the mesh: the WGSL `FrameUniforms`.
@@ -22,6 +24,10 @@ pub struct FrameUniforms<'a> {
     pub material: &'a Material,
     /// The illumination model, the ambient and the lights.
     pub lighting: &'a Lighting,
+    /// How the CPU runs the fragment stage: eight lanes on this machine's SIMD unless set
+    /// to [`FragmentStage::Scalar`] (not a WGSL uniform: a GPU runs many fragments at
+    /// once by itself).
+    pub fragment_stage: FragmentStage,
 }
 
 impl<'a> FrameUniforms<'a> {
@@ -38,6 +44,7 @@ impl<'a> FrameUniforms<'a> {
             eye_in_world: camera.eye,
             material,
             lighting,
+            fragment_stage: FragmentStage::detect(),
         }
     }
 }
@@ -164,6 +171,8 @@ pub struct PhongShader<'a> {
     mesh: &'a RenderMesh,
     u: FrameUniforms<'a>,
     renormalize: bool,
+    /// The lighting prepared for the lanes, when they run the fragment stage.
+    lanes: Option<PreparedLighting>,
 }
 
 impl<'a> PhongShader<'a> {
@@ -171,10 +180,19 @@ impl<'a> PhongShader<'a> {
     /// is made unit length before lighting.
     #[must_use]
     pub fn new(mesh: &'a RenderMesh, u: &FrameUniforms<'a>, renormalize: bool) -> Self {
+        let lanes = match u.fragment_stage {
+            FragmentStage::Lanes(_) => Some(PreparedLighting::new(
+                u.eye_in_world,
+                u.material,
+                u.lighting,
+            )),
+            FragmentStage::Scalar => None,
+        };
         Self {
             mesh,
             u: *u,
             renormalize,
+            lanes,
         }
     }
 }
@@ -207,5 +225,42 @@ impl Pipeline for PhongShader<'_> {
             self.u.material,
             self.u.lighting,
         )
+    }
+
+    fn fragment_row(&self, fragments: &[Fragment<PhongVarying>], y: u32, colors: &mut Vec<Vec3>) {
+        match (self.u.fragment_stage, &self.lanes) {
+            (FragmentStage::Lanes(level), Some(lighting)) => fearless_simd::dispatch!(
+                level,
+                simd => phong_fragment_lanes(simd, fragments, self.renormalize, lighting, colors)
+            ),
+            _ => fragment_row_scalar(self, fragments, y, colors),
+        }
+    }
+}
+
+/// Phong's fragment stage on eight pixels at a time: the same steps as
+/// [`PhongShader::fragment`] (the normal renormalized, then the equation), on lanes. The
+/// last group of a row is filled up with copies of its first pixel, whose colours are
+/// dropped.
+#[inline(always)]
+fn phong_fragment_lanes<S: fearless_simd::Simd>(
+    simd: S,
+    fragments: &[Fragment<PhongVarying>],
+    renormalize: bool,
+    lighting: &PreparedLighting,
+    colors: &mut Vec<Vec3>,
+) {
+    for group in fragments.chunks(8) {
+        let lane = |i: usize| &group[i.min(group.len() - 1)].varying;
+        let position_in_world =
+            Vec3x8::from_vec3s(simd, &std::array::from_fn(|i| lane(i).position_in_world));
+        let n_in_world = Vec3x8::from_vec3s(simd, &std::array::from_fn(|i| lane(i).n_in_world));
+        let n_in_world = if renormalize {
+            n_in_world.normalize_or_zero()
+        } else {
+            n_in_world
+        };
+        let color = illumination::illuminate(simd, position_in_world, n_in_world, lighting);
+        colors.extend_from_slice(&color.to_vec3s()[..group.len()]);
     }
 }

@@ -392,7 +392,10 @@ mod tests {
             let lighting = scene.lighting();
             for size in [[40u32, 96], [64, 64], [120, 48]] {
                 let aspect = size[0] as f32 / size[1] as f32;
-                let u = FrameUniforms::new(&scene.camera, aspect, &scene.material, &lighting);
+                let mut u = FrameUniforms::new(&scene.camera, aspect, &scene.material, &lighting);
+                // The forward renderer runs the fragment stage one pixel at a time; so does
+                // the deferred one here (the lanes are compared in tests/fragment_lanes.rs).
+                u.fragment_stage = crate::lanes::FragmentStage::Scalar;
                 for cull_back_faces in [true, false] {
                     for interpolation in [Interpolation::Perspective, Interpolation::Affine] {
                         let options = ShadingOptions {

@@ -2,14 +2,13 @@
 //! covered, into a [`Target`], from the nearest triangle's exact edge functions at that
 //! pixel (the weights a forward renderer would use there).
 
-use glam::Vec2;
 use rayon::prelude::*;
 
 use super::{NO_TRIANGLE, Visibility, ordered};
 use crate::color::saturate_rgb;
 use crate::mesh::RenderMesh;
 use crate::raster::clip::{ClipVertex, clip_polygon};
-use crate::raster::pipeline::{Pipeline, Varying};
+use crate::raster::pipeline::{Fragment, Pipeline, Varying};
 use crate::raster::target::{RowTarget, Target, framebuffer_rows, rgb8_rows};
 use crate::shading::Interpolation;
 
@@ -99,8 +98,8 @@ impl Visibility {
             .zip(self.depth.par_chunks(width))
             .enumerate()
             .for_each_init(
-                || Vec::with_capacity(width),
-                |fragments, (y, ((mut row, nearest), nearest_depth))| {
+                || (Vec::with_capacity(width), Vec::with_capacity(width)),
+                |(fragments, colors), (y, ((mut row, nearest), nearest_depth))| {
                     // The row in two steps. First the varyings of its covered pixels. The
                     // run of pixels of one triangle being interpolated keeps its corner
                     // varyings, and its edge functions at the next pixel, stepped as the
@@ -128,22 +127,25 @@ impl Visibility {
                         let w = s.varying_weights(s.weights(e), interpolation);
                         let [c0, c1, c2] = &current.corners;
                         let varying = P::Varying::weighted(c0, c1, c2, w);
-                        fragments.push((x as u32, s.triangle, varying));
+                        fragments.push(Fragment {
+                            x: x as u32,
+                            triangle: s.triangle,
+                            varying,
+                        });
                     }
-                    // Then the fragment stage over them, and the row written. Apart from
-                    // the interpolation, one pixel's fragment stage does not wait on the
-                    // last one's: the processor overlaps them (Phong's is a long chain of
-                    // square roots and divisions; on the icosphere at 1024x1024 this
-                    // split took 13% off a Phong frame).
+                    // Then the fragment stage over all of them (one pixel's does not
+                    // wait on the last one's: the processor overlaps them, or the shader
+                    // runs several at once), and the row written.
+                    colors.clear();
+                    pipeline.fragment_row(fragments, y as u32, colors);
                     let mut next = 0;
-                    for &(x, triangle, ref varying) in fragments.iter() {
-                        let x = x as usize;
+                    for (fragment, &color) in fragments.iter().zip(colors.iter()) {
+                        let x = fragment.x as usize;
                         for uncovered in next..x {
                             row.uncovered(uncovered);
                         }
-                        let frag_coord = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
-                        let color = saturate_rgb(pipeline.fragment(varying, triangle, frag_coord));
-                        row.covered(x, color, nearest_depth[x], triangle);
+                        let color = saturate_rgb(color);
+                        row.covered(x, color, nearest_depth[x], fragment.triangle);
                         next = x + 1;
                     }
                     for uncovered in next..width {
