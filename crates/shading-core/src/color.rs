@@ -161,7 +161,7 @@ impl Srgb8 {
     /// thresholds ascend, so those are the first few after the bucket's code: they are
     /// compared all at once (independent loads, not a chain of steps).
     #[must_use]
-    #[inline]
+    #[inline(always)]
     pub fn encode(self, linear: f32) -> u8 {
         let c = saturate(linear);
         let first = usize::from(self.buckets[(c.to_bits() >> BUCKET_SHIFT) as usize]);
@@ -200,7 +200,7 @@ impl Rgb8Encoder {
     /// The 8-bit codes of a linear colour, each channel clamped to [0, 1] and encoded with the
     /// encoder's gamma.
     #[must_use]
-    #[inline]
+    #[inline(always)]
     pub fn encode(self, linear: Vec3) -> [u8; 3] {
         match self.gamma {
             Gamma::Srgb => [

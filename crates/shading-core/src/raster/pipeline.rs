@@ -38,6 +38,11 @@ pub trait Pipeline: Sync {
     /// What this program's vertex stage hands to its fragment stage.
     type Varying: Varying;
 
+    /// Whether the fragment stage gives every pixel of a triangle the same colour (flat
+    /// shading): the shading pass then runs it once per run of a triangle's pixels, with
+    /// no interpolation.
+    const ONE_COLOR_PER_TRIANGLE: bool = false;
+
     /// The vertex stage: clip-space position and varyings of render-mesh vertex `index`.
     fn vertex(&self, index: u32) -> (Vec4, Self::Varying);
 

@@ -87,6 +87,7 @@ impl<'a> FlatShader<'a> {
 
 impl Pipeline for FlatShader<'_> {
     type Varying = ();
+    const ONE_COLOR_PER_TRIANGLE: bool = true;
 
     fn vertex(&self, index: u32) -> (Vec4, ()) {
         let position_in_world = self.mesh.positions[index as usize];

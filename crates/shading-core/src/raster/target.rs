@@ -91,12 +91,18 @@ pub(super) struct Rgb8Row<'a> {
     pixels: &'a mut [u8],
     encoder: Rgb8Encoder,
     background: [u8; 3],
+    /// The last colour encoded and its codes: a flat-shaded run of pixels has one colour,
+    /// encoded once.
+    last: (Vec3, [u8; 3]),
 }
 
 impl RowTarget for Rgb8Row<'_> {
     #[inline]
     fn covered(&mut self, x: usize, color: Vec3, _: f32, _: u32) {
-        self.pixels[3 * x..3 * x + 3].copy_from_slice(&self.encoder.encode(color));
+        if color != self.last.0 {
+            self.last = (color, self.encoder.encode(color));
+        }
+        self.pixels[3 * x..3 * x + 3].copy_from_slice(&self.last.1);
     }
 
     #[inline]
@@ -121,5 +127,7 @@ pub(super) fn rgb8_rows(
             pixels,
             encoder,
             background,
+            // NaN equals no colour: the first covered pixel is encoded.
+            last: (Vec3::NAN, [0; 3]),
         })
 }

@@ -100,6 +100,34 @@ impl Visibility {
             .for_each_init(
                 || (Vec::with_capacity(width), Vec::with_capacity(width)),
                 |(fragments, colors), (y, ((mut row, nearest), nearest_depth))| {
+                    if P::ONE_COLOR_PER_TRIANGLE {
+                        // One fragment per run of a triangle's pixels, written as it is.
+                        let mut run: Option<(u32, glam::Vec3)> = None;
+                        for (x, &index) in nearest.iter().enumerate() {
+                            if index == NO_TRIANGLE {
+                                row.uncovered(x);
+                                continue;
+                            }
+                            let triangle = self.setups[index as usize].triangle;
+                            let color = match run {
+                                Some((kept, color)) if kept == index => color,
+                                _ => {
+                                    let corners = corners_of(index);
+                                    let frag_coord =
+                                        glam::Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+                                    let color = saturate_rgb(pipeline.fragment(
+                                        &corners[0],
+                                        triangle,
+                                        frag_coord,
+                                    ));
+                                    run = Some((index, color));
+                                    color
+                                }
+                            };
+                            row.covered(x, color, nearest_depth[x], triangle);
+                        }
+                        return;
+                    }
                     // The row in two steps. First the varyings of its covered pixels. The
                     // run of pixels of one triangle being interpolated keeps its corner
                     // varyings, and its edge functions at the next pixel, stepped as the
