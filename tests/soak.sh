@@ -10,7 +10,9 @@
 #
 # Not part of `cargo test` (it takes minutes). Usage:
 #   bash tests/soak.sh [SECONDS=600] [BINARY=target/release/shadelab]
-# with WARMUP (60), LIMIT_MIB (64) and OUT (target/soak/rss.csv) from the environment.
+# with WARMUP (60), LIMIT_MIB (64) and OUT (target/soak/rss.csv) from the environment, and
+# SHADELAB_SOAK_ACTIONS (indices into soak.rs's ACTIONS, for example 4,7) to take only
+# those actions.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 

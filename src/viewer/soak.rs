@@ -49,6 +49,24 @@ const MESHES: [MeshKind; 6] = [
     MeshKind::Cylinder,
 ];
 
+/// Whether the soak takes action `action` (an index into [`ACTIONS`]): all of them, or
+/// those `SHADELAB_SOAK_ACTIONS` lists (indices, comma-separated), to find which one a
+/// growth of memory comes with.
+fn chosen(action: usize) -> bool {
+    static CHOSEN: std::sync::OnceLock<Option<Vec<usize>>> = std::sync::OnceLock::new();
+    CHOSEN
+        .get_or_init(|| {
+            let list = std::env::var("SHADELAB_SOAK_ACTIONS").ok()?;
+            Some(
+                list.split(',')
+                    .filter_map(|n| n.trim().parse().ok())
+                    .collect(),
+            )
+        })
+        .as_ref()
+        .is_none_or(|list| list.contains(&action))
+}
+
 /// Applies frame `frame`'s input to `state`: the orbit, and on every
 /// [`FRAMES_PER_ACTION`]th frame the next action. Returns that action's name.
 pub fn step(state: &mut ViewerState, frame: u64) -> Option<&'static str> {
@@ -60,6 +78,9 @@ pub fn step(state: &mut ViewerState, frame: u64) -> Option<&'static str> {
     }
     let round = frame / FRAMES_PER_ACTION - 1;
     let action = (round % ACTIONS.len() as u64) as usize;
+    if !chosen(action) {
+        return None;
+    }
     // Each action's value goes round its range over the run.
     let turn = (round / ACTIONS.len() as u64) as usize;
     let scene = &mut state.settings.scene;

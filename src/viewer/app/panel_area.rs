@@ -160,7 +160,7 @@ impl ViewerApp {
     /// Panel `i`'s pixels: a GPU paint callback for the shaded panels, the analytic
     /// reference and the normal-error view where there is a GPU; else, and for the other
     /// teaching views, a texture (the derivative and error views drawn by the GPU's compute
-    /// passes where it has them).
+    /// passes where it has them and is not a software adapter).
     fn draw_panel(&mut self, ui: &egui::Ui, i: usize, viewport: egui::Rect, ppp: f32) {
         let painter = ui.painter_at(viewport);
         let scene = view::panel_scene(&self.state.settings, i, aspect_of(viewport));
@@ -224,7 +224,9 @@ impl ViewerApp {
         }
         let size = view::panel_pixels(viewport, ppp);
         let key = PanelKey::new(&self.view(), i, size);
-        let gpu = self.renderer.uses_gpu().then(|| {
+        // The derivative and error views draw the mesh: on a software adapter the CPU
+        // rasterizer does that too (lavapipe's draws grow memory, see `shades_on_gpu`).
+        let gpu = self.renderer.shades_on_gpu().then(|| {
             self.renderer
                 .export_backend(&self.state.prepared, self.state.generation)
         });

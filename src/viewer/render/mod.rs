@@ -2,7 +2,7 @@
 //! panels, the reference and the normal-error view), or images shown as textures
 //! ([`texture`], with [`image`]: everything where there is no GPU, drawn by the CPU
 //! rasterizer; the derivative and error views, drawn by shading-gpu's compute passes where
-//! the GPU has them; the scanline view, on the CPU).
+//! the GPU has them and is not a software adapter; the scanline view, on the CPU).
 //! A lost GPU device, or any GPU error egui's frame did not catch, switches the panels to
 //! the CPU for the rest of the run, and the status line says why.
 

@@ -1,6 +1,7 @@
 //! Panels shown as egui textures: every panel where there is no GPU (drawn by the CPU
 //! rasterizer), the derivative and error views (by shading-gpu's compute passes where the
-//! viewer's GPU has them, read back once; else by the CPU), and the scanline view (CPU).
+//! viewer's GPU has them and is not a software adapter, read back once; else by the CPU),
+//! and the scanline view (CPU).
 //! Each is kept until its [`PanelKey`] changes: a teaching view whose inputs did not change
 //! is not redrawn.
 
