@@ -1,7 +1,8 @@
 //! The viewer in the browser: eframe's web runner on the page's canvas (`index.html`),
 //! drawing with wgpu (WebGPU where the browser has it, else WebGL2), or, if neither
 //! starts, with OpenGL (WebGL) and the CPU rasterizer for the panels. The link can name a
-//! lesson or a built-in scene: `#lesson=4`, `#scene=teapot`.
+//! lesson or a built-in scene, or ask for the CPU rasterizer: `#lesson=4`, `#scene=teapot`,
+//! `#renderer=cpu`.
 
 use std::sync::{Arc, Mutex};
 
@@ -11,7 +12,9 @@ use eframe::web_sys;
 use super::ViewerApp;
 use super::args::ViewArgs;
 
-/// What a link's fragment asks for: `#lesson=N` and/or `#scene=NAME` (joined by `&`).
+/// What a link's fragment asks for: `#lesson=N`, `#scene=NAME`, `#exercise=N` and
+/// `#renderer=cpu` (the panels drawn by the CPU rasterizer in the page, as where the
+/// page's GPU does not start), joined by `&`.
 #[must_use]
 pub fn args_from_fragment(fragment: &str) -> ViewArgs {
     let mut args = ViewArgs::default();
@@ -20,6 +23,7 @@ pub fn args_from_fragment(fragment: &str) -> ViewArgs {
             Some(("lesson", n)) => args.lesson = n.trim().parse().ok(),
             Some(("scene", name)) => args.example = Some(name.trim().to_string()),
             Some(("exercise", n)) => args.exercise = n.trim().parse().ok(),
+            Some(("renderer", "cpu")) => args.cpu = true,
             _ => {}
         }
     }
@@ -44,15 +48,22 @@ pub fn start() {
         };
         let mut result = Err(eframe::wasm_bindgen::JsValue::NULL);
         let mut reasons = Vec::new();
-        for renderer in [eframe::Renderer::Wgpu, eframe::Renderer::Glow] {
+        let linked = args_from_fragment(&fragment);
+        // `#renderer=cpu`: WebGL draws the window, the CPU rasterizer the panels.
+        let renderers = if linked.cpu {
+            vec![eframe::Renderer::Glow]
+        } else {
+            vec![eframe::Renderer::Wgpu, eframe::Renderer::Glow]
+        };
+        for renderer in renderers {
             let options = eframe::WebOptions {
                 renderer,
                 depth_buffer: 32,
                 ..Default::default()
             };
             let args = ViewArgs {
-                cpu: renderer == eframe::Renderer::Glow,
-                ..args_from_fragment(&fragment)
+                cpu: linked.cpu || renderer == eframe::Renderer::Glow,
+                ..linked.clone()
             };
             result = eframe::WebRunner::new()
                 .start(
@@ -101,5 +112,7 @@ mod tests {
         assert_eq!(args_from_fragment("").lesson, None);
         assert_eq!(args_from_fragment("#lesson=x").lesson, None);
         assert_eq!(args_from_fragment("#exercise=3").exercise, Some(3));
+        assert!(args_from_fragment("#lesson=1&renderer=cpu").cpu);
+        assert!(!args_from_fragment("#renderer=gpu").cpu);
     }
 }

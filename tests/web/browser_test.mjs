@@ -367,6 +367,29 @@ if (lab.state) {
 }
 check(lab.errors.length === 0, `no page errors in the shader lab (${lab.errors.join(' | ')})`);
 
+// The CPU rasterizer in the page (#renderer=cpu): frames while the camera is dragged round,
+// each of which redraws every panel.
+const cpu = await open('#renderer=cpu', 'cpu-panels');
+check(cpu.state !== null && /CPU/.test(cpu.state?.renderer ?? ''),
+  `#renderer=cpu draws the panels with the CPU rasterizer (${cpu.state?.renderer})`);
+if (cpu.state) {
+  const p = cpu.state.panels[2];
+  const [cx, cy] = [p.x + p.w / 2, p.y + p.h / 2];
+  await cpu.page.mouse.move(cx, cy);
+  await cpu.page.mouse.down();
+  const t0 = Date.now();
+  const f0 = (await readState(cpu.page)).frames;
+  for (let k = 0; Date.now() - t0 < 8000; k++) {
+    await cpu.page.mouse.move(cx + 60 * Math.sin(k / 6), cy);
+    await cpu.page.waitForTimeout(10);
+  }
+  const frames = (await readState(cpu.page)).frames - f0;
+  await cpu.page.mouse.up();
+  console.log(`CPU-panel frame in headless Chromium (camera dragged): ${frames > 0 ? ((Date.now() - t0) / frames).toFixed(1) : 'n/a'} ms a frame over ${frames} frames`);
+  check(frames > 0, 'dragging the camera draws frames');
+}
+check(cpu.errors.length === 0, `no page errors with the CPU rasterizer (${cpu.errors.join(' | ')})`);
+
 await browser.close();
 server.close();
 console.log(failures.length === 0 ? 'browser test: all passed' : `browser test: ${failures.length} failed`);

@@ -82,7 +82,11 @@ impl PanelRenderer {
                 }
             }
             None if cpu_requested => Kind::Cpu {
-                reason: "chosen with --renderer cpu".into(),
+                reason: if cfg!(target_arch = "wasm32") {
+                    "in the page, with WebGL for the window".into()
+                } else {
+                    "chosen with --renderer cpu".into()
+                },
             },
             None => Kind::Cpu {
                 reason: "no usable wgpu adapter".into(),
