@@ -117,7 +117,7 @@ pub fn run(frames: usize, gpu: Option<&mut Backend>) -> Result<Vec<SkipRow>> {
     let mut integer = scene.clone();
     integer.material.shininess = 64.0;
     both_ways(
-        "integer shininess by squaring, not powf",
+        "pow left out where the specular term changes no code",
         "bunny, Phong, h = 64",
         &integer,
         &phong,

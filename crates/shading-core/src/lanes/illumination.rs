@@ -163,10 +163,12 @@ impl PreparedLighting {
             constant += material.ambient * lighting.ambient;
         }
         let shininess = material.shininess.max(0.0);
+        // The scalar path's skips, taken as it takes them (`skip_unneeded_work`).
+        let skip = lighting.skip_unneeded_work;
         let lit: Vec<_> = lighting
             .lights
             .iter()
-            .filter(|light| !light.is_dark())
+            .filter(|light| !(skip && light.is_dark()))
             .collect();
         let specular_lights = lit
             .iter()
@@ -178,9 +180,10 @@ impl PreparedLighting {
             .into_iter()
             .map(|light| {
                 let specular = material.specular * light.specular;
-                let specular = (terms.specular && specular != Vec3::ZERO).then_some(specular);
+                let specular =
+                    (terms.specular && !(skip && specular == Vec3::ZERO)).then_some(specular);
                 let strongest = specular.map_or(0.0, |s| f64::from(s.max_element()));
-                let cosine_visible = if !lighting.skip_unneeded_work || shininess == 0.0 {
+                let cosine_visible = if !skip || shininess == 0.0 {
                     0.0
                 } else {
                     (invisible / strongest).powf(1.0 / f64::from(shininess)) as f32
