@@ -19,20 +19,10 @@ use shading_core::image::Rgb8Image;
 use shading_core::lanes::FragmentStage;
 use shading_core::raster::{self, FrameUniforms, Target, Visibility};
 use shading_core::render::PreparedMesh;
-use shading_core::scene::{MeshKind, Scene};
+use shading_core::scene::Scene;
 use shading_core::shading::{ShadingMode, ShadingOptions};
 
 const SIZE: u32 = 1024;
-
-fn scenes() -> Vec<(&'static str, Scene)> {
-    let mut icosphere = Scene::default();
-    icosphere.mesh.kind = MeshKind::Icosphere;
-    icosphere.mesh.subdivisions = 5;
-    let bunny_path =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/bunny.toml");
-    let bunny = Scene::load(&bunny_path).expect("assets/scenes/bunny.toml");
-    vec![("bunny", bunny), ("icosphere", icosphere)]
-}
 
 /// Draws one frame of `scene` into `image`; with `keep`, from the coverage of the last.
 fn draw(
@@ -78,7 +68,7 @@ fn main() {
     );
     let stages = [("scalar", FragmentStage::Scalar), ("lanes", lanes)];
     let mut rows = Vec::new();
-    for (mesh, scene) in scenes() {
+    for (mesh, scene) in common::icosphere_and_bunny() {
         let scene = scene.in_render_space();
         let prepared = PreparedMesh::new(&scene).unwrap();
         let mut image = Rgb8Image::new(SIZE, SIZE, [0; 3]);

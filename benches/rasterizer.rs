@@ -18,18 +18,7 @@ use std::hint::black_box;
 use criterion::Throughput;
 use shadelab::backend::{Backend, RendererChoice};
 use shading_core::render::PreparedMesh;
-use shading_core::scene::{MeshKind, Scene};
 use shading_core::shading::{ShadingMode, ShadingOptions};
-
-fn scenes() -> Vec<(&'static str, Scene)> {
-    let mut icosphere = Scene::default();
-    icosphere.mesh.kind = MeshKind::Icosphere;
-    icosphere.mesh.subdivisions = 5;
-    let bunny_path =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/bunny.toml");
-    let bunny = Scene::load(&bunny_path).expect("assets/scenes/bunny.toml");
-    vec![("icosphere", icosphere), ("bunny", bunny)]
-}
 
 fn mode_name(mode: ShadingMode) -> String {
     mode.label().to_lowercase()
@@ -57,7 +46,7 @@ fn main() {
     );
 
     let mut configurations = Vec::new();
-    for (mesh, scene) in scenes() {
+    for (mesh, scene) in common::icosphere_and_bunny() {
         let prepared = PreparedMesh::new(&scene).unwrap();
         cpu.set_mesh(&prepared);
         gpu.set_mesh(&prepared);

@@ -11,6 +11,7 @@ use std::time::SystemTime;
 use criterion::Criterion;
 use shading_core::glam::Vec3;
 use shading_core::mesh::Mesh;
+use shading_core::scene::{MeshKind, Scene};
 
 /// Where criterion writes its estimates (and where the ratios are read back from).
 fn output_dir() -> PathBuf {
@@ -105,4 +106,17 @@ pub fn to_obj(mesh: &Mesh) -> String {
         let _ = writeln!(text, "f {a} {b} {c}");
     }
     text
+}
+
+/// The rasterizer benches' two meshes: the icosphere at level 5 (20,480 triangles) and the
+/// Stanford bunny scene.
+#[must_use]
+pub fn icosphere_and_bunny() -> Vec<(&'static str, Scene)> {
+    let mut icosphere = Scene::default();
+    icosphere.mesh.kind = MeshKind::Icosphere;
+    icosphere.mesh.subdivisions = 5;
+    let bunny_path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/bunny.toml");
+    let bunny = Scene::load(&bunny_path).expect("assets/scenes/bunny.toml");
+    vec![("icosphere", icosphere), ("bunny", bunny)]
 }
