@@ -937,51 +937,69 @@ fn every_output_gets_the_users_permissions() {
     }
 }
 
-/// `shadelab animate` to `output`, sent SIGINT (what Ctrl+C sends) once its first progress
-/// line says frames are being rendered: by then its Ctrl+C handler is installed. Returns
-/// its exit status and stderr. A run that finished before the signal arrived is run again
-/// with more frames; never passed off as interrupted.
+/// Runs `command`, sends it SIGINT (what Ctrl+C sends) as soon as a line of its stderr
+/// starts with `line_start` (by then its Ctrl+C handler is installed), and returns its
+/// exit status and stderr.
+#[cfg(unix)]
+fn interrupted_at(mut command: Command, line_start: &str) -> (std::process::ExitStatus, String) {
+    use std::io::{BufRead, BufReader};
+    let mut child = command
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run shadelab");
+    let mut lines = BufReader::new(child.stderr.take().unwrap()).lines();
+    let mut log = String::new();
+    let mut reached = false;
+    for line in lines.by_ref() {
+        let line = line.unwrap();
+        log.push_str(&line);
+        log.push('\n');
+        if line.starts_with(line_start) {
+            reached = true;
+            break;
+        }
+    }
+    assert!(
+        reached,
+        "no line starts with {line_start:?} before the end:\n{log}"
+    );
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("run kill");
+    assert!(kill.success(), "kill -INT failed");
+    for line in lines {
+        log.push_str(&line.unwrap());
+        log.push('\n');
+    }
+    (child.wait().unwrap(), log)
+}
+
+/// The line of an interrupted run's `log` that says so; its `status` must be 130.
+#[cfg(unix)]
+fn interrupted_line(status: std::process::ExitStatus, log: &str) -> &str {
+    assert_eq!(status.code(), Some(130), "{status}:\n{log}");
+    log.lines()
+        .find(|l| l.contains("interrupted"))
+        .unwrap_or_else(|| panic!("no line says it was interrupted:\n{log}"))
+}
+
+/// `shadelab animate` to `output`, sent SIGINT once its first progress line says frames are
+/// being rendered. A run that finished before the signal arrived is run again with more
+/// frames; never passed off as interrupted.
 #[cfg(unix)]
 fn animate_interrupted(output: &Path) -> (std::process::ExitStatus, String) {
-    use std::io::{BufRead, BufReader};
     for frames in [400, 2000] {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_shadelab"))
+        let mut command = Command::new(env!("CARGO_BIN_EXE_shadelab"));
+        command
             .args(["animate", &scene("sphere.toml"), "-o"])
             .arg(output)
             .args(["--sweep", "orbit", "--renderer", "cpu", "--frames"])
             .arg(frames.to_string())
-            .args(["--width", "256", "--height", "256"])
-            .env("XDG_RUNTIME_DIR", std::env::temp_dir())
-            .stdout(std::process::Stdio::null())
-            .stderr(std::process::Stdio::piped())
-            .spawn()
-            .expect("run shadelab");
-        let mut lines = BufReader::new(child.stderr.take().unwrap()).lines();
-        let mut log = String::new();
-        let mut rendering = false;
-        for line in lines.by_ref() {
-            let line = line.unwrap();
-            log.push_str(&line);
-            log.push('\n');
-            if line.starts_with("shadelab animate: frame ") {
-                rendering = true;
-                break;
-            }
-        }
-        assert!(
-            rendering,
-            "no progress line on stderr before the end:\n{log}"
-        );
-        let kill = Command::new("kill")
-            .args(["-INT", &child.id().to_string()])
-            .status()
-            .expect("run kill");
-        assert!(kill.success(), "kill -INT failed");
-        for line in lines {
-            log.push_str(&line.unwrap());
-            log.push('\n');
-        }
-        let status = child.wait().unwrap();
+            .args(["--width", "256", "--height", "256"]);
+        let (status, log) = interrupted_at(command, "shadelab animate: frame ");
         if status.success() {
             eprintln!("{frames} frames were done before SIGINT arrived; again with more");
             continue;
@@ -989,6 +1007,34 @@ fn animate_interrupted(output: &Path) -> (std::process::ExitStatus, String) {
         return (status, log);
     }
     panic!("shadelab animate finished before SIGINT arrived every time, even with 2000 frames");
+}
+
+/// Ctrl+C while `shadelab bench` times the skips (its last phase) stops it there: within
+/// the skip being timed, not after all of them, with 130, a line saying where it was, and
+/// no file written.
+#[cfg(unix)]
+#[test]
+fn ctrl_c_stops_bench_while_it_times_the_skips() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("bench");
+    let mut command = Command::new(env!("CARGO_BIN_EXE_shadelab"));
+    command.args(["bench", "--quick", "--out"]).arg(&out);
+    let (status, log) = interrupted_at(command, "shadelab bench: timing the skips");
+    let line = interrupted_line(status, &log);
+    assert!(
+        line.starts_with("shadelab bench: interrupted while timing the skips (")
+            && line.ends_with("timed); nothing was written"),
+        "{line}"
+    );
+    // The CPU rasterizer alone has six skips to time; the signal came before the first
+    // was done, and the run stopped in the one it was timing.
+    let timed = log.lines().filter(|l| l.starts_with("[skip ")).count();
+    assert!(timed < 6, "every skip was timed before it stopped:\n{log}");
+    assert!(
+        !out.exists() || names_in(&out).is_empty(),
+        "{:?}",
+        names_in(&out)
+    );
 }
 
 /// Every name in `dir`, hidden ones (a partial file's) included.
@@ -1006,11 +1052,7 @@ fn ctrl_c_stops_animate_with_130_and_writes_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let apng = out(&dir, "orbit.png");
     let (status, log) = animate_interrupted(&apng);
-    assert_eq!(status.code(), Some(130), "{status}:\n{log}");
-    let line = log
-        .lines()
-        .find(|l| l.contains("interrupted"))
-        .unwrap_or_else(|| panic!("no line says it was interrupted:\n{log}"));
+    let line = interrupted_line(status, &log);
     assert!(
         // While rendering ("after k of n frames"), or while encoding (before writing).
         (line.starts_with("shadelab animate: interrupted after ")

@@ -87,15 +87,29 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
+/// Where [`run_all`] is, for its progress callback.
+pub enum Step<'a> {
+    /// Configuration `done` of `total` of the sweep is measured.
+    Configuration {
+        done: usize,
+        total: usize,
+        row: &'a Row,
+    },
+    /// A frame of the skips is about to be timed.
+    SkipFrame,
+    /// A skip is timed.
+    Skip(&'a skips::SkipRow),
+}
+
 /// Runs the sweep and then the skips: everything `shadelab bench` writes. `progress` is
-/// told each finished configuration and may stop the run there (an error then).
+/// told each step and may stop the run there (an error then: nothing is returned).
 pub fn run_all(
     quick: bool,
-    mut progress: impl FnMut(usize, usize, &Row) -> ControlFlow<()>,
+    mut progress: impl FnMut(Step<'_>) -> ControlFlow<()>,
 ) -> Result<Report> {
     let mut stopped = None;
     let (rows, renderer_note, mut gpu) = run(quick, |done, total, row| {
-        let flow = progress(done, total, row);
+        let flow = progress(Step::Configuration { done, total, row });
         if flow.is_break() {
             stopped = Some(total);
         }
@@ -107,7 +121,9 @@ pub fn run_all(
             rows.len()
         );
     }
-    let skips = skips::run(sweep_settings(quick).1, gpu.as_mut())?;
+    let skips = skips::run(sweep_settings(quick).1, gpu.as_mut(), &mut |timed| {
+        progress(timed.map_or(Step::SkipFrame, Step::Skip))
+    })?;
     Ok(Report {
         rows,
         renderer_note,

@@ -3,6 +3,7 @@
 //! `crates/shading-core/tests/skips.rs`; here only their cost is measured.
 
 use std::fmt::Write as _;
+use std::ops::ControlFlow;
 use std::path::Path;
 use std::time::Instant;
 
@@ -30,17 +31,49 @@ pub struct SkipRow {
 
 const SIZE: u32 = 512;
 
-fn median_ms(frames: usize, mut frame: impl FnMut()) -> f64 {
-    frame();
-    let mut times: Vec<f64> = (0..frames)
-        .map(|_| {
+/// The skips were stopped part-way (Ctrl+C, the viewer's Stop): nothing of them is kept.
+#[derive(Debug)]
+pub struct Stopped;
+
+impl std::fmt::Display for Stopped {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("stopped while timing the skips")
+    }
+}
+
+impl std::error::Error for Stopped {}
+
+/// Times frames for the skips, asking `keep_going` before each frame whether to go on
+/// (`None`), and telling it each finished row (`Some`).
+struct Timer<'a> {
+    frames: usize,
+    keep_going: &'a mut dyn FnMut(Option<&SkipRow>) -> ControlFlow<()>,
+    rows: Vec<SkipRow>,
+}
+
+impl Timer<'_> {
+    /// The median of `frames` frames after a warm-up frame; [`Stopped`] as soon as
+    /// `keep_going` says so.
+    fn median_ms(&mut self, mut frame: impl FnMut()) -> Result<f64, Stopped> {
+        let mut times = Vec::with_capacity(self.frames);
+        for k in 0..=self.frames {
+            if (self.keep_going)(None).is_break() {
+                return Err(Stopped);
+            }
             let start = Instant::now();
             frame();
-            start.elapsed().as_secs_f64() * 1000.0
-        })
-        .collect();
-    times.sort_by(f64::total_cmp);
-    times[times.len() / 2]
+            if k > 0 {
+                times.push(start.elapsed().as_secs_f64() * 1000.0);
+            }
+        }
+        times.sort_by(f64::total_cmp);
+        Ok(times[times.len() / 2])
+    }
+
+    fn push(&mut self, row: SkipRow) {
+        let _ = (self.keep_going)(Some(&row));
+        self.rows.push(row);
+    }
 }
 
 /// The Stanford bunny of assets/, built into the binary so the bench runs from anywhere.
@@ -72,21 +105,34 @@ fn cpu_frame(scene: &Scene, prepared: &PreparedMesh, options: &ShadingOptions, s
 }
 
 /// Times every skip on the CPU rasterizer at 512x512 (and the mesh upload on `gpu`, when
-/// there is one).
-pub fn run(frames: usize, gpu: Option<&mut Backend>) -> Result<Vec<SkipRow>> {
+/// there is one), `frames` frames each way. `keep_going` is asked before every frame
+/// whether to go on (`None`; a break stops the timing there, with a [`Stopped`] error)
+/// and is told each row as it is timed (`Some`).
+pub fn run(
+    frames: usize,
+    gpu: Option<&mut Backend>,
+    keep_going: &mut dyn FnMut(Option<&SkipRow>) -> ControlFlow<()>,
+) -> Result<Vec<SkipRow>> {
     let (scene, prepared) = bunny_scene()?;
     let phong = ShadingOptions {
         mode: ShadingMode::Phong,
         ..scene.shading
     };
-    let mut rows = Vec::new();
-    let mut both_ways = |skip, name, scene: &Scene, options: &ShadingOptions| {
-        rows.push(SkipRow {
+    let mut timer = Timer {
+        frames,
+        keep_going,
+        rows: Vec::new(),
+    };
+    let mut both_ways = |skip, name, scene: &Scene, options: &ShadingOptions| -> Result<()> {
+        let with_ms = timer.median_ms(|| cpu_frame(scene, &prepared, options, true))?;
+        let without_ms = timer.median_ms(|| cpu_frame(scene, &prepared, options, false))?;
+        timer.push(SkipRow {
             skip,
             scene: name,
-            with_ms: median_ms(frames, || cpu_frame(scene, &prepared, options, true)),
-            without_ms: median_ms(frames, || cpu_frame(scene, &prepared, options, false)),
+            with_ms,
+            without_ms,
         });
+        Ok(())
     };
 
     let mut no_specular = scene.clone();
@@ -96,7 +142,7 @@ pub fn run(frames: usize, gpu: Option<&mut Backend>) -> Result<Vec<SkipRow>> {
         "bunny, Phong, k_S = 0",
         &no_specular,
         &phong,
-    );
+    )?;
 
     let mut dark_lights = scene.clone();
     for k in 0..7 {
@@ -112,7 +158,7 @@ pub fn run(frames: usize, gpu: Option<&mut Backend>) -> Result<Vec<SkipRow>> {
         "bunny, Phong, 1 lit + 7 dark lights",
         &dark_lights,
         &phong,
-    );
+    )?;
 
     let mut integer = scene.clone();
     integer.material.shininess = 64.0;
@@ -121,31 +167,35 @@ pub fn run(frames: usize, gpu: Option<&mut Backend>) -> Result<Vec<SkipRow>> {
         "bunny, Phong, h = 64",
         &integer,
         &phong,
-    );
+    )?;
 
     let no_cull = ShadingOptions {
         cull_back_faces: false,
         ..phong
     };
-    rows.push(SkipRow {
+    let with_ms = timer.median_ms(|| cpu_frame(&scene, &prepared, &phong, true))?;
+    let without_ms = timer.median_ms(|| cpu_frame(&scene, &prepared, &no_cull, true))?;
+    timer.push(SkipRow {
         skip: "back-face culling",
         scene: "bunny, Phong",
-        with_ms: median_ms(frames, || cpu_frame(&scene, &prepared, &phong, true)),
-        without_ms: median_ms(frames, || cpu_frame(&scene, &prepared, &no_cull, true)),
+        with_ms,
+        without_ms,
     });
 
     let flat = ShadingOptions {
         mode: ShadingMode::Flat,
         ..scene.shading
     };
-    rows.push(SkipRow {
+    let with_ms = timer.median_ms(|| cpu_frame(&scene, &prepared, &flat, true))?;
+    let without_ms = timer.median_ms(|| {
+        let rebuilt = PreparedMesh::from_mesh(prepared.mesh.clone(), &mut Vec::new(), &scene);
+        cpu_frame(&scene, &rebuilt, &flat, true);
+    })?;
+    timer.push(SkipRow {
         skip: "vertex normals and face data only on mesh change",
         scene: "bunny, flat",
-        with_ms: median_ms(frames, || cpu_frame(&scene, &prepared, &flat, true)),
-        without_ms: median_ms(frames, || {
-            let rebuilt = PreparedMesh::from_mesh(prepared.mesh.clone(), &mut Vec::new(), &scene);
-            cpu_frame(&scene, &rebuilt, &flat, true);
-        }),
+        with_ms,
+        without_ms,
     });
 
     let three_panels = |with_hidden: bool| {
@@ -164,11 +214,13 @@ pub fn run(frames: usize, gpu: Option<&mut Backend>) -> Result<Vec<SkipRow>> {
             cpu_frame(&scene, &prepared, &options, true);
         }
     };
-    rows.push(SkipRow {
+    let with_ms = timer.median_ms(|| three_panels(false))?;
+    let without_ms = timer.median_ms(|| three_panels(true))?;
+    timer.push(SkipRow {
         skip: "hidden panels not rendered",
         scene: "bunny, 3 panels shown, a hidden 4th (Phong)",
-        with_ms: median_ms(frames, || three_panels(false)),
-        without_ms: median_ms(frames, || three_panels(true)),
+        with_ms,
+        without_ms,
     });
 
     if let Some(gpu) = gpu.filter(|g| g.is_gpu()) {
@@ -179,16 +231,16 @@ pub fn run(frames: usize, gpu: Option<&mut Backend>) -> Result<Vec<SkipRow>> {
             }
             std::hint::black_box(gpu.render(&scene, &prepared, &phong, SIZE, SIZE).ok());
         };
-        let with_ms = median_ms(frames, || frame(false));
-        let without_ms = median_ms(frames, || frame(true));
-        rows.push(SkipRow {
+        let with_ms = timer.median_ms(|| frame(false))?;
+        let without_ms = timer.median_ms(|| frame(true))?;
+        timer.push(SkipRow {
             skip: "GPU buffers only on mesh change",
             scene: "bunny, Phong, GPU incl. read-back",
             with_ms,
             without_ms,
         });
     }
-    Ok(rows)
+    Ok(timer.rows)
 }
 
 /// The skips as a Markdown section.

@@ -4,6 +4,7 @@ use std::ops::ControlFlow;
 
 use super::args::BenchArgs;
 use super::progress::{Interrupted, Progress, interrupted};
+use crate::bench::Step;
 
 /// Runs the bench; returns what to print.
 pub fn run(b: &BenchArgs) -> anyhow::Result<String> {
@@ -19,30 +20,46 @@ pub fn run(b: &BenchArgs) -> anyhow::Result<String> {
     super::progress::catch_interrupts();
     let mut bar: Option<Progress> = None;
     let mut measured = (0, 0);
-    let report = crate::bench::run_all(b.quick, |done, total, row| {
-        measured = (done, total);
-        let bar = bar.get_or_insert_with(|| {
-            let bar = Progress::new("shadelab bench", total, "configurations");
-            bar.println(&format!(
-                "shadelab bench: {total} configurations ({}), then the skips",
-                if b.quick { "--quick" } else { "full sweep" }
-            ));
-            bar
-        });
-        bar.println(&format!(
-            "[{done}/{total}] {} level {} {} {} {}x{}: {:.2} ms, RMSE {:.3}",
-            row.mesh,
-            row.level,
-            row.mode.label(),
-            row.renderer,
-            row.width,
-            row.height,
-            row.time_ms,
-            row.rmse
-        ));
-        bar.advance(done);
-        if done == total {
-            bar.message("timing the skips");
+    let mut skips_timed = 0;
+    let report = crate::bench::run_all(b.quick, |step| {
+        match step {
+            Step::Configuration { done, total, row } => {
+                measured = (done, total);
+                let bar = bar.get_or_insert_with(|| {
+                    let bar = Progress::new("shadelab bench", total, "configurations");
+                    bar.println(&format!(
+                        "shadelab bench: {total} configurations ({}), then the skips",
+                        if b.quick { "--quick" } else { "full sweep" }
+                    ));
+                    bar
+                });
+                bar.println(&format!(
+                    "[{done}/{total}] {} level {} {} {} {}x{}: {:.2} ms, RMSE {:.3}",
+                    row.mesh,
+                    row.level,
+                    row.mode.label(),
+                    row.renderer,
+                    row.width,
+                    row.height,
+                    row.time_ms,
+                    row.rmse
+                ));
+                bar.advance(done);
+                if done == total {
+                    bar.message("timing the skips");
+                    bar.plain("shadelab bench: timing the skips");
+                }
+            }
+            Step::SkipFrame => {}
+            Step::Skip(row) => {
+                skips_timed += 1;
+                if let Some(bar) = &bar {
+                    bar.println(&format!(
+                        "[skip {skips_timed}] {} ({}): {:.2} ms with, {:.2} ms without",
+                        row.skip, row.scene, row.with_ms, row.without_ms
+                    ));
+                }
+            }
         }
         if interrupted() {
             ControlFlow::Break(())
@@ -50,11 +67,11 @@ pub fn run(b: &BenchArgs) -> anyhow::Result<String> {
             ControlFlow::Continue(())
         }
     });
-    // Ctrl+C during the skips is seen here, before any file is written.
+    // Ctrl+C is seen here, before any file is written.
     if interrupted() {
         let (done, total) = measured;
-        let when = if done == total {
-            " while timing the skips".to_string()
+        let when = if total > 0 && done == total {
+            format!(" while timing the skips ({skips_timed} timed)")
         } else {
             format!(" after {done} of {total} configurations")
         };
