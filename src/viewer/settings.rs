@@ -389,3 +389,95 @@ impl Settings {
         });
     }
 }
+
+/// Why the settings were not saved, on the error line until a save succeeds again.
+#[cfg(target_arch = "wasm32")]
+pub const NOT_SAVED: &str = "Settings not saved: the browser's storage for this page is full. \
+    They are kept while the page is open; Save scene... keeps the scene as a file, and \
+    clearing this site's data in the browser's settings makes room.";
+/// Why the settings were not saved, on the error line until a save succeeds again.
+#[cfg(not(target_arch = "wasm32"))]
+pub const NOT_SAVED: &str = "Settings not saved: the settings store did not keep them. \
+    They are kept while the viewer is open; Save scene... keeps the scene as a file.";
+
+/// Saves `settings` in `storage` under eframe's key for the app, as `eframe::set_value`
+/// does, and reads them back: whether the store kept them. The browser's local storage
+/// refuses a write when the page's share of it is full, and eframe only logs that; the
+/// settings would then be lost at the next visit.
+pub fn store(storage: &mut dyn eframe::Storage, settings: &Settings) -> bool {
+    let Ok(text) = ron::ser::to_string(settings) else {
+        return false;
+    };
+    storage.set_string(eframe::APP_KEY, text.clone());
+    storage.get_string(eframe::APP_KEY).as_deref() == Some(text.as_str())
+}
+
+#[cfg(test)]
+mod tests {
+    use std::collections::HashMap;
+
+    use super::*;
+
+    /// A store with room for `capacity` bytes in all, refusing a write that does not fit
+    /// (the browser's local storage, full).
+    struct SmallStore {
+        capacity: usize,
+        items: HashMap<String, String>,
+    }
+
+    impl eframe::Storage for SmallStore {
+        fn get_string(&self, key: &str) -> Option<String> {
+            self.items.get(key).cloned()
+        }
+
+        fn set_string(&mut self, key: &str, value: String) {
+            let others: usize = self
+                .items
+                .iter()
+                .filter(|(k, _)| k.as_str() != key)
+                .map(|(k, v)| k.len() + v.len())
+                .sum();
+            if others + key.len() + value.len() <= self.capacity {
+                self.items.insert(key.to_string(), value);
+            }
+        }
+
+        fn remove_string(&mut self, key: &str) {
+            self.items.remove(key);
+        }
+
+        fn flush(&mut self) {}
+    }
+
+    #[test]
+    fn store_says_whether_the_settings_were_kept_and_they_load_back() {
+        let mut settings = Settings::default();
+        let mut roomy = SmallStore {
+            capacity: usize::MAX,
+            items: HashMap::new(),
+        };
+        assert!(store(&mut roomy, &settings));
+        assert_eq!(
+            eframe::get_value::<Settings>(&roomy, eframe::APP_KEY),
+            Some(settings.clone())
+        );
+
+        // Full: the earlier settings stay in the store, and the new ones are reported lost.
+        let used = roomy.items[eframe::APP_KEY].len() + eframe::APP_KEY.len();
+        roomy.capacity = used;
+        settings.export_folder = Some("/home/teacher/slides".into());
+        assert!(!store(&mut roomy, &settings));
+        assert_eq!(
+            eframe::get_value::<Settings>(&roomy, eframe::APP_KEY),
+            Some(Settings::default())
+        );
+
+        // Room again: saved.
+        roomy.capacity = usize::MAX;
+        assert!(store(&mut roomy, &settings));
+        assert_eq!(
+            eframe::get_value::<Settings>(&roomy, eframe::APP_KEY),
+            Some(settings)
+        );
+    }
+}

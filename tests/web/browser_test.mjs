@@ -10,6 +10,8 @@
 //     (Ctrl+S) offers a PNG download of the panels with their labels;
 //   - the settings survive a reload (a dropped OBJ is asked for again), and a new
 //     `#lesson=2` in the address opens lesson 2;
+//   - full local storage: the error line says the settings were not saved, and with room
+//     again they are;
 //   - `#exercise=2` opens the Shader lab with its "My shader" panel showing the mesh; a
 //     keystroke that breaks the shader shows its error and keeps the last program, and
 //     undoing it compiles a new one.
@@ -299,6 +301,51 @@ if (first.state) {
   }
   check((linked?.lesson ?? '').startsWith('2.'), `a new #lesson=2 opens lesson 2 (got ${linked?.lesson})`);
   await shot(first.page, 'lesson-2-by-link');
+
+  // Full local storage: the settings are not saved (eframe only logs the failed write),
+  // and the error line says so; with room again they are saved and the message goes.
+  // The settings' own item is removed first, so that no save of them can fit.
+  const filled = await first.page.evaluate(() => {
+    localStorage.removeItem('app');
+    let chunk = 'x'.repeat(1 << 20);
+    let bytes = 0;
+    for (let k = 0; chunk.length > 0;) {
+      try {
+        localStorage.setItem(`shadelab-test-fill-${k}`, chunk);
+        bytes += chunk.length;
+        k++;
+      } catch (e) {
+        chunk = chunk.slice(0, chunk.length >> 1);
+      }
+    }
+    return bytes;
+  });
+  console.log(`local storage filled with ${(filled / 1048576).toFixed(1)} MiB`);
+  // The page saves every 3 s, on frames.
+  const waitFor = async (test) => {
+    let state = null;
+    const t0 = Date.now();
+    while (Date.now() - t0 < 20000) {
+      await wiggle(first.page, first.state.panels[0], 5);
+      state = await readState(first.page);
+      if (test(state)) break;
+    }
+    return state;
+  };
+  const full = await waitFor((s) => (s.error ?? '').startsWith('Settings not saved'));
+  check((full.error ?? '').includes("storage for this page is full")
+      && await first.page.evaluate(() => localStorage.getItem('app') === null),
+    `full local storage says the settings were not saved (error ${full.error})`);
+  await shot(first.page, 'storage-full');
+  await first.page.evaluate(() => {
+    for (const key of Object.keys(localStorage)) {
+      if (key.startsWith('shadelab-test-fill-')) localStorage.removeItem(key);
+    }
+  });
+  const room = await waitFor((s) => s.status === 'settings saved');
+  check(room.status === 'settings saved' && !(room.error ?? '').startsWith('Settings not saved')
+      && await first.page.evaluate(() => localStorage.getItem('app') !== null),
+    `with room again the settings are saved (status ${room.status}, error ${room.error})`);
 }
 check(first.errors.length === 0, `no page errors (${first.errors.join(' | ')})`);
 await first.page.close();

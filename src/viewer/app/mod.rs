@@ -217,7 +217,8 @@ impl eframe::App for ViewerApp {
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         if !self.script.is_scripted() {
-            eframe::set_value(storage, eframe::APP_KEY, &self.state.settings);
+            let kept = super::settings::store(storage, &self.state.settings);
+            self.state.settings_saved(kept);
         }
     }
 

@@ -108,6 +108,18 @@ impl ViewerState {
         &self.prepared.render_mesh
     }
 
+    /// Whether the last save kept the settings: if not, the error line says so (until a
+    /// save succeeds again, which the status line then says).
+    pub fn settings_saved(&mut self, kept: bool) {
+        let said = self.error.as_deref() == Some(settings::NOT_SAVED);
+        if !kept && !said {
+            self.error = Some(settings::NOT_SAVED.to_string());
+        } else if kept && said {
+            self.error = None;
+            self.status = Some("settings saved".into());
+        }
+    }
+
     /// Everything the mesh and its normals reported, typed.
     #[must_use]
     pub fn warnings(&self) -> &[MeshWarning] {
