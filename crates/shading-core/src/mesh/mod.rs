@@ -184,6 +184,14 @@ impl Mesh {
         let mut sum = DVec3::ZERO;
         let at = |c: usize| self.positions[self.corner_positions[c] as usize].as_dvec3();
         let origin = at(corners.start);
+        if corners.len() == 3 {
+            // The sum below for a triangle, whose other two terms are exactly zero.
+            let c = corners.start;
+            return (at(c + 1) - origin)
+                .cross(at(c + 2) - origin)
+                .try_normalize()
+                .map(|v| v.as_vec3());
+        }
         // Each edge (corner, next corner), the last one closing the polygon (compared, not
         // `% n`: an integer division per corner is slow next to the cross product).
         for c in corners.clone() {

@@ -26,7 +26,9 @@ mod split;
 mod triangle;
 
 use split::{one_vertex_per_position, split_by_first_use};
-pub use triangle::{corner_weighted_normal, try_face_normal};
+pub use triangle::{
+    corner_weighted_normal, triangle_angle_weighted, triangle_max_weighted, try_face_normal,
+};
 
 /// Per-position vertex normals of `mesh`, all faces shared (no crease), for measuring
 /// weightings against an analytic surface. Positions used by no usable face get `None`.
@@ -52,6 +54,21 @@ fn corner_sums(mesh: &Mesh, weighting: NormalWeighting) -> Vec<DVec3> {
     let pos = |c: usize| mesh.positions[mesh.corner_positions[c] as usize].as_dvec3();
     per_polygon_corner(mesh, DVec3::ZERO, |p, out| {
         let corners = mesh.polygon_corners(p);
+        // A triangle's corners share their work (and need no Newell sum).
+        if corners.len() == 3 && matches!(weighting, NormalWeighting::Angle | NormalWeighting::Max)
+        {
+            let (a, b, c) = (
+                pos(corners.start),
+                pos(corners.start + 1),
+                pos(corners.start + 2),
+            );
+            out.copy_from_slice(&if weighting == NormalWeighting::Angle {
+                triangle_angle_weighted(a, b, c)
+            } else {
+                triangle_max_weighted(a, b, c)
+            });
+            return;
+        }
         // The corners after and before corner c, around the polygon (compared, not `% n`:
         // an integer division per corner is slow next to the rest).
         let next = |c: usize| {
