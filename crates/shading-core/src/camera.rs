@@ -2,7 +2,7 @@
 //! world and view space, view looking down -z, clip depth 0..1, y up in NDC), and the orbit
 //! camera the viewer drives. No UI types here.
 
-use glam::{Mat4, Vec3, Vec4};
+use glam::{Mat4, Vec2, Vec3, Vec4};
 use serde::{Deserialize, Serialize};
 
 /// A pinhole camera as written in a scene file.
@@ -83,15 +83,45 @@ impl Camera {
     /// the top) of a `width` x `height` image: origin and unit direction.
     #[must_use]
     pub fn ray_through_pixel(&self, x: f32, y: f32, width: u32, height: u32) -> (Vec3, Vec3) {
+        self.pixel_rays(width, height).through(x, y)
+    }
+
+    /// The rays through the pixels of a `width` x `height` image, with the inverse
+    /// projection computed once for all of them (what [`Camera::ray_through_pixel`] gives,
+    /// bit for bit).
+    #[must_use]
+    pub fn pixel_rays(&self, width: u32, height: u32) -> PixelRays {
         let aspect = width as f32 / height.max(1) as f32;
-        let ndc_x = 2.0 * x / width.max(1) as f32 - 1.0;
-        let ndc_y = 1.0 - 2.0 * y / height.max(1) as f32;
-        let world_from_clip = self.clip_from_world(aspect).inverse();
-        let near = world_from_clip * Vec4::new(ndc_x, ndc_y, 0.0, 1.0);
-        let far = world_from_clip * Vec4::new(ndc_x, ndc_y, 1.0, 1.0);
+        PixelRays {
+            world_from_clip: self.clip_from_world(aspect).inverse(),
+            eye: self.eye,
+            forward: self.forward(),
+            size: Vec2::new(width.max(1) as f32, height.max(1) as f32),
+        }
+    }
+}
+
+/// The rays through the pixels of one image: [`Camera::pixel_rays`].
+#[derive(Clone, Copy, Debug)]
+pub struct PixelRays {
+    world_from_clip: Mat4,
+    eye: Vec3,
+    forward: Vec3,
+    size: Vec2,
+}
+
+impl PixelRays {
+    /// The world-space ray through pixel position `(x, y)` (pixel centres at +0.5, row 0 at
+    /// the top): origin and unit direction.
+    #[must_use]
+    pub fn through(&self, x: f32, y: f32) -> (Vec3, Vec3) {
+        let ndc_x = 2.0 * x / self.size.x - 1.0;
+        let ndc_y = 1.0 - 2.0 * y / self.size.y;
+        let near = self.world_from_clip * Vec4::new(ndc_x, ndc_y, 0.0, 1.0);
+        let far = self.world_from_clip * Vec4::new(ndc_x, ndc_y, 1.0, 1.0);
         let near = near.truncate() / near.w;
         let far = far.truncate() / far.w;
-        (self.eye, (far - near).normalize_or(self.forward()))
+        (self.eye, (far - near).normalize_or(self.forward))
     }
 }
 

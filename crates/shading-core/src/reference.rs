@@ -118,6 +118,7 @@ impl PatchReference {
         let (near, far) = (camera.near, camera.far);
         let row_len = width as usize;
         let mesh = &visibility.render_mesh;
+        let rays = camera.pixel_rays(width, height);
         framebuffer
             .color
             .par_chunks_mut(row_len.max(1))
@@ -130,8 +131,7 @@ impl PatchReference {
                     if t == NO_TRIANGLE {
                         continue;
                     }
-                    let (origin, dir) =
-                        camera.ray_through_pixel(x as f32 + 0.5, y as f32 + 0.5, width, height);
+                    let (origin, dir) = rays.through(x as f32 + 0.5, y as f32 + 0.5);
                     let (origin, dir) = (origin.as_dvec3(), dir.as_dvec3());
                     let corners =
                         mesh.triangles[t as usize].map(|v| mesh.positions[v as usize].as_dvec3());
@@ -271,6 +271,7 @@ pub fn render_reference(
     let view_from_world = camera.view_from_world();
     let (near, far) = (camera.near, camera.far);
     let row_len = width as usize;
+    let rays = camera.pixel_rays(width, height);
     framebuffer
         .color
         .par_chunks_mut(row_len)
@@ -279,8 +280,7 @@ pub fn render_reference(
         .enumerate()
         .for_each(|(y, ((color, depth), ids))| {
             for x in 0..width as usize {
-                let (origin, dir) =
-                    camera.ray_through_pixel(x as f32 + 0.5, y as f32 + 0.5, width, height);
+                let (origin, dir) = rays.through(x as f32 + 0.5, y as f32 + 0.5);
                 // Only what lies between the near and far planes is visible, as for the mesh.
                 let cos = dir.dot(forward).max(1e-6);
                 let Some(t) = intersect(surface, origin, dir, near / cos, far / cos) else {
