@@ -102,7 +102,7 @@ impl ViewerApp {
         let mut app = Self {
             state: ViewerState::new(settings),
             renderer: PanelRenderer::new(cc.wgpu_render_state.as_ref(), args.cpu, args.gpu_panels),
-            texture_panels: TexturePanels::new(cc.wgpu_render_state.is_some()),
+            texture_panels: TexturePanels::default(),
             input: PanelInput::default(),
             layouts: Vec::new(),
             windows: Windows::default(),

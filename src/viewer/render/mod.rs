@@ -6,7 +6,6 @@
 //! A lost GPU device, or any GPU error egui's frame did not catch, switches the panels to
 //! the CPU for the rest of the run, and the status line says why.
 
-pub mod blit;
 pub mod gpu;
 pub mod image;
 pub mod texture;
@@ -72,10 +71,10 @@ impl PanelRenderer {
                 rs.device.on_uncaptured_error(Arc::new(move |error| {
                     report(&slot, format!("GPU error: {error}"));
                 }));
-                let mut renderer = rs.renderer.write();
-                renderer.callback_resources.insert(ViewerGpu::new(rs));
-                renderer.callback_resources.insert(blit::PanelBlit::new(rs));
-                drop(renderer);
+                rs.renderer
+                    .write()
+                    .callback_resources
+                    .insert(ViewerGpu::new(rs));
                 Kind::Gpu {
                     adapter: AdapterDescription::from_info(&rs.adapter.get_info()),
                     render_state: rs.clone(),

@@ -3,34 +3,24 @@
 //! viewer's GPU has them and is not a software adapter, read back once; else by the CPU),
 //! and the scanline view (CPU).
 //! Each is kept until its [`PanelKey`] changes: a teaching view whose inputs did not change
-//! is not redrawn. On the wgpu window the pixels reach the screen through [`super::blit`]
-//! (one texel a pixel); on the OpenGL one (`--renderer cpu`, the browser's fallback) as egui
-//! textures.
-
-use std::sync::Arc;
+//! is not redrawn.
+//! They are shown as egui textures. A paint callback copying each panel one texel to a
+//! pixel is faster on lavapipe (the idle default scene 64 against 104 ms a frame, orbiting
+//! 81 against 121) but grows the process's memory there as lavapipe's other draws do (a
+//! 300 s soak run: 86 MiB after the warm-up, against 27 MiB with textures), so it is not
+//! used.
 
 use eframe::egui::{self, Color32, Rect};
-use eframe::egui_wgpu;
 use shading_core::image::Rgb8Image;
 
 use super::super::panel_meshes::PanelMeshes;
-use super::blit::BlitCallback;
 use super::image::{PanelKey, PanelView, panel_image};
 use crate::backend::Backend;
-
-/// How a CPU-drawn panel's pixels reach the window.
-enum Shown {
-    /// An egui texture (the OpenGL window).
-    Texture(egui::TextureHandle),
-    /// RGBA pixels for [`BlitCallback`] (the wgpu window), with the render count that
-    /// made them (its generation: uploaded once).
-    Blit { pixels: Arc<[u8]>, generation: u64 },
-}
 
 /// One CPU-drawn panel.
 struct CpuPanel {
     key: PanelKey,
-    shown: Shown,
+    texture: egui::TextureHandle,
     image: Rgb8Image,
     caption: Option<String>,
 }
@@ -39,32 +29,21 @@ struct CpuPanel {
 pub struct TexturePanels {
     slots: [Option<CpuPanel>; 4],
     backend: Backend,
-    /// Whether the window is wgpu's, with [`super::blit::PanelBlit`] in its callback
-    /// resources.
-    blit: bool,
     /// How many panel images were rendered (the reactive-repaint tests read it).
     pub renders: u64,
 }
 
 impl Default for TexturePanels {
     fn default() -> Self {
-        Self::new(false)
+        Self {
+            slots: Default::default(),
+            backend: Backend::cpu().sharing_visibility(),
+            renders: 0,
+        }
     }
 }
 
 impl TexturePanels {
-    /// `blit`: the window is wgpu's, with [`super::blit::PanelBlit`] in its callback
-    /// resources.
-    #[must_use]
-    pub fn new(blit: bool) -> Self {
-        Self {
-            slots: Default::default(),
-            backend: Backend::cpu().sharing_visibility(),
-            blit,
-            renders: 0,
-        }
-    }
-
     /// Paints panel `i` into `viewport`, rendering it first if `key` changed: the
     /// derivative and error views with `gpu` where given, everything else with the CPU. A
     /// failure is written into the panel, never a crash.
@@ -90,28 +69,21 @@ impl TexturePanels {
             };
             match panel_image(&key, meshes, backend) {
                 Ok(rendered) => {
-                    let shown = if self.blit {
-                        Shown::Blit {
-                            pixels: to_rgba(&rendered.image),
-                            generation: self.renders,
+                    let color = to_color_image(&rendered.image);
+                    let texture = match slot.take() {
+                        Some(mut old) => {
+                            old.texture.set(color, egui::TextureOptions::LINEAR);
+                            old.texture
                         }
-                    } else {
-                        let color = to_color_image(&rendered.image);
-                        Shown::Texture(match slot.take().map(|p| p.shown) {
-                            Some(Shown::Texture(mut texture)) => {
-                                texture.set(color, egui::TextureOptions::LINEAR);
-                                texture
-                            }
-                            _ => ctx.load_texture(
-                                format!("panel {i}"),
-                                color,
-                                egui::TextureOptions::LINEAR,
-                            ),
-                        })
+                        None => ctx.load_texture(
+                            format!("panel {i}"),
+                            color,
+                            egui::TextureOptions::LINEAR,
+                        ),
                     };
                     *slot = Some(CpuPanel {
                         key,
-                        shown,
+                        texture,
                         image: rendered.image,
                         caption: rendered.caption,
                     });
@@ -129,28 +101,9 @@ impl TexturePanels {
                 }
             }
         }
-        match slot {
-            Some(CpuPanel {
-                shown: Shown::Texture(texture),
-                ..
-            }) => {
-                let uv = Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
-                painter.image(texture.id(), viewport, uv, Color32::WHITE);
-            }
-            Some(CpuPanel {
-                shown: Shown::Blit { pixels, generation },
-                image,
-                ..
-            }) => {
-                let callback = BlitCallback {
-                    slot: i,
-                    size: [image.width, image.height],
-                    generation: *generation,
-                    pixels: pixels.clone(),
-                };
-                painter.add(egui_wgpu::Callback::new_paint_callback(viewport, callback));
-            }
-            None => {}
+        if let Some(panel) = slot {
+            let uv = Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+            painter.image(panel.texture.id(), viewport, uv, Color32::WHITE);
         }
     }
 
@@ -173,14 +126,6 @@ impl TexturePanels {
             *slot = None;
         }
     }
-}
-
-fn to_rgba(image: &Rgb8Image) -> Arc<[u8]> {
-    image
-        .pixels
-        .chunks_exact(3)
-        .flat_map(|p| [p[0], p[1], p[2], 255])
-        .collect()
 }
 
 fn to_color_image(image: &Rgb8Image) -> egui::ColorImage {
