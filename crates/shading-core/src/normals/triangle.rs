@@ -57,7 +57,7 @@ pub fn corner_weighted_normal(weighting: NormalWeighting, a: DVec3, b: DVec3, c:
 /// at its corners `a`, `b` and `c`: what [`corner_weighted_normal`] gives at each corner
 /// under [`NormalWeighting::Angle`], up to rounding, with the work shared: one cross
 /// product and its length for all three corners, the edge lengths once, two angles by
-/// [`corner_angle`] and the third as pi minus them. A corner whose sine is not above 1e-6
+/// `corner_angle` and the third as pi minus them. A corner whose sine is not above 1e-6
 /// (the triangle is a sliver there) contributes nothing, as there.
 #[must_use]
 pub fn triangle_angle_weighted(a: DVec3, b: DVec3, c: DVec3) -> [DVec3; 3] {
@@ -114,7 +114,7 @@ pub fn triangle_max_weighted(a: DVec3, b: DVec3, c: DVec3) -> [DVec3; 3] {
 /// The angle between `e1` and `e2`, in [0, pi], given `cross_length` = |e1 x e2|; without
 /// `atan2`. With L = |e1| |e2| and d = e1 . e2, the half angle's tangent is
 /// |e1 x e2| / (L + d) when d >= 0 (an angle up to pi/2), and the supplement's is
-/// |e1 x e2| / (L - d) otherwise: either is in [0, 1], where [`atan_unit`] holds, and
+/// |e1 x e2| / (L - d) otherwise: either is in [0, 1], where `atan_unit` holds, and
 /// neither subtracts nearly equal numbers. Within 5e-8 rad of the exact angle (measured:
 /// 2.7e-8 at most, tested).
 #[must_use]
