@@ -1,10 +1,10 @@
 //! OBJ loading and vertex normals on a generated one-million-triangle mesh.
 //!
-//! - `obj_1m/shadelab`: shading-core's `load_obj` (read, pre-scan, tobj parse, every value
-//!   checked, polygons merged and triangulated) plus area-weighted vertex normals, i.e.
-//!   everything between the file and a mesh ready to shade;
+//! - `obj_1m/shadelab`: shading-core's `load_obj` (read, the parallel parse, every value
+//!   checked, polygons triangulated) plus area-weighted vertex normals, i.e. everything
+//!   between the file and a mesh ready to shade;
 //! - `obj_1m/tobj`: tobj's bare parse of the same file with the same options.
-//!   Target: shadelab at most 1.5x tobj.
+//!   Target: shadelab at most 1.0x tobj.
 //! - `normals_1m/<weighting>`: `build_render_mesh` for each weighting.
 
 mod common;
@@ -56,7 +56,7 @@ fn main() {
     c.final_summary();
 
     common::print_ratio(
-        "OBJ load + validation + normals / tobj bare parse (target <= 1.5)",
+        "OBJ load + validation + normals / tobj bare parse (target <= 1.0)",
         ("obj_1m", "shadelab"),
         ("obj_1m", "tobj"),
     );

@@ -6,6 +6,11 @@
 //! panic becomes an error rather than a crash. After parsing: NaN or infinite coordinates,
 //! out-of-range indices and empty meshes are errors; short and zero-area faces are dropped
 //! with counted warnings.
+//!
+//! The text of most files is parsed on every core by [`parallel`], which gives exactly the
+//! polygons tobj's parse gives and hands tobj whatever is outside the subset it reads.
+
+mod parallel;
 
 use std::borrow::Cow;
 use std::io::BufReader;
@@ -138,9 +143,9 @@ pub fn load_obj(path: &Path, options: &ObjOptions) -> Result<(Mesh, Vec<MeshWarn
 /// Parses and validates OBJ data; `path` is used only to name the source in messages.
 ///
 /// The steps, each its own function below: refuse what is too large or not text, decode
-/// the text, parse it with tobj (and scan it for what tobj does not report), merge the
-/// models into one polygon list checking every value, drop the faces without area, and
-/// keep the authored normals only when every face has valid ones.
+/// the text, parse it into one polygon list checking every value (in parallel, or with
+/// tobj and a scan for what tobj does not report), drop the faces without area, and keep
+/// the authored normals only when every face has valid ones.
 pub fn parse_obj(
     bytes: &[u8],
     path: &Path,
@@ -160,11 +165,19 @@ pub fn parse_obj(
     }
     let mut warnings = Vec::new();
     let text = decode_text(bytes, &mut warnings);
-    let (models, scan) = parse_with_tobj(&text, path, &mut warnings)?;
-    let mut polygons = merge_models(&models, &text, path)?;
-    let short_faces = polygons.short_faces.max(scan.short_faces);
-    if short_faces > 0 {
-        warnings.push(MeshWarning::ShortFacesDropped(short_faces));
+    let parsed = match parallel::parse(&text) {
+        Some(parsed) => parsed,
+        None => parse_with_tobj(&text, path)?,
+    };
+    if parsed.materials_ignored {
+        warnings.push(MeshWarning::MaterialsIgnored);
+    }
+    if parsed.objects > 1 {
+        warnings.push(MeshWarning::ObjectsMerged(parsed.objects));
+    }
+    let mut polygons = parsed.polygons;
+    if polygons.short_faces > 0 {
+        warnings.push(MeshWarning::ShortFacesDropped(polygons.short_faces));
     }
     let dropped = polygons.drop_faces_without_area();
     if dropped > 0 {
@@ -179,7 +192,7 @@ pub fn parse_obj(
         Ok(normals) => Some(normals),
         Err(why) => {
             // Files without any normals are common; only report partial or broken ones.
-            if models.iter().any(|m| !m.mesh.normals.is_empty()) {
+            if parsed.authored_normals {
                 warnings.push(MeshWarning::AuthoredNormalsDropped(why));
             }
             None
@@ -217,15 +230,28 @@ fn decode_text<'a>(bytes: &'a [u8], warnings: &mut Vec<MeshWarning>) -> Cow<'a, 
     }
 }
 
-/// tobj's parse of `text` (never of an MTL file, and under `catch_unwind`) and, beside it
-/// on another thread, one pass over the text for what tobj does not report: `usemtl` lines
-/// (materials are ignored) and faces with fewer than three corners (which it drops
-/// silently).
-fn parse_with_tobj(
-    text: &str,
-    path: &Path,
-    warnings: &mut Vec<MeshWarning>,
-) -> Result<(Vec<tobj::Model>, TextScan), MeshError> {
+/// The polygons of an OBJ text, and what the parse found beside them.
+#[derive(Debug, PartialEq)]
+struct Parsed {
+    polygons: Polygons,
+    /// Objects (tobj's models) merged into one mesh.
+    objects: usize,
+    /// The file names materials (`mtllib` or `usemtl`), which are ignored.
+    materials_ignored: bool,
+    /// The file has authored normals (used or not).
+    authored_normals: bool,
+}
+
+/// Why authored normals are not used: some faces have none.
+const NO_NORMALS: &str = "some faces have no normals";
+/// Why authored normals are not used: one is missing or broken.
+const BAD_NORMAL: &str = "a normal index is out of range or not finite";
+
+/// tobj's parse of `text` (never of an MTL file, and under `catch_unwind`) merged into one
+/// polygon list, and, beside it on another thread, one pass over the text for what tobj
+/// does not report: `usemtl` lines (materials are ignored) and faces with fewer than three
+/// corners (which it drops silently).
+fn parse_with_tobj(text: &str, path: &Path) -> Result<Parsed, MeshError> {
     let load_options = tobj::LoadOptions {
         single_index: false,
         triangulate: false,
@@ -259,13 +285,14 @@ fn parse_with_tobj(
             });
         }
     };
-    if materials.is_err() || scan.uses_materials {
-        warnings.push(MeshWarning::MaterialsIgnored);
-    }
-    if models.len() > 1 {
-        warnings.push(MeshWarning::ObjectsMerged(models.len()));
-    }
-    Ok((models, scan))
+    let mut polygons = merge_models(&models, text, path)?;
+    polygons.short_faces = polygons.short_faces.max(scan.short_faces);
+    Ok(Parsed {
+        polygons,
+        objects: models.len(),
+        materials_ignored: materials.is_err() || scan.uses_materials,
+        authored_normals: models.iter().any(|m| !m.mesh.normals.is_empty()),
+    })
 }
 
 /// What one pass over the text finds that tobj does not report.
@@ -294,6 +321,7 @@ fn scan_text(text: &str) -> TextScan {
 
 /// tobj's models merged into one indexed polygon list: polygon `i` is
 /// `corners[offsets[i]..offsets[i + 1]]`, indices into `positions`.
+#[derive(Debug, PartialEq)]
 struct Polygons {
     positions: Vec<Vec3>,
     offsets: Vec<u32>,
@@ -336,7 +364,7 @@ fn merge_models(models: &[tobj::Model], text: &str, path: &Path) -> Result<Polyg
         }
         let has_normals = !m.normals.is_empty() && m.normal_indices.len() == m.indices.len();
         if !has_normals && normals_ok.is_ok() {
-            normals_ok = Err("some faces have no normals".to_string());
+            normals_ok = Err(NO_NORMALS.to_string());
         }
         // tobj leaves the arities out when every face is a triangle.
         let all_triangles = m.face_arities.is_empty();
@@ -370,10 +398,7 @@ fn merge_models(models: &[tobj::Model], text: &str, path: &Path) -> Result<Polyg
                             Some(n) if n.iter().all(|c| c.is_finite()) => {
                                 normals.push(Vec3::new(n[0], n[1], n[2]))
                             }
-                            _ => {
-                                normals_ok =
-                                    Err("a normal index is out of range or not finite".to_string())
-                            }
+                            _ => normals_ok = Err(BAD_NORMAL.to_string()),
                         }
                     }
                 }
