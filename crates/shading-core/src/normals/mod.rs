@@ -26,9 +26,8 @@ mod split;
 mod triangle;
 
 use split::{one_vertex_per_position, split_by_first_use};
-pub use triangle::{
-    corner_weighted_normal, triangle_angle_weighted, triangle_max_weighted, try_face_normal,
-};
+pub use triangle::{corner_weighted_normal, try_face_normal};
+use triangle::{triangle_angle_weighted, triangle_max_weighted};
 
 /// Per-position vertex normals of `mesh`, all faces shared (no crease), for measuring
 /// weightings against an analytic surface. Positions used by no usable face get `None`.

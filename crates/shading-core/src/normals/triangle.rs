@@ -60,7 +60,7 @@ pub fn corner_weighted_normal(weighting: NormalWeighting, a: DVec3, b: DVec3, c:
 /// `corner_angle` and the third as pi minus them. A corner whose sine is not above 1e-6
 /// (the triangle is a sliver there) contributes nothing, as there.
 #[must_use]
-pub fn triangle_angle_weighted(a: DVec3, b: DVec3, c: DVec3) -> [DVec3; 3] {
+pub(super) fn triangle_angle_weighted(a: DVec3, b: DVec3, c: DVec3) -> [DVec3; 3] {
     let (ab, ac, bc) = (b - a, c - a, c - b);
     let cross = ab.cross(ac);
     let area = cross.length();
@@ -93,7 +93,7 @@ pub fn triangle_angle_weighted(a: DVec3, b: DVec3, c: DVec3) -> [DVec3; 3] {
 /// rounding, with one cross product for all three corners (each corner's is the same
 /// vector) and each squared edge length once.
 #[must_use]
-pub fn triangle_max_weighted(a: DVec3, b: DVec3, c: DVec3) -> [DVec3; 3] {
+pub(super) fn triangle_max_weighted(a: DVec3, b: DVec3, c: DVec3) -> [DVec3; 3] {
     let (ab, ac, bc) = (b - a, c - a, c - b);
     let cross = ab.cross(ac);
     let (s_ab, s_ac, s_bc) = (

@@ -81,6 +81,39 @@ impl TriangleSetup {
         ]
     }
 
+    /// The pixels of row `y` the triangle covers, `x0..=x1` within its bounds, and the
+    /// edge functions at `x0`; `None` where it covers none. `bias` and `step` are
+    /// [`TriangleSetup::biases`] and [`TriangleSetup::edge_steps`]. Exact: the pixels
+    /// where all three `e + bias >= 0`, found per edge by an integer division instead of a
+    /// test per pixel (each edge function is linear along the row, so where it holds is
+    /// one run, and so is where all three hold).
+    #[inline]
+    pub fn row_span(&self, y: u32, bias: [i64; 3], step: [i64; 3]) -> Option<(u32, u32, [i64; 3])> {
+        let e = self.edges_at(self.min_x, y);
+        let last = i64::from(self.max_x - self.min_x);
+        let (mut first, mut end) = (0i64, last);
+        for k in 0..3 {
+            let (a, d) = (e[k] + bias[k], step[k]);
+            if d > 0 {
+                // Growing: from the first step where a + k d >= 0.
+                if a < 0 {
+                    first = first.max((-a + d - 1) / d);
+                }
+            } else if a < 0 {
+                // Shrinking or constant, and already outside.
+                return None;
+            } else if d < 0 {
+                // Shrinking: up to the last step where a + k d >= 0.
+                end = end.min(a / -d);
+            }
+        }
+        if first > end {
+            return None;
+        }
+        let at_first = [0, 1, 2].map(|k| e[k] + first * step[k]);
+        Some((self.min_x + first as u32, self.min_x + end as u32, at_first))
+    }
+
     /// Screen-space (affine) barycentric weights from the edge functions.
     #[inline]
     pub fn weights(&self, e: [i64; 3]) -> [f32; 3] {
@@ -232,6 +265,70 @@ fn is_top_left(ax: i64, ay: i64, bx: i64, by: i64) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The row spans are exactly the pixels the per-pixel edge test covers, on 20,000
+    /// triangles of every size and shape (slivers, axis-aligned edges, triangles larger
+    /// than the frame and ones that straddle its sides), both windings.
+    #[test]
+    fn row_spans_are_the_pixels_the_edge_test_covers() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f32 / (1u64 << 53) as f32
+        };
+        let (width, height) = (48u32, 40u32);
+        let mut covered_pixels = 0usize;
+        for t in 0..20_000 {
+            let scale = [0.05f32, 0.3, 1.5][t % 3];
+            let mut corner = || {
+                let mut c = glam::Vec4::new(
+                    (next() * 2.0 - 1.0) * scale,
+                    (next() * 2.0 - 1.0) * scale,
+                    0.5,
+                    1.0,
+                );
+                // Snap some corners to a row or column, for edges along the axes.
+                if t % 5 == 0 {
+                    c.y = (c.y * 8.0).round() / 8.0;
+                }
+                ClipVertex {
+                    clip: c,
+                    varying: (),
+                }
+            };
+            let corners = [corner(), corner(), corner()];
+            let Some(s) = setup(&corners, 0, 0, width, height, false) else {
+                continue;
+            };
+            let (bias, step) = (s.biases(), s.edge_steps());
+            for y in s.min_y..=s.max_y {
+                let by_pixel: Vec<u32> = (s.min_x..=s.max_x)
+                    .filter(|&x| {
+                        let e = s.edges_at(x, y);
+                        (0..3).all(|k| e[k] + bias[k] >= 0)
+                    })
+                    .collect();
+                covered_pixels += by_pixel.len();
+                match s.row_span(y, bias, step) {
+                    None => assert!(by_pixel.is_empty(), "triangle {t} row {y}: {by_pixel:?}"),
+                    Some((x0, x1, e)) => {
+                        assert_eq!(
+                            by_pixel,
+                            (x0..=x1).collect::<Vec<_>>(),
+                            "triangle {t} row {y}"
+                        );
+                        assert_eq!(e, s.edges_at(x0, y), "triangle {t} row {y}: edges at x0");
+                    }
+                }
+            }
+        }
+        assert!(
+            covered_pixels > 1_000_000,
+            "the triangles cover pixels ({covered_pixels})"
+        );
+    }
 
     /// Every f32 whose bits are a multiple of 97 (44 million values of every magnitude and
     /// sign, NaNs and infinities included).

@@ -42,8 +42,16 @@ pub(super) trait RowTarget: Send {
     /// Pixel `x` shows render-mesh `triangle` at NDC `depth` with linear `color`, already
     /// clamped to [0, 1].
     fn covered(&mut self, x: usize, color: Vec3, depth: f32, triangle: u32);
-    /// No triangle covers pixel `x`.
-    fn uncovered(&mut self, x: usize);
+    /// No triangle covers the pixels `xs`.
+    fn uncovered(&mut self, xs: std::ops::Range<usize>);
+    /// The pixels `xs` show `triangle` in one colour (flat shading), at NDC `depths`.
+    fn covered_run(
+        &mut self,
+        xs: std::ops::Range<usize>,
+        color: Vec3,
+        depths: &[f32],
+        triangle: u32,
+    );
 }
 
 /// A row of a [`Framebuffer`].
@@ -62,10 +70,23 @@ impl RowTarget for FramebufferRow<'_> {
     }
 
     #[inline]
-    fn uncovered(&mut self, x: usize) {
-        self.color[x] = Vec3::ZERO;
-        self.depth[x] = 1.0;
-        self.triangle[x] = super::framebuffer::NO_TRIANGLE;
+    fn uncovered(&mut self, xs: std::ops::Range<usize>) {
+        self.color[xs.clone()].fill(Vec3::ZERO);
+        self.depth[xs.clone()].fill(1.0);
+        self.triangle[xs].fill(super::framebuffer::NO_TRIANGLE);
+    }
+
+    #[inline]
+    fn covered_run(
+        &mut self,
+        xs: std::ops::Range<usize>,
+        color: Vec3,
+        depths: &[f32],
+        triangle: u32,
+    ) {
+        self.color[xs.clone()].fill(color);
+        self.depth[xs.clone()].copy_from_slice(depths);
+        self.triangle[xs].fill(triangle);
     }
 }
 
@@ -106,8 +127,24 @@ impl RowTarget for Rgb8Row<'_> {
     }
 
     #[inline]
-    fn uncovered(&mut self, x: usize) {
-        self.pixels[3 * x..3 * x + 3].copy_from_slice(&self.background);
+    fn uncovered(&mut self, xs: std::ops::Range<usize>) {
+        fill_codes(&mut self.pixels[3 * xs.start..3 * xs.end], self.background);
+    }
+
+    #[inline]
+    fn covered_run(&mut self, xs: std::ops::Range<usize>, color: Vec3, _: &[f32], _: u32) {
+        if color != self.last.0 {
+            self.last = (color, self.encoder.encode(color));
+        }
+        fill_codes(&mut self.pixels[3 * xs.start..3 * xs.end], self.last.1);
+    }
+}
+
+/// Every pixel of `pixels` (3 bytes each) set to `codes`.
+#[inline]
+fn fill_codes(pixels: &mut [u8], codes: [u8; 3]) {
+    for pixel in pixels.chunks_exact_mut(3) {
+        pixel.copy_from_slice(&codes);
     }
 }
 

@@ -228,16 +228,16 @@ fn cover_triangle(
     let bias = s.biases();
     let dx = s.edge_steps();
     for py in y_start..=y_end {
-        let mut e = s.edges_at(s.min_x, py);
+        let Some((x0, x1, mut e)) = s.row_span(py, bias, dx) else {
+            continue;
+        };
         let row = ((py - band_y0) * width) as usize;
-        for px in s.min_x..=s.max_x {
-            if e[0] + bias[0] >= 0 && e[1] + bias[1] >= 0 && e[2] + bias[2] >= 0 {
-                let z = s.depth(s.weights(e));
-                let i = row + px as usize;
-                if z < depth[i] {
-                    depth[i] = z;
-                    nearest[i] = index;
-                }
+        let span = row + x0 as usize..=row + x1 as usize;
+        for (d, n) in depth[span.clone()].iter_mut().zip(&mut nearest[span]) {
+            let z = s.depth(s.weights(e));
+            if z < *d {
+                *d = z;
+                *n = index;
             }
             e[0] += dx[0];
             e[1] += dx[1];

@@ -101,30 +101,26 @@ impl Visibility {
                 || (Vec::with_capacity(width), Vec::with_capacity(width)),
                 |(fragments, colors), (y, ((mut row, nearest), nearest_depth))| {
                     if P::ONE_COLOR_PER_TRIANGLE {
-                        // One fragment per run of a triangle's pixels, written as it is.
-                        let mut run: Option<(u32, glam::Vec3)> = None;
-                        for (x, &index) in nearest.iter().enumerate() {
+                        // One fragment per run of a triangle's pixels, the run written at
+                        // once.
+                        let mut x = 0;
+                        while x < width {
+                            let index = nearest[x];
+                            let end = x + nearest[x..].iter().take_while(|&&i| i == index).count();
                             if index == NO_TRIANGLE {
-                                row.uncovered(x);
-                                continue;
+                                row.uncovered(x..end);
+                            } else {
+                                let triangle = self.setups[index as usize].triangle;
+                                let corners = corners_of(index);
+                                let frag_coord = glam::Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+                                let color = saturate_rgb(pipeline.fragment(
+                                    &corners[0],
+                                    triangle,
+                                    frag_coord,
+                                ));
+                                row.covered_run(x..end, color, &nearest_depth[x..end], triangle);
                             }
-                            let triangle = self.setups[index as usize].triangle;
-                            let color = match run {
-                                Some((kept, color)) if kept == index => color,
-                                _ => {
-                                    let corners = corners_of(index);
-                                    let frag_coord =
-                                        glam::Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
-                                    let color = saturate_rgb(pipeline.fragment(
-                                        &corners[0],
-                                        triangle,
-                                        frag_coord,
-                                    ));
-                                    run = Some((index, color));
-                                    color
-                                }
-                            };
-                            row.covered(x, color, nearest_depth[x], triangle);
+                            x = end;
                         }
                         return;
                     }
@@ -169,16 +165,14 @@ impl Visibility {
                     let mut next = 0;
                     for (fragment, &color) in fragments.iter().zip(colors.iter()) {
                         let x = fragment.x as usize;
-                        for uncovered in next..x {
-                            row.uncovered(uncovered);
+                        if next < x {
+                            row.uncovered(next..x);
                         }
                         let color = saturate_rgb(color);
                         row.covered(x, color, nearest_depth[x], fragment.triangle);
                         next = x + 1;
                     }
-                    for uncovered in next..width {
-                        row.uncovered(uncovered);
-                    }
+                    row.uncovered(next..width);
                 },
             );
     }
