@@ -124,6 +124,15 @@ fn the_lanes_draw_the_scalar_image_within_one_code() {
                         scene.source
                     );
                     assert_eq!(scalar_fb.triangle, lane_fb.triangle, "the same coverage");
+                    // Flat and Gouraud shade the same colours on both; Gouraud's lanes
+                    // only encode them, to the scalar encode's codes exactly.
+                    if mode != ShadingMode::Phong {
+                        assert!(
+                            scalar == lane,
+                            "{:?} {variant} {mode:?} {interpolation:?}: the lanes' 8-bit encode differs",
+                            scene.source
+                        );
+                    }
                     compared += scalar.pixels.len();
                     differing += scalar
                         .pixels
