@@ -7,7 +7,7 @@
 //! out-of-range indices and empty meshes are errors; short and zero-area faces are dropped
 //! with counted warnings.
 //!
-//! The text of most files is parsed on every core by [`parallel`], which gives exactly the
+//! The text of most files is parsed on every core (`obj/parallel.rs`), which gives exactly the
 //! polygons tobj's parse gives and hands tobj whatever is outside the subset it reads.
 
 mod parallel;
