@@ -7,8 +7,14 @@
 //! - `shade_<mesh>/<mode>_<stage>`: the shading pass alone, from a coverage pass kept
 //!   from the frame before (as when only the lights or the material changed).
 //!
+//! - `split_icosphere<level>/<mode>`: whole frames on lanes of an icosphere of 320
+//!   triangles (level 1: large ones) and of 327,680 (level 7: a pixel or two each), which
+//!   cover nearly the same pixels, so that the two frames' times give the cost of a
+//!   triangle and the cost of a covered pixel apart.
+//!
 //! The run ends with nanoseconds per covered pixel for both, what the rest of the frame
-//! costs (the vertex stage, setup and the coverage pass), and the ratio lanes / scalar.
+//! costs (the vertex stage, setup and the coverage pass), the ratio lanes / scalar, and the
+//! per-triangle and per-pixel costs.
 
 mod common;
 
@@ -131,6 +137,49 @@ fn main() {
         }
         rows.push((mesh, covered, triangles));
     }
+    let mut split = Vec::new();
+    for level in [1u32, 7] {
+        let mut scene = Scene::default();
+        scene.mesh.kind = shading_core::scene::MeshKind::Icosphere;
+        scene.mesh.subdivisions = level;
+        let scene = scene.in_render_space();
+        let prepared = PreparedMesh::new(&scene).unwrap();
+        let mut image = Rgb8Image::new(SIZE, SIZE, [0; 3]);
+        let mut visibility = None;
+        let group_name = format!("split_icosphere{level}");
+        let mut group = c.benchmark_group(&group_name);
+        for mode in ShadingMode::RASTERIZED {
+            let options = ShadingOptions {
+                mode,
+                ..scene.shading
+            };
+            group.bench_function(mode.label().to_lowercase(), |b| {
+                b.iter(|| {
+                    one_thread.install(|| {
+                        draw(
+                            &scene,
+                            &prepared,
+                            &options,
+                            lanes,
+                            &mut image,
+                            &mut visibility,
+                            false,
+                        );
+                    });
+                    black_box(&image);
+                });
+            });
+        }
+        group.finish();
+        let covered = visibility
+            .as_ref()
+            .unwrap()
+            .coverage_mask()
+            .iter()
+            .filter(|c| **c)
+            .count();
+        split.push((group_name, covered, prepared.render_mesh.triangles.len()));
+    }
     c.final_summary();
     for (mesh, covered, triangles) in rows {
         println!("{mesh} {SIZE}x{SIZE}: {covered} covered pixels, {triangles} triangles, 1 thread");
@@ -162,5 +211,28 @@ fn main() {
                 );
             }
         }
+    }
+    // t = a * triangles + b * pixels for the two icospheres: a per triangle, b per pixel.
+    let [(large, p1, t1), (tiny, p7, t7)] = &split[..] else {
+        return;
+    };
+    println!(
+        "cost split, lanes, 1 thread, {SIZE}x{SIZE}: icosphere level 1 ({t1} triangles, {p1} covered pixels), level 7 ({t7} triangles, {p7} covered pixels)"
+    );
+    for mode in ShadingMode::RASTERIZED {
+        let id = mode.label().to_lowercase();
+        let (Some(time1), Some(time7)) =
+            (common::median_ns(large, &id), common::median_ns(tiny, &id))
+        else {
+            continue;
+        };
+        let (p1, t1, p7, t7) = (*p1 as f64, *t1 as f64, *p7 as f64, *t7 as f64);
+        let per_triangle = (time7 * p1 - time1 * p7) / (t7 * p1 - t1 * p7);
+        let per_pixel = (time1 - per_triangle * t1) / p1;
+        println!(
+            "  {id:7}: {:.2} ms and {:.2} ms a frame; {per_triangle:.0} ns per triangle, {per_pixel:.1} ns per covered pixel",
+            time1 / 1e6,
+            time7 / 1e6
+        );
     }
 }
