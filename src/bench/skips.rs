@@ -52,27 +52,45 @@ struct Timer<'a> {
 }
 
 impl Timer<'_> {
-    /// The median of `frames` frames after a warm-up frame; [`Stopped`] as soon as
-    /// `keep_going` says so.
-    fn median_ms(&mut self, mut frame: impl FnMut()) -> Result<f64, Stopped> {
-        let mut times = Vec::with_capacity(self.frames);
+    /// Times `frame(true)` (with the skip) and `frame(false)` (without it) in turns, a
+    /// warm-up frame of each and then `frames` of each, the order of the two swapped every
+    /// turn, so that a slow spell of the machine or a cold start slows both; records the
+    /// medians as the row of `skip` on `scene`. [`Stopped`] as soon as `keep_going` says so.
+    fn time_both(
+        &mut self,
+        skip: &'static str,
+        scene: &'static str,
+        mut frame: impl FnMut(bool),
+    ) -> Result<(), Stopped> {
+        let mut times = [
+            Vec::with_capacity(self.frames),
+            Vec::with_capacity(self.frames),
+        ];
         for k in 0..=self.frames {
-            if (self.keep_going)(None).is_break() {
-                return Err(Stopped);
-            }
-            let start = Instant::now();
-            frame();
-            if k > 0 {
-                times.push(start.elapsed().as_secs_f64() * 1000.0);
+            for with in [k % 2 == 0, k % 2 == 1] {
+                if (self.keep_going)(None).is_break() {
+                    return Err(Stopped);
+                }
+                let start = Instant::now();
+                frame(with);
+                if k > 0 {
+                    times[usize::from(with)].push(start.elapsed().as_secs_f64() * 1000.0);
+                }
             }
         }
-        times.sort_by(f64::total_cmp);
-        Ok(times[times.len() / 2])
-    }
-
-    fn push(&mut self, row: SkipRow) {
+        let [without_ms, with_ms] = times.map(|mut t| {
+            t.sort_by(f64::total_cmp);
+            t[t.len() / 2]
+        });
+        let row = SkipRow {
+            skip,
+            scene,
+            with_ms,
+            without_ms,
+        };
         let _ = (self.keep_going)(Some(&row));
         self.rows.push(row);
+        Ok(())
     }
 }
 
@@ -123,16 +141,10 @@ pub fn run(
         keep_going,
         rows: Vec::new(),
     };
-    let mut both_ways = |skip, name, scene: &Scene, options: &ShadingOptions| -> Result<()> {
-        let with_ms = timer.median_ms(|| cpu_frame(scene, &prepared, options, true))?;
-        let without_ms = timer.median_ms(|| cpu_frame(scene, &prepared, options, false))?;
-        timer.push(SkipRow {
-            skip,
-            scene: name,
-            with_ms,
-            without_ms,
-        });
-        Ok(())
+    let mut both_ways = |skip, name, scene: &Scene, options: &ShadingOptions| {
+        timer.time_both(skip, name, |with| {
+            cpu_frame(scene, &prepared, options, with)
+        })
     };
 
     let mut no_specular = scene.clone();
@@ -173,30 +185,28 @@ pub fn run(
         cull_back_faces: false,
         ..phong
     };
-    let with_ms = timer.median_ms(|| cpu_frame(&scene, &prepared, &phong, true))?;
-    let without_ms = timer.median_ms(|| cpu_frame(&scene, &prepared, &no_cull, true))?;
-    timer.push(SkipRow {
-        skip: "back-face culling",
-        scene: "bunny, Phong",
-        with_ms,
-        without_ms,
-    });
+    timer.time_both("back-face culling", "bunny, Phong", |with| {
+        let options = if with { &phong } else { &no_cull };
+        cpu_frame(&scene, &prepared, options, true);
+    })?;
 
     let flat = ShadingOptions {
         mode: ShadingMode::Flat,
         ..scene.shading
     };
-    let with_ms = timer.median_ms(|| cpu_frame(&scene, &prepared, &flat, true))?;
-    let without_ms = timer.median_ms(|| {
-        let rebuilt = PreparedMesh::from_mesh(prepared.mesh.clone(), &mut Vec::new(), &scene);
-        cpu_frame(&scene, &rebuilt, &flat, true);
-    })?;
-    timer.push(SkipRow {
-        skip: "vertex normals and face data only on mesh change",
-        scene: "bunny, flat",
-        with_ms,
-        without_ms,
-    });
+    timer.time_both(
+        "vertex normals and face data only on mesh change",
+        "bunny, flat",
+        |with| {
+            if with {
+                cpu_frame(&scene, &prepared, &flat, true);
+            } else {
+                let rebuilt =
+                    PreparedMesh::from_mesh(prepared.mesh.clone(), &mut Vec::new(), &scene);
+                cpu_frame(&scene, &rebuilt, &flat, true);
+            }
+        },
+    )?;
 
     let three_panels = |with_hidden: bool| {
         for mode in ShadingMode::RASTERIZED {
@@ -214,14 +224,11 @@ pub fn run(
             cpu_frame(&scene, &prepared, &options, true);
         }
     };
-    let with_ms = timer.median_ms(|| three_panels(false))?;
-    let without_ms = timer.median_ms(|| three_panels(true))?;
-    timer.push(SkipRow {
-        skip: "hidden panels not rendered",
-        scene: "bunny, 3 panels shown, a hidden 4th (Phong)",
-        with_ms,
-        without_ms,
-    });
+    timer.time_both(
+        "hidden panels not rendered",
+        "bunny, 3 panels shown, a hidden 4th (Phong)",
+        |with| three_panels(!with),
+    )?;
 
     if let Some(gpu) = gpu.filter(|g| g.is_gpu()) {
         gpu.set_mesh(&prepared);
@@ -231,14 +238,11 @@ pub fn run(
             }
             std::hint::black_box(gpu.render(&scene, &prepared, &phong, SIZE, SIZE).ok());
         };
-        let with_ms = timer.median_ms(|| frame(false))?;
-        let without_ms = timer.median_ms(|| frame(true))?;
-        timer.push(SkipRow {
-            skip: "GPU buffers only on mesh change",
-            scene: "bunny, Phong, GPU incl. read-back",
-            with_ms,
-            without_ms,
-        });
+        timer.time_both(
+            "GPU buffers only on mesh change",
+            "bunny, Phong, GPU incl. read-back",
+            |with| frame(!with),
+        )?;
     }
     Ok(timer.rows)
 }
