@@ -11,6 +11,10 @@
 //! polygons tobj's parse gives and hands tobj whatever is outside the subset it reads.
 
 mod parallel;
+mod polygons;
+
+pub use polygons::MAX_COORDINATE;
+use polygons::{BAD_NORMAL, NO_NORMALS, Parsed, Polygons};
 
 use std::borrow::Cow;
 use std::io::BufReader;
@@ -22,9 +26,6 @@ use thiserror::Error;
 
 use super::Mesh;
 use crate::warning::MeshWarning;
-
-/// Largest coordinate magnitude accepted: beyond it squared lengths overflow f32.
-pub const MAX_COORDINATE: f32 = 1e18;
 
 /// Options for [`load_obj`].
 #[derive(Clone, Copy, Debug)]
@@ -230,23 +231,6 @@ fn decode_text<'a>(bytes: &'a [u8], warnings: &mut Vec<MeshWarning>) -> Cow<'a, 
     }
 }
 
-/// The polygons of an OBJ text, and what the parse found beside them.
-#[derive(Debug, PartialEq)]
-struct Parsed {
-    polygons: Polygons,
-    /// Objects (tobj's models) merged into one mesh.
-    objects: usize,
-    /// The file names materials (`mtllib` or `usemtl`), which are ignored.
-    materials_ignored: bool,
-    /// The file has authored normals (used or not).
-    authored_normals: bool,
-}
-
-/// Why authored normals are not used: some faces have none.
-const NO_NORMALS: &str = "some faces have no normals";
-/// Why authored normals are not used: one is missing or broken.
-const BAD_NORMAL: &str = "a normal index is out of range or not finite";
-
 /// tobj's parse of `text` (never of an MTL file, and under `catch_unwind`) merged into one
 /// polygon list, and, beside it on another thread, one pass over the text for what tobj
 /// does not report: `usemtl` lines (materials are ignored) and faces with fewer than three
@@ -317,19 +301,6 @@ fn scan_text(text: &str) -> TextScan {
         }
     }
     scan
-}
-
-/// tobj's models merged into one indexed polygon list: polygon `i` is
-/// `corners[offsets[i]..offsets[i + 1]]`, indices into `positions`.
-#[derive(Debug, PartialEq)]
-struct Polygons {
-    positions: Vec<Vec3>,
-    offsets: Vec<u32>,
-    corners: Vec<u32>,
-    /// One normal per corner when every face has valid authored normals; otherwise why not.
-    normals: Result<Vec<Vec3>, String>,
-    /// Faces with fewer than three corners, left out.
-    short_faces: usize,
 }
 
 /// Merges the models, checking every value: coordinates finite and within

@@ -2,7 +2,7 @@
 //! parsed on every core, then joined. It reads the subset of OBJ that meshes from
 //! modelling tools and scanners are written in (`v`, `vn`, `vt` and `f` lines, comments,
 //! and `o`, `g`, `s`, `mtllib` and `usemtl` before or between them) and gives exactly the
-//! polygons that tobj's parse merged by [`super::merge_models`] gives: the same positions
+//! polygons that tobj's parse, merged by the loader, gives: the same positions
 //! in the same order (tobj numbers them in the order the faces first use them, and leaves
 //! out those no face uses), the same corners and the same authored normals. Every float
 //! and index is read by the standard library's `from_str`, as tobj reads them.
@@ -17,7 +17,7 @@
 use glam::Vec3;
 use rayon::prelude::*;
 
-use super::{MAX_COORDINATE, Parsed, Polygons};
+use super::polygons::{BAD_NORMAL, MAX_COORDINATE, NO_NORMALS, Parsed, Polygons};
 
 /// An index a corner does not give (tobj's `MISSING_INDEX`, in 32 bits).
 const MISSING: u32 = u32::MAX;
@@ -50,7 +50,7 @@ struct Piece {
     materials: bool,
 }
 
-/// The polygons of `text` as tobj's parse and [`super::merge_models`] give them, or `None`
+/// The polygons of `text` as tobj's parse and the loader's merge give them, or `None`
 /// when the text is outside the subset this parse reads (see the module's documentation).
 pub(super) fn parse(text: &str) -> Option<Parsed> {
     let pieces: Vec<Piece> = cut_at_lines(text)
@@ -120,7 +120,7 @@ pub(super) fn parse(text: &str) -> Option<Parsed> {
         return None;
     }
     let normals = if file_normals.is_empty() || corners.is_empty() {
-        Err(super::NO_NORMALS.to_string())
+        Err(NO_NORMALS.to_string())
     } else {
         let per_corner: Vec<Vec3> = corners
             .par_iter()
@@ -129,7 +129,7 @@ pub(super) fn parse(text: &str) -> Option<Parsed> {
         if per_corner.par_iter().all(|n| n.is_finite()) {
             Ok(per_corner)
         } else {
-            Err(super::BAD_NORMAL.to_string())
+            Err(BAD_NORMAL.to_string())
         }
     };
     Some(Parsed {
