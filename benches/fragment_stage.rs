@@ -60,6 +60,15 @@ fn draw(
     );
 }
 
+/// The pixels the last frame drawn with `visibility` covered.
+fn covered_pixels(visibility: &Option<Visibility>) -> usize {
+    let mask = visibility
+        .as_ref()
+        .expect("a frame was drawn")
+        .coverage_mask();
+    mask.iter().filter(|c| **c).count()
+}
+
 fn main() {
     let mut c = common::criterion();
     let one_thread = rayon::ThreadPoolBuilder::new()
@@ -88,13 +97,7 @@ fn main() {
             &mut visibility,
             false,
         );
-        let covered = visibility
-            .as_ref()
-            .unwrap()
-            .coverage_mask()
-            .iter()
-            .filter(|c| **c)
-            .count();
+        let covered = covered_pixels(&visibility);
         let triangles = prepared.render_mesh.triangles.len();
         for (kind, keep) in [("frame", false), ("shade", true)] {
             let group_name = format!("{kind}_{mesh}");
@@ -171,13 +174,7 @@ fn main() {
             });
         }
         group.finish();
-        let covered = visibility
-            .as_ref()
-            .unwrap()
-            .coverage_mask()
-            .iter()
-            .filter(|c| **c)
-            .count();
+        let covered = covered_pixels(&visibility);
         split.push((group_name, covered, prepared.render_mesh.triangles.len()));
     }
     c.final_summary();
