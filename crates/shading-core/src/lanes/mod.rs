@@ -33,6 +33,15 @@ impl FragmentStage {
         Self::Lanes(*LEVEL.get_or_init(Level::new))
     }
 
+    /// The instruction set of the lanes; `None` for the scalar stage.
+    #[must_use]
+    pub fn level(self) -> Option<Level> {
+        match self {
+            Self::Scalar => None,
+            Self::Lanes(level) => Some(level),
+        }
+    }
+
     /// What runs the fragment stage, for the bench and the status line.
     #[must_use]
     pub fn description(self) -> &'static str {

@@ -9,7 +9,10 @@
 //! with y up; pixel (x, y) has its centre at (x + 0.5, y + 0.5) with row 0 at the top; a
 //! triangle is front-facing when counter-clockwise in NDC; depth test is `less`.
 
+use fearless_simd::Level;
 use glam::{Vec2, Vec3, Vec4};
+
+use super::run_weights::RunWeights;
 
 /// Values carried from the vertex stage to the fragment stage, blended by weights.
 pub trait Varying: Copy + Send + Sync {
@@ -58,6 +61,29 @@ pub trait Pipeline: Sync {
     fn fragment_row(&self, fragments: &[Fragment<Self::Varying>], y: u32, colors: &mut Vec<Vec3>) {
         fragment_row_scalar(self, fragments, y, colors);
     }
+
+    /// The instruction set this shader's [`Pipeline::fragment_run`] shades eight pixels at
+    /// a time with; `None` when it has no such version, and the shading pass then
+    /// interpolates every pixel itself.
+    fn run_lanes(&self) -> Option<Level> {
+        None
+    }
+
+    /// The fragment stage over a run of adjacent pixels of `triangle` in row `y` from
+    /// column `x`, `corners` its corner varyings and `weights` each pixel's varying
+    /// weights: one linear colour per pixel pushed onto `colors` (the caller clamps
+    /// them). By default [`Pipeline::fragment`] one pixel at a time, the reference for a
+    /// shader's version on lanes ([`fragment_run_scalar`]).
+    fn fragment_run(
+        &self,
+        corners: &[Self::Varying; 3],
+        triangle: u32,
+        weights: &RunWeights,
+        (x, y): (u32, u32),
+        colors: &mut Vec<Vec3>,
+    ) {
+        fragment_run_scalar(self, corners, triangle, weights, (x, y), colors);
+    }
 }
 
 /// A covered pixel of a row, as the shading pass hands it to the fragment stage.
@@ -82,5 +108,23 @@ pub fn fragment_row_scalar<P: Pipeline + ?Sized>(
     colors.extend(fragments.iter().map(|f| {
         let frag_coord = Vec2::new(f.x as f32 + 0.5, y as f32 + 0.5);
         pipeline.fragment(&f.varying, f.triangle, frag_coord)
+    }));
+}
+
+/// [`Pipeline::fragment_run`] one pixel at a time: each pixel's varyings blended from the
+/// corners with its weights, then [`Pipeline::fragment`].
+pub fn fragment_run_scalar<P: Pipeline + ?Sized>(
+    pipeline: &P,
+    corners: &[P::Varying; 3],
+    triangle: u32,
+    weights: &RunWeights,
+    (x, y): (u32, u32),
+    colors: &mut Vec<Vec3>,
+) {
+    let [c0, c1, c2] = corners;
+    colors.extend((0..weights.len()).map(|i| {
+        let frag_coord = Vec2::new((x + i as u32) as f32 + 0.5, y as f32 + 0.5);
+        let varying = P::Varying::weighted(c0, c1, c2, weights.at(i));
+        pipeline.fragment(&varying, triangle, frag_coord)
     }));
 }

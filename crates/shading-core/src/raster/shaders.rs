@@ -5,12 +5,13 @@
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
-use super::pipeline::{Fragment, Pipeline, Varying, fragment_row_scalar};
+use super::pipeline::{Fragment, Pipeline, Varying, fragment_row_scalar, fragment_run_scalar};
+use super::run_weights::RunWeights;
 use crate::camera::Camera;
 use crate::color::saturate_rgb;
 use crate::illumination::{Lighting, Material, illuminate};
 use crate::lanes::illumination::{PreparedLighting, Vec3x8};
-use crate::lanes::{FragmentStage, illumination};
+use crate::lanes::{FragmentStage, Level, illumination};
 use crate::mesh::RenderMesh;
 
 /// What every shader reads besides the mesh: the WGSL `FrameUniforms`.
@@ -140,6 +141,59 @@ impl Pipeline for GouraudShader<'_> {
     fn fragment(&self, color: &Vec3, _: u32, _: Vec2) -> Vec3 {
         *color
     }
+
+    fn run_lanes(&self) -> Option<Level> {
+        self.u.fragment_stage.level()
+    }
+
+    fn fragment_run(
+        &self,
+        corners: &[Vec3; 3],
+        triangle: u32,
+        weights: &RunWeights,
+        start: (u32, u32),
+        colors: &mut Vec<Vec3>,
+    ) {
+        match self.run_lanes() {
+            Some(level) => fearless_simd::dispatch!(
+                level,
+                simd => gouraud_run_lanes(simd, corners, weights, colors)
+            ),
+            None => fragment_run_scalar(self, corners, triangle, weights, start, colors),
+        }
+    }
+}
+
+/// Gouraud's run of pixels on lanes: each pixel's colour `c0 w0 + c1 w1 + c2 w2`, blended
+/// as [`Varying::weighted`] blends it (the same products, summed in the same order), eight
+/// pixels at a time.
+#[inline(always)]
+fn gouraud_run_lanes<S: fearless_simd::Simd>(
+    simd: S,
+    corners: &[Vec3; 3],
+    weights: &RunWeights,
+    colors: &mut Vec<Vec3>,
+) {
+    for start in (0..weights.len()).step_by(8) {
+        let color = blend_lanes(simd, corners, weights, start);
+        let n = (weights.len() - start).min(8);
+        colors.extend_from_slice(&color.to_vec3s()[..n]);
+    }
+}
+
+/// The three corner vectors `c` blended with the weights of pixels `start..start + 8` of
+/// a run: `c0 w0 + c1 w1 + c2 w2` in each lane, the products and sums of
+/// [`Varying::weighted`].
+#[inline(always)]
+fn blend_lanes<S: fearless_simd::Simd>(
+    simd: S,
+    c: &[Vec3; 3],
+    weights: &RunWeights,
+    start: usize,
+) -> Vec3x8<S> {
+    use fearless_simd::SimdBase;
+    let w = |k: usize| fearless_simd::f32x8::from_slice(simd, &weights.w[k][start..start + 8]);
+    Vec3x8::of_scalar(c[0], w(0)) + Vec3x8::of_scalar(c[1], w(1)) + Vec3x8::of_scalar(c[2], w(2))
 }
 
 /// Phong shading's varyings: the interpolated world position and normal.
@@ -237,6 +291,27 @@ impl Pipeline for PhongShader<'_> {
             _ => fragment_row_scalar(self, fragments, y, colors),
         }
     }
+
+    fn run_lanes(&self) -> Option<Level> {
+        self.lanes.as_ref().and(self.u.fragment_stage.level())
+    }
+
+    fn fragment_run(
+        &self,
+        corners: &[PhongVarying; 3],
+        triangle: u32,
+        weights: &RunWeights,
+        start: (u32, u32),
+        colors: &mut Vec<Vec3>,
+    ) {
+        match (self.u.fragment_stage, &self.lanes) {
+            (FragmentStage::Lanes(level), Some(lighting)) => fearless_simd::dispatch!(
+                level,
+                simd => phong_run_lanes(simd, corners, weights, self.renormalize, lighting, colors)
+            ),
+            _ => fragment_run_scalar(self, corners, triangle, weights, start, colors),
+        }
+    }
 }
 
 /// Phong's fragment stage on eight pixels at a time: the same steps as
@@ -256,12 +331,141 @@ fn phong_fragment_lanes<S: fearless_simd::Simd>(
         let position_in_world =
             Vec3x8::from_vec3s(simd, &std::array::from_fn(|i| lane(i).position_in_world));
         let n_in_world = Vec3x8::from_vec3s(simd, &std::array::from_fn(|i| lane(i).n_in_world));
-        let n_in_world = if renormalize {
-            n_in_world.normalize_or_zero()
-        } else {
-            n_in_world
-        };
-        let color = illumination::illuminate(simd, position_in_world, n_in_world, lighting);
+        let color = phong_lanes(simd, position_in_world, n_in_world, renormalize, lighting);
         colors.extend_from_slice(&color.to_vec3s()[..group.len()]);
+    }
+}
+
+/// Phong's run of pixels on lanes: position and normal blended from the corners as
+/// [`PhongVarying::weighted`] blends them, then shaded as [`phong_fragment_lanes`] shades,
+/// eight pixels at a time.
+#[inline(always)]
+fn phong_run_lanes<S: fearless_simd::Simd>(
+    simd: S,
+    corners: &[PhongVarying; 3],
+    weights: &RunWeights,
+    renormalize: bool,
+    lighting: &PreparedLighting,
+    colors: &mut Vec<Vec3>,
+) {
+    let positions = corners.map(|c| c.position_in_world);
+    let normals = corners.map(|c| c.n_in_world);
+    for start in (0..weights.len()).step_by(8) {
+        let position_in_world = blend_lanes(simd, &positions, weights, start);
+        let n_in_world = blend_lanes(simd, &normals, weights, start);
+        let color = phong_lanes(simd, position_in_world, n_in_world, renormalize, lighting);
+        let n = (weights.len() - start).min(8);
+        colors.extend_from_slice(&color.to_vec3s()[..n]);
+    }
+}
+
+/// [`PhongShader::fragment`] on eight pixels: the normal renormalized (when asked), then
+/// the illumination equation.
+#[inline(always)]
+fn phong_lanes<S: fearless_simd::Simd>(
+    simd: S,
+    position_in_world: Vec3x8<S>,
+    n_in_world: Vec3x8<S>,
+    renormalize: bool,
+    lighting: &PreparedLighting,
+) -> Vec3x8<S> {
+    let n_in_world = if renormalize {
+        n_in_world.normalize_or_zero()
+    } else {
+        n_in_world
+    };
+    illumination::illuminate(simd, position_in_world, n_in_world, lighting)
+}
+
+#[cfg(test)]
+mod tests {
+    //! The fragment stage on runs of one triangle's pixels against the per-pixel stages it
+    //! stands in for: Gouraud's blend on lanes gives the scalar colours bit for bit, and
+    //! Phong's run on lanes shades what its per-pixel lanes shade, bit for bit, for runs of
+    //! every length from 1 to 20 (whole groups of eight and tails).
+
+    use super::*;
+    use crate::render::PreparedMesh;
+    use crate::scene::Scene;
+    use crate::shading::Interpolation;
+
+    /// A run of `len` pixels' perspective-correct weights: screen weights moving across a
+    /// triangle whose corners are at different depths, as a row of its pixels sees them.
+    fn run(len: usize, level: Level) -> RunWeights {
+        let mut weights = RunWeights::default();
+        weights.clear();
+        for i in 0..len {
+            let t = (i as f32 + 0.5) / 20.0;
+            weights.push([0.7 - 0.6 * t, 0.1 + 0.5 * t, 0.2 + 0.1 * t]);
+        }
+        weights.finish(level, [1.3, 0.4, 2.1], Interpolation::Perspective);
+        weights
+    }
+
+    fn lanes() -> Level {
+        FragmentStage::detect().level().expect("lanes are detected")
+    }
+
+    #[test]
+    fn gouraud_runs_on_lanes_blend_the_scalar_colours_bit_for_bit() {
+        let scene = Scene::default().in_render_space();
+        let prepared = PreparedMesh::new(&scene).unwrap();
+        let mesh = &prepared.render_mesh;
+        let lighting = scene.lighting();
+        let u = FrameUniforms::new(&scene.camera, 1.0, &scene.material, &lighting);
+        let shader = GouraudShader::new(mesh, &u);
+        assert!(shader.run_lanes().is_some());
+        let corners = [
+            Vec3::new(0.9, 0.1, 0.3),
+            Vec3::new(0.2, 0.8, 0.05),
+            Vec3::new(0.33, 0.5, 1.0),
+        ];
+        for len in 1..=20 {
+            let weights = run(len, lanes());
+            let (mut on_lanes, mut scalar) = (Vec::new(), Vec::new());
+            shader.fragment_run(&corners, 0, &weights, (3, 5), &mut on_lanes);
+            fragment_run_scalar(&shader, &corners, 0, &weights, (3, 5), &mut scalar);
+            assert_eq!(on_lanes.len(), len);
+            assert_eq!(on_lanes, scalar, "a run of {len}");
+        }
+    }
+
+    #[test]
+    fn phong_runs_on_lanes_shade_what_its_pixels_on_lanes_shade() {
+        let scene = Scene::default().in_render_space();
+        let prepared = PreparedMesh::new(&scene).unwrap();
+        let mesh = &prepared.render_mesh;
+        let lighting = scene.lighting();
+        let u = FrameUniforms::new(&scene.camera, 1.0, &scene.material, &lighting);
+        // Three vertices of the mesh, lit, facing the eye and the light.
+        let corners = [0, 1, 2].map(|k| shader_vertex(mesh, &u, mesh.triangles[0][k]));
+        for renormalize in [true, false] {
+            let shader = PhongShader::new(mesh, &u, renormalize);
+            assert!(shader.run_lanes().is_some());
+            for len in 1..=20 {
+                let weights = run(len, lanes());
+                let mut on_run = Vec::new();
+                shader.fragment_run(&corners, 0, &weights, (3, 5), &mut on_run);
+                let [c0, c1, c2] = &corners;
+                let fragments: Vec<_> = (0..len)
+                    .map(|i| Fragment {
+                        x: 3 + i as u32,
+                        triangle: 0,
+                        varying: PhongVarying::weighted(c0, c1, c2, weights.at(i)),
+                    })
+                    .collect();
+                let mut per_pixel = Vec::new();
+                shader.fragment_row(&fragments, 5, &mut per_pixel);
+                assert_eq!(
+                    on_run, per_pixel,
+                    "a run of {len}, renormalize {renormalize}"
+                );
+                assert!(on_run.iter().any(|c| c.max_element() > 0.05), "lit");
+            }
+        }
+    }
+
+    fn shader_vertex(mesh: &RenderMesh, u: &FrameUniforms<'_>, v: u32) -> PhongVarying {
+        PhongShader::new(mesh, u, true).vertex(v).1
     }
 }

@@ -7,7 +7,7 @@ use glam::Vec3;
 use rayon::prelude::*;
 
 use super::framebuffer::Framebuffer;
-use crate::color::{Gamma, Rgb8Encoder};
+use crate::color::{Gamma, Rgb8Encoder, saturate_rgb};
 use crate::image::Rgb8Image;
 
 /// Where the shading pass draws.
@@ -44,6 +44,9 @@ pub(super) trait RowTarget: Send {
     fn covered(&mut self, x: usize, color: Vec3, depth: f32, triangle: u32);
     /// No triangle covers the pixels `xs`.
     fn uncovered(&mut self, xs: std::ops::Range<usize>);
+    /// The pixels from `x` on, one per colour, show `triangle` with the linear `colors`
+    /// (not yet clamped: each is clamped to [0, 1] as it is written), at NDC `depths`.
+    fn covered_span(&mut self, x: usize, colors: &[Vec3], depths: &[f32], triangle: u32);
     /// The pixels `xs` show `triangle` in one colour (flat shading), at NDC `depths`.
     fn covered_run(
         &mut self,
@@ -74,6 +77,16 @@ impl RowTarget for FramebufferRow<'_> {
         self.color[xs.clone()].fill(Vec3::ZERO);
         self.depth[xs.clone()].fill(1.0);
         self.triangle[xs].fill(super::framebuffer::NO_TRIANGLE);
+    }
+
+    #[inline]
+    fn covered_span(&mut self, x: usize, colors: &[Vec3], depths: &[f32], triangle: u32) {
+        let xs = x..x + colors.len();
+        for (pixel, &color) in self.color[xs.clone()].iter_mut().zip(colors) {
+            *pixel = saturate_rgb(color);
+        }
+        self.depth[xs.clone()].copy_from_slice(depths);
+        self.triangle[xs].fill(triangle);
     }
 
     #[inline]
@@ -129,6 +142,15 @@ impl RowTarget for Rgb8Row<'_> {
     #[inline]
     fn uncovered(&mut self, xs: std::ops::Range<usize>) {
         fill_codes(&mut self.pixels[3 * xs.start..3 * xs.end], self.background);
+    }
+
+    #[inline]
+    fn covered_span(&mut self, x: usize, colors: &[Vec3], _: &[f32], _: u32) {
+        // The encode clamps each channel itself.
+        let pixels = &mut self.pixels[3 * x..3 * (x + colors.len())];
+        for (pixel, &color) in pixels.chunks_exact_mut(3).zip(colors) {
+            pixel.copy_from_slice(&self.encoder.encode(color));
+        }
     }
 
     #[inline]

@@ -394,7 +394,8 @@ mod tests {
                 let aspect = size[0] as f32 / size[1] as f32;
                 let mut u = FrameUniforms::new(&scene.camera, aspect, &scene.material, &lighting);
                 // The forward renderer runs the fragment stage one pixel at a time; so does
-                // the deferred one here (the lanes are compared in tests/fragment_lanes.rs).
+                // the deferred one here, but for Gouraud's, also run on lanes (Phong's lanes
+                // are compared in tests/fragment_lanes.rs).
                 u.fragment_stage = crate::lanes::FragmentStage::Scalar;
                 for cull_back_faces in [true, false] {
                     for interpolation in [Interpolation::Perspective, Interpolation::Affine] {
@@ -412,6 +413,18 @@ mod tests {
                             "{label}: the mesh is in view ({covered} px)"
                         );
                         assert_same(&label, mesh, &GouraudShader::new(mesh, &u), &options, size);
+                        // Gouraud's long runs on lanes blend the same colours to the bit.
+                        let lanes = FrameUniforms {
+                            fragment_stage: crate::lanes::FragmentStage::detect(),
+                            ..u
+                        };
+                        assert_same(
+                            &format!("{label} lanes"),
+                            mesh,
+                            &GouraudShader::new(mesh, &lanes),
+                            &options,
+                            size,
+                        );
                         assert_same(
                             &label,
                             mesh,

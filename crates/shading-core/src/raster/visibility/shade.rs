@@ -9,6 +9,7 @@ use crate::color::saturate_rgb;
 use crate::mesh::RenderMesh;
 use crate::raster::clip::{ClipVertex, clip_polygon};
 use crate::raster::pipeline::{Fragment, Pipeline, Varying};
+use crate::raster::run_weights::RunWeights;
 use crate::raster::target::{RowTarget, Target, framebuffer_rows, rgb8_rows};
 use crate::shading::Interpolation;
 
@@ -65,6 +66,7 @@ impl Visibility {
         interpolation: Interpolation,
     ) {
         let width = self.width as usize;
+        let run_lanes = pipeline.run_lanes();
         let affine = interpolation == Interpolation::Affine;
         // Corner varyings of the clipped triangles: the clipper run again, with varyings.
         let clipped: Vec<[P::Varying; 3]> = self
@@ -98,8 +100,14 @@ impl Visibility {
             .zip(self.depth.par_chunks(width))
             .enumerate()
             .for_each_init(
-                || (Vec::with_capacity(width), Vec::with_capacity(width)),
-                |(fragments, colors), (y, ((mut row, nearest), nearest_depth))| {
+                || {
+                    (
+                        Vec::with_capacity(width),
+                        Vec::with_capacity(width),
+                        RunWeights::default(),
+                    )
+                },
+                |(fragments, colors, weights), (y, ((mut row, nearest), nearest_depth))| {
                     if P::ONE_COLOR_PER_TRIANGLE {
                         // One fragment per run of a triangle's pixels, the run written at
                         // once.
@@ -124,66 +132,73 @@ impl Visibility {
                         }
                         return;
                     }
-                    // The row in two steps. First the varyings of its covered pixels. The
-                    // run of pixels of one triangle being interpolated keeps its corner
-                    // varyings, and its edge functions at the next pixel, stepped as the
-                    // coverage pass steps them (exact integers: the values `edges_at`
-                    // gives).
+                    // The row run by run. Long runs of one triangle's pixels are shaded
+                    // at once on lanes, if the shader has them; the pixels of short ones
+                    // are interpolated one at a time, kept, and shaded together at the
+                    // end of the row (one pixel's fragment stage does not wait on the
+                    // last one's: the processor overlaps them, or the shader runs several
+                    // at once). A run's edge functions are stepped from pixel to pixel as
+                    // the coverage pass steps them (exact integers: the values
+                    // `edges_at` gives).
                     fragments.clear();
-                    let mut run: Option<Run<P::Varying>> = None;
-                    for (x, &index) in nearest.iter().enumerate() {
+                    let mut x = 0;
+                    while x < width {
+                        let index = nearest[x];
+                        let end = x + nearest[x..].iter().take_while(|&&i| i == index).count();
                         if index == NO_TRIANGLE {
-                            run = None;
+                            row.uncovered(x..end);
+                            x = end;
                             continue;
                         }
                         let s = &self.setups[index as usize];
-                        let current = match &mut run {
-                            Some(current) if current.index == index => current,
-                            _ => run.insert(Run {
-                                index,
-                                corners: corners_of(index),
-                                edges: s.edges_at(x as u32, y as u32),
-                                step: s.edge_steps(),
-                            }),
-                        };
-                        let e = current.edges;
-                        current.edges = [0, 1, 2].map(|k| e[k] + current.step[k]);
-                        let w = s.varying_weights(s.weights(e), interpolation);
-                        let [c0, c1, c2] = &current.corners;
-                        let varying = P::Varying::weighted(c0, c1, c2, w);
-                        fragments.push(Fragment {
-                            x: x as u32,
-                            triangle: s.triangle,
-                            varying,
-                        });
+                        let corners = corners_of(index);
+                        let step = s.edge_steps();
+                        let mut e = s.edges_at(x as u32, y as u32);
+                        match run_lanes {
+                            Some(level) if end - x >= LONG_RUN => {
+                                weights.clear();
+                                for _ in x..end {
+                                    weights.push(s.weights(e));
+                                    e = [0, 1, 2].map(|k| e[k] + step[k]);
+                                }
+                                weights.finish(level, s.inv_w, interpolation);
+                                colors.clear();
+                                pipeline.fragment_run(
+                                    &corners,
+                                    s.triangle,
+                                    weights,
+                                    (x as u32, y as u32),
+                                    colors,
+                                );
+                                row.covered_span(x, colors, &nearest_depth[x..end], s.triangle);
+                            }
+                            _ => {
+                                let [c0, c1, c2] = &corners;
+                                for px in x..end {
+                                    let w = s.varying_weights(s.weights(e), interpolation);
+                                    e = [0, 1, 2].map(|k| e[k] + step[k]);
+                                    fragments.push(Fragment {
+                                        x: px as u32,
+                                        triangle: s.triangle,
+                                        varying: P::Varying::weighted(c0, c1, c2, w),
+                                    });
+                                }
+                            }
+                        }
+                        x = end;
                     }
-                    // Then the fragment stage over all of them (one pixel's does not
-                    // wait on the last one's: the processor overlaps them, or the shader
-                    // runs several at once), and the row written.
                     colors.clear();
                     pipeline.fragment_row(fragments, y as u32, colors);
-                    let mut next = 0;
                     for (fragment, &color) in fragments.iter().zip(colors.iter()) {
                         let x = fragment.x as usize;
-                        if next < x {
-                            row.uncovered(next..x);
-                        }
                         let color = saturate_rgb(color);
                         row.covered(x, color, nearest_depth[x], fragment.triangle);
-                        next = x + 1;
                     }
-                    row.uncovered(next..width);
                 },
             );
     }
 }
 
-/// A run of adjacent pixels of one triangle in a row of the shading pass.
-struct Run<V> {
-    index: u32,
-    corners: [V; 3],
-    /// The edge functions at the next pixel of the row.
-    edges: [i64; 3],
-    /// Their change from one pixel to the next.
-    step: [i64; 3],
-}
+/// The shortest run of one triangle's pixels in a row that the shading pass shades on
+/// lanes (with [`Pipeline::fragment_run`]) rather than one pixel at a time.
+const LONG_RUN: usize = 8;
