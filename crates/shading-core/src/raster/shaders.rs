@@ -191,9 +191,13 @@ fn blend_lanes<S: fearless_simd::Simd>(
     weights: &RunWeights,
     start: usize,
 ) -> Vec3x8<S> {
-    use fearless_simd::SimdBase;
-    let w = |k: usize| fearless_simd::f32x8::from_slice(simd, &weights.w[k][start..start + 8]);
-    Vec3x8::of_scalar(c[0], w(0)) + Vec3x8::of_scalar(c[1], w(1)) + Vec3x8::of_scalar(c[2], w(2))
+    use fearless_simd::{SimdBase, f32x8};
+    // Plain loads, not a closure: a closure is not compiled for the lanes' instruction set
+    // unless it happens to be inlined.
+    let w0 = f32x8::from_slice(simd, &weights.w[0][start..start + 8]);
+    let w1 = f32x8::from_slice(simd, &weights.w[1][start..start + 8]);
+    let w2 = f32x8::from_slice(simd, &weights.w[2][start..start + 8]);
+    Vec3x8::of_scalar(c[0], w0) + Vec3x8::of_scalar(c[1], w1) + Vec3x8::of_scalar(c[2], w2)
 }
 
 /// Phong shading's varyings: the interpolated world position and normal.
@@ -393,7 +397,6 @@ mod tests {
     /// triangle whose corners are at different depths, as a row of its pixels sees them.
     fn run(len: usize, level: Level) -> RunWeights {
         let mut weights = RunWeights::default();
-        weights.clear();
         for i in 0..len {
             let t = (i as f32 + 0.5) / 20.0;
             weights.push([0.7 - 0.6 * t, 0.1 + 0.5 * t, 0.2 + 0.1 * t]);
@@ -437,8 +440,9 @@ mod tests {
         let mesh = &prepared.render_mesh;
         let lighting = scene.lighting();
         let u = FrameUniforms::new(&scene.camera, 1.0, &scene.material, &lighting);
-        // Three vertices of the mesh, lit, facing the eye and the light.
-        let corners = [0, 1, 2].map(|k| shader_vertex(mesh, &u, mesh.triangles[0][k]));
+        // The three vertices of the mesh's first triangle, through Phong's vertex stage.
+        let vertex_stage = PhongShader::new(mesh, &u, true);
+        let corners = [0, 1, 2].map(|k| vertex_stage.vertex(mesh.triangles[0][k]).1);
         for renormalize in [true, false] {
             let shader = PhongShader::new(mesh, &u, renormalize);
             assert!(shader.run_lanes().is_some());
@@ -463,9 +467,5 @@ mod tests {
                 assert!(on_run.iter().any(|c| c.max_element() > 0.05), "lit");
             }
         }
-    }
-
-    fn shader_vertex(mesh: &RenderMesh, u: &FrameUniforms<'_>, v: u32) -> PhongVarying {
-        PhongShader::new(mesh, u, true).vertex(v).1
     }
 }
