@@ -113,17 +113,6 @@ mod tests {
         Pow(f32),
     }
 
-    /// The instruction sets to test: the best this machine has, and each below it.
-    fn levels() -> Vec<Level> {
-        let best = Level::new();
-        let mut levels = vec![best];
-        #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
-        if let Some(sse) = best.as_sse4_2() {
-            levels.push(Level::Sse4_2(sse));
-        }
-        levels
-    }
-
     fn map_lanes(level: Level, inputs: &[f32], which: Which) -> Vec<f32> {
         dispatch!(level, simd => map_with(simd, inputs, which))
     }
@@ -171,7 +160,7 @@ mod tests {
         // [0.5, 2): every mantissa, on both sides of the centring at sqrt(2).
         let mut inputs = f32s(0.5, 1.999_999_9, 1);
         inputs.extend(f32s(f32::MIN_POSITIVE, f32::MAX, 4099));
-        for level in levels() {
+        for level in crate::lanes::levels_to_test() {
             let got = map_lanes(level, &inputs, Which::Log2);
             let (error, at) = worst(&inputs, &got, |x, y| {
                 let exact = f64::from(x).log2();
@@ -190,7 +179,7 @@ mod tests {
         let mut inputs = f32s(-1.0, -0.5, 1);
         inputs.extend(f32s(-126.0, -1e-12, 613));
         inputs.push(0.0);
-        for level in levels() {
+        for level in crate::lanes::levels_to_test() {
             let got = map_lanes(level, &inputs, Which::Exp2);
             let (error, at) = worst(&inputs, &got, |x, y| {
                 let exact = f64::from(x).exp2();
@@ -218,7 +207,7 @@ mod tests {
                 let log2_error = 1e-7 + 1.2e-7 * f64::from(x).log2().abs();
                 1e-7 + std::f64::consts::LN_2 * f64::from(h) * log2_error
             };
-            for level in levels() {
+            for level in crate::lanes::levels_to_test() {
                 let got = map_lanes(level, &inputs, Which::Pow(h));
                 let (error, at) = worst(&inputs, &got, |x, y| {
                     let exact = f64::from(x).powf(f64::from(h));

@@ -16,6 +16,19 @@ pub mod math;
 
 pub use fearless_simd::Level;
 
+/// The instruction sets that tests run lanes on: the best this machine has, and each
+/// below it.
+#[cfg(test)]
+pub(crate) fn levels_to_test() -> Vec<Level> {
+    let best = Level::new();
+    let mut levels = vec![best];
+    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+    if let Some(sse) = best.as_sse4_2() {
+        levels.push(Level::Sse4_2(sse));
+    }
+    levels
+}
+
 /// How a shader's fragment stage runs on the CPU.
 #[derive(Clone, Copy, Debug)]
 pub enum FragmentStage {

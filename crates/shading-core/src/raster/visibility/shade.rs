@@ -156,12 +156,7 @@ impl Visibility {
                         let mut e = s.edges_at(x as u32, y as u32);
                         match run_lanes {
                             Some(level) if end - x >= LONG_RUN => {
-                                weights.clear();
-                                for _ in x..end {
-                                    weights.push(s.weights(e));
-                                    e = [0, 1, 2].map(|k| e[k] + step[k]);
-                                }
-                                weights.finish(level, s.inv_w, interpolation);
+                                weights.fill(level, s, e, end - x, interpolation);
                                 colors.clear();
                                 pipeline.fragment_run(
                                     &corners,
