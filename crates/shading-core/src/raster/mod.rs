@@ -11,6 +11,7 @@
 //! exists to teach orientation dependence, not to render scenes.
 
 pub mod clip;
+mod edge_lanes;
 pub mod framebuffer;
 pub mod pipeline;
 pub mod rasterize;

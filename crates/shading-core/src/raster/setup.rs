@@ -3,7 +3,11 @@
 //! that decide which pixels a triangle covers (exact integers, so every pass that asks
 //! gets the same answer).
 
+use fearless_simd::Level;
+
 use super::clip::ClipVertex;
+use super::edge_lanes;
+use super::run_weights::{RunEdges, RunWeights};
 use crate::shading::Interpolation;
 
 /// Sub-pixel precision of snapped vertex positions: 8 bits, as on most GPUs.
@@ -150,6 +154,40 @@ impl TriangleSetup {
             }
         }
     }
+
+    /// Replaces `out` with the weights the varyings are blended with (as
+    /// [`TriangleSetup::varying_weights`] of [`TriangleSetup::weights`]) of the `len`
+    /// pixels of a row from the one whose edge functions are `e` rightwards: on lanes
+    /// ([`RunWeights::fill`]) where they convert exactly there, else one pixel at a time.
+    /// The same weights either way, to the last bit.
+    pub fn run_weights(
+        &self,
+        level: Level,
+        e: [i64; 3],
+        len: usize,
+        interpolation: Interpolation,
+        out: &mut RunWeights,
+    ) {
+        let step = self.edge_steps();
+        if edge_lanes::fit(e, step, len) {
+            let edges = RunEdges {
+                e,
+                step,
+                len,
+                inv_area: self.inv_area,
+                inv_w: self.inv_w,
+            };
+            out.fill(level, &edges, interpolation);
+        } else {
+            out.clear();
+            let mut e = e;
+            for _ in 0..len {
+                out.push(self.weights(e));
+                e = [0, 1, 2].map(|k| e[k] + step[k]);
+            }
+            out.finish(level, self.inv_w, interpolation);
+        }
+    }
 }
 
 /// Perspective divide, viewport transform, snapping, culling and bounds of `corners`,
@@ -264,7 +302,10 @@ fn is_top_left(ax: i64, ay: i64, bx: i64, by: i64) -> bool {
 
 #[cfg(test)]
 mod tests {
+    use proptest::prelude::*;
+
     use super::*;
+    use crate::lanes::levels_to_test;
 
     /// The row spans are exactly the pixels the per-pixel edge test covers, on 20,000
     /// triangles of every size and shape (slivers, axis-aligned edges, triangles larger
@@ -358,6 +399,107 @@ mod tests {
             let v = k as f32 * 0.5;
             for v in [v, v.next_up(), v.next_down()] {
                 assert_eq!(round_to_i64(v), v.round() as i64, "at {v:e}");
+            }
+        }
+    }
+
+    // A row's weights on lanes (`TriangleSetup::run_weights`, by `RunWeights::fill`)
+    // against the per-pixel weights they stand in for: each pixel's `weights(e)` pushed
+    // one at a time and then finished, bit for bit, over edge functions of every size up
+    // to and past the lanes' limit, for runs of every length (whole groups of eight and
+    // tails), both interpolations and every instruction set.
+
+    /// A triangle whose rows step its edge functions by `-256 * (y2 - y1)`,
+    /// `-256 * (y0 - y2)` and `-256 * (y1 - y0)`.
+    fn stepping(y: [i64; 3], inv_area: f32, inv_w: [f32; 3]) -> TriangleSetup {
+        TriangleSetup {
+            x: [0; 3],
+            y,
+            z: [0.0; 3],
+            inv_w,
+            inv_area,
+            triangle: 0,
+            swapped: false,
+            fan: 0,
+            min_x: 0,
+            max_x: 0,
+            min_y: 0,
+            max_y: 0,
+        }
+    }
+
+    /// A run's weights pushed pixel by pixel and finished: the reference for
+    /// [`TriangleSetup::run_weights`].
+    fn pushed(
+        level: Level,
+        s: &TriangleSetup,
+        e: [i64; 3],
+        len: usize,
+        interpolation: Interpolation,
+    ) -> RunWeights {
+        let step = s.edge_steps();
+        let mut weights = RunWeights::default();
+        let mut e = e;
+        for _ in 0..len {
+            weights.push(s.weights(e));
+            e = [0, 1, 2].map(|k| e[k] + step[k]);
+        }
+        weights.finish(level, s.inv_w, interpolation);
+        weights
+    }
+
+    fn assert_run_weights_are_pushed(s: &TriangleSetup, e: [i64; 3], len: usize) {
+        for level in levels_to_test() {
+            for interpolation in [Interpolation::Perspective, Interpolation::Affine] {
+                let expected = pushed(level, s, e, len, interpolation);
+                // A used buffer, longer than the run, as the shading pass hands it over.
+                let mut filled = pushed(level, s, e, len + 13, interpolation);
+                s.run_weights(level, e, len, interpolation, &mut filled);
+                assert_eq!(filled.len(), len);
+                for k in 0..3 {
+                    let bits = |w: &[f32]| w.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(
+                        bits(&filled.w[k]),
+                        bits(&expected.w[k]),
+                        "corner {k}, e {e:?}, step {:?}, len {len}, {interpolation:?}, {level:?}",
+                        s.edge_steps()
+                    );
+                }
+            }
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn run_weights_are_the_pushed_weights_bit_for_bit(
+            y in prop::array::uniform3(-(1i64 << 22)..(1i64 << 22)),
+            e in prop::array::uniform3(-(1i64 << 46)..(1i64 << 46)),
+            len in 1usize..40,
+            inv_area in 1e-14f32..1e-3,
+            inv_w in prop::array::uniform3(0.01f32..10.0),
+        ) {
+            assert_run_weights_are_pushed(&stepping(y, inv_area, inv_w), e, len);
+        }
+    }
+
+    #[test]
+    fn run_weights_round_ties_and_large_edges_as_the_pushed_weights() {
+        let s = stepping([0, 1, 3], 1.0 / (1u64 << 40) as f32, [1.0, 0.5, 2.0]);
+        // Steps of -512, -768 and +256: values crossing 2^24 and 2^25 (where f32 starts
+        // rounding, and where its ties fall), crossing zero, near the split's limit, and
+        // past it (the per-pixel road).
+        for base in [
+            (1 << 24) - 2000,
+            (1 << 25) + 1,
+            -(1 << 25) - 3,
+            -700,
+            edge_lanes::LIMIT - 5000,
+            -edge_lanes::LIMIT + 5000,
+            edge_lanes::LIMIT + 1,
+            i64::MAX / 4,
+        ] {
+            for len in [1, 7, 8, 9, 17] {
+                assert_run_weights_are_pushed(&s, [base, -base, base / 3 + 1], len);
             }
         }
     }

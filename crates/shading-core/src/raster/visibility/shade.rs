@@ -156,7 +156,7 @@ impl Visibility {
                         let mut e = s.edges_at(x as u32, y as u32);
                         match run_lanes {
                             Some(level) if end - x >= LONG_RUN => {
-                                weights.fill(level, s, e, end - x, interpolation);
+                                s.run_weights(level, e, end - x, interpolation, weights);
                                 colors.clear();
                                 pipeline.fragment_run(
                                     &corners,
