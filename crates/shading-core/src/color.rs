@@ -258,27 +258,24 @@ mod tests {
         assert!((below - above).abs() < 1e-5);
     }
 
+    /// The table encode gives the formula's code for every f32 in [0, 1] (all
+    /// 1,065,353,217 of them, in parallel) and for the values outside it. The table's
+    /// codes count the thresholds at or below a value, so they ascend: equal everywhere,
+    /// the formula is monotonic too, which the thresholds' bisection assumes.
     #[test]
     fn the_threshold_table_encodes_exactly_like_the_formula() {
-        // Every 61st f32 in [0, 1] (17 million values), and 200 values either side of every
-        // threshold, where a table off by one ulp would show.
+        use rayon::prelude::*;
         let one = 1.0f32.to_bits();
         let slow = |x: f32| quantize(linear_to_srgb(x));
-        let mut previous = 0u8;
-        for bits in (0..=one).step_by(61) {
-            let x = f32::from_bits(bits);
-            let code = slow(x);
-            assert!(code >= previous, "the formula is not monotonic at {x:e}");
-            previous = code;
-            assert_eq!(linear_to_srgb8(x), code, "at {x:e}");
-        }
-        for threshold in srgb8_thresholds() {
-            let bits = threshold.to_bits();
-            for b in bits.saturating_sub(200)..=(bits + 200).min(one) {
-                let x = f32::from_bits(b);
+        let blocks = (one >> 20) + 1;
+        (0..blocks).into_par_iter().for_each(|block| {
+            let first = block << 20;
+            let last = (first + (1 << 20) - 1).min(one);
+            for bits in first..=last {
+                let x = f32::from_bits(bits);
                 assert_eq!(linear_to_srgb8(x), slow(x), "at {x:e}");
             }
-        }
+        });
         for x in [-1.0, f32::NAN, f32::INFINITY, 2.0, 1.0, 0.0, -0.0] {
             assert_eq!(linear_to_srgb8(x), slow(x), "at {x}");
         }
