@@ -42,8 +42,9 @@ pub trait Pipeline: Sync {
     type Varying: Varying;
 
     /// Whether the fragment stage gives every pixel of a triangle the same colour (flat
-    /// shading): the shading pass then runs it once per run of a triangle's pixels, with
-    /// no interpolation.
+    /// shading, whatever the pixel): the shading pass then runs it once per set-up
+    /// triangle, with no interpolation, and writes each run of the triangle's pixels in a
+    /// row at once.
     const ONE_COLOR_PER_TRIANGLE: bool = false;
 
     /// The vertex stage: clip-space position and varyings of render-mesh vertex `index`.

@@ -96,6 +96,23 @@ impl Visibility {
                 ordered(tri.map(|v| varyings[v as usize]), s)
             }
         };
+        // A flat shader's colour of each set-up triangle, and its render-mesh triangle:
+        // all a run of its pixels needs.
+        let flat: Vec<(glam::Vec3, u32)> = if P::ONE_COLOR_PER_TRIANGLE {
+            self.setups
+                .par_iter()
+                .enumerate()
+                .map(|(index, s)| {
+                    let corners = corners_of(index as u32);
+                    let frag_coord = glam::Vec2::new(s.min_x as f32 + 0.5, s.min_y as f32 + 0.5);
+                    let color =
+                        saturate_rgb(pipeline.fragment(&corners[0], s.triangle, frag_coord));
+                    (color, s.triangle)
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
         rows.zip(self.nearest.par_chunks(width))
             .zip(self.depth.par_chunks(width))
             .enumerate()
@@ -109,8 +126,8 @@ impl Visibility {
                 },
                 |(fragments, colors, weights), (y, ((mut row, nearest), nearest_depth))| {
                     if P::ONE_COLOR_PER_TRIANGLE {
-                        // One fragment per run of a triangle's pixels, the run written at
-                        // once.
+                        // Each run of a triangle's pixels written at once, in the colour
+                        // its one fragment gave.
                         let mut x = 0;
                         while x < width {
                             let index = nearest[x];
@@ -118,14 +135,7 @@ impl Visibility {
                             if index == NO_TRIANGLE {
                                 row.uncovered(x..end);
                             } else {
-                                let triangle = self.setups[index as usize].triangle;
-                                let corners = corners_of(index);
-                                let frag_coord = glam::Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
-                                let color = saturate_rgb(pipeline.fragment(
-                                    &corners[0],
-                                    triangle,
-                                    frag_coord,
-                                ));
+                                let (color, triangle) = flat[index as usize];
                                 row.covered_run(x..end, color, &nearest_depth[x..end], triangle);
                             }
                             x = end;
