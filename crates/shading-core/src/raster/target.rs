@@ -39,6 +39,10 @@ impl Target<'_> {
 
 /// One row of a target, as the shading pass fills it from left to right.
 pub(super) trait RowTarget: Send {
+    /// A colour as this target stores it (linear, or its 8-bit codes): what a flat-shaded
+    /// run of pixels is written with, converted once per triangle.
+    type Stored: Copy + Send + Sync;
+
     /// Pixel `x` shows render-mesh `triangle` at NDC `depth` with linear `color`, already
     /// clamped to [0, 1].
     fn covered(&mut self, x: usize, color: Vec3, depth: f32, triangle: u32);
@@ -47,11 +51,12 @@ pub(super) trait RowTarget: Send {
     /// The pixels from `x` on, one per colour, show `triangle` with the linear `colors`
     /// (not yet clamped: each is clamped to [0, 1] as it is written), at NDC `depths`.
     fn covered_span(&mut self, x: usize, colors: &[Vec3], depths: &[f32], triangle: u32);
-    /// The pixels `xs` show `triangle` in one colour (flat shading), at NDC `depths`.
+    /// The pixels `xs` show `triangle` in one colour (flat shading), as stored, at NDC
+    /// `depths`.
     fn covered_run(
         &mut self,
         xs: std::ops::Range<usize>,
-        color: Vec3,
+        color: Self::Stored,
         depths: &[f32],
         triangle: u32,
     );
@@ -65,6 +70,9 @@ pub(super) struct FramebufferRow<'a> {
 }
 
 impl RowTarget for FramebufferRow<'_> {
+    /// Linear, clamped to [0, 1].
+    type Stored = Vec3;
+
     #[inline]
     fn covered(&mut self, x: usize, color: Vec3, depth: f32, triangle: u32) {
         self.color[x] = color;
@@ -125,12 +133,15 @@ pub(super) struct Rgb8Row<'a> {
     pixels: &'a mut [u8],
     encoder: Rgb8Encoder,
     background: [u8; 3],
-    /// The last colour encoded and its codes: a flat-shaded run of pixels has one colour,
-    /// encoded once.
+    /// The last colour encoded and its codes: a pixel of the colour of the one before is
+    /// not encoded again.
     last: (Vec3, [u8; 3]),
 }
 
 impl RowTarget for Rgb8Row<'_> {
+    /// The encoded codes.
+    type Stored = [u8; 3];
+
     #[inline]
     fn covered(&mut self, x: usize, color: Vec3, _: f32, _: u32) {
         if color != self.last.0 {
@@ -154,11 +165,8 @@ impl RowTarget for Rgb8Row<'_> {
     }
 
     #[inline]
-    fn covered_run(&mut self, xs: std::ops::Range<usize>, color: Vec3, _: &[f32], _: u32) {
-        if color != self.last.0 {
-            self.last = (color, self.encoder.encode(color));
-        }
-        fill_codes(&mut self.pixels[3 * xs.start..3 * xs.end], self.last.1);
+    fn covered_run(&mut self, xs: std::ops::Range<usize>, codes: [u8; 3], _: &[f32], _: u32) {
+        fill_codes(&mut self.pixels[3 * xs.start..3 * xs.end], codes);
     }
 }
 

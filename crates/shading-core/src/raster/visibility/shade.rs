@@ -5,7 +5,7 @@
 use rayon::prelude::*;
 
 use super::{NO_TRIANGLE, Visibility, ordered};
-use crate::color::saturate_rgb;
+use crate::color::{Rgb8Encoder, saturate_rgb};
 use crate::mesh::RenderMesh;
 use crate::raster::clip::{ClipVertex, clip_polygon};
 use crate::raster::pipeline::{Fragment, Pipeline, Varying};
@@ -37,6 +37,7 @@ impl Visibility {
         match target {
             Target::Framebuffer(framebuffer) => self.shade_rows(
                 framebuffer_rows(framebuffer),
+                |color| color,
                 mesh,
                 pipeline,
                 varyings,
@@ -46,20 +47,26 @@ impl Visibility {
                 image,
                 gamma,
                 background,
-            } => self.shade_rows(
-                rgb8_rows(image, gamma, background),
-                mesh,
-                pipeline,
-                varyings,
-                interpolation,
-            ),
+            } => {
+                let encoder = Rgb8Encoder::new(gamma);
+                self.shade_rows(
+                    rgb8_rows(image, gamma, background),
+                    move |color| encoder.encode(color),
+                    mesh,
+                    pipeline,
+                    varyings,
+                    interpolation,
+                )
+            }
         }
     }
 
-    /// The shading pass over `rows`, one per row of the frame, top to bottom.
+    /// The shading pass over `rows`, one per row of the frame, top to bottom; `store`
+    /// converts a clamped linear colour to what the rows store.
     fn shade_rows<P: Pipeline, R: RowTarget>(
         &self,
         rows: impl IndexedParallelIterator<Item = R>,
+        store: impl Fn(glam::Vec3) -> R::Stored + Sync,
         mesh: &RenderMesh,
         pipeline: &P,
         varyings: &[P::Varying],
@@ -96,9 +103,9 @@ impl Visibility {
                 ordered(tri.map(|v| varyings[v as usize]), s)
             }
         };
-        // A flat shader's colour of each set-up triangle, and its render-mesh triangle:
-        // all a run of its pixels needs.
-        let flat: Vec<(glam::Vec3, u32)> = if P::ONE_COLOR_PER_TRIANGLE {
+        // A flat shader's colour of each set-up triangle, as the rows store it, and its
+        // render-mesh triangle: all a run of its pixels needs.
+        let flat: Vec<(R::Stored, u32)> = if P::ONE_COLOR_PER_TRIANGLE {
             self.setups
                 .par_iter()
                 .enumerate()
@@ -107,7 +114,7 @@ impl Visibility {
                     let frag_coord = glam::Vec2::new(s.min_x as f32 + 0.5, s.min_y as f32 + 0.5);
                     let color =
                         saturate_rgb(pipeline.fragment(&corners[0], s.triangle, frag_coord));
-                    (color, s.triangle)
+                    (store(color), s.triangle)
                 })
                 .collect()
         } else {
