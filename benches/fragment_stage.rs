@@ -149,6 +149,17 @@ fn main() {
         let prepared = PreparedMesh::new(&scene).unwrap();
         let mut image = Rgb8Image::new(SIZE, SIZE, [0; 3]);
         let mut visibility = None;
+        // One frame before the group, so that its covered pixels are known even when a
+        // filter runs none of the group's benchmarks.
+        draw(
+            &scene,
+            &prepared,
+            &scene.shading,
+            lanes,
+            &mut image,
+            &mut visibility,
+            false,
+        );
         let group_name = format!("split_icosphere{level}");
         let mut group = c.benchmark_group(&group_name);
         for mode in ShadingMode::RASTERIZED {
