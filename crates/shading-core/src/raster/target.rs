@@ -132,7 +132,9 @@ pub(super) fn framebuffer_rows(
 pub(super) struct Rgb8Row<'a> {
     pixels: &'a mut [u8],
     encoder: Rgb8Encoder,
-    background: [u8; 3],
+    /// The background's codes, sixteen pixels of them: a run of background is written
+    /// sixteen pixels (48 bytes, a copy of a size known at compile time) at a time.
+    background: [u8; 48],
     /// The last colour encoded and its codes: a pixel of the colour of the one before is
     /// not encoded again.
     last: (Vec3, [u8; 3]),
@@ -152,7 +154,12 @@ impl RowTarget for Rgb8Row<'_> {
 
     #[inline]
     fn uncovered(&mut self, xs: std::ops::Range<usize>) {
-        fill_codes(&mut self.pixels[3 * xs.start..3 * xs.end], self.background);
+        let mut pixels = self.pixels[3 * xs.start..3 * xs.end].chunks_exact_mut(48);
+        for sixteen in &mut pixels {
+            sixteen.copy_from_slice(&self.background);
+        }
+        let rest = pixels.into_remainder();
+        rest.copy_from_slice(&self.background[..rest.len()]);
     }
 
     #[inline]
@@ -185,7 +192,8 @@ pub(super) fn rgb8_rows(
     background: Vec3,
 ) -> impl IndexedParallelIterator<Item = Rgb8Row<'_>> {
     let encoder = Rgb8Encoder::new(gamma);
-    let background = encoder.encode(background);
+    let codes = encoder.encode(background);
+    let background: [u8; 48] = std::array::from_fn(|i| codes[i % 3]);
     let row_bytes = 3 * image.width.max(1) as usize;
     image
         .pixels
