@@ -60,8 +60,24 @@ fn draw(
     );
 }
 
-/// The pixels the last frame drawn with `visibility` covered.
-fn covered_pixels(visibility: &Option<Visibility>) -> usize {
+/// Draws a first frame of `scene` (its own shading, on lanes) and returns the pixels it
+/// covers: the same for every mode of the scene.
+fn first_frame_covered(
+    scene: &Scene,
+    prepared: &PreparedMesh,
+    stage: FragmentStage,
+    image: &mut Rgb8Image,
+    visibility: &mut Option<Visibility>,
+) -> usize {
+    draw(
+        scene,
+        prepared,
+        &scene.shading,
+        stage,
+        image,
+        visibility,
+        false,
+    );
     let mask = visibility
         .as_ref()
         .expect("a frame was drawn")
@@ -88,16 +104,7 @@ fn main() {
         let prepared = PreparedMesh::new(&scene).unwrap();
         let mut image = Rgb8Image::new(SIZE, SIZE, [0; 3]);
         let mut visibility = None;
-        draw(
-            &scene,
-            &prepared,
-            &scene.shading,
-            lanes,
-            &mut image,
-            &mut visibility,
-            false,
-        );
-        let covered = covered_pixels(&visibility);
+        let covered = first_frame_covered(&scene, &prepared, lanes, &mut image, &mut visibility);
         let triangles = prepared.render_mesh.triangles.len();
         for (kind, keep) in [("frame", false), ("shade", true)] {
             let group_name = format!("{kind}_{mesh}");
@@ -149,17 +156,9 @@ fn main() {
         let prepared = PreparedMesh::new(&scene).unwrap();
         let mut image = Rgb8Image::new(SIZE, SIZE, [0; 3]);
         let mut visibility = None;
-        // One frame before the group, so that its covered pixels are known even when a
-        // filter runs none of the group's benchmarks.
-        draw(
-            &scene,
-            &prepared,
-            &scene.shading,
-            lanes,
-            &mut image,
-            &mut visibility,
-            false,
-        );
+        // Before the group, so that its covered pixels are known even when a filter runs
+        // none of the group's benchmarks.
+        let covered = first_frame_covered(&scene, &prepared, lanes, &mut image, &mut visibility);
         let group_name = format!("split_icosphere{level}");
         let mut group = c.benchmark_group(&group_name);
         for mode in ShadingMode::RASTERIZED {
@@ -185,7 +184,6 @@ fn main() {
             });
         }
         group.finish();
-        let covered = covered_pixels(&visibility);
         split.push((group_name, covered, prepared.render_mesh.triangles.len()));
     }
     c.final_summary();

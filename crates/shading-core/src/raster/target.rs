@@ -185,13 +185,12 @@ fn fill_codes(pixels: &mut [u8], codes: [u8; 3]) {
     }
 }
 
-/// The rows of `image`, top to bottom, encoded with `gamma` over `background` (linear).
+/// The rows of `image`, top to bottom, encoded with `encoder` over `background` (linear).
 pub(super) fn rgb8_rows(
     image: &mut Rgb8Image,
-    gamma: Gamma,
+    encoder: Rgb8Encoder,
     background: Vec3,
 ) -> impl IndexedParallelIterator<Item = Rgb8Row<'_>> {
-    let encoder = Rgb8Encoder::new(gamma);
     let codes = encoder.encode(background);
     let background: [u8; 48] = std::array::from_fn(|i| codes[i % 3]);
     let row_bytes = 3 * image.width.max(1) as usize;

@@ -50,7 +50,7 @@ impl Visibility {
             } => {
                 let encoder = Rgb8Encoder::new(gamma);
                 self.shade_rows(
-                    rgb8_rows(image, gamma, background),
+                    rgb8_rows(image, encoder, background),
                     move |color| encoder.encode(color),
                     mesh,
                     pipeline,
