@@ -25,6 +25,9 @@ pub(super) struct TriangleSetup {
     pub y: [i64; 3],
     /// NDC depth.
     pub z: [f32; 3],
+    /// How much the NDC depth grows from one pixel to the next along a row (it is linear
+    /// in screen space).
+    pub dz_dx: f32,
     /// 1/w of each vertex, for perspective-correct weights.
     pub inv_w: [f32; 3],
     /// The inverse of twice the area in fixed point (positive after setup).
@@ -132,6 +135,19 @@ impl TriangleSetup {
     #[inline]
     pub fn depth(&self, b: [f32; 3]) -> f32 {
         b[0] * self.z[0] + b[1] * self.z[1] + b[2] * self.z[2]
+    }
+
+    /// The depth the depth test uses `columns` pixels right of the first pixel of a row's
+    /// span ([`TriangleSetup::row_span`]), whose depth by the weights is `first`: stepped
+    /// along the row by `dz_dx`, and clamped to NDC's [0, 1] (where the corners' depths
+    /// are: the clamp undoes a rounding out by an ulp). Both ends of a span are in the
+    /// triangle, so the step never goes beyond its depths, and the span's first pixel is
+    /// exact: every pass that asks gets the same value. A multiply, an add and the clamp,
+    /// with no conversion of the pixel's 64-bit edge functions, so the coverage pass's
+    /// depth test runs several pixels at once.
+    #[inline]
+    pub fn depth_along_span(&self, first: f32, columns: f32) -> f32 {
+        (first + columns * self.dz_dx).clamp(0.0, 1.0)
     }
 
     /// The weights the varyings are blended with: `b` as it is for affine
@@ -242,10 +258,11 @@ pub(super) fn setup<V>(
     if min_x > max_x || min_y > max_y {
         return None;
     }
-    Some(TriangleSetup {
+    let mut s = TriangleSetup {
         x,
         y,
         z,
+        dz_dx: 0.0,
         inv_w,
         inv_area: 1.0 / area as f32,
         triangle,
@@ -255,7 +272,10 @@ pub(super) fn setup<V>(
         max_x: max_x as u32,
         min_y: min_y as u32,
         max_y: max_y as u32,
-    })
+    };
+    // The depth's change over one step of the edge functions.
+    s.dz_dx = s.depth(s.weights(s.edge_steps()));
+    Some(s)
 }
 
 /// The first pixel (not below 0) whose centre lies at or after `v` (1/256 pixel).
@@ -307,23 +327,40 @@ mod tests {
     use super::*;
     use crate::lanes::levels_to_test;
 
+    /// The setup, without culling, of a triangle whose clip-space corners `corner` gives.
+    fn set_up(
+        mut corner: impl FnMut() -> glam::Vec4,
+        width: u32,
+        height: u32,
+    ) -> Option<TriangleSetup> {
+        let corners = [(); 3].map(|()| ClipVertex {
+            clip: corner(),
+            varying: (),
+        });
+        setup(&corners, 0, 0, width, height, false)
+    }
+
+    /// Numbers in [0, 1) from a xorshift generator seeded with `state`.
+    fn uniform(mut state: u64) -> impl FnMut() -> f32 {
+        move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f32 / (1u64 << 53) as f32
+        }
+    }
+
     /// The row spans are exactly the pixels the per-pixel edge test covers, on 20,000
     /// triangles of every size and shape (slivers, axis-aligned edges, triangles larger
     /// than the frame and ones that straddle its sides), both windings.
     #[test]
     fn row_spans_are_the_pixels_the_edge_test_covers() {
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f32 / (1u64 << 53) as f32
-        };
+        let mut next = uniform(0x2545_f491_4f6c_dd1d);
         let (width, height) = (48u32, 40u32);
         let mut covered_pixels = 0usize;
         for t in 0..20_000 {
             let scale = [0.05f32, 0.3, 1.5][t % 3];
-            let mut corner = || {
+            let corner = || {
                 let mut c = glam::Vec4::new(
                     (next() * 2.0 - 1.0) * scale,
                     (next() * 2.0 - 1.0) * scale,
@@ -334,13 +371,9 @@ mod tests {
                 if t % 5 == 0 {
                     c.y = (c.y * 8.0).round() / 8.0;
                 }
-                ClipVertex {
-                    clip: c,
-                    varying: (),
-                }
+                c
             };
-            let corners = [corner(), corner(), corner()];
-            let Some(s) = setup(&corners, 0, 0, width, height, false) else {
+            let Some(s) = set_up(corner, width, height) else {
                 continue;
             };
             let (bias, step) = (s.biases(), s.edge_steps());
@@ -368,6 +401,53 @@ mod tests {
         assert!(
             covered_pixels > 1_000_000,
             "the triangles cover pixels ({covered_pixels})"
+        );
+    }
+
+    /// The depth stepped along a span is the depth the exact weights interpolate, at every
+    /// covered pixel of 5,000 triangles of every size and shape with corners at every
+    /// depth: within 5e-7 (four ulps of 1), and in [0, 1].
+    #[test]
+    fn the_depth_stepped_along_a_span_is_the_interpolated_depth() {
+        let mut next = uniform(0x9e37_79b9_7f4a_7c15);
+        let (width, height) = (160u32, 120u32);
+        let (mut pixels, mut worst) = (0usize, 0.0f32);
+        for t in 0..5_000 {
+            let scale = [0.05f32, 0.3, 1.5][t % 3];
+            let corner = || {
+                let w = 0.2 + 3.0 * next();
+                glam::Vec4::new(
+                    (next() * 2.0 - 1.0) * scale * w,
+                    (next() * 2.0 - 1.0) * scale * w,
+                    next() * w,
+                    w,
+                )
+            };
+            let Some(s) = set_up(corner, width, height) else {
+                continue;
+            };
+            let (bias, step) = (s.biases(), s.edge_steps());
+            for y in s.min_y..=s.max_y {
+                let Some((x0, x1, e)) = s.row_span(y, bias, step) else {
+                    continue;
+                };
+                let first = s.depth(s.weights(e));
+                for x in x0..=x1 {
+                    let exact = s.depth(s.weights(s.edges_at(x, y)));
+                    let plane = s.depth_along_span(first, (x - x0) as f32);
+                    assert!(
+                        (0.0..=1.0).contains(&plane),
+                        "triangle {t} ({x}, {y}): {plane}"
+                    );
+                    worst = worst.max((plane - exact).abs());
+                    pixels += 1;
+                }
+            }
+        }
+        assert!(pixels > 1_000_000, "the triangles cover pixels ({pixels})");
+        assert!(
+            worst < 5e-7,
+            "the step strays {worst:e} from the weights' depth"
         );
     }
 
@@ -416,6 +496,7 @@ mod tests {
             x: [0; 3],
             y,
             z: [0.0; 3],
+            dz_dx: 0.0,
             inv_w,
             inv_area,
             triangle: 0,

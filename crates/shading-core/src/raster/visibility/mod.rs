@@ -228,20 +228,25 @@ fn cover_triangle(
     let bias = s.biases();
     let dx = s.edge_steps();
     for py in y_start..=y_end {
-        let Some((x0, x1, mut e)) = s.row_span(py, bias, dx) else {
+        let Some((x0, x1, e)) = s.row_span(py, bias, dx) else {
             continue;
         };
         let row = ((py - band_y0) * width) as usize;
         let span = row + x0 as usize..=row + x1 as usize;
-        for (d, n) in depth[span.clone()].iter_mut().zip(&mut nearest[span]) {
-            let z = s.depth(s.weights(e));
-            if z < *d {
-                *d = z;
-                *n = index;
-            }
-            e[0] += dx[0];
-            e[1] += dx[1];
-            e[2] += dx[2];
+        let first = s.depth(s.weights(e));
+        // Branch-free, so that the compiler tests several pixels at once.
+        for (i, (d, n)) in depth[span.clone()]
+            .iter_mut()
+            .zip(&mut nearest[span])
+            .enumerate()
+        {
+            let z = s.depth_along_span(first, i as u32 as f32);
+            let nearer = z < *d;
+            // `min`, not a choice of the stored value or `z`: the compiler drops the
+            // store of an unchanged value and branches per pixel. Where `z` is not
+            // nearer, the minimum is the stored depth (or a zero of the other sign).
+            *d = z.min(*d);
+            *n = if nearer { index } else { *n };
         }
     }
 }
@@ -300,13 +305,19 @@ mod tests {
                 let varyings = ordered(corners.map(|c| c.varying), &s);
                 let bias = s.biases();
                 for y in s.min_y..=s.max_y {
+                    // The depth test's depth: stepped from the first pixel of the row's
+                    // span.
+                    let first = s
+                        .row_span(y, bias, s.edge_steps())
+                        .map(|(x0, _, e)| (x0, s.depth(s.weights(e))));
                     for x in s.min_x..=s.max_x {
                         let e = s.edges_at(x, y);
                         if (0..3).any(|j| e[j] + bias[j] < 0) {
                             continue;
                         }
                         let b = s.weights(e);
-                        let z = s.depth(b);
+                        let (x0, first) = first.expect("a covered pixel is in its row's span");
+                        let z = s.depth_along_span(first, (x - x0) as f32);
                         let i = (y * width + x) as usize;
                         if z < fb.depth[i] {
                             let w = s.varying_weights(b, options.interpolation);
