@@ -139,10 +139,11 @@ impl TriangleSetup {
 
     /// The depth the depth test uses `columns` pixels right of the first pixel of a row's
     /// span ([`TriangleSetup::row_span`]), whose depth by the weights is `first`: stepped
-    /// along the row by `dz_dx`, and clamped to NDC's [0, 1] (where the corners' depths
-    /// are: the clamp undoes a rounding out by an ulp). Both ends of a span are in the
-    /// triangle, so the step never goes beyond its depths, and the span's first pixel is
-    /// exact: every pass that asks gets the same value. A multiply, an add and the clamp,
+    /// along the row by `dz_dx`, and clamped to NDC's [0, 1], where the corners' depths
+    /// are. Both ends of a span are in the triangle, so in exact arithmetic the step stays
+    /// between its corners' depths; the clamp keeps its rounding within NDC's range. The
+    /// span's first pixel is exact, so every pass that asks gets the same value. A
+    /// multiply, an add and the clamp,
     /// with no conversion of the pixel's 64-bit edge functions, so the coverage pass's
     /// depth test runs several pixels at once.
     #[inline]
@@ -405,15 +406,16 @@ mod tests {
     }
 
     /// The depth stepped along a span is the depth the exact weights interpolate, at every
-    /// covered pixel of 5,000 triangles of every size and shape with corners at every
-    /// depth: within 5e-7 (four ulps of 1), and in [0, 1].
+    /// covered pixel of 5,000 triangles of every size and shape (up to six times the
+    /// frame, most of the guard band) with corners at every depth: within 5e-7 (four ulps
+    /// of 1), and in [0, 1].
     #[test]
     fn the_depth_stepped_along_a_span_is_the_interpolated_depth() {
         let mut next = uniform(0x9e37_79b9_7f4a_7c15);
         let (width, height) = (160u32, 120u32);
         let (mut pixels, mut worst) = (0usize, 0.0f32);
         for t in 0..5_000 {
-            let scale = [0.05f32, 0.3, 1.5][t % 3];
+            let scale = [0.05f32, 0.3, 1.5, 6.0][t % 4];
             let corner = || {
                 let w = 0.2 + 3.0 * next();
                 glam::Vec4::new(

@@ -242,9 +242,11 @@ fn cover_triangle(
         {
             let z = s.depth_along_span(first, i as u32 as f32);
             let nearer = z < *d;
-            // `min`, not a choice of the stored value or `z`: the compiler drops the
-            // store of an unchanged value and branches per pixel. Where `z` is not
-            // nearer, the minimum is the stored depth (or a zero of the other sign).
+            // The depth as a minimum, not a choice between the stored depth and `z`:
+            // with the choice, the compiler dropped the store of an unchanged depth and
+            // branched per pixel (the triangle's choice it compiles to a mask). Where
+            // `z` is not nearer, the minimum is the stored depth (or a zero of the other
+            // sign).
             *d = z.min(*d);
             *n = if nearer { index } else { *n };
         }
@@ -254,8 +256,10 @@ fn cover_triangle(
 #[cfg(test)]
 mod tests {
     //! The deferred path against the forward renderer it replaced: the same pipeline
-    //! stages, but each fragment shaded as soon as it passes the depth test. Equal
-    //! framebuffers, bit for bit, prove that the visibility buffer changes no image.
+    //! stages and the same depth (`TriangleSetup::depth_along_span`, whose agreement with
+    //! the weights' depth the setup's tests check), but each fragment shaded as soon as it
+    //! passes the depth test. Equal framebuffers, bit for bit, prove that the visibility
+    //! buffer changes no image.
 
     use glam::Vec2;
 

@@ -154,9 +154,8 @@ impl Visibility {
                     // are interpolated one at a time, kept, and shaded together at the
                     // end of the row (one pixel's fragment stage does not wait on the
                     // last one's: the processor overlaps them, or the shader runs several
-                    // at once). A run's edge functions are stepped from pixel to pixel as
-                    // the coverage pass steps them (exact integers: the values
-                    // `edges_at` gives).
+                    // at once). A run's edge functions are stepped from pixel to pixel
+                    // (exact integers: the values `edges_at` gives).
                     fragments.clear();
                     let mut x = 0;
                     while x < width {
