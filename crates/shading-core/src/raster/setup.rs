@@ -143,9 +143,8 @@ impl TriangleSetup {
     /// are. Both ends of a span are in the triangle, so in exact arithmetic the step stays
     /// between its corners' depths; the clamp keeps its rounding within NDC's range. The
     /// span's first pixel is exact, so every pass that asks gets the same value. A
-    /// multiply, an add and the clamp,
-    /// with no conversion of the pixel's 64-bit edge functions, so the coverage pass's
-    /// depth test runs several pixels at once.
+    /// multiply, an add and the clamp, with no conversion of the pixel's 64-bit edge
+    /// functions, so the coverage pass's depth test runs several pixels at once.
     #[inline]
     pub fn depth_along_span(&self, first: f32, columns: f32) -> f32 {
         (first + columns * self.dz_dx).clamp(0.0, 1.0)
@@ -436,12 +435,12 @@ mod tests {
                 let first = s.depth(s.weights(e));
                 for x in x0..=x1 {
                     let exact = s.depth(s.weights(s.edges_at(x, y)));
-                    let plane = s.depth_along_span(first, (x - x0) as f32);
+                    let stepped = s.depth_along_span(first, (x - x0) as f32);
                     assert!(
-                        (0.0..=1.0).contains(&plane),
-                        "triangle {t} ({x}, {y}): {plane}"
+                        (0.0..=1.0).contains(&stepped),
+                        "triangle {t} ({x}, {y}): {stepped}"
                     );
-                    worst = worst.max((plane - exact).abs());
+                    worst = worst.max((stepped - exact).abs());
                     pixels += 1;
                 }
             }
