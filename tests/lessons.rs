@@ -3,8 +3,8 @@
 
 use std::path::Path;
 
-use shadelab::viewer::windows::figures::{Figures, perspective_figure};
-use shading_core::glam::{Vec2, Vec3};
+use shadelab::viewer::windows::figures::{Figures, highlight_peaks_figure, perspective_figure};
+use shading_core::glam::{Quat, Vec2, Vec3};
 use shading_core::image::Rgb8Image;
 use shading_core::mesh::procedural;
 use shading_core::normals::{NormalWeighting, vertex_normals};
@@ -627,4 +627,48 @@ fn the_terms_rendered_apart_sum_to_the_whole() {
         spec_gap > 3.0 * diff_gap,
         "specular gap {spec_gap} vs diffuse gap {diff_gap}"
     );
+}
+
+/// The lost highlight's figure (each mode's peak displayed luma as the light swings about
+/// the camera's target) is what separate renders measure: every point equals a full CPU
+/// render of its own, encoded through the framebuffer (the figure shades all of them from
+/// one coverage pass and encodes straight to 8 bits). And it shows the lesson: wherever
+/// the light swings, Phong's peak is far above Gouraud's (255 against about 170 codes of
+/// luma).
+#[test]
+fn the_highlight_peaks_figure_measures_what_separate_renders_do() {
+    let scene = lesson("lesson-02-highlight.toml");
+    let prepared = PreparedMesh::new(&scene).unwrap();
+    let Figures::Peaks { angles, curves } = highlight_peaks_figure(&scene, &prepared) else {
+        panic!("the peaks figure")
+    };
+    assert_eq!(angles.len(), 17);
+    assert_eq!(curves.len(), 3, "flat, Gouraud and Phong");
+    for (mode, peaks) in &curves {
+        for (angle, peak) in angles.iter().zip(peaks) {
+            let mut swung = scene.clone();
+            swung.shading.mode = *mode;
+            let target = swung.camera.target;
+            for light in &mut swung.lights {
+                light.position = target
+                    + Quat::from_axis_angle(Vec3::Y, angle.to_radians())
+                        * (light.position - target);
+            }
+            let alone = render_cpu(&swung, &prepared, &swung.shading, 96, 96)
+                .unwrap()
+                .to_rgb8(swung.lighting.gamma, swung.image.background)
+                .peak_luma();
+            assert_eq!(*peak, alone, "{mode:?} at {angle} degrees");
+        }
+    }
+    let curve = |mode| &curves.iter().find(|(m, _)| *m == mode).unwrap().1;
+    let (gouraud, phong) = (curve(ShadingMode::Gouraud), curve(ShadingMode::Phong));
+    for (i, angle) in angles.iter().enumerate() {
+        assert!(
+            phong[i] > gouraud[i] + 60.0,
+            "at {angle} degrees Phong keeps the highlight that Gouraud loses: {} against {}",
+            phong[i],
+            gouraud[i]
+        );
+    }
 }

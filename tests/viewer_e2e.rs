@@ -237,13 +237,15 @@ fn a_big_mesh_on_a_software_adapter_is_shaded_by_the_cpu_and_says_so() {
         .lines()
         .find_map(|l| l.split(" renderer: ").nth(1))
         .expect("the screenshot line names the renderer");
-    if renderer.contains("software rasterizer") || renderer.contains("CPU rasterizer for the") {
+    if renderer.starts_with("GPU: ") {
+        assert!(!renderer.contains("software rasterizer"), "{renderer}");
+    } else {
         assert!(
-            renderer.starts_with("CPU rasterizer for the panels (the software GPU, "),
+            renderer.starts_with(
+                "CPU rasterizer (the window on OpenGL: faster than wgpu on the software GPU, "
+            ),
             "{renderer}"
         );
-    } else {
-        assert!(renderer.starts_with("GPU: "), "{renderer}");
     }
     let panels = parse(&stdout);
     // Flat, Gouraud, Phong and the torus's exact surface.
@@ -264,7 +266,10 @@ fn a_big_mesh_on_a_software_adapter_is_shaded_by_the_cpu_and_says_so() {
 /// A custom panel draws the student's GLSL on the GPU: with exercise 2's solution loaded
 /// (`--vertex/--fragment`), the "My shader" panel beside the built-in Phong panel, at the
 /// same size, shows the same image (at least 99% of pixels within 2 codes); with the
-/// starter, which lacks the highlight, it does not.
+/// starter, which lacks the highlight, it does not. So with the panels on the GPU
+/// (`--renderer gpu`), and as the viewer chooses itself (on a software adapter: the window
+/// on OpenGL, the built-in panels by the CPU rasterizer, the student's GLSL on the
+/// software GPU without a window).
 #[test]
 fn a_custom_panel_draws_the_students_shader() {
     if !has_xvfb() {
@@ -278,17 +283,11 @@ fn a_custom_panel_draws_the_students_shader() {
             .to_string()
     };
     let scene = exercise("scene.toml");
-    let agreement = |vertex: &str, fragment: &str| {
-        // The built-in Phong panel on the GPU too, so that the two differ only by the GLSL.
-        let (stdout, image) = run_viewer(&[
-            &scene,
-            "--renderer",
-            "gpu",
-            "--vertex",
-            &exercise(vertex),
-            "--fragment",
-            &exercise(fragment),
-        ]);
+    let agreement = |vertex: &str, fragment: &str, renderer: &[&str]| {
+        let (vertex, fragment) = (exercise(vertex), exercise(fragment));
+        let mut args = vec![&*scene, "--vertex", &vertex, "--fragment", &fragment];
+        args.extend(renderer);
+        let (stdout, image) = run_viewer(&args);
         let panels = parse(&stdout);
         let find = |title: &str| {
             panels
@@ -307,18 +306,22 @@ fn a_custom_panel_draws_the_students_shader() {
             .count();
         close as f64 / a.len() as f64
     };
-    let solved = agreement("solution.vert", "solution.frag");
-    assert!(
-        solved >= 0.99,
-        "the solution draws Phong: {:.2}% within 2",
-        100.0 * solved
-    );
-    let started = agreement("starter.vert", "starter.frag");
-    assert!(
-        started < 0.99,
-        "the starter lacks the highlight: {:.2}% within 2",
-        100.0 * started
-    );
+    // `--renderer gpu`: the built-in Phong panel on the GPU too, so that the two differ
+    // only by the GLSL.
+    for renderer in [&["--renderer", "gpu"][..], &[]] {
+        let solved = agreement("solution.vert", "solution.frag", renderer);
+        assert!(
+            solved >= 0.99,
+            "{renderer:?}: the solution draws Phong: {:.2}% within 2",
+            100.0 * solved
+        );
+        let started = agreement("starter.vert", "starter.frag", renderer);
+        assert!(
+            started < 0.99,
+            "{renderer:?}: the starter lacks the highlight: {:.2}% within 2",
+            100.0 * started
+        );
+    }
 }
 
 /// A student's runaway loop cannot freeze the viewer: a loop that ends only by running
@@ -547,7 +550,8 @@ fn the_viewer_runs_under_a_wayland_compositor() {
 }
 
 /// A GPU error no error scope catches (the hidden test hook `--gpu-error-after-frames 3`
-/// makes one on the real device, as a failing driver would): the panels of the next frames
+/// makes one on the real device, as a failing driver would; `--renderer gpu` keeps the
+/// window and the panels on wgpu on a software adapter too): the panels of the next frames
 /// are drawn by the CPU rasterizer, the renderer line says why, and the viewer runs on to
 /// its screenshot with four drawn panels.
 #[test]
@@ -555,7 +559,7 @@ fn after_a_gpu_error_the_panels_are_drawn_by_the_cpu() {
     if !has_xvfb() {
         return;
     }
-    let (stdout, image) = run_viewer(&["--gpu-error-after-frames", "3"]);
+    let (stdout, image) = run_viewer(&["--gpu-error-after-frames", "3", "--renderer", "gpu"]);
     assert!(
         stdout.contains("renderer: CPU rasterizer (after a GPU error)"),
         "{stdout}"

@@ -72,6 +72,7 @@ pub fn main() -> ExitCode {
                 exit_after_frames: v.exit_after_frames,
                 force: v.force,
                 cpu: v.renderer == crate::backend::RendererChoice::Cpu,
+                software_gpu: None,
                 gpu_panels: v.renderer == crate::backend::RendererChoice::Gpu,
                 lesson: v.lesson.map(|n| n as usize),
                 frame_stats: v.frame_stats,

@@ -15,6 +15,9 @@ pub struct ViewArgs {
     pub force: bool,
     /// Draw the panels with the CPU rasterizer (the window then uses OpenGL).
     pub cpu: bool,
+    /// The software GPU (its name) that wgpu found at start, for which the viewer chose
+    /// OpenGL and the CPU rasterizer itself (`cpu` is then set too).
+    pub software_gpu: Option<String>,
     /// Draw the panels on the GPU even when it is a software adapter (which otherwise
     /// leaves them to the CPU rasterizer).
     pub gpu_panels: bool,
@@ -38,4 +41,21 @@ pub struct ViewArgs {
     pub gpu_error_after_frames: Option<u64>,
     /// Drive the viewer with the soak run's scripted input (`tests/soak.sh`).
     pub soak: bool,
+}
+
+impl ViewArgs {
+    /// Why the panels are drawn by the CPU rasterizer when `cpu` is set: the status line's
+    /// words.
+    #[must_use]
+    pub fn cpu_reason(&self) -> String {
+        if cfg!(target_arch = "wasm32") {
+            "in the page, with WebGL for the window".into()
+        } else if let Some(gpu) = &self.software_gpu {
+            format!(
+                "the window on OpenGL: faster than wgpu on the software GPU, {gpu}; --renderer gpu to use wgpu"
+            )
+        } else {
+            "chosen with --renderer cpu".into()
+        }
+    }
 }

@@ -47,7 +47,7 @@ pub use self::app::ViewerApp;
 pub use self::args::ViewArgs;
 
 /// Starts the viewer. Tries wgpu first; if no adapter works, OpenGL with the CPU
-/// rasterizer. A panic leaves a report (`crash_report.rs`) and says where.
+/// rasterizer. On a software GPU, OpenGL and the CPU rasterizer first ([`window_on_gl`]). A panic leaves a report (`crash_report.rs`) and says where.
 #[cfg(not(target_arch = "wasm32"))]
 pub fn run(args: ViewArgs) -> anyhow::Result<()> {
     crash_report::install();
@@ -68,7 +68,7 @@ fn run_window(args: ViewArgs) -> anyhow::Result<()> {
         depth_buffer: 32,
         ..Default::default()
     };
-    let start = |renderer| {
+    let start = |renderer, args: &ViewArgs| {
         let (args, outcome) = (args.clone(), outcome.clone());
         eframe::run_native(
             "shadelab",
@@ -76,16 +76,59 @@ fn run_window(args: ViewArgs) -> anyhow::Result<()> {
             Box::new(move |cc| Ok(Box::new(ViewerApp::new(cc, args, outcome)))),
         )
     };
-    if args.cpu {
-        start(eframe::Renderer::Glow).map_err(|e| anyhow!("could not open a window: {e}"))?;
-    } else if let Err(wgpu_error) = start(eframe::Renderer::Wgpu) {
+    let on_gl = window_on_gl(&args);
+    if on_gl.cpu {
+        if let Err(gl_error) = start(eframe::Renderer::Glow, &on_gl) {
+            if args.cpu {
+                return Err(anyhow!("could not open a window: {gl_error}"));
+            }
+            eprintln!("shadelab: OpenGL could not start ({gl_error}); trying wgpu");
+            start(eframe::Renderer::Wgpu, &args)
+                .map_err(|e| anyhow!("could not open a window: {e}"))?;
+        }
+    } else if let Err(wgpu_error) = start(eframe::Renderer::Wgpu, &args) {
         eprintln!(
             "shadelab: wgpu could not start ({wgpu_error}); trying OpenGL with the CPU rasterizer"
         );
-        start(eframe::Renderer::Glow).map_err(|e| anyhow!("could not open a window: {e}"))?;
+        start(eframe::Renderer::Glow, &args)
+            .map_err(|e| anyhow!("could not open a window: {e}"))?;
     }
     match outcome.lock().ok().and_then(|mut o| o.take()) {
         Some(error) => Err(anyhow!(error)),
         None => Ok(()),
     }
+}
+
+/// `args`, with the window moved to OpenGL and the panels to the CPU rasterizer where wgpu's
+/// adapter is a software GPU and `--renderer` left the choice to the viewer. The panels are
+/// the CPU's there anyway (see `render::PanelRenderer::shades_on_gpu`), and egui's own
+/// drawing is what then costs: lavapipe runs every branch of egui-wgpu's fragment shader
+/// for every pixel (the manual texture filter as well as the sampler), which made an
+/// orbiting frame of the default scene about 2.6 times what the same frame takes through
+/// OpenGL on the same Mesa (docs/performance.md, "Frame times of the viewer and its
+/// lessons"). What only a GPU draws (a student's GLSL, the exports) is drawn on the software
+/// GPU without a window (`render::PanelRenderer::export_backend`). Where OpenGL does not
+/// start, the caller goes back to wgpu.
+#[cfg(not(target_arch = "wasm32"))]
+fn window_on_gl(args: &ViewArgs) -> ViewArgs {
+    let mut on_gl = args.clone();
+    if args.cpu || args.gpu_panels {
+        return on_gl;
+    }
+    // A software GPU on wgpu's own OpenGL backend could not draw beside the window's
+    // OpenGL context (a student's GLSL, the exports): that one keeps the wgpu window.
+    if let Some(adapter) =
+        shading_gpu::AdapterDescription::probe().filter(|a| a.is_software && a.backend != "Gl")
+    {
+        on_gl.cpu = true;
+        on_gl.software_gpu = Some(
+            adapter
+                .name
+                .split(" (")
+                .next()
+                .unwrap_or(&adapter.name)
+                .into(),
+        );
+    }
+    on_gl
 }

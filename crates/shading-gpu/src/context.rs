@@ -52,6 +52,38 @@ impl AdapterDescription {
     }
 }
 
+impl AdapterDescription {
+    /// The adapter wgpu would choose here ([`GpuContext::new_headless`]'s choice, which
+    /// honours `WGPU_BACKEND`), without creating a device; `None` where there is none.
+    #[must_use]
+    pub fn probe() -> Option<Self> {
+        let (_instance, adapter) = request_adapter(wgpu::Backends::all()).ok()?;
+        Some(Self::from_info(&adapter.get_info()))
+    }
+}
+
+/// An instance on `backends` (and those `WGPU_BACKEND` names) and its high-performance
+/// adapter, or the fallback adapter where there is none.
+fn request_adapter(backends: wgpu::Backends) -> Result<(wgpu::Instance, wgpu::Adapter), GpuError> {
+    let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+    descriptor.backends &= backends;
+    let instance = wgpu::Instance::new(descriptor);
+    let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+        power_preference: wgpu::PowerPreference::HighPerformance,
+        force_fallback_adapter: false,
+        compatible_surface: None,
+        ..Default::default()
+    }))
+    .or_else(|_| {
+        pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            force_fallback_adapter: true,
+            ..Default::default()
+        }))
+    })
+    .map_err(|e| GpuError::NoAdapter(e.to_string()))?;
+    Ok((instance, adapter))
+}
+
 impl fmt::Display for AdapterDescription {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{} ({}, {})", self.name, self.backend, self.device_type)?;
@@ -75,21 +107,20 @@ pub struct GpuContext {
 impl GpuContext {
     /// Creates a device with no window. Honours `WGPU_BACKEND` and friends.
     pub fn new_headless() -> Result<Self, GpuError> {
-        let instance =
-            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
-        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
-            power_preference: wgpu::PowerPreference::HighPerformance,
-            force_fallback_adapter: false,
-            compatible_surface: None,
-            ..Default::default()
-        }))
-        .or_else(|_| {
-            pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
-                force_fallback_adapter: true,
-                ..Default::default()
-            }))
-        })
-        .map_err(|e| GpuError::NoAdapter(e.to_string()))?;
+        Self::new_headless_on(wgpu::Backends::all())
+    }
+
+    /// [`GpuContext::new_headless`] on a thread that holds an OpenGL context of its own
+    /// (a window drawn with OpenGL): every backend but wgpu's OpenGL one, which cannot
+    /// list its adapters there.
+    pub fn new_headless_beside_gl() -> Result<Self, GpuError> {
+        Self::new_headless_on(wgpu::Backends::all() - wgpu::Backends::GL)
+    }
+
+    /// A device on the first of `backends` (narrowed further by `WGPU_BACKEND`) that has
+    /// an adapter.
+    fn new_headless_on(backends: wgpu::Backends) -> Result<Self, GpuError> {
+        let (_instance, adapter) = request_adapter(backends)?;
         let info = adapter.get_info();
         let limits = if info.backend == wgpu::Backend::Gl {
             wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits())

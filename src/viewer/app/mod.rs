@@ -101,7 +101,7 @@ impl ViewerApp {
         };
         let mut app = Self {
             state: ViewerState::new(settings),
-            renderer: PanelRenderer::new(cc.wgpu_render_state.as_ref(), args.cpu, args.gpu_panels),
+            renderer: PanelRenderer::new(cc.wgpu_render_state.as_ref(), &args),
             texture_panels: TexturePanels::default(),
             input: PanelInput::default(),
             layouts: Vec::new(),
@@ -358,7 +358,7 @@ impl eframe::App for ViewerApp {
             .state
             .lab_program
             .clone()
-            .filter(|_| custom && self.renderer.uses_gpu());
+            .filter(|_| custom && self.renderer.runs_glsl());
         self.windows.record.show(&ctx, &scene);
         self.windows
             .shader_lab

@@ -226,10 +226,15 @@ impl ViewerApp {
         let key = PanelKey::new(&self.view(), i, size);
         // The derivative and error views draw the mesh: on a software adapter the CPU
         // rasterizer does that too (lavapipe's draws grow memory, see `shades_on_gpu`).
-        let gpu = self.renderer.shades_on_gpu().then(|| {
-            self.renderer
-                .export_backend(&self.state.prepared, self.state.generation)
-        });
+        // A student's GLSL needs a GPU wherever it is drawn.
+        let (prepared, generation) = (&self.state.prepared, self.state.generation);
+        let gpu = if self.renderer.shades_on_gpu() {
+            Some(self.renderer.export_backend(prepared, generation))
+        } else if key.lab.is_some() || key.other_lab.is_some() {
+            self.renderer.glsl_backend(prepared, generation)
+        } else {
+            None
+        };
         self.texture_panels.paint(
             ui.ctx(),
             &painter,

@@ -17,6 +17,7 @@ use shading_core::render::PreparedMesh;
 use shading_gpu::{AdapterDescription, GpuContext};
 
 use self::gpu::ViewerGpu;
+use super::args::ViewArgs;
 use crate::backend::Backend;
 
 enum Kind {
@@ -42,16 +43,30 @@ pub struct PanelRenderer {
     cpu_backend: Backend,
     /// `--renderer gpu`: the panels stay on a software adapter too.
     gpu_panels: bool,
+    /// The software GPU without a window, where the window is on OpenGL because of it.
+    offscreen: OffscreenGpu,
+}
+
+/// With the window on OpenGL over a software GPU (`ViewArgs::software_gpu`), that GPU
+/// without a window ([`GpuContext::new_headless_beside_gl`]), made on first use: it draws what the
+/// CPU rasterizer cannot (a student's GLSL) and the exports, as the wgpu window's device
+/// did.
+enum OffscreenGpu {
+    /// No such GPU: the window is not on OpenGL because of one.
+    Absent,
+    /// Not made yet.
+    Pending,
+    Ready(Box<Backend>),
+    /// It would not start (the panels and exports stay on the CPU).
+    Failed,
 }
 
 impl PanelRenderer {
-    /// The GPU of eframe's wgpu state where there is one; else the CPU, and why.
+    /// The GPU of eframe's wgpu state where there is one; else the CPU, and why: the
+    /// reason `args` give where the CPU was chosen, else that no adapter was usable.
     #[must_use]
-    pub fn new(
-        render_state: Option<&egui_wgpu::RenderState>,
-        cpu_requested: bool,
-        gpu_panels: bool,
-    ) -> Self {
+    pub fn new(render_state: Option<&egui_wgpu::RenderState>, args: &ViewArgs) -> Self {
+        let cpu_reason = args.cpu.then(|| args.cpu_reason());
         let gpu_failure = Arc::new(Mutex::new(None::<String>));
         let kind = match render_state {
             Some(rs) => {
@@ -81,15 +96,8 @@ impl PanelRenderer {
                     export: None,
                 }
             }
-            None if cpu_requested => Kind::Cpu {
-                reason: if cfg!(target_arch = "wasm32") {
-                    "in the page, with WebGL for the window".into()
-                } else {
-                    "chosen with --renderer cpu".into()
-                },
-            },
             None => Kind::Cpu {
-                reason: "no usable wgpu adapter".into(),
+                reason: cpu_reason.unwrap_or_else(|| "no usable wgpu adapter".into()),
             },
         };
         Self {
@@ -97,7 +105,12 @@ impl PanelRenderer {
             triangles: 0,
             gpu_failure,
             cpu_backend: Backend::cpu().sharing_visibility(),
-            gpu_panels,
+            gpu_panels: args.gpu_panels,
+            offscreen: if args.software_gpu.is_some() && render_state.is_none() {
+                OffscreenGpu::Pending
+            } else {
+                OffscreenGpu::Absent
+            },
         }
     }
 
@@ -112,13 +125,37 @@ impl PanelRenderer {
         self.triangles = triangles;
     }
 
+    /// Whether a student's GLSL can be drawn: on the window's GPU, or on the software GPU
+    /// without a window where the window is on OpenGL.
+    #[must_use]
+    pub fn runs_glsl(&self) -> bool {
+        self.uses_gpu()
+            || matches!(
+                self.offscreen,
+                OffscreenGpu::Pending | OffscreenGpu::Ready(_)
+            )
+    }
+
+    /// The backend for a panel image that draws a student's GLSL: the export backend
+    /// where that is a GPU ([`PanelRenderer::runs_glsl`]), else `None`.
+    pub fn glsl_backend(
+        &mut self,
+        prepared: &PreparedMesh,
+        generation: u64,
+    ) -> Option<&mut Backend> {
+        self.runs_glsl()
+            .then(|| self.export_backend(prepared, generation))
+            .filter(|b| b.is_gpu())
+    }
+
     /// Whether the shaded panels (and the reference and normal-error views) are drawn by
     /// the GPU: it is there and working, and not a software adapter (unless
     /// `--renderer gpu`). On a software adapter the CPU rasterizer draws them: lavapipe's
     /// draws of the panels grow the process's memory by megabytes a second while they are
-    /// redrawn (see docs/performance.md, "Hours of use"), and for big meshes it is also the
-    /// faster (one visibility pass for the three panels, where lavapipe runs the vertex
-    /// stage and setup once per panel); for small ones it is the slower.
+    /// redrawn (see docs/performance.md, "Hours of use"), and it is also the faster: for
+    /// big meshes by one visibility pass for the three panels, where lavapipe runs the
+    /// vertex stage and setup once per panel, and for small ones with the window on OpenGL
+    /// (`viewer::window_on_gl`; the wgpu window only where OpenGL does not start).
     #[must_use]
     pub fn shades_on_gpu(&self) -> bool {
         self.uses_gpu() && !self.software_panels_on_cpu()
@@ -198,7 +235,8 @@ impl PanelRenderer {
     }
 
     /// The backend exports render with, its mesh set to `prepared`: an offscreen renderer
-    /// on the viewer's own GPU device, or the CPU rasterizer.
+    /// on the viewer's own GPU device (or on the software GPU, without a window, where the
+    /// window is on OpenGL because of it), or the CPU rasterizer.
     pub fn export_backend(&mut self, prepared: &PreparedMesh, generation: u64) -> &mut Backend {
         // In the browser a GPU read-back cannot be waited for: exports and the teaching
         // views take the CPU rasterizer there.
@@ -222,7 +260,28 @@ impl PanelRenderer {
                 backend.use_mesh(prepared, generation);
                 backend
             }
-            Kind::Cpu { .. } => &mut self.cpu_backend,
+            Kind::Cpu { .. } => {
+                if matches!(self.offscreen, OffscreenGpu::Pending) {
+                    self.offscreen = match GpuContext::new_headless_beside_gl() {
+                        Ok(context) => OffscreenGpu::Ready(Box::new(
+                            Backend::with_context(context).sharing_visibility(),
+                        )),
+                        Err(e) => {
+                            eprintln!(
+                                "shadelab: the software GPU would not start without a window ({e}); custom shaders and exports stay on the CPU"
+                            );
+                            OffscreenGpu::Failed
+                        }
+                    };
+                }
+                match &mut self.offscreen {
+                    OffscreenGpu::Ready(backend) => {
+                        backend.use_mesh(prepared, generation);
+                        backend
+                    }
+                    _ => &mut self.cpu_backend,
+                }
+            }
         }
     }
 }

@@ -4,11 +4,10 @@
 //! and the scanline view (CPU).
 //! Each is kept until its [`PanelKey`] changes: a teaching view whose inputs did not change
 //! is not redrawn.
-//! They are shown as egui textures. A paint callback copying each panel one texel to a
-//! pixel is faster on lavapipe (the idle default scene 64 against 104 ms a frame, orbiting
-//! 81 against 121) but grows the process's memory there as lavapipe's other draws do (a
-//! 300 s soak run: 86 MiB after the warm-up, against 27 MiB with textures), so it is not
-//! used.
+//! They are shown as egui textures. In a wgpu window on lavapipe a paint callback copying
+//! each panel one texel to a pixel was faster (egui-wgpu's shader is slow there) but grew
+//! the process's memory as lavapipe's other draws do; on a software adapter the window is
+//! OpenGL's now (`viewer::window_on_gl`), which draws the textures fast itself.
 
 use eframe::egui::{self, Color32, Rect};
 use shading_core::image::Rgb8Image;
@@ -45,7 +44,8 @@ impl Default for TexturePanels {
 
 impl TexturePanels {
     /// Paints panel `i` into `viewport`, rendering it first if `key` changed: the
-    /// derivative and error views with `gpu` where given, everything else with the CPU. A
+    /// derivative and error views, and the panels that draw a student's GLSL, with `gpu`
+    /// where given, everything else with the CPU. A
     /// failure is written into the panel, never a crash.
     #[allow(clippy::too_many_arguments)]
     pub fn paint(
@@ -63,8 +63,10 @@ impl TexturePanels {
         };
         if slot.as_ref().is_none_or(|p| p.key != key) {
             self.renders += 1;
+            let glsl = key.lab.is_some() || key.other_lab.is_some();
             let backend = match (key.view, gpu) {
                 (PanelView::Derivative | PanelView::Error, Some(gpu)) => gpu,
+                (_, Some(gpu)) if glsl => gpu,
                 _ => &mut self.backend,
             };
             match panel_image(&key, meshes, backend) {

@@ -11,7 +11,8 @@ use shading_core::illumination::TermMask;
 use shading_core::illumination::illuminate;
 use shading_core::image::Rgb8Image;
 use shading_core::metrics::{affine_error_prediction, max_red_difference};
-use shading_core::render::{PreparedMesh, render_cpu};
+use shading_core::raster::Visibility;
+use shading_core::render::{PreparedMesh, render_cpu, render_cpu_rgb8_shared};
 use shading_core::scene::Scene;
 use shading_core::shading::{Interpolation, ShadingMode};
 
@@ -68,10 +69,12 @@ fn cpu(scene: &Scene, prepared: &PreparedMesh, size: u32) -> shading_core::raste
         .unwrap_or_else(|_| shading_core::raster::Framebuffer::new(size, size))
 }
 
-fn peak_luma(scene: &Scene, prepared: &PreparedMesh) -> f32 {
-    cpu(scene, prepared, 96)
-        .to_rgb8(scene.lighting.gamma, scene.image.background)
-        .peak_luma()
+/// The peak displayed luma of `scene` drawn at 96x96 by the CPU rasterizer, 0 where it
+/// fails. `visibility` is the coverage pass of the renders before, shaded from again while
+/// the geometry and the camera stay the same.
+fn peak_luma(scene: &Scene, prepared: &PreparedMesh, visibility: &mut Option<Visibility>) -> f32 {
+    render_cpu_rgb8_shared(scene, prepared, &scene.shading, 96, 96, visibility, false)
+        .map_or(0.0, |(image, _)| image.peak_luma())
 }
 
 /// The perspective lesson's figure for `scene`: the worst edge depth ratio, the affine
@@ -113,6 +116,8 @@ pub fn perspective_figure(scene: &Scene, prepared: &PreparedMesh) -> Figures {
 pub fn highlight_peaks_figure(scene: &Scene, prepared: &PreparedMesh) -> Figures {
     let angles: Vec<f32> = (-8..=8).map(|k| k as f32 * 4.0).collect();
     let mut curves = Vec::new();
+    // The lights move, the geometry and the camera do not: one coverage pass for all.
+    let mut visibility = None;
     for mode in ShadingMode::RASTERIZED {
         let mut peaks = Vec::new();
         for angle in &angles {
@@ -124,7 +129,7 @@ pub fn highlight_peaks_figure(scene: &Scene, prepared: &PreparedMesh) -> Figures
                     + Quat::from_axis_angle(Vec3::Y, angle.to_radians())
                         * (light.position - target);
             }
-            peaks.push(peak_luma(&scene, prepared));
+            peaks.push(peak_luma(&scene, prepared, &mut visibility));
         }
         curves.push((mode, peaks));
     }
