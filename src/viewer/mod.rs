@@ -115,10 +115,12 @@ fn window_on_gl(args: &ViewArgs) -> ViewArgs {
     if args.cpu || args.gpu_panels {
         return on_gl;
     }
-    // A software GPU on wgpu's own OpenGL backend could not draw beside the window's
-    // OpenGL context (a student's GLSL, the exports): that one keeps the wgpu window.
+    // A software Vulkan driver (lavapipe, where this was measured; SwiftShader): a software
+    // GPU on wgpu's own OpenGL backend could not draw beside the window's OpenGL context (a
+    // student's GLSL, the exports), and WARP's machines often have no OpenGL worth the
+    // name, so those keep the wgpu window.
     if let Some(adapter) =
-        shading_gpu::AdapterDescription::probe().filter(|a| a.is_software && a.backend != "Gl")
+        shading_gpu::AdapterDescription::probe().filter(|a| a.is_software && a.backend == "Vulkan")
     {
         on_gl.cpu = true;
         on_gl.software_gpu = Some(
