@@ -38,6 +38,10 @@ const RUN_ELSEWHERE: &[(&str, Result<&str, &str>)] = &[
         "sudo apt-get install mesa-vulkan-drivers libvulkan1",
         Ok(".ci/run"),
     ),
+    (
+        "sudo apt-get install libgl1-mesa-dri libglx-mesa0 libegl-mesa0",
+        Ok(".ci/run"),
+    ),
     ("sudo apt-get install xvfb xauth", Ok(".ci/run")),
 ];
 
