@@ -47,7 +47,8 @@ pub use self::app::ViewerApp;
 pub use self::args::ViewArgs;
 
 /// Starts the viewer. Tries wgpu first; if no adapter works, OpenGL with the CPU
-/// rasterizer. On a software GPU, OpenGL and the CPU rasterizer first ([`window_on_gl`]). A panic leaves a report (`crash_report.rs`) and says where.
+/// rasterizer. On a software Vulkan GPU, OpenGL and the CPU rasterizer first
+/// ([`window_on_gl`]). A panic leaves a report (`crash_report.rs`) and says where.
 #[cfg(not(target_arch = "wasm32"))]
 pub fn run(args: ViewArgs) -> anyhow::Result<()> {
     crash_report::install();
@@ -100,7 +101,7 @@ fn run_window(args: ViewArgs) -> anyhow::Result<()> {
 }
 
 /// `args`, with the window moved to OpenGL and the panels to the CPU rasterizer where wgpu's
-/// adapter is a software GPU and `--renderer` left the choice to the viewer. The panels are
+/// adapter is a software Vulkan GPU and `--renderer` left the choice to the viewer. The panels are
 /// the CPU's there anyway (see `render::PanelRenderer::shades_on_gpu`), and egui's own
 /// drawing is what then costs: lavapipe runs every branch of egui-wgpu's fragment shader
 /// for every pixel (the manual texture filter as well as the sampler), which made an

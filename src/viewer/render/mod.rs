@@ -48,9 +48,9 @@ pub struct PanelRenderer {
 }
 
 /// With the window on OpenGL over a software GPU (`ViewArgs::software_gpu`), that GPU
-/// without a window ([`GpuContext::new_headless_beside_gl`]), made on first use: it draws what the
-/// CPU rasterizer cannot (a student's GLSL) and the exports, as the wgpu window's device
-/// did.
+/// without a window ([`GpuContext::new_headless_beside_gl`]), made on first use: it draws
+/// what the CPU rasterizer cannot (a student's GLSL) and the exports, as the wgpu window's
+/// device did.
 enum OffscreenGpu {
     /// No such GPU: the window is not on OpenGL because of one.
     Absent,
