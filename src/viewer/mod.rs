@@ -48,7 +48,7 @@ pub use self::args::ViewArgs;
 
 /// Starts the viewer. Tries wgpu first; if no adapter works, OpenGL with the CPU
 /// rasterizer. On a software Vulkan GPU, OpenGL and the CPU rasterizer first
-/// ([`window_on_gl`]). A panic leaves a report (`crash_report.rs`) and says where.
+/// (`window_on_gl`). A panic leaves a report (`crash_report.rs`) and says where.
 #[cfg(not(target_arch = "wasm32"))]
 pub fn run(args: ViewArgs) -> anyhow::Result<()> {
     crash_report::install();
