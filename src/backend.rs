@@ -206,22 +206,28 @@ impl Backend {
                 if let Some(gpu) = &mut self.gpu {
                     gpu.last_pass_ms = None;
                 }
-                if !self.share_visibility
-                    && let Some(kept) = &mut self.visibility
-                {
-                    kept.forget();
-                }
                 Ok(render_cpu_rgb8_shared(
                     scene,
                     prepared,
                     options,
                     width,
                     height,
-                    &mut self.visibility,
+                    self.cpu_visibility(),
                     coverage,
                 )?)
             }
         }
+    }
+
+    /// The CPU rasterizer's kept coverage pass, for whatever the CPU draws next: forgotten
+    /// first unless sharing is on ([`Backend::share_visibility`]).
+    pub fn cpu_visibility(&mut self) -> &mut Option<Visibility> {
+        if !self.share_visibility
+            && let Some(kept) = &mut self.visibility
+        {
+            kept.forget();
+        }
+        &mut self.visibility
     }
 
     /// Makes the shader lab program `id` on the GPU. Without a GPU (or with the CPU
@@ -354,15 +360,22 @@ impl Backend {
             mode: ShadingMode::Reference,
             ..*options
         };
-        let test = render_cpu(scene, prepared, options, width, height)?;
+        // The panel's own image, from the panels' shared coverage pass where it is kept.
+        let (test, test_coverage) = render_cpu_rgb8_shared(
+            scene,
+            prepared,
+            options,
+            width,
+            height,
+            self.cpu_visibility(),
+            true,
+        )?;
         let reference = render_cpu(scene, prepared, &exact, width, height)?;
-        let encode = |fb: &shading_core::raster::Framebuffer| {
-            fb.to_rgb8(scene.lighting.gamma, scene.image.background)
-        };
+        let reference_image = reference.to_rgb8(scene.lighting.gamma, scene.image.background);
         Ok(error_heatmap(
-            &encode(&test),
-            &test.coverage_mask(),
-            &encode(&reference),
+            &test,
+            &test_coverage.unwrap_or_default(),
+            &reference_image,
             &reference.coverage_mask(),
         ))
     }

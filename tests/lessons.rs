@@ -7,6 +7,9 @@ use shadelab::viewer::windows::figures::{Figures, highlight_peaks_figure, perspe
 use shading_core::glam::{Quat, Vec2, Vec3};
 use shading_core::image::Rgb8Image;
 use shading_core::mesh::procedural;
+use shading_core::normal_error::{
+    NORMAL_ERROR_BACKGROUND, render_normal_error, render_normal_error_shared,
+};
 use shading_core::normals::{NormalWeighting, vertex_normals};
 use shading_core::profile::{Profile, add_edge_crossings, profile, profile_linear};
 use shading_core::raster::Framebuffer;
@@ -450,6 +453,58 @@ fn max_weights_are_exact_on_the_lesson_sphere_and_the_others_are_not() {
             .zip(&other.positions)
             .all(|(n, p)| n.unwrap().angle_between(p.normalize()) < 1e-3)
     );
+}
+
+/// Lesson 8's four normal-error panels, drawn as the viewer draws them (one after another
+/// from one kept coverage pass: the weightings move only the normals), are each the image
+/// drawn alone; and they show the lesson: Max's panel is black at nearly every pixel, the
+/// other three are not.
+#[test]
+fn the_normal_error_panels_share_one_coverage_pass_and_show_max_exact() {
+    let scene = lesson("lesson-08-normal-weightings.toml").in_render_space();
+    let mut visibility = None;
+    let mut dark_fraction = Vec::new();
+    for w in [
+        NormalWeighting::Mean,
+        NormalWeighting::Area,
+        NormalWeighting::Angle,
+        NormalWeighting::Max,
+    ] {
+        let mut weighted = scene.clone();
+        weighted.mesh.normals = Some(w);
+        let prepared = PreparedMesh::new(&weighted).unwrap();
+        let mesh = &prepared.render_mesh;
+        let (camera, options) = (&weighted.camera, &weighted.shading);
+        let shared =
+            render_normal_error_shared(mesh, camera, options, SIZE, SIZE, &mut visibility).unwrap();
+        let alone = render_normal_error(mesh, camera, options, SIZE, SIZE).unwrap();
+        assert!(
+            shared == alone,
+            "{w:?}: the shared pass draws another image"
+        );
+        let background = NORMAL_ERROR_BACKGROUND;
+        let covered: Vec<[u8; 3]> = shared
+            .pixels
+            .chunks_exact(3)
+            .map(|p| [p[0], p[1], p[2]])
+            .filter(|p| *p != background)
+            .collect();
+        assert!(covered.len() > 10_000, "{w:?}: the sphere fills the panel");
+        let dark = covered.iter().filter(|p| p.iter().all(|&c| c < 20)).count();
+        dark_fraction.push(dark as f32 / covered.len() as f32);
+    }
+    assert!(
+        dark_fraction[3] > 0.95,
+        "Max: {:.3} of the pixels under 0.25 degrees",
+        dark_fraction[3]
+    );
+    for (w, fraction) in ["mean", "area", "angle"].iter().zip(&dark_fraction) {
+        assert!(
+            *fraction < dark_fraction[3] - 0.2,
+            "{w}: {fraction:.3} dark against Max's {:.3}",
+            dark_fraction[3]
+        );
+    }
 }
 
 /// Mean absolute difference in linear light between two renders, over pixels both cover.

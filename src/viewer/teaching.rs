@@ -11,14 +11,17 @@ use shading_core::glam::Vec2;
 use shading_core::illumination::illuminate;
 use shading_core::image::Rgb8Image;
 use shading_core::mesh::{Mesh, RenderMesh};
+use shading_core::normal_error::{
+    NORMAL_ERROR_MAX_DEG, render_normal_error_shared, vertex_normal_errors,
+};
+use shading_core::raster::Visibility;
 use shading_core::raster::scanline::ScreenPolygon;
 use shading_core::scene::Scene;
 use shading_core::shading::ShadingOptions;
 
-use shading_core::normal_error::{NORMAL_ERROR_MAX_DEG, render_normal_error, vertex_normal_errors};
-
 /// The normal-error view (shading-core's `render_normal_error`) and a caption with the
-/// vertex normals' mean and max error.
+/// vertex normals' mean and max error. `visibility` is the CPU rasterizer's kept coverage
+/// pass: panels of one geometry that differ only in their normals share it.
 #[must_use]
 pub fn normal_error_image(
     mesh: &RenderMesh,
@@ -26,8 +29,9 @@ pub fn normal_error_image(
     options: &ShadingOptions,
     width: u32,
     height: u32,
+    visibility: &mut Option<Visibility>,
 ) -> (Rgb8Image, String) {
-    match render_normal_error(mesh, camera, options, width, height) {
+    match render_normal_error_shared(mesh, camera, options, width, height, visibility) {
         Some(image) => (image, normal_error_caption(mesh)),
         None => (
             Rgb8Image::new(width, height, [10, 10, 14]),

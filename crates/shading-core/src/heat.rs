@@ -14,10 +14,11 @@ pub const HEAT_STOPS: [[f32; 3]; 5] = [
 #[must_use]
 pub fn heat_color(t: f32) -> [u8; 3] {
     let t = t.clamp(0.0, 1.0) * (HEAT_STOPS.len() - 1) as f32;
-    let i = (t.floor() as usize).min(HEAT_STOPS.len() - 2);
+    // t >= 0 (or NaN, which casts to 0): the cast is its floor.
+    let i = (t as usize).min(HEAT_STOPS.len() - 2);
     let f = t - i as f32;
-    let c = |k: usize| {
-        ((HEAT_STOPS[i][k] * (1.0 - f) + HEAT_STOPS[i + 1][k] * f) * 255.0).round() as u8
-    };
+    // floor(x + 0.5), as heat.wgsl rounds: half away from zero for x >= 0.
+    let c =
+        |k: usize| ((HEAT_STOPS[i][k] * (1.0 - f) + HEAT_STOPS[i + 1][k] * f) * 255.0 + 0.5) as u8;
     [c(0), c(1), c(2)]
 }

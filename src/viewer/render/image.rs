@@ -178,6 +178,7 @@ pub fn panel_image(
                 &render_scene.shading,
                 width,
                 height,
+                backend.cpu_visibility(),
             );
             (image, Some(caption))
         }
