@@ -778,6 +778,50 @@ fn the_terms_grid_shows_every_term_under_every_mode() {
     assert_ne!(at(0, 3), at(2, 3), "specular alone differs");
 }
 
+/// Orbiting every frame, lesson 2's peaks figure (51 small renders) is computed again at
+/// most every `RECOMPUTE_INTERVAL_S` of the app's clock, not every frame; once the camera
+/// stops it is computed for where it stopped. egui's clock here advances by the harness's
+/// step, 1/60 s, whatever the machine's speed.
+#[test]
+fn a_lesson_figure_follows_an_orbit_at_its_interval_and_settles_where_it_stops() {
+    use shadelab::viewer::windows::figures::{RECOMPUTE_INTERVAL_S, highlight_peaks_figure};
+    use shading_core::glam::Quat;
+    use shading_core::render::PreparedMesh;
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .with_step_dt(1.0 / 60.0)
+        .build_eframe(|cc| ViewerApp::new(cc, ViewArgs::default(), Arc::new(Mutex::new(None))));
+    let id = shadelab::viewer::lessons::by_number(2).unwrap();
+    harness.state_mut().state.open_lesson(id);
+    harness.run_steps(3);
+    let computations = |h: &Harness<'static, ViewerApp>| h.state().lesson_figures().computations;
+    let opened = computations(&harness);
+    assert!(opened >= 1, "the figure is shown when the lesson opens");
+    let fresh = |h: &Harness<'static, ViewerApp>| {
+        let scene = &h.state().state.settings.scene;
+        highlight_peaks_figure(scene, &PreparedMesh::new(scene).unwrap())
+    };
+    let frames = 60;
+    for _ in 0..frames {
+        let camera = &mut harness.state_mut().state.settings.scene.camera;
+        camera.eye = camera.target + Quat::from_rotation_y(0.02) * (camera.eye - camera.target);
+        harness.step();
+    }
+    let during = computations(&harness) - opened;
+    let seconds = f64::from(frames) / 60.0;
+    let most = (seconds / RECOMPUTE_INTERVAL_S).ceil() as u64 + 1;
+    assert!(
+        (2..=most).contains(&during),
+        "{during} computations over {frames} orbiting frames ({seconds} s): at most {most}"
+    );
+    harness.run_steps(30);
+    assert_eq!(
+        harness.state().lesson_figures().shown(),
+        Some(&fresh(&harness)),
+        "the figure of where the camera stopped"
+    );
+}
+
 /// Lesson 8 compares the four weightings in four panels, each titled with its normals and
 /// drawn with its own mesh: the normal-error views measure Max's vertex normals exact on
 /// the irregular sphere (mean below 0.01 degrees) and the others off by more than one; at

@@ -81,6 +81,12 @@ impl ViewerApp {
         &mut self.windows.record
     }
 
+    /// The open lesson's figures as last shown.
+    #[must_use]
+    pub fn lesson_figures(&self) -> &crate::viewer::windows::figures::LessonFigures {
+        &self.windows.figures
+    }
+
     /// The panels as laid out in the last frame.
     #[must_use]
     pub fn layouts(&self) -> &[PanelLayout] {

@@ -1,4 +1,5 @@
-//! Measurements shown beside four lessons, computed on the CPU once per change: the
+//! Measurements shown beside four lessons, computed on the CPU once per change (at most
+//! every [`RECOMPUTE_INTERVAL_S`] while the scene keeps changing): the
 //! perspective lesson's worst depth ratio with the predicted and measured affine error,
 //! the highlight lesson's peak intensity of each mode against the light's position, the
 //! normal-weighting lesson's four weightings side by side (shaded, and as normal error),
@@ -55,12 +56,21 @@ struct FiguresKey {
     generation: u64,
 }
 
+/// While the scene keeps changing (an orbit, a dragged light), the figures are computed
+/// again at most this often (seconds): each is many small renders (the peaks figure 51), a
+/// side measurement that need not follow every frame. The last change is always computed.
+pub const RECOMPUTE_INTERVAL_S: f64 = 0.15;
+
 /// The figures under the open lesson's explanation, and their cache.
 #[derive(Default)]
 pub struct LessonFigures {
     cache: Option<(FiguresKey, Figures)>,
+    /// When the cached figures were computed (egui's input time, seconds).
+    computed_at: f64,
     /// A grid figure's cells as textures, made once per figure.
     textures: Vec<egui::TextureHandle>,
+    /// How many times figures were computed (the tests read it).
+    pub computations: u64,
 }
 
 /// A CPU render, black where it fails (a figure is a side measurement, never a crash).
@@ -165,28 +175,53 @@ pub fn terms_grid_figure(scene: &Scene, prepared: &PreparedMesh) -> Figures {
 }
 
 impl LessonFigures {
-    fn figures(&mut self, view: &ViewContext<'_>) -> Option<&Figures> {
+    /// The open lesson's figures: computed again when what they depend on changed, at most
+    /// every [`RECOMPUTE_INTERVAL_S`] while it keeps changing (the figures shown meanwhile
+    /// are of the scene that long ago; a repaint is asked for at the interval's end, so the
+    /// last change is computed even when nothing else moves).
+    fn figures(&mut self, ctx: &egui::Context, view: &ViewContext<'_>) -> Option<&Figures> {
         let kind = lessons::lesson(view.settings.lesson?).figures?;
         let key = FiguresKey {
             kind,
             scene: view.settings.scene.clone(),
             generation: view.generation,
         };
-        if self.cache.as_ref().is_none_or(|(k, _)| *k != key) {
-            let figures = match kind {
-                FigureKind::Perspective => perspective_figure(&key.scene, view.prepared),
-                FigureKind::HighlightPeaks => highlight_peaks_figure(&key.scene, view.prepared),
-                FigureKind::TermsGrid => terms_grid_figure(&key.scene, view.prepared),
-            };
-            self.textures.clear();
-            self.cache = Some((key, figures));
+        let now = ctx.input(|i| i.time);
+        let stale = match &self.cache {
+            None => Some(0.0),
+            Some((k, _)) if k.kind != kind => Some(0.0),
+            Some((k, _)) if *k != key => Some(RECOMPUTE_INTERVAL_S - (now - self.computed_at)),
+            Some(_) => None,
+        };
+        match stale {
+            Some(wait_s) if wait_s > 0.0 => {
+                ctx.request_repaint_after(std::time::Duration::from_secs_f64(wait_s));
+            }
+            Some(_) => {
+                let figures = match kind {
+                    FigureKind::Perspective => perspective_figure(&key.scene, view.prepared),
+                    FigureKind::HighlightPeaks => highlight_peaks_figure(&key.scene, view.prepared),
+                    FigureKind::TermsGrid => terms_grid_figure(&key.scene, view.prepared),
+                };
+                self.textures.clear();
+                self.cache = Some((key, figures));
+                self.computed_at = now;
+                self.computations += 1;
+            }
+            None => {}
         }
+        self.cache.as_ref().map(|(_, f)| f)
+    }
+
+    /// The figures shown now, if any (the tests compare them with a fresh computation).
+    #[must_use]
+    pub fn shown(&self) -> Option<&Figures> {
         self.cache.as_ref().map(|(_, f)| f)
     }
 
     /// The figures of the open lesson, under its explanation.
     pub fn ui(&mut self, ui: &mut egui::Ui, view: &ViewContext<'_>) {
-        if let Some(Figures::Grid { cells, .. }) = self.figures(view).cloned()
+        if let Some(Figures::Grid { cells, .. }) = self.figures(ui.ctx(), view).cloned()
             && self.textures.len() != cells.len()
         {
             self.textures = cells
