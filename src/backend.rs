@@ -13,7 +13,7 @@ use shading_core::error_map::error_heatmap;
 use shading_core::image::Rgb8Image;
 use shading_core::metrics::Comparison;
 use shading_core::raster::Visibility;
-use shading_core::render::{PreparedMesh, render_cpu, render_cpu_rgb8_shared};
+use shading_core::render::{PreparedMesh, render_cpu, render_cpu_rgb8_shared, render_cpu_shared};
 use shading_core::scene::Scene;
 use shading_core::shading::{ShadingMode, ShadingOptions};
 use shading_gpu::{DerivativePass, ErrorMapPass, FrameDescription, GpuContext, OffscreenRenderer};
@@ -324,7 +324,15 @@ impl Backend {
                 .render(gpu, &frame, options, width, height)?;
             return Ok((view.image, derivative_caption(view.scale)));
         }
-        let fb = render_cpu(scene, prepared, options, width, height)?;
+        // From the panels' shared coverage pass where it is kept (the panel it derives from).
+        let fb = render_cpu_shared(
+            scene,
+            prepared,
+            options,
+            width,
+            height,
+            self.cpu_visibility(),
+        )?;
         let view = derivative_view(&fb, scene.lighting.gamma);
         let caption = view.caption();
         Ok((view.image, caption))
