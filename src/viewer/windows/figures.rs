@@ -210,7 +210,7 @@ impl LessonFigures {
             }
             None => {}
         }
-        self.cache.as_ref().map(|(_, f)| f)
+        self.shown()
     }
 
     /// The figures shown now, if any (the tests compare them with a fresh computation).
@@ -221,8 +221,13 @@ impl LessonFigures {
 
     /// The figures of the open lesson, under its explanation.
     pub fn ui(&mut self, ui: &mut egui::Ui, view: &ViewContext<'_>) {
-        if let Some(Figures::Grid { cells, .. }) = self.figures(ui.ctx(), view).cloned()
-            && self.textures.len() != cells.len()
+        // The grid's textures are made once per figure (not its images copied every frame).
+        let grid_cells = match self.figures(ui.ctx(), view) {
+            Some(Figures::Grid { cells, .. }) => Some(cells.len()),
+            _ => None,
+        };
+        if grid_cells.is_some_and(|n| n != self.textures.len())
+            && let Some((_, Figures::Grid { cells, .. })) = &self.cache
         {
             self.textures = cells
                 .iter()
@@ -241,7 +246,7 @@ impl LessonFigures {
                 .collect();
         }
         let textures = &self.textures;
-        match self.cache.as_ref().map(|(_, f)| f) {
+        match self.shown() {
             Some(Figures::Grid {
                 title,
                 columns,
