@@ -15,18 +15,6 @@ pub(crate) fn filled<T: Clone + Send>(value: T, n: usize) -> Vec<T> {
     v
 }
 
-/// `v` as [`filled`] makes it, in `v`'s buffer when it has the room (no allocation, no
-/// page faults).
-pub(crate) fn refill<T: Copy + Send + Sync>(v: &mut Vec<T>, value: T, n: usize) {
-    if v.capacity() < n {
-        *v = filled(value, n);
-    } else {
-        v.truncate(n);
-        v.par_iter_mut().for_each(|x| *x = value);
-        v.par_extend(rayon::iter::repeat_n(value, n - v.len()));
-    }
-}
-
 /// Marks a pixel no triangle covers.
 pub const NO_TRIANGLE: u32 = u32::MAX;
 

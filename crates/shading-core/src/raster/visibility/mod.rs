@@ -184,9 +184,11 @@ fn cover(
     nearest: &mut Vec<u32>,
     depth: &mut Vec<f32>,
 ) {
+    // Each band clears its own rows just before it rasterizes them, while they are in
+    // its core's cache: here the buffers only take the frame's size.
     let pixels = width as usize * height as usize;
-    super::framebuffer::refill(nearest, NO_TRIANGLE, pixels);
-    super::framebuffer::refill(depth, 1.0f32, pixels);
+    nearest.resize(pixels, NO_TRIANGLE);
+    depth.resize(pixels, 1.0);
     if pixels == 0 {
         return;
     }
@@ -205,6 +207,8 @@ fn cover(
         .for_each(|(band, (nearest, depth))| {
             let y0 = band as u32 * BAND_ROWS;
             let y1 = (y0 + BAND_ROWS).min(height) - 1;
+            nearest.fill(NO_TRIANGLE);
+            depth.fill(1.0);
             for &i in &binned[band] {
                 cover_triangle(&setups[i as usize], i, width, [y0, y1], nearest, depth);
             }

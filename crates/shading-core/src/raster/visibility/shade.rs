@@ -138,7 +138,7 @@ impl Visibility {
                         let mut x = 0;
                         while x < width {
                             let index = nearest[x];
-                            let end = x + nearest[x..].iter().take_while(|&&i| i == index).count();
+                            let end = run_end(nearest, x);
                             if index == NO_TRIANGLE {
                                 row.uncovered(x..end);
                             } else {
@@ -160,7 +160,7 @@ impl Visibility {
                     let mut x = 0;
                     while x < width {
                         let index = nearest[x];
-                        let end = x + nearest[x..].iter().take_while(|&&i| i == index).count();
+                        let end = run_end(nearest, x);
                         if index == NO_TRIANGLE {
                             row.uncovered(x..end);
                             x = end;
@@ -210,6 +210,60 @@ impl Visibility {
     }
 }
 
+/// The end of the run of pixels from `x` on that show what pixel `x` shows: the first
+/// pixel after `x` in `nearest` (a row of the visibility buffer) with another triangle (or
+/// none), or the row's end. Eight pixels are compared at a time, into a mask whose
+/// first set bit is the run's end, instead of one comparison and branch per pixel.
+#[inline]
+fn run_end(nearest: &[u32], x: usize) -> usize {
+    let index = nearest[x];
+    let mut end = x + 1;
+    while let Some(eight) = nearest.get(end..end + 8) {
+        let other = eight
+            .iter()
+            .enumerate()
+            .fold(0u32, |mask, (k, &i)| mask | (u32::from(i != index) << k));
+        if other != 0 {
+            return end + other.trailing_zeros() as usize;
+        }
+        end += 8;
+    }
+    end + nearest[end..].iter().take_while(|&&i| i == index).count()
+}
+
 /// The shortest run of one triangle's pixels in a row that the shading pass shades on
 /// lanes (with [`Pipeline::fragment_run`]) rather than one pixel at a time.
 const LONG_RUN: usize = 8;
+
+#[cfg(test)]
+mod tests {
+    use super::run_end;
+
+    /// `run_end` finds the end a pixel-by-pixel scan finds, from every start, in rows of
+    /// every length to 40 whose runs have every length from 1 to 20 (so that runs end in
+    /// each lane of the eight compared at once, in the tail, and at the row's end).
+    #[test]
+    fn run_end_is_where_the_pixel_by_pixel_scan_ends() {
+        let mut state = 0x9e37_79b9_u32;
+        let mut random = move |below: u32| {
+            state ^= state << 13;
+            state ^= state >> 17;
+            state ^= state << 5;
+            state % below
+        };
+        for len in 1..=40 {
+            for _ in 0..200 {
+                let mut row = Vec::with_capacity(len);
+                while row.len() < len {
+                    let value = random(4);
+                    let run = 1 + random(20) as usize;
+                    row.extend(std::iter::repeat_n(value, run.min(len - row.len())));
+                }
+                for x in 0..len {
+                    let scanned = x + row[x..].iter().take_while(|&&i| i == row[x]).count();
+                    assert_eq!(run_end(&row, x), scanned, "row {row:?}, from {x}");
+                }
+            }
+        }
+    }
+}
