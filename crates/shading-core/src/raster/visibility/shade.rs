@@ -99,8 +99,8 @@ impl Visibility {
                 let slot = self.clipped.partition_point(|&c| c < index);
                 clipped[slot]
             } else {
-                let tri = mesh.triangles[s.triangle as usize];
-                ordered(tri.map(|v| varyings[v as usize]), s)
+                // The vertex indices put in order, then their varyings read.
+                ordered(mesh.triangles[s.triangle as usize], s).map(|v| varyings[v as usize])
             }
         };
         // A flat shader's colour of each set-up triangle, as the rows store it, and its
