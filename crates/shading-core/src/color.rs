@@ -197,6 +197,12 @@ impl Rgb8Encoder {
         }
     }
 
+    /// The gamma the encoder encodes with.
+    #[must_use]
+    pub fn gamma(self) -> Gamma {
+        self.gamma
+    }
+
     /// The 8-bit codes of a linear colour, each channel clamped to [0, 1] and encoded with the
     /// encoder's gamma.
     #[must_use]

@@ -12,6 +12,7 @@
 use fearless_simd::Level;
 use glam::{Vec2, Vec3, Vec4};
 
+use super::run_colors::RunColors;
 use super::run_weights::RunWeights;
 
 /// Values carried from the vertex stage to the fragment stage, blended by weights.
@@ -73,7 +74,7 @@ pub trait Pipeline: Sync {
     /// The fragment stage over a run of adjacent pixels of `triangle` in row `y` from
     /// column `x`, `corners` its corner varyings and `weights` each pixel's varying
     /// weights: one linear colour per pixel pushed onto `colors` (the caller clamps
-    /// them). By default [`Pipeline::fragment`] one pixel at a time, the reference for a
+    /// them), a structure of arrays that the 8-bit encode reads on lanes. By default [`Pipeline::fragment`] one pixel at a time, the reference for a
     /// shader's version on lanes ([`fragment_run_scalar`]).
     fn fragment_run(
         &self,
@@ -81,7 +82,7 @@ pub trait Pipeline: Sync {
         triangle: u32,
         weights: &RunWeights,
         (x, y): (u32, u32),
-        colors: &mut Vec<Vec3>,
+        colors: &mut RunColors,
     ) {
         fragment_run_scalar(self, corners, triangle, weights, (x, y), colors);
     }
@@ -120,12 +121,12 @@ pub fn fragment_run_scalar<P: Pipeline + ?Sized>(
     triangle: u32,
     weights: &RunWeights,
     (x, y): (u32, u32),
-    colors: &mut Vec<Vec3>,
+    colors: &mut RunColors,
 ) {
     let [c0, c1, c2] = corners;
-    colors.extend((0..weights.len()).map(|i| {
+    for i in 0..weights.len() {
         let frag_coord = Vec2::new((x + i as u32) as f32 + 0.5, y as f32 + 0.5);
         let varying = P::Varying::weighted(c0, c1, c2, weights.at(i));
-        pipeline.fragment(&varying, triangle, frag_coord)
-    }));
+        colors.push(pipeline.fragment(&varying, triangle, frag_coord));
+    }
 }

@@ -6,6 +6,7 @@ use glam::{Mat4, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
 use super::pipeline::{Fragment, Pipeline, Varying, fragment_row_scalar, fragment_run_scalar};
+use super::run_colors::RunColors;
 use super::run_weights::RunWeights;
 use crate::camera::Camera;
 use crate::color::saturate_rgb;
@@ -152,7 +153,7 @@ impl Pipeline for GouraudShader<'_> {
         triangle: u32,
         weights: &RunWeights,
         start: (u32, u32),
-        colors: &mut Vec<Vec3>,
+        colors: &mut RunColors,
     ) {
         match self.run_lanes() {
             Some(level) => fearless_simd::dispatch!(
@@ -172,12 +173,12 @@ fn gouraud_run_lanes<S: fearless_simd::Simd>(
     simd: S,
     corners: &[Vec3; 3],
     weights: &RunWeights,
-    colors: &mut Vec<Vec3>,
+    colors: &mut RunColors,
 ) {
     for start in (0..weights.len()).step_by(8) {
         let color = blend_lanes(simd, corners, weights, start);
         let n = (weights.len() - start).min(8);
-        colors.extend_from_slice(&color.to_vec3s()[..n]);
+        colors.push_lanes(&color, n);
     }
 }
 
@@ -306,7 +307,7 @@ impl Pipeline for PhongShader<'_> {
         triangle: u32,
         weights: &RunWeights,
         start: (u32, u32),
-        colors: &mut Vec<Vec3>,
+        colors: &mut RunColors,
     ) {
         match (self.u.fragment_stage, &self.lanes) {
             (FragmentStage::Lanes(level), Some(lighting)) => fearless_simd::dispatch!(
@@ -350,7 +351,7 @@ fn phong_run_lanes<S: fearless_simd::Simd>(
     weights: &RunWeights,
     renormalize: bool,
     lighting: &PreparedLighting,
-    colors: &mut Vec<Vec3>,
+    colors: &mut RunColors,
 ) {
     let positions = corners.map(|c| c.position_in_world);
     let normals = corners.map(|c| c.n_in_world);
@@ -359,7 +360,7 @@ fn phong_run_lanes<S: fearless_simd::Simd>(
         let n_in_world = blend_lanes(simd, &normals, weights, start);
         let color = phong_lanes(simd, position_in_world, n_in_world, renormalize, lighting);
         let n = (weights.len() - start).min(8);
-        colors.extend_from_slice(&color.to_vec3s()[..n]);
+        colors.push_lanes(&color, n);
     }
 }
 
@@ -425,7 +426,7 @@ mod tests {
         ];
         for len in 1..=20 {
             let weights = run(len, lanes());
-            let (mut on_lanes, mut scalar) = (Vec::new(), Vec::new());
+            let (mut on_lanes, mut scalar) = (RunColors::default(), RunColors::default());
             shader.fragment_run(&corners, 0, &weights, (3, 5), &mut on_lanes);
             fragment_run_scalar(&shader, &corners, 0, &weights, (3, 5), &mut scalar);
             assert_eq!(on_lanes.len(), len);
@@ -448,7 +449,7 @@ mod tests {
             assert!(shader.run_lanes().is_some());
             for len in 1..=20 {
                 let weights = run(len, lanes());
-                let mut on_run = Vec::new();
+                let mut on_run = RunColors::default();
                 shader.fragment_run(&corners, 0, &weights, (3, 5), &mut on_run);
                 let [c0, c1, c2] = &corners;
                 let fragments: Vec<_> = (0..len)
@@ -460,6 +461,7 @@ mod tests {
                     .collect();
                 let mut per_pixel = Vec::new();
                 shader.fragment_row(&fragments, 5, &mut per_pixel);
+                let on_run: Vec<Vec3> = on_run.iter().collect();
                 assert_eq!(
                     on_run, per_pixel,
                     "a run of {len}, renormalize {renormalize}"

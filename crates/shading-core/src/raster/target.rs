@@ -3,12 +3,15 @@
 //! image that [`Framebuffer::to_rgb8`] would encode from it (for the panels, PNG export and
 //! the benchmark: one write of 3 bytes a pixel instead of 20, and no second pass).
 
+use fearless_simd::Level;
 use glam::Vec3;
 use rayon::prelude::*;
 
 use super::framebuffer::Framebuffer;
 use crate::color::{Gamma, Rgb8Encoder, saturate_rgb};
 use crate::image::Rgb8Image;
+use crate::lanes::encode::encode_rgb8_run;
+use crate::raster::RunColors;
 
 /// Where the shading pass draws.
 pub enum Target<'a> {
@@ -49,8 +52,16 @@ pub(super) trait RowTarget: Send {
     /// No triangle covers the pixels `xs`.
     fn uncovered(&mut self, xs: std::ops::Range<usize>);
     /// The pixels from `x` on, one per colour, show `triangle` with the linear `colors`
-    /// (not yet clamped: each is clamped to [0, 1] as it is written), at NDC `depths`.
-    fn covered_span(&mut self, x: usize, colors: &[Vec3], depths: &[f32], triangle: u32);
+    /// (not yet clamped: each is clamped to [0, 1] as it is written), at NDC `depths`; the
+    /// colours were shaded on `level`'s lanes, which may write them too.
+    fn covered_span(
+        &mut self,
+        level: Level,
+        x: usize,
+        colors: &RunColors,
+        depths: &[f32],
+        triangle: u32,
+    );
     /// The pixels `xs` show `triangle` in one colour (flat shading), as stored, at NDC
     /// `depths`.
     fn covered_run(
@@ -88,9 +99,16 @@ impl RowTarget for FramebufferRow<'_> {
     }
 
     #[inline]
-    fn covered_span(&mut self, x: usize, colors: &[Vec3], depths: &[f32], triangle: u32) {
+    fn covered_span(
+        &mut self,
+        _: Level,
+        x: usize,
+        colors: &RunColors,
+        depths: &[f32],
+        triangle: u32,
+    ) {
         let xs = x..x + colors.len();
-        for (pixel, &color) in self.color[xs.clone()].iter_mut().zip(colors) {
+        for (pixel, color) in self.color[xs.clone()].iter_mut().zip(colors.iter()) {
             *pixel = saturate_rgb(color);
         }
         self.depth[xs.clone()].copy_from_slice(depths);
@@ -163,12 +181,10 @@ impl RowTarget for Rgb8Row<'_> {
     }
 
     #[inline]
-    fn covered_span(&mut self, x: usize, colors: &[Vec3], _: &[f32], _: u32) {
+    fn covered_span(&mut self, level: Level, x: usize, colors: &RunColors, _: &[f32], _: u32) {
         // The encode clamps each channel itself.
         let pixels = &mut self.pixels[3 * x..3 * (x + colors.len())];
-        for (pixel, &color) in pixels.chunks_exact_mut(3).zip(colors) {
-            pixel.copy_from_slice(&self.encoder.encode(color));
-        }
+        encode_rgb8_run(level, self.encoder, colors, pixels);
     }
 
     #[inline]

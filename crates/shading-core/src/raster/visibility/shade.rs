@@ -9,6 +9,7 @@ use crate::color::{Rgb8Encoder, saturate_rgb};
 use crate::mesh::RenderMesh;
 use crate::raster::clip::{ClipVertex, clip_polygon};
 use crate::raster::pipeline::{Fragment, Pipeline, Varying};
+use crate::raster::run_colors::RunColors;
 use crate::raster::run_weights::RunWeights;
 use crate::raster::target::{RowTarget, Target, framebuffer_rows, rgb8_rows};
 use crate::shading::Interpolation;
@@ -129,9 +130,11 @@ impl Visibility {
                         Vec::with_capacity(width),
                         Vec::with_capacity(width),
                         RunWeights::default(),
+                        RunColors::default(),
                     )
                 },
-                |(fragments, colors, weights), (y, ((mut row, nearest), nearest_depth))| {
+                |(fragments, colors, weights, run_colors),
+                 (y, ((mut row, nearest), nearest_depth))| {
                     if P::ONE_COLOR_PER_TRIANGLE {
                         // Each run of a triangle's pixels written at once, in the colour
                         // its one fragment gave.
@@ -173,15 +176,21 @@ impl Visibility {
                         match run_lanes {
                             Some(level) if end - x >= LONG_RUN => {
                                 s.run_weights(level, e, end - x, interpolation, weights);
-                                colors.clear();
+                                run_colors.clear();
                                 pipeline.fragment_run(
                                     &corners,
                                     s.triangle,
                                     weights,
                                     (x as u32, y as u32),
-                                    colors,
+                                    run_colors,
                                 );
-                                row.covered_span(x, colors, &nearest_depth[x..end], s.triangle);
+                                row.covered_span(
+                                    level,
+                                    x,
+                                    run_colors,
+                                    &nearest_depth[x..end],
+                                    s.triangle,
+                                );
                             }
                             _ => {
                                 let [c0, c1, c2] = &corners;

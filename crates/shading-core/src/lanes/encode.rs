@@ -1,0 +1,344 @@
+//! The 8-bit sRGB encode of a run of linear colours, eight pixels at a time, with no table
+//! read per lane (no gather): the codes [`crate::color::Rgb8Encoder`] gives, to the last
+//! bit.
+//!
+//! The sRGB curve `1.055 c^(1/2.4) - 0.055` is computed by two polynomials: `c = 2^e m`
+//! with `m` in [1, 2), `c^(5/12) = m^(5/12) 2^(5e/12)`; `m^(5/12)` by a degree-5
+//! polynomial in `m - 1`, and `2^(5e/12)` as `2^k 2^f` with `k` the integer part and `2^f`
+//! by a degree-5 polynomial in `f`. The result `v` is the code plus one half, so that the
+//! code is `v`'s integer part, as [`crate::color::quantize`] rounds.
+//!
+//! Error bound: `v` is within 0.001 of `255 (1.055 c^(1/2.4) - 0.055) + 1/2` over
+//! [0.0031308, 1] (0.00089 measured with a rounding after every operation, less with
+//! fused multiply-adds). A lane whose `v` lies within [`NEAR_A_CODE_BOUNDARY`] (0.002) of
+//! an integer may round either way; such a lane (about one in 250) is flagged, and its
+//! code is taken from the table. Every other lane's code is the table's: tested on every
+//! f32 in [0, 1] (all 1,065,353,217), on each instruction set this machine has. The linear
+//! segment (`c <= 0.0031308`: `12.92 c`) is a product, flagged near a boundary the same
+//! way.
+//!
+//! The codes leave the lanes packed: each pixel's three codes in one 32-bit lane, then a
+//! byte shuffle and a permutation put eight pixels' 24 bytes side by side for one store.
+//! That shuffle is AVX2's (`fearless_simd` has none for every instruction set), so the
+//! lanes encode runs with AVX2; with other instruction sets, and for `Gamma::None`, a run
+//! is encoded pixel by pixel with the table.
+
+// Off x86 no run takes the lanes' road (there is no byte shuffle to write their codes
+// with), so the curve is compiled there only for its tests.
+#![cfg_attr(
+    not(any(target_arch = "x86", target_arch = "x86_64")),
+    allow(dead_code, unused_imports)
+)]
+
+use fearless_simd::prelude::*;
+use fearless_simd::{Level, f32x8, i32x8, mask32x8};
+
+use crate::color::{Gamma, Rgb8Encoder};
+use crate::raster::RunColors;
+
+/// How close to an integer a lane's code plus one half may come before the lane is
+/// flagged for the table: twice the polynomials' error bound.
+pub const NEAR_A_CODE_BOUNDARY: f32 = 0.002;
+
+/// Where the sRGB curve takes over from its linear segment (`linear_to_srgb`'s constant).
+const LINEAR_SEGMENT_END: f32 = 0.003_130_8;
+
+/// `255 * 1.055 * (1 + u)^(5/12)` for `u` in [0, 1), lowest power first (a Chebyshev fit
+/// turned into powers of `u`).
+const MANTISSA: [f32; 6] = [
+    269.025_93,
+    112.052_46,
+    -32.244_858,
+    15.206_518,
+    -6.329_373,
+    1.395_310_6,
+];
+
+/// `2^f` for `f` in [0, 1), lowest power first.
+const EXP2_FRACTION: [f32; 6] = [
+    0.999_999_77,
+    0.693_156_8,
+    0.240_131_68,
+    0.055_876_57,
+    0.008_940_578,
+    0.001_894_378_6,
+];
+
+/// `c`, clamped to [0, 1] with the comparisons of [`crate::color::saturate`] (NaN to 0).
+#[inline(always)]
+fn saturate<S: Simd>(simd: S, x: f32x8<S>) -> f32x8<S> {
+    let x = x.simd_gt(0.0).select(x, f32x8::splat(simd, 0.0));
+    x.simd_lt(1.0).select(x, f32x8::splat(simd, 1.0))
+}
+
+/// `c[0] + c[1] x + ... + c[5] x^5` in each lane, by Horner's rule with fused
+/// multiply-adds.
+#[inline(always)]
+fn polynomial<S: Simd>(x: f32x8<S>, c: [f32; 6]) -> f32x8<S> {
+    x.mul_add(c[5], c[4])
+        .mul_add(x, c[3])
+        .mul_add(x, c[2])
+        .mul_add(x, c[1])
+        .mul_add(x, c[0])
+}
+
+/// Each lane's sRGB code plus one half, before the integer part is taken: `c` already in
+/// [0, 1].
+#[inline(always)]
+fn srgb_code_plus_half<S: Simd>(simd: S, c: f32x8<S>) -> f32x8<S> {
+    let bits: i32x8<S> = c.bitcast();
+    let e = simd.cvt_f32_i32x8(simd.shr_i32x8(bits, 23) - 127);
+    let m: f32x8<S> = ((bits & 0x007f_ffff) | 0x3f80_0000).bitcast();
+    let u = m - 1.0;
+    let mantissa = polynomial(u, MANTISSA);
+    // 2^(5e/12): e is an integer, -9 to 0 on the curve (other lanes take the segment).
+    let y = e * (5.0 / 12.0);
+    let k = y.floor();
+    let f = y - k;
+    let fraction = polynomial(f, EXP2_FRACTION);
+    // 2^k in the exponent bits; k >= -53 for every c in [0, 1] (c = 0: e = -127).
+    let two_k: f32x8<S> = simd.shl_i32x8(simd.cvt_i32_f32x8(k) + 127, 23).bitcast();
+    let curve = (mantissa * (fraction * two_k)) - (255.0 * 0.055 - 0.5);
+    let segment = c.mul_add(f32x8::splat(simd, 12.92 * 255.0), f32x8::splat(simd, 0.5));
+    c.simd_le(LINEAR_SEGMENT_END).select(segment, curve)
+}
+
+/// One channel of eight pixels, sRGB: the codes (0 to 255, one a lane), and which lanes
+/// lie too near a code boundary for them (their codes must come from the table).
+#[inline(always)]
+fn srgb_channel<S: Simd>(simd: S, linear: f32x8<S>) -> (i32x8<S>, mask32x8<S>) {
+    let v = srgb_code_plus_half(simd, saturate(simd, linear));
+    let fraction = v - v.floor();
+    let near =
+        fraction.simd_lt(NEAR_A_CODE_BOUNDARY) | fraction.simd_gt(1.0 - NEAR_A_CODE_BOUNDARY);
+    (simd.cvt_i32_f32x8(v).min(i32x8::splat(simd, 255)), near)
+}
+
+/// Encodes the run `colors` into `out`, three bytes a pixel (`out` is exactly that long):
+/// the codes `encoder` gives each pixel, each channel clamped to [0, 1] first. On lanes
+/// where `level` has AVX2 and the gamma is sRGB; pixel by pixel with the table otherwise.
+pub fn encode_rgb8_run(level: Level, encoder: Rgb8Encoder, colors: &RunColors, out: &mut [u8]) {
+    assert_eq!(out.len(), 3 * colors.len(), "three bytes a pixel");
+    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+    if encoder.gamma() == Gamma::Srgb
+        && let Some(avx2) = level.as_avx2()
+    {
+        return avx2.vectorize(
+            #[inline(always)]
+            || encode_srgb_avx2(avx2, encoder, colors, out),
+        );
+    }
+    let _ = level;
+    encode_with_table(encoder, colors, 0, out);
+}
+
+/// Pixels `from..` of `colors` encoded with the table into `out`, which holds the run's
+/// pixels from pixel 0.
+#[inline]
+fn encode_with_table(encoder: Rgb8Encoder, colors: &RunColors, from: usize, out: &mut [u8]) {
+    for (i, pixel) in out.chunks_exact_mut(3).enumerate().skip(from) {
+        pixel.copy_from_slice(&encoder.encode(colors.at(i)));
+    }
+}
+
+/// [`encode_rgb8_run`] on AVX2 lanes, sRGB.
+#[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+#[inline(always)]
+fn encode_srgb_avx2(
+    avx2: fearless_simd::Avx2,
+    encoder: Rgb8Encoder,
+    colors: &RunColors,
+    out: &mut [u8],
+) {
+    #[cfg(target_arch = "x86")]
+    use core::arch::x86::__m256i;
+    #[cfg(target_arch = "x86_64")]
+    use core::arch::x86_64::__m256i;
+
+    let simd = avx2;
+    let [r, g, b] = &colors.channels;
+    // Within each 128-bit half: bytes 0 to 2 of each of its four lanes, then four zeros.
+    let half: [i32; 4] = [0x0402_0100, 0x0908_0605, 0x0e0d_0c0a, -1];
+    let compact: __m256i = i32x8::from_fn(simd, |i| half[i % 4]).into();
+    // The halves' first three words side by side: 24 bytes, then 8 unused.
+    let words: __m256i = i32x8::from_slice(simd, &[0, 1, 2, 4, 5, 6, 3, 7]).into();
+    let groups = colors.len() / 8;
+    for (group, pixels) in out.chunks_exact_mut(24).enumerate().take(groups) {
+        let at = 8 * group;
+        let (rc, r_near) = srgb_channel(simd, f32x8::from_slice(simd, &r[at..at + 8]));
+        let (gc, g_near) = srgb_channel(simd, f32x8::from_slice(simd, &g[at..at + 8]));
+        let (bc, b_near) = srgb_channel(simd, f32x8::from_slice(simd, &b[at..at + 8]));
+        let packed: __m256i = (rc | simd.shl_i32x8(gc, 8) | simd.shl_i32x8(bc, 16)).into();
+        let packed = avx2.avx2._mm256_shuffle_epi8(packed, compact);
+        let packed = avx2.avx2._mm256_permutevar8x32_epi32(packed, words);
+        let bytes: fearless_simd::u8x32<fearless_simd::Avx2> = packed.simd_into(simd);
+        pixels.copy_from_slice(&bytes.as_slice()[..24]);
+        let near = r_near | g_near | b_near;
+        if near.any_true() {
+            // The rare lanes near a code boundary: the table's codes.
+            let flags = near.select(i32x8::splat(simd, 1), i32x8::splat(simd, 0));
+            for (i, pixel) in pixels.chunks_exact_mut(3).enumerate() {
+                if flags.as_slice()[i] != 0 {
+                    pixel.copy_from_slice(&encoder.encode(colors.at(at + i)));
+                }
+            }
+        }
+    }
+    encode_with_table(encoder, colors, 8 * groups, out);
+}
+
+#[cfg(test)]
+mod tests {
+    //! The lanes' codes against the table's, on every f32 in [0, 1] and on values outside
+    //! it, on every instruction set this machine has; whole runs against the per-pixel
+    //! encode.
+
+    use glam::Vec3;
+    use rayon::prelude::*;
+
+    use super::*;
+    use crate::color::{linear_to_srgb8, srgb_to_linear};
+    use crate::lanes::levels_to_test;
+
+    /// The codes and flags of eight values on `level`'s lanes.
+    fn channel(level: Level, x: &[f32; 8]) -> ([i32; 8], [bool; 8]) {
+        fearless_simd::dispatch!(level, simd => channel_with(simd, x))
+    }
+
+    #[inline(always)]
+    fn channel_with<S: Simd>(simd: S, x: &[f32; 8]) -> ([i32; 8], [bool; 8]) {
+        let (codes, near) = srgb_channel(simd, f32x8::from_slice(simd, x));
+        let flags = near.select(i32x8::splat(simd, 1), i32x8::splat(simd, 0));
+        let flags: [i32; 8] = flags.as_slice().try_into().unwrap();
+        (codes.as_slice().try_into().unwrap(), flags.map(|f| f == 1))
+    }
+
+    /// Every f32 in [0, 1]: each lane not flagged has the table's code, and few are
+    /// flagged.
+    #[test]
+    fn unflagged_lanes_have_the_tables_code_for_every_f32_in_0_1() {
+        let one = 1.0f32.to_bits();
+        for level in levels_to_test() {
+            let blocks = (one >> 20) + 1;
+            let flagged: u64 = (0..blocks)
+                .into_par_iter()
+                .map(|block| {
+                    let first = block << 20;
+                    let last = (first + (1 << 20) - 1).min(one);
+                    let mut flagged = 0u64;
+                    let mut bits = first;
+                    while bits <= last {
+                        let x: [f32; 8] =
+                            std::array::from_fn(|i| f32::from_bits((bits + i as u32).min(last)));
+                        let (codes, near) = channel(level, &x);
+                        for i in 0..8 {
+                            if near[i] {
+                                flagged += 1;
+                            } else {
+                                assert_eq!(
+                                    codes[i],
+                                    i32::from(linear_to_srgb8(x[i])),
+                                    "at {:e} on {level:?}",
+                                    x[i]
+                                );
+                            }
+                        }
+                        bits += 8;
+                    }
+                    flagged
+                })
+                .sum();
+            // Most f32s in [0, 1] are tiny (the linear segment, far from a boundary).
+            assert!(
+                flagged < u64::from(one) / 1000,
+                "{flagged} flagged on {level:?}"
+            );
+        }
+    }
+
+    /// Values outside [0, 1], NaN and the infinities are clamped as the table clamps
+    /// them.
+    #[test]
+    fn out_of_range_values_are_clamped_like_the_table() {
+        let specials = [
+            -1.0,
+            -0.0,
+            f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            1.5,
+            1.0,
+            f32::MIN_POSITIVE,
+        ];
+        for level in levels_to_test() {
+            let (codes, near) = channel(level, &specials);
+            for i in 0..8 {
+                if !near[i] {
+                    assert_eq!(
+                        codes[i],
+                        i32::from(linear_to_srgb8(specials[i])),
+                        "{}",
+                        specials[i]
+                    );
+                }
+            }
+        }
+    }
+
+    /// Whole runs, the flagged lanes taken from the table: the bytes of the per-pixel
+    /// encode, for runs of every length to 40 (whole groups of eight and tails) of random
+    /// colours, values outside [0, 1] and values on the codes' boundaries (flagged), for
+    /// both gammas.
+    #[test]
+    fn runs_are_encoded_to_the_bytes_of_the_per_pixel_encode() {
+        let mut state = 0x2545_f491_u32;
+        let mut random = move || {
+            state ^= state << 13;
+            state ^= state >> 17;
+            state ^= state << 5;
+            (state >> 8) as f32 / (1 << 24) as f32
+        };
+        for level in levels_to_test() {
+            for gamma in [Gamma::Srgb, Gamma::None] {
+                let encoder = Rgb8Encoder::new(gamma);
+                for len in 1..=40usize {
+                    let mut colors = RunColors::default();
+                    for i in 0..len {
+                        let mut channel = |k: usize| match (i + k) % 3 {
+                            // On a boundary between two codes.
+                            0 => srgb_to_linear(((random() * 255.0).floor() + 0.5) / 255.0),
+                            1 => random() * 1.2 - 0.1,
+                            _ => random() * 0.004,
+                        };
+                        colors.push(Vec3::new(channel(0), channel(1), channel(2)));
+                    }
+                    let mut out = vec![0u8; 3 * len];
+                    encode_rgb8_run(level, encoder, &colors, &mut out);
+                    for (i, color) in colors.iter().enumerate() {
+                        assert_eq!(
+                            out[3 * i..3 * i + 3],
+                            encoder.encode(color),
+                            "pixel {i} of {len}, {color}, {gamma:?}, {level:?}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    /// A value on the boundary between two codes is flagged, on the curve and on its
+    /// linear segment: the runs above, which hold such values, take the table's road.
+    #[test]
+    fn values_on_a_code_boundary_are_flagged() {
+        for level in levels_to_test() {
+            for code in 0..255 {
+                let x = srgb_to_linear((code as f32 + 0.5) / 255.0);
+                assert!(
+                    channel(level, &[x; 8]).1.iter().all(|&near| near),
+                    "{x:e}, between codes {code} and {}, on {level:?}",
+                    code + 1
+                );
+            }
+        }
+    }
+}
