@@ -46,6 +46,10 @@ pub(super) trait RowTarget: Send {
     /// run of pixels is written with, converted once per triangle.
     type Stored: Copy + Send + Sync;
 
+    /// Whether the target stores each pixel's depth: if not, the depths it is handed are
+    /// not computed (and are not the pixels').
+    const STORES_DEPTH: bool;
+
     /// Pixel `x` shows render-mesh `triangle` at NDC `depth` with linear `color`, already
     /// clamped to [0, 1].
     fn covered(&mut self, x: usize, color: Vec3, depth: f32, triangle: u32);
@@ -83,6 +87,8 @@ pub(super) struct FramebufferRow<'a> {
 impl RowTarget for FramebufferRow<'_> {
     /// Linear, clamped to [0, 1].
     type Stored = Vec3;
+
+    const STORES_DEPTH: bool = true;
 
     #[inline]
     fn covered(&mut self, x: usize, color: Vec3, depth: f32, triangle: u32) {
@@ -161,6 +167,8 @@ pub(super) struct Rgb8Row<'a> {
 impl RowTarget for Rgb8Row<'_> {
     /// The encoded codes.
     type Stored = [u8; 3];
+
+    const STORES_DEPTH: bool = false;
 
     #[inline]
     fn covered(&mut self, x: usize, color: Vec3, _: f32, _: u32) {

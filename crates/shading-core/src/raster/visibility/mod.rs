@@ -2,7 +2,8 @@
 //! whole frame, and the shading of each visible pixel from it (deferred shading).
 //!
 //! The coverage pass rasterizes geometry only: edge functions, the top-left rule and the
-//! depth test, writing a triangle index and a depth per pixel. The shading pass then runs
+//! depth test (each band of rows against a depth buffer of its own), writing a triangle
+//! index per pixel. The shading pass then runs
 //! the fragment stage once per covered pixel, recomputing that triangle's exact (integer)
 //! edge functions at the pixel for its weights. The image is bit for bit the one a
 //! depth-tested forward renderer draws (the same winner at every pixel: the nearest, the
@@ -34,10 +35,10 @@ pub struct Visibility {
     /// Indices into `setups` of the triangles the clipper cut, ascending.
     clipped: Vec<u32>,
     /// Per pixel, row by row: the index into `setups` of the nearest triangle, or
-    /// [`NO_TRIANGLE`].
+    /// [`NO_TRIANGLE`]. (The depth test's depths live only in each band's rows while the
+    /// band is rasterized; a target that stores depth gets the nearest triangle's depth
+    /// again from its setup, the same value: [`TriangleSetup::depths_along_row`].)
     nearest: Vec<u32>,
-    /// Per pixel: NDC depth of the nearest triangle (1 where there is none).
-    depth: Vec<f32>,
     /// What the geometry was computed from: clip-space vertices, triangles, culling.
     clip: Vec<Vec4>,
     triangles: Vec<[u32; 3]>,
@@ -63,7 +64,6 @@ impl Visibility {
             setups: Vec::new(),
             clipped: Vec::new(),
             nearest: Vec::new(),
-            depth: Vec::new(),
             clip: Vec::new(),
             triangles: Vec::new(),
             cull_back_faces,
@@ -74,8 +74,8 @@ impl Visibility {
     }
 
     /// [`Visibility::new`] in place: the same result, in this one's buffers (a frame at
-    /// 1024x1024 needs about 15 MB of them, which fresh allocations pay for again in page
-    /// faults every frame).
+    /// 1024x1024 needs 4 MB for the triangle indices alone, which fresh allocations pay for
+    /// again in page faults every frame).
     pub fn rebuild(
         &mut self,
         mesh: &RenderMesh,
@@ -118,13 +118,7 @@ impl Visibility {
         let setups = &self.setups;
         self.clipped
             .extend((0..setups.len() as u32).filter(|&i| setups[i as usize].fan > 0));
-        cover(
-            &self.setups,
-            width,
-            height,
-            &mut self.nearest,
-            &mut self.depth,
-        );
+        cover(&self.setups, width, height, &mut self.nearest);
         self.width = width;
         self.height = height;
         self.clip = clip;
@@ -174,21 +168,14 @@ fn ordered<V: Copy>(corners: [V; 3], s: &TriangleSetup) -> [V; 3] {
     [corners[0], corners[1 + swap], corners[2 - swap]]
 }
 
-/// The coverage pass into `nearest` and `depth` (resized to the frame): triangles binned
-/// into bands of rows, bands rasterized in parallel. Within a band triangles keep their
-/// submission order, so the result does not depend on the number of threads.
-fn cover(
-    setups: &[TriangleSetup],
-    width: u32,
-    height: u32,
-    nearest: &mut Vec<u32>,
-    depth: &mut Vec<f32>,
-) {
+/// The coverage pass into `nearest` (resized to the frame): triangles binned into bands
+/// of rows, bands rasterized in parallel. Within a band triangles keep their submission
+/// order, so the result does not depend on the number of threads.
+fn cover(setups: &[TriangleSetup], width: u32, height: u32, nearest: &mut Vec<u32>) {
     // Each band clears its own rows just before it rasterizes them, while they are in
-    // its core's cache: here the buffers only take the frame's size.
+    // its core's cache: here the buffer only takes the frame's size.
     let pixels = width as usize * height as usize;
     nearest.resize(pixels, NO_TRIANGLE);
-    depth.resize(pixels, 1.0);
     if pixels == 0 {
         return;
     }
@@ -200,19 +187,21 @@ fn cover(
         }
     }
     let band_len = width as usize * BAND_ROWS as usize;
-    nearest
-        .par_chunks_mut(band_len)
-        .zip(depth.par_chunks_mut(band_len))
-        .enumerate()
-        .for_each(|(band, (nearest, depth))| {
+    // The depth buffer is one band's, reused by the next band its thread rasterizes (it
+    // stays in the core's cache), not the frame's: no pass after this one reads it.
+    nearest.par_chunks_mut(band_len).enumerate().for_each_init(
+        || vec![1.0f32; band_len],
+        |depth, (band, nearest)| {
             let y0 = band as u32 * BAND_ROWS;
             let y1 = (y0 + BAND_ROWS).min(height) - 1;
             nearest.fill(NO_TRIANGLE);
+            let depth = &mut depth[..nearest.len()];
             depth.fill(1.0);
             for &i in &binned[band] {
                 cover_triangle(&setups[i as usize], i, width, [y0, y1], nearest, depth);
             }
-        });
+        },
+    );
 }
 
 /// Depth-tests the pixels of triangle `s` (setup index `index`) in rows `band[0]..=band[1]`.

@@ -11,6 +11,7 @@ use crate::raster::clip::{ClipVertex, clip_polygon};
 use crate::raster::pipeline::{Fragment, Pipeline, Varying};
 use crate::raster::run_colors::RunColors;
 use crate::raster::run_weights::RunWeights;
+use crate::raster::setup::TriangleSetup;
 use crate::raster::target::{RowTarget, Target, framebuffer_rows, rgb8_rows};
 use crate::shading::Interpolation;
 
@@ -121,8 +122,14 @@ impl Visibility {
         } else {
             Vec::new()
         };
+        // The depths of a row's covered pixels, for a target that stores them: the depth
+        // test's, from each run's triangle.
+        let row_depths = |y: usize, x: usize, end: usize, s: &TriangleSetup, depths: &mut [f32]| {
+            if R::STORES_DEPTH {
+                s.depths_along_row(y as u32, x as u32, &mut depths[x..end]);
+            }
+        };
         rows.zip(self.nearest.par_chunks(width))
-            .zip(self.depth.par_chunks(width))
             .enumerate()
             .for_each_init(
                 || {
@@ -131,10 +138,11 @@ impl Visibility {
                         Vec::with_capacity(width),
                         RunWeights::default(),
                         RunColors::default(),
+                        vec![1.0f32; width],
                     )
                 },
-                |(fragments, colors, weights, run_colors),
-                 (y, ((mut row, nearest), nearest_depth))| {
+                |(fragments, colors, weights, run_colors, nearest_depth),
+                 (y, (mut row, nearest))| {
                     if P::ONE_COLOR_PER_TRIANGLE {
                         // Each run of a triangle's pixels written at once, in the colour
                         // its one fragment gave.
@@ -146,6 +154,7 @@ impl Visibility {
                                 row.uncovered(x..end);
                             } else {
                                 let (color, triangle) = flat[index as usize];
+                                row_depths(y, x, end, &self.setups[index as usize], nearest_depth);
                                 row.covered_run(x..end, color, &nearest_depth[x..end], triangle);
                             }
                             x = end;
@@ -170,6 +179,7 @@ impl Visibility {
                             continue;
                         }
                         let s = &self.setups[index as usize];
+                        row_depths(y, x, end, s, nearest_depth);
                         let corners = corners_of(index);
                         let step = s.edge_steps();
                         let mut e = s.edges_at(x as u32, y as u32);
