@@ -409,7 +409,7 @@ impl<P: Pipeline> Pipeline for Tracer<'_, P> {
         }
         // The inner shader's own row stage, on this one fragment: Phong's lanes give the
         // colour the image has (lanes do not depend on each other).
-        let mut colors = Vec::with_capacity(1);
+        let mut colors = crate::raster::RunColors::default();
         let fragment = Fragment {
             x: frag_coord.x as u32,
             triangle,
@@ -417,7 +417,7 @@ impl<P: Pipeline> Pipeline for Tracer<'_, P> {
         };
         self.inner
             .fragment_row(&[fragment], frag_coord.y as u32, &mut colors);
-        let color = colors[0];
+        let color = colors.at(0);
         // The depth test runs before the fragment stage and the pixel's fragments arrive
         // in order: the last one recorded is the one the image keeps.
         if let Ok(mut last) = self.last.lock() {

@@ -132,6 +132,79 @@ pub fn encode_rgb8_run(level: Level, encoder: Rgb8Encoder, colors: &RunColors, o
     encode_with_table(encoder, colors, 0, out);
 }
 
+/// Encodes the colours of pixels scattered over a row (the pixels of its short runs, in
+/// order), pixel `i`'s colour `colors.at(i)` to the three bytes of pixel `x_of(i)` of
+/// `row`: the codes `encoder` gives, each channel clamped to [0, 1] first. Eight pixels at
+/// a time on lanes where `level` has AVX2 and the gamma is sRGB (the last few, and every
+/// pixel otherwise, with the table).
+pub fn encode_rgb8_pixels(
+    level: Level,
+    encoder: Rgb8Encoder,
+    colors: &RunColors,
+    x_of: impl Fn(usize) -> usize,
+    row: &mut [u8],
+) {
+    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+    let encoded = if encoder.gamma() == Gamma::Srgb
+        && let Some(avx2) = level.as_avx2()
+    {
+        avx2.vectorize(
+            #[inline(always)]
+            || encode_srgb_pixels_avx2(avx2, encoder, colors, &x_of, row),
+        )
+    } else {
+        0
+    };
+    #[cfg(not(any(target_arch = "x86", target_arch = "x86_64")))]
+    let encoded = {
+        let _ = level;
+        0
+    };
+    for i in encoded..colors.len() {
+        let x = x_of(i);
+        row[3 * x..3 * x + 3].copy_from_slice(&encoder.encode(colors.at(i)));
+    }
+}
+
+/// [`encode_rgb8_pixels`] on AVX2 lanes, sRGB, for whole groups of eight: the number of
+/// pixels encoded.
+#[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+#[inline(always)]
+fn encode_srgb_pixels_avx2(
+    avx2: fearless_simd::Avx2,
+    encoder: Rgb8Encoder,
+    colors: &RunColors,
+    x_of: &impl Fn(usize) -> usize,
+    row: &mut [u8],
+) -> usize {
+    let simd = avx2;
+    let [r, g, b] = &colors.channels;
+    let groups = colors.len() / 8;
+    for group in 0..groups {
+        let at = 8 * group;
+        let (rc, r_near) = srgb_channel(simd, f32x8::from_slice(simd, &r[at..at + 8]));
+        let (gc, g_near) = srgb_channel(simd, f32x8::from_slice(simd, &g[at..at + 8]));
+        let (bc, b_near) = srgb_channel(simd, f32x8::from_slice(simd, &b[at..at + 8]));
+        let packed = rc | simd.shl_i32x8(gc, 8) | simd.shl_i32x8(bc, 16);
+        for (i, code) in packed.as_slice().iter().enumerate() {
+            let x = x_of(at + i);
+            row[3 * x..3 * x + 3].copy_from_slice(&code.to_le_bytes()[..3]);
+        }
+        let near = r_near | g_near | b_near;
+        if near.any_true() {
+            // The rare lanes near a code boundary: the table's codes.
+            let flags = near.select(i32x8::splat(simd, 1), i32x8::splat(simd, 0));
+            for (i, flag) in flags.as_slice().iter().enumerate() {
+                if *flag != 0 {
+                    let x = x_of(at + i);
+                    row[3 * x..3 * x + 3].copy_from_slice(&encoder.encode(colors.at(at + i)));
+                }
+            }
+        }
+    }
+    8 * groups
+}
+
 /// Pixels `from..` of `colors` encoded with the table into `out`, which holds the run's
 /// pixels from pixel 0.
 #[inline]
@@ -285,44 +358,89 @@ mod tests {
         }
     }
 
+    /// A xorshift generator of f32s in [0, 1).
+    struct Random(u32);
+
+    impl Random {
+        fn next(&mut self) -> f32 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 17;
+            self.0 ^= self.0 << 5;
+            (self.0 >> 8) as f32 / (1 << 24) as f32
+        }
+    }
+
+    /// `len` colours whose channels are, in turn, on a boundary between two codes (so
+    /// flagged), in [-0.1, 1.1] (outside [0, 1] at times) and on the linear segment.
+    fn test_colors(len: usize, random: &mut Random) -> RunColors {
+        let mut colors = RunColors::default();
+        for i in 0..len {
+            let mut channel = |k: usize| match (i + k) % 3 {
+                0 => srgb_to_linear(((random.next() * 255.0).floor() + 0.5) / 255.0),
+                1 => random.next() * 1.2 - 0.1,
+                _ => random.next() * 0.004,
+            };
+            colors.push(Vec3::new(channel(0), channel(1), channel(2)));
+        }
+        colors
+    }
+
+    /// Every instruction set this machine has, both gammas, 1 to 40 pixels (whole groups
+    /// of eight and the last few).
+    fn cases() -> impl Iterator<Item = (Level, Rgb8Encoder, usize)> {
+        levels_to_test().into_iter().flat_map(|level| {
+            [Gamma::Srgb, Gamma::None]
+                .into_iter()
+                .flat_map(move |gamma| {
+                    (1..=40).map(move |len| (level, Rgb8Encoder::new(gamma), len))
+                })
+        })
+    }
+
     /// Whole runs, the flagged lanes taken from the table: the bytes of the per-pixel
-    /// encode, for runs of every length to 40 (whole groups of eight and tails) of random
-    /// colours, values outside [0, 1] and values on the codes' boundaries (flagged), for
-    /// both gammas.
+    /// encode.
     #[test]
     fn runs_are_encoded_to_the_bytes_of_the_per_pixel_encode() {
-        let mut state = 0x2545_f491_u32;
-        let mut random = move || {
-            state ^= state << 13;
-            state ^= state >> 17;
-            state ^= state << 5;
-            (state >> 8) as f32 / (1 << 24) as f32
-        };
-        for level in levels_to_test() {
-            for gamma in [Gamma::Srgb, Gamma::None] {
-                let encoder = Rgb8Encoder::new(gamma);
-                for len in 1..=40usize {
-                    let mut colors = RunColors::default();
-                    for i in 0..len {
-                        let mut channel = |k: usize| match (i + k) % 3 {
-                            // On a boundary between two codes.
-                            0 => srgb_to_linear(((random() * 255.0).floor() + 0.5) / 255.0),
-                            1 => random() * 1.2 - 0.1,
-                            _ => random() * 0.004,
-                        };
-                        colors.push(Vec3::new(channel(0), channel(1), channel(2)));
-                    }
-                    let mut out = vec![0u8; 3 * len];
-                    encode_rgb8_run(level, encoder, &colors, &mut out);
-                    for (i, color) in colors.iter().enumerate() {
-                        assert_eq!(
-                            out[3 * i..3 * i + 3],
-                            encoder.encode(color),
-                            "pixel {i} of {len}, {color}, {gamma:?}, {level:?}"
-                        );
-                    }
-                }
+        let mut random = Random(0x2545_f491);
+        for (level, encoder, len) in cases() {
+            let colors = test_colors(len, &mut random);
+            let mut out = vec![0u8; 3 * len];
+            encode_rgb8_run(level, encoder, &colors, &mut out);
+            for (i, color) in colors.iter().enumerate() {
+                assert_eq!(
+                    out[3 * i..3 * i + 3],
+                    encoder.encode(color),
+                    "pixel {i} of {len}, {color}, {encoder:?}, {level:?}"
+                );
             }
+        }
+    }
+
+    /// Pixels scattered over a row, as the short runs leave them: each written with the
+    /// per-pixel encode's bytes at its own column, every other byte of the row left as it
+    /// was.
+    #[test]
+    fn scattered_pixels_are_encoded_to_the_bytes_of_the_per_pixel_encode() {
+        let mut random = Random(0x9e37_79b9);
+        for (level, encoder, len) in cases() {
+            // One to three columns apart, ascending, in a row of 130.
+            let mut xs = Vec::new();
+            let mut x = 0;
+            while xs.len() < len {
+                x += 1 + (random.next() * 3.0) as usize;
+                xs.push(x);
+            }
+            let colors = test_colors(len, &mut random);
+            let mut row = vec![7u8; 3 * 130];
+            encode_rgb8_pixels(level, encoder, &colors, |i| xs[i], &mut row);
+            let mut expected = vec![7u8; 3 * 130];
+            for (i, &x) in xs.iter().enumerate() {
+                expected[3 * x..3 * x + 3].copy_from_slice(&encoder.encode(colors.at(i)));
+            }
+            assert_eq!(
+                row, expected,
+                "{len} pixels at {xs:?}, {encoder:?}, {level:?}"
+            );
         }
     }
 

@@ -60,7 +60,7 @@ pub trait Pipeline: Sync {
     /// colour per fragment pushed onto `colors` (the caller clamps them). By default
     /// [`Pipeline::fragment`] one pixel at a time ([`fragment_row_scalar`]); a shader may
     /// shade several at once (Phong's eight lanes, [`crate::lanes`]).
-    fn fragment_row(&self, fragments: &[Fragment<Self::Varying>], y: u32, colors: &mut Vec<Vec3>) {
+    fn fragment_row(&self, fragments: &[Fragment<Self::Varying>], y: u32, colors: &mut RunColors) {
         fragment_row_scalar(self, fragments, y, colors);
     }
 
@@ -105,12 +105,12 @@ pub fn fragment_row_scalar<P: Pipeline + ?Sized>(
     pipeline: &P,
     fragments: &[Fragment<P::Varying>],
     y: u32,
-    colors: &mut Vec<Vec3>,
+    colors: &mut RunColors,
 ) {
-    colors.extend(fragments.iter().map(|f| {
+    for f in fragments {
         let frag_coord = Vec2::new(f.x as f32 + 0.5, y as f32 + 0.5);
-        pipeline.fragment(&f.varying, f.triangle, frag_coord)
-    }));
+        colors.push(pipeline.fragment(&f.varying, f.triangle, frag_coord));
+    }
 }
 
 /// [`Pipeline::fragment_run`] one pixel at a time: each pixel's varyings blended from the

@@ -1,8 +1,9 @@
 //! The linear colours of a run of adjacent pixels of one triangle in a row, as
-//! [`super::Pipeline::fragment_run`] shades them: a structure of arrays (one array per
+//! [`super::Pipeline::fragment_run`] shades them, or of a row's scattered pixels, as
+//! [`super::Pipeline::fragment_row`] shades them: a structure of arrays (one array per
 //! channel), so that eight pixels' colours leave the lanes in three stores, and the 8-bit
 //! encode takes them back into lanes in three loads
-//! ([`crate::lanes::encode::encode_rgb8_run`]).
+//! ([`crate::lanes::encode::encode_rgb8_run`], [`crate::lanes::encode::encode_rgb8_pixels`]).
 
 use fearless_simd::{Simd, SimdBase};
 use glam::Vec3;

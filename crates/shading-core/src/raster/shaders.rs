@@ -287,7 +287,7 @@ impl Pipeline for PhongShader<'_> {
         )
     }
 
-    fn fragment_row(&self, fragments: &[Fragment<PhongVarying>], y: u32, colors: &mut Vec<Vec3>) {
+    fn fragment_row(&self, fragments: &[Fragment<PhongVarying>], y: u32, colors: &mut RunColors) {
         match (self.u.fragment_stage, &self.lanes) {
             (FragmentStage::Lanes(level), Some(lighting)) => fearless_simd::dispatch!(
                 level,
@@ -329,7 +329,7 @@ fn phong_fragment_lanes<S: fearless_simd::Simd>(
     fragments: &[Fragment<PhongVarying>],
     renormalize: bool,
     lighting: &PreparedLighting,
-    colors: &mut Vec<Vec3>,
+    colors: &mut RunColors,
 ) {
     for group in fragments.chunks(8) {
         let lane = |i: usize| &group[i.min(group.len() - 1)].varying;
@@ -337,7 +337,7 @@ fn phong_fragment_lanes<S: fearless_simd::Simd>(
             Vec3x8::from_vec3s(simd, &std::array::from_fn(|i| lane(i).position_in_world));
         let n_in_world = Vec3x8::from_vec3s(simd, &std::array::from_fn(|i| lane(i).n_in_world));
         let color = phong_lanes(simd, position_in_world, n_in_world, renormalize, lighting);
-        colors.extend_from_slice(&color.to_vec3s()[..group.len()]);
+        colors.push_lanes(&color, group.len());
     }
 }
 
@@ -459,9 +459,8 @@ mod tests {
                         varying: PhongVarying::weighted(c0, c1, c2, weights.at(i)),
                     })
                     .collect();
-                let mut per_pixel = Vec::new();
+                let mut per_pixel = RunColors::default();
                 shader.fragment_row(&fragments, 5, &mut per_pixel);
-                let on_run: Vec<Vec3> = on_run.iter().collect();
                 assert_eq!(
                     on_run, per_pixel,
                     "a run of {len}, renormalize {renormalize}"

@@ -10,8 +10,9 @@ use rayon::prelude::*;
 use super::framebuffer::Framebuffer;
 use crate::color::{Gamma, Rgb8Encoder, saturate_rgb};
 use crate::image::Rgb8Image;
-use crate::lanes::encode::encode_rgb8_run;
+use crate::lanes::encode::{encode_rgb8_pixels, encode_rgb8_run};
 use crate::raster::RunColors;
+use crate::raster::pipeline::Fragment;
 
 /// Where the shading pass draws.
 pub enum Target<'a> {
@@ -50,9 +51,17 @@ pub(super) trait RowTarget: Send {
     /// not computed (and are not the pixels').
     const STORES_DEPTH: bool;
 
-    /// Pixel `x` shows render-mesh `triangle` at NDC `depth` with linear `color`, already
-    /// clamped to [0, 1].
-    fn covered(&mut self, x: usize, color: Vec3, depth: f32, triangle: u32);
+    /// Scattered pixels (a row's short runs, in order): pixel `fragments[i].x` shows
+    /// `fragments[i].triangle` with the linear `colors.at(i)` (not yet clamped: each is
+    /// clamped to [0, 1] as it is written), at NDC depth `depths[x]` (`depths` is the
+    /// row's); shaded on `level`'s lanes, if any, which may write them too.
+    fn covered_pixels<V>(
+        &mut self,
+        level: Option<Level>,
+        fragments: &[Fragment<V>],
+        colors: &RunColors,
+        depths: &[f32],
+    );
     /// No triangle covers the pixels `xs`.
     fn uncovered(&mut self, xs: std::ops::Range<usize>);
     /// The pixels from `x` on, one per colour, show `triangle` with the linear `colors`
@@ -91,10 +100,19 @@ impl RowTarget for FramebufferRow<'_> {
     const STORES_DEPTH: bool = true;
 
     #[inline]
-    fn covered(&mut self, x: usize, color: Vec3, depth: f32, triangle: u32) {
-        self.color[x] = color;
-        self.depth[x] = depth;
-        self.triangle[x] = triangle;
+    fn covered_pixels<V>(
+        &mut self,
+        _: Option<Level>,
+        fragments: &[Fragment<V>],
+        colors: &RunColors,
+        depths: &[f32],
+    ) {
+        for (fragment, color) in fragments.iter().zip(colors.iter()) {
+            let x = fragment.x as usize;
+            self.color[x] = saturate_rgb(color);
+            self.depth[x] = depths[x];
+            self.triangle[x] = fragment.triangle;
+        }
     }
 
     #[inline]
@@ -171,11 +189,26 @@ impl RowTarget for Rgb8Row<'_> {
     const STORES_DEPTH: bool = false;
 
     #[inline]
-    fn covered(&mut self, x: usize, color: Vec3, _: f32, _: u32) {
-        if color != self.last.0 {
-            self.last = (color, self.encoder.encode(color));
+    fn covered_pixels<V>(
+        &mut self,
+        level: Option<Level>,
+        fragments: &[Fragment<V>],
+        colors: &RunColors,
+        _: &[f32],
+    ) {
+        // The encode clamps each channel itself.
+        if let Some(level) = level {
+            let x_of = |i: usize| fragments[i].x as usize;
+            encode_rgb8_pixels(level, self.encoder, colors, x_of, self.pixels);
+            return;
         }
-        self.pixels[3 * x..3 * x + 3].copy_from_slice(&self.last.1);
+        for (fragment, color) in fragments.iter().zip(colors.iter()) {
+            let x = fragment.x as usize;
+            if color != self.last.0 {
+                self.last = (color, self.encoder.encode(color));
+            }
+            self.pixels[3 * x..3 * x + 3].copy_from_slice(&self.last.1);
+        }
     }
 
     #[inline]

@@ -135,7 +135,7 @@ impl Visibility {
                 || {
                     (
                         Vec::with_capacity(width),
-                        Vec::with_capacity(width),
+                        RunColors::default(),
                         RunWeights::default(),
                         RunColors::default(),
                         vec![1.0f32; width],
@@ -219,11 +219,7 @@ impl Visibility {
                     }
                     colors.clear();
                     pipeline.fragment_row(fragments, y as u32, colors);
-                    for (fragment, &color) in fragments.iter().zip(colors.iter()) {
-                        let x = fragment.x as usize;
-                        let color = saturate_rgb(color);
-                        row.covered(x, color, nearest_depth[x], fragment.triangle);
-                    }
+                    row.covered_pixels(run_lanes, fragments, colors, nearest_depth);
                 },
             );
     }
