@@ -150,20 +150,6 @@ impl TriangleSetup {
         (first + columns * self.dz_dx).clamp(0.0, 1.0)
     }
 
-    /// Into `depths`, the depth test's depth ([`TriangleSetup::depth_along_span`]) at each
-    /// pixel of row `y` from column `x` on, one per entry: what the coverage pass compared
-    /// there, for a target that stores the depth. Every pixel must lie in the row's span
-    /// of covered pixels.
-    pub fn depths_along_row(&self, y: u32, x: u32, depths: &mut [f32]) {
-        let (x0, _, e) = self
-            .row_span(y, self.biases(), self.edge_steps())
-            .expect("a covered pixel lies in its row's span");
-        let first = self.depth(self.weights(e));
-        for (i, depth) in depths.iter_mut().enumerate() {
-            *depth = self.depth_along_span(first, (x - x0 + i as u32) as f32);
-        }
-    }
-
     /// The weights the varyings are blended with: `b` as it is for affine
     /// (screen-linear) interpolation, divided by w and renormalized for perspective-
     /// correct interpolation.

@@ -37,7 +37,7 @@ pub struct Visibility {
     /// Per pixel, row by row: the index into `setups` of the nearest triangle, or
     /// [`NO_TRIANGLE`]. (The depth test's depths live only in each band's rows while the
     /// band is rasterized; a target that stores depth gets the nearest triangle's depth
-    /// again from its setup, the same value: [`TriangleSetup::depths_along_row`].)
+    /// again from its setup, the same value: `shade.rs`'s `depths_along_row`.)
     nearest: Vec<u32>,
     /// What the geometry was computed from: clip-space vertices, triangles, culling.
     clip: Vec<Vec4>,

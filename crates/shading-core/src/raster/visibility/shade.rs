@@ -126,7 +126,7 @@ impl Visibility {
         // test's, from each run's triangle.
         let row_depths = |y: usize, x: usize, end: usize, s: &TriangleSetup, depths: &mut [f32]| {
             if R::STORES_DEPTH {
-                s.depths_along_row(y as u32, x as u32, &mut depths[x..end]);
+                depths_along_row(s, y as u32, x as u32, &mut depths[x..end]);
             }
         };
         rows.zip(self.nearest.par_chunks(width))
@@ -222,6 +222,20 @@ impl Visibility {
                     row.covered_pixels(run_lanes, fragments, colors, nearest_depth);
                 },
             );
+    }
+}
+
+/// Into `depths`, the depth test's depth ([`TriangleSetup::depth_along_span`]) at each
+/// pixel of triangle `s`'s row `y` from column `x` on, one per entry: what the coverage
+/// pass compared there, for a target that stores the depth (the coverage pass keeps no
+/// depth buffer for the frame). Every pixel must lie in the row's span of covered pixels.
+fn depths_along_row(s: &TriangleSetup, y: u32, x: u32, depths: &mut [f32]) {
+    let (x0, _, e) = s
+        .row_span(y, s.biases(), s.edge_steps())
+        .expect("a covered pixel lies in its row's span");
+    let first = s.depth(s.weights(e));
+    for (i, depth) in depths.iter_mut().enumerate() {
+        *depth = s.depth_along_span(first, (x - x0 + i as u32) as f32);
     }
 }
 
