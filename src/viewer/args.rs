@@ -15,11 +15,12 @@ pub struct ViewArgs {
     pub force: bool,
     /// Draw the panels with the CPU rasterizer (the window then uses OpenGL).
     pub cpu: bool,
-    /// The software GPU (its name) that wgpu found at start, for which the viewer chose
-    /// OpenGL and the CPU rasterizer itself (`cpu` is then set too).
+    /// The software GPU (its name) that wgpu found at start (in the browser: the page's
+    /// WebGL), for which the viewer chose OpenGL and the CPU rasterizer itself (`cpu` is
+    /// then set too).
     pub software_gpu: Option<String>,
     /// Draw the panels on the GPU even when it is a software adapter (which otherwise
-    /// leaves them to the CPU rasterizer).
+    /// leaves them to the CPU rasterizer): `--renderer gpu`, `#renderer=gpu`.
     pub gpu_panels: bool,
     /// Open this lesson of the Lessons menu (1-based).
     pub lesson: Option<usize>,
@@ -49,7 +50,12 @@ impl ViewArgs {
     #[must_use]
     pub fn cpu_reason(&self) -> String {
         if cfg!(target_arch = "wasm32") {
-            "in the page, with WebGL for the window".into()
+            match &self.software_gpu {
+                Some(gpu) => format!(
+                    "in the page, with WebGL for the window: faster than the page's software GPU, {gpu}; #renderer=gpu to use it"
+                ),
+                None => "in the page, with WebGL for the window".into(),
+            }
         } else if let Some(gpu) = &self.software_gpu {
             format!(
                 "the window on OpenGL: faster than wgpu on the software GPU, {gpu}; --renderer gpu to use wgpu"

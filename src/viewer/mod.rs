@@ -27,6 +27,7 @@ mod render;
 mod screenshot;
 pub mod settings;
 mod soak;
+mod software_webgl;
 pub mod state;
 mod teaching;
 mod ui;

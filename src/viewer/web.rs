@@ -1,8 +1,10 @@
 //! The viewer in the browser: eframe's web runner on the page's canvas (`index.html`),
 //! drawing with wgpu (WebGPU where the browser has it, else WebGL2), or, if neither
-//! starts, with OpenGL (WebGL) and the CPU rasterizer for the panels. The link can name a
-//! lesson or a built-in scene, or ask for the CPU rasterizer: `#lesson=4`, `#scene=teapot`,
-//! `#renderer=cpu`.
+//! starts, with OpenGL (WebGL) and the CPU rasterizer for the panels. Where the page's
+//! WebGL is a software rasterizer (SwiftShader, ...), WebGL and the CPU rasterizer first:
+//! they draw the frame in half the time (`software_webgl`). The link can name a lesson or a
+//! built-in scene, or choose the renderer: `#lesson=4`, `#scene=teapot`, `#renderer=cpu`,
+//! `#renderer=gpu`.
 
 use std::sync::{Arc, Mutex};
 
@@ -11,10 +13,12 @@ use eframe::web_sys;
 
 use super::ViewerApp;
 use super::args::ViewArgs;
+use super::software_webgl::software_renderer;
 
-/// What a link's fragment asks for: `#lesson=N`, `#scene=NAME`, `#exercise=N` and
+/// What a link's fragment asks for: `#lesson=N`, `#scene=NAME`, `#exercise=N`,
 /// `#renderer=cpu` (the panels drawn by the CPU rasterizer in the page, as where the
-/// page's GPU does not start), joined by `&`.
+/// page's GPU does not start) and `#renderer=gpu` (the panels on the page's GPU, a
+/// software one too), joined by `&`.
 #[must_use]
 pub fn args_from_fragment(fragment: &str) -> ViewArgs {
     let mut args = ViewArgs::default();
@@ -24,6 +28,7 @@ pub fn args_from_fragment(fragment: &str) -> ViewArgs {
             Some(("scene", name)) => args.example = Some(name.trim().to_string()),
             Some(("exercise", n)) => args.exercise = n.trim().parse().ok(),
             Some(("renderer", "cpu")) => args.cpu = true,
+            Some(("renderer", "gpu")) => args.gpu_panels = true,
             _ => {}
         }
     }
@@ -49,9 +54,19 @@ pub fn start() {
         let mut result = Err(eframe::wasm_bindgen::JsValue::NULL);
         let mut reasons = Vec::new();
         let linked = args_from_fragment(&fragment);
+        // A software WebGL: WebGL for the window and the CPU rasterizer for the panels
+        // (wgpu's window only if WebGL does not start), unless the link asks for the GPU
+        // or opens the Shader lab, whose GLSL only a GPU runs.
+        let software = if linked.cpu || linked.gpu_panels || linked.exercise.is_some() {
+            None
+        } else {
+            page_webgl_renderer().and_then(|name| software_renderer(&name))
+        };
         // `#renderer=cpu`: WebGL draws the window, the CPU rasterizer the panels.
         let renderers = if linked.cpu {
             vec![eframe::Renderer::Glow]
+        } else if software.is_some() {
+            vec![eframe::Renderer::Glow, eframe::Renderer::Wgpu]
         } else {
             vec![eframe::Renderer::Wgpu, eframe::Renderer::Glow]
         };
@@ -61,8 +76,10 @@ pub fn start() {
                 depth_buffer: 32,
                 ..Default::default()
             };
+            let on_glow = renderer == eframe::Renderer::Glow;
             let args = ViewArgs {
-                cpu: linked.cpu || renderer == eframe::Renderer::Glow,
+                cpu: linked.cpu || on_glow,
+                software_gpu: software.filter(|_| on_glow).map(String::from),
                 ..linked.clone()
             };
             result = eframe::WebRunner::new()
@@ -97,6 +114,24 @@ pub fn start() {
     });
 }
 
+/// The name of the renderer behind the page's WebGL2, from a context of its own: the
+/// unmasked name where the browser gives it (`WEBGL_debug_renderer_info`), else the
+/// `RENDERER` string. `None` without WebGL2.
+fn page_webgl_renderer() -> Option<String> {
+    use eframe::web_sys::WebGl2RenderingContext as Gl;
+    /// `WEBGL_debug_renderer_info`'s `UNMASKED_RENDERER_WEBGL`.
+    const UNMASKED_RENDERER_WEBGL: u32 = 0x9246;
+    let document = web_sys::window()?.document()?;
+    let canvas: web_sys::HtmlCanvasElement =
+        document.create_element("canvas").ok()?.dyn_into().ok()?;
+    let gl: Gl = canvas.get_context("webgl2").ok()??.dyn_into().ok()?;
+    let parameter = match gl.get_extension("WEBGL_debug_renderer_info") {
+        Ok(Some(_)) => UNMASKED_RENDERER_WEBGL,
+        _ => Gl::RENDERER,
+    };
+    gl.get_parameter(parameter).ok()?.as_string()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -114,5 +149,6 @@ mod tests {
         assert_eq!(args_from_fragment("#exercise=3").exercise, Some(3));
         assert!(args_from_fragment("#lesson=1&renderer=cpu").cpu);
         assert!(!args_from_fragment("#renderer=gpu").cpu);
+        assert!(args_from_fragment("#renderer=gpu").gpu_panels);
     }
 }

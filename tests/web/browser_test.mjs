@@ -3,7 +3,9 @@
 // SwiftShader), and checks what a student opening the link would see:
 //   - the page starts without a page error, and the viewer reports its state;
 //   - four shaded, labelled panels (Flat, Gouraud, Phong and the exact surface), each
-//     showing the mesh, the three methods each different from the others;
+//     showing the mesh, the three methods each different from the others: drawn by the
+//     CPU rasterizer, as SwiftShader is a software rasterizer, with the status line saying
+//     so, and with `#renderer=gpu` on the page's GPU;
 //   - a key (W: wireframe) changes the picture;
 //   - `#lesson=1` opens lesson 1 with its fourth panel, `#scene=teapot` the teapot;
 //   - an OBJ dropped on the page opens (the bunny's 3,674 triangles), and Export PNG
@@ -14,7 +16,9 @@
 //     again they are;
 //   - `#exercise=2` opens the Shader lab with its "My shader" panel showing the mesh; a
 //     keystroke that breaks the shader shows its error and keeps the last program, and
-//     undoing it compiles a new one.
+//     undoing it compiles a new one;
+//   - `#renderer=cpu`: the CPU rasterizer draws, and dragging the camera draws frames
+//     (their time printed, with the page's own pass for them).
 // Screenshots go to $OUT (default target/web-test) so that a failure can be looked at.
 // Usage: node tests/web/browser_test.mjs DIST_DIR
 // Needs: npm's playwright-core (NODE_PATH may point at its node_modules) and Chromium at
@@ -169,21 +173,18 @@ const waitFrames = async (page, panel, n) => {
   }
 };
 
-// The default page: three labelled, shaded, distinct panels and the exact surface.
-const first = await open('', 'default');
-check(first.state !== null, 'the viewer starts and reports its state');
-if (first.state) {
-  console.log(`renderer: ${first.state.renderer}`);
-  const titles = first.state.panels.map((p) => p.title);
+// Three labelled, shaded, distinct panels and the exact surface, on `opened` (a page).
+async function checkPanels(opened, name) {
+  const titles = opened.state.panels.map((p) => p.title);
   check(JSON.stringify(titles) === JSON.stringify(['Flat', 'Gouraud', 'Phong', 'Reference']),
-    `panels titled Flat, Gouraud, Phong, Reference (got ${JSON.stringify(titles)})`);
-  const image = await shot(first.page, 'default');
-  const contents = first.state.panels.map((p) => region(image, p));
-  first.state.panels.forEach((p, k) => {
+    `${name}: panels titled Flat, Gouraud, Phong, Reference (got ${JSON.stringify(titles)})`);
+  const image = await shot(opened.page, name);
+  const contents = opened.state.panels.map((p) => region(image, p));
+  opened.state.panels.forEach((p, k) => {
     const pixels = contents[k];
     const background = pixels[0];
     const lit = pixels.filter((c) => Math.abs(c[0] - background[0]) + Math.abs(c[1] - background[1]) + Math.abs(c[2] - background[2]) > 30).length;
-    check(lit * 10 > pixels.length, `${p.title}: the mesh covers ${lit} of ${pixels.length} pixels`);
+    check(lit * 10 > pixels.length, `${name}, ${p.title}: the mesh covers ${lit} of ${pixels.length} pixels`);
   });
   // The three methods differ from each other.
   for (let i = 0; i < 3; i++) {
@@ -194,9 +195,21 @@ if (first.state) {
         const a = contents[i][k], b = contents[j][k];
         if (a[0] !== b[0] || a[1] !== b[1] || a[2] !== b[2]) differing++;
       }
-      check(differing > 500, `${titles[i]} and ${titles[j]} differ in ${differing} pixels`);
+      check(differing > 500, `${name}: ${titles[i]} and ${titles[j]} differ in ${differing} pixels`);
     }
   }
+  return image;
+}
+
+// The default page. Its WebGL here is SwiftShader, a software rasterizer: the page draws
+// the window with WebGL and the panels with the CPU rasterizer, and says why.
+const first = await open('', 'default');
+check(first.state !== null, 'the viewer starts and reports its state');
+if (first.state) {
+  console.log(`renderer: ${first.state.renderer}`);
+  check(/^CPU rasterizer/.test(first.state.renderer) && /SwiftShader/.test(first.state.renderer),
+    `on SwiftShader the CPU rasterizer draws the panels, and the status line says why (${first.state.renderer})`);
+  const image = await checkPanels(first, 'default');
   // Frame time: frames drawn while the pointer keeps moving (each move asks for one).
   const t0 = Date.now();
   const f0 = (await readState(first.page)).frames;
@@ -229,6 +242,14 @@ if (first.state) {
   check(Array.isArray(explained), `Alt+click explains a pixel (${JSON.stringify(explained)})`);
   await shot(first.page, 'explained');
 }
+
+// `#renderer=gpu`: the panels on the page's GPU, a software one too (wgpu on WebGL2 here).
+const gpu = await open('#renderer=gpu', 'gpu-panels');
+check(gpu.state !== null && /^GPU: .*SwiftShader/.test(gpu.state?.renderer ?? ''),
+  `#renderer=gpu draws the panels on the page's GPU (${gpu.state?.renderer})`);
+if (gpu.state) await checkPanels(gpu, 'gpu-panels');
+check(gpu.errors.length === 0, `no page errors with #renderer=gpu (${gpu.errors.join(' | ')})`);
+await gpu.page.close();
 if (first.state) {
   // Drop an OBJ on the canvas, as a student drags a file onto the page.
   const obj = fs.readFileSync(path.resolve(path.dirname(new URL(import.meta.url).pathname), '../../assets/bunny.obj'), 'utf8');
@@ -426,13 +447,19 @@ if (cpu.state) {
   await cpu.page.mouse.down();
   const t0 = Date.now();
   const f0 = (await readState(cpu.page)).frames;
+  // The page's own pass for a frame (`ui_ms`, the CPU panels included), sampled as the
+  // camera moves: the frame-to-frame time also holds the browser's compositing and waiting.
+  const passes = [];
   for (let k = 0; Date.now() - t0 < 8000; k++) {
     await cpu.page.mouse.move(cx + 60 * Math.sin(k / 6), cy);
     await cpu.page.waitForTimeout(10);
+    if (k % 4 === 3) passes.push((await readState(cpu.page)).ui_ms);
   }
   const frames = (await readState(cpu.page)).frames - f0;
   await cpu.page.mouse.up();
-  console.log(`CPU-panel frame in headless Chromium (camera dragged): ${frames > 0 ? ((Date.now() - t0) / frames).toFixed(1) : 'n/a'} ms a frame over ${frames} frames`);
+  passes.sort((a, b) => a - b);
+  const pass = passes.length > 0 ? passes[Math.floor(passes.length / 2)].toFixed(1) : 'n/a';
+  console.log(`CPU-panel frame in headless Chromium (camera dragged): ${frames > 0 ? ((Date.now() - t0) / frames).toFixed(1) : 'n/a'} ms a frame over ${frames} frames, the page's own pass a median ${pass} ms`);
   check(frames > 0, 'dragging the camera draws frames');
 }
 check(cpu.errors.length === 0, `no page errors with the CPU rasterizer (${cpu.errors.join(' | ')})`);

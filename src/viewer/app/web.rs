@@ -31,11 +31,12 @@ impl ViewerApp {
 }
 
 /// What the page shows, as JSON in the hidden element `#shadelab_state`, for scripts and
-/// browser tests (the canvas itself has no text to read): frames drawn, the renderer, the
+/// browser tests (the canvas itself has no text to read): frames drawn, the last finished
+/// frame's own pass in milliseconds (`ui_ms`: the page's work for that frame, the CPU
+/// panels included, without the browser's compositing and waiting), the renderer, the
 /// open lesson, the error and status lines, the mesh kind and its triangle count, the
 /// wireframe overlay, the explained pixel, and each panel's title and rectangle in CSS
-/// pixels. The
-/// native viewer prints the same panel lines with `--screenshot`.
+/// pixels. The native viewer prints the same panel lines with `--screenshot`.
 impl ViewerApp {
     pub(super) fn publish_state(&self, renderer_line: &str) {
         let app = self;
@@ -71,6 +72,7 @@ impl ViewerApp {
             .collect();
         let state = serde_json::json!({
             "frames": app.stats.count,
+            "ui_ms": app.stats.ui_ms,
             "renderer": renderer_line,
             "lesson": settings.lesson.map(|id| crate::viewer::lessons::lesson(id).heading()),
             "error": app.state.error,

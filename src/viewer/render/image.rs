@@ -250,8 +250,14 @@ fn shaded(
         }
         let (image, covered) =
             backend.render_with_coverage(scene, prepared, &scene.shading, width, height)?;
+        // In the browser the page has a GPU (WebGL at least) that a link can ask for.
+        let how = if cfg!(target_arch = "wasm32") {
+            " (open the page with #renderer=gpu)"
+        } else {
+            ""
+        };
         let caption = format!(
-            "custom shaders need a GPU adapter: showing {}",
+            "custom shaders need a GPU adapter{how}: showing {}",
             scene.shading.mode.label()
         );
         return Ok((image, covered, Some(caption)));
