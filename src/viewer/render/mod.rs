@@ -161,8 +161,10 @@ impl PanelRenderer {
         self.uses_gpu() && !self.software_panels_on_cpu()
     }
 
-    /// Natively only: in the browser the CPU rasterizer has one thread, and the page's
-    /// software GPU (SwiftShader) is the faster of the two there.
+    /// Natively only: in the browser a software WebGL starts the page on WebGL with the
+    /// CPU panels already (`viewer::web`), so a software GPU here was asked for
+    /// (`#renderer=gpu`) or is what started; and wgpu's window there with the CPU panels
+    /// is no faster than with the GPU's (docs/performance.md, "In the browser").
     fn software_panels_on_cpu(&self) -> bool {
         !cfg!(target_arch = "wasm32") && self.is_software() && !self.gpu_panels
     }
