@@ -54,10 +54,19 @@ impl RunColors {
         }
     }
 
-    /// Appends the colours of the first `n` (at most 8) lanes of `colors`.
+    /// Appends the colours of the first `n` (at most 8) lanes of `colors`. All eight are
+    /// copied with a length known at compile time, a few stores where a length known only
+    /// at run time is a call to `memcpy` per channel (about 8% of a Gouraud frame of large
+    /// triangles).
     #[inline(always)]
     pub fn push_lanes<S: Simd>(&mut self, colors: &Vec3x8<S>, n: usize) {
         let [r, g, b] = &mut self.channels;
+        if n == 8 {
+            r.extend_from_slice(&colors.x.as_slice()[..8]);
+            g.extend_from_slice(&colors.y.as_slice()[..8]);
+            b.extend_from_slice(&colors.z.as_slice()[..8]);
+            return;
+        }
         r.extend_from_slice(&colors.x.as_slice()[..n]);
         g.extend_from_slice(&colors.y.as_slice()[..n]);
         b.extend_from_slice(&colors.z.as_slice()[..n]);
