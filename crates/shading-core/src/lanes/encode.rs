@@ -2,29 +2,30 @@
 //! read per lane (no gather): the codes [`crate::color::Rgb8Encoder`] gives, to the last
 //! bit.
 //!
-//! The sRGB curve `1.055 c^(1/2.4) - 0.055` is computed by two polynomials: `c = 2^e m`
-//! with `m` in [1, 2), `c^(5/12) = m^(5/12) 2^(5e/12)`; `m^(5/12)` by a degree-5
-//! polynomial in `m - 1`, and `2^(5e/12)` as `2^k 2^f` with `k` the integer part and `2^f`
-//! by a degree-5 polynomial in `f`. The result `v` is the code plus one half, so that the
-//! code is `v`'s integer part, as [`crate::color::quantize`] rounds.
+//! The sRGB curve `1.055 c^(1/2.4) - 0.055` is computed by a polynomial and a table of
+//! ten powers: `c = 2^e m` with `m` in [1, 2), `c^(5/12) = m^(5/12) 2^(5e/12)`;
+//! `m^(5/12)` by a degree-5 polynomial in `m - 1`, and `2^(5e/12)` read from the ten
+//! values it takes on the curve (`e` from -9 to 0) with two permutations of eight lanes,
+//! not a gather. The result `v` is the code plus one half, so that the code is `v`'s
+//! integer part, as [`crate::color::quantize`] rounds.
 //!
 //! Error bound: `v` is within 0.001 of `255 (1.055 c^(1/2.4) - 0.055) + 1/2` over
 //! [0.0031308, 1] (0.00089 measured with a rounding after every operation, less with
 //! fused multiply-adds). A lane whose `v` lies within [`NEAR_A_CODE_BOUNDARY`] (0.002) of
 //! an integer may round either way; such a lane (about one in 250) is flagged, and its
 //! code is taken from the table. Every other lane's code is the table's: tested on every
-//! f32 in [0, 1] (all 1,065,353,217), on each instruction set this machine has. The linear
+//! f32 in [0, 1] (all 1,065,353,217). The linear
 //! segment (`c <= 0.0031308`: `12.92 c`) is a product, flagged near a boundary the same
 //! way.
 //!
 //! The codes leave the lanes packed: each pixel's three codes in one 32-bit lane, then a
 //! byte shuffle and a permutation put eight pixels' 24 bytes side by side for one store.
-//! That shuffle is AVX2's (`fearless_simd` has none for every instruction set), so the
-//! lanes encode runs with AVX2; with other instruction sets, and for `Gamma::None`, a run
-//! is encoded pixel by pixel with the table.
+//! That shuffle and the permutations are AVX2's (`fearless_simd` has them for no other
+//! instruction set), so the lanes encode runs with AVX2; with other instruction sets, and
+//! for `Gamma::None`, a run is encoded pixel by pixel with the table.
 
 // Off x86 no run takes the lanes' road (there is no byte shuffle to write their codes
-// with), so the curve is compiled there only for its tests.
+// with, nor a permutation to read the powers with).
 #![cfg_attr(
     not(any(target_arch = "x86", target_arch = "x86_64")),
     allow(dead_code, unused_imports)
@@ -54,14 +55,25 @@ const MANTISSA: [f32; 6] = [
     1.395_310_6,
 ];
 
-/// `2^f` for `f` in [0, 1), lowest power first.
-const EXP2_FRACTION: [f32; 6] = [
-    0.999_999_77,
-    0.693_156_8,
-    0.240_131_68,
-    0.055_876_57,
-    0.008_940_578,
-    0.001_894_378_6,
+/// `2^(5e/12)` for the exponents `e` of the curve's values, -9 to 0, at `e + 9` (each the
+/// f32 nearest the power), then zeros: two groups of eight for the permutations.
+const TWO_POW_FIVE_E_TWELFTHS: [f32; 16] = [
+    0.074_325_44,
+    0.099_212_565,
+    0.132_432_9,
+    0.176_776_69,
+    0.235_968_57,
+    0.314_980_27,
+    0.420_448_2,
+    0.561_231,
+    0.749_153_55,
+    1.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
 ];
 
 /// `c`, clamped to [0, 1] with the comparisons of [`crate::color::saturate`] (NaN to 0).
@@ -82,31 +94,53 @@ fn polynomial<S: Simd>(x: f32x8<S>, c: [f32; 6]) -> f32x8<S> {
         .mul_add(x, c[0])
 }
 
+#[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+type Avx2 = fearless_simd::Avx2;
+
 /// Each lane's sRGB code plus one half, before the integer part is taken: `c` already in
 /// [0, 1].
+#[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
 #[inline(always)]
-fn srgb_code_plus_half<S: Simd>(simd: S, c: f32x8<S>) -> f32x8<S> {
-    let bits: i32x8<S> = c.bitcast();
-    let e = simd.cvt_f32_i32x8(simd.shr_i32x8(bits, 23) - 127);
-    let m: f32x8<S> = ((bits & 0x007f_ffff) | 0x3f80_0000).bitcast();
-    let u = m - 1.0;
-    let mantissa = polynomial(u, MANTISSA);
-    // 2^(5e/12): e is an integer, -9 to 0 on the curve (other lanes take the segment).
-    let y = e * (5.0 / 12.0);
-    let k = y.floor();
-    let f = y - k;
-    let fraction = polynomial(f, EXP2_FRACTION);
-    // 2^k in the exponent bits; k >= -53 for every c in [0, 1] (c = 0: e = -127).
-    let two_k: f32x8<S> = simd.shl_i32x8(simd.cvt_i32_f32x8(k) + 127, 23).bitcast();
-    let curve = (mantissa * (fraction * two_k)) - (255.0 * 0.055 - 0.5);
+fn srgb_code_plus_half(avx2: Avx2, c: f32x8<Avx2>) -> f32x8<Avx2> {
+    #[cfg(target_arch = "x86")]
+    use core::arch::x86::{__m256, __m256i};
+    #[cfg(target_arch = "x86_64")]
+    use core::arch::x86_64::{__m256, __m256i};
+
+    let simd = avx2;
+    let bits: i32x8<Avx2> = c.bitcast();
+    let m: f32x8<Avx2> = ((bits & 0x007f_ffff) | 0x3f80_0000).bitcast();
+    let mantissa = polynomial(m - 1.0, MANTISSA);
+    // 2^(5e/12) at e + 9 of the table: e is -9 to 0 on the curve (other lanes take the
+    // segment, whatever they read). A permutation reads the lowest three bits of each
+    // index, one of the table's two groups of eight; the fourth bit chooses the group.
+    let at = simd.shr_i32x8(bits, 23) - (127 - 9);
+    // Plain calls, not a closure: a closure is not compiled for the lanes' instruction
+    // set unless it happens to be inlined.
+    let index: __m256i = at.into();
+    let low: __m256 = f32x8::from_slice(simd, &TWO_POW_FIVE_E_TWELFTHS[..8]).into();
+    let high: __m256 = f32x8::from_slice(simd, &TWO_POW_FIVE_E_TWELFTHS[8..]).into();
+    let from_low: f32x8<Avx2> = avx2
+        .avx2
+        ._mm256_permutevar8x32_ps(low, index)
+        .simd_into(simd);
+    let from_high: f32x8<Avx2> = avx2
+        .avx2
+        ._mm256_permutevar8x32_ps(high, index)
+        .simd_into(simd);
+    let power = at
+        .simd_gt(i32x8::splat(simd, 7))
+        .select(from_high, from_low);
+    let curve = mantissa * power - (255.0 * 0.055 - 0.5);
     let segment = c.mul_add(f32x8::splat(simd, 12.92 * 255.0), f32x8::splat(simd, 0.5));
     c.simd_le(LINEAR_SEGMENT_END).select(segment, curve)
 }
 
 /// One channel of eight pixels, sRGB: the codes (0 to 255, one a lane), and which lanes
 /// lie too near a code boundary for them (their codes must come from the table).
+#[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
 #[inline(always)]
-fn srgb_channel<S: Simd>(simd: S, linear: f32x8<S>) -> (i32x8<S>, mask32x8<S>) {
+fn srgb_channel(simd: Avx2, linear: f32x8<Avx2>) -> (i32x8<Avx2>, mask32x8<Avx2>) {
     let v = srgb_code_plus_half(simd, saturate(simd, linear));
     let fraction = v - v.floor();
     let near =
@@ -263,8 +297,8 @@ fn encode_srgb_avx2(
 #[cfg(test)]
 mod tests {
     //! The lanes' codes against the table's, on every f32 in [0, 1] and on values outside
-    //! it, on every instruction set this machine has; whole runs against the per-pixel
-    //! encode.
+    //! it (with AVX2, the only instruction set that encodes on lanes); whole runs against
+    //! the per-pixel encode, on every instruction set this machine has.
 
     use glam::Vec3;
     use rayon::prelude::*;
@@ -273,13 +307,32 @@ mod tests {
     use crate::color::{linear_to_srgb8, srgb_to_linear};
     use crate::lanes::levels_to_test;
 
-    /// The codes and flags of eight values on `level`'s lanes.
-    fn channel(level: Level, x: &[f32; 8]) -> ([i32; 8], [bool; 8]) {
-        fearless_simd::dispatch!(level, simd => channel_with(simd, x))
+    /// The AVX2 levels among the instruction sets to test (the best this machine has):
+    /// none, and the curve's tests say so, where it lacks AVX2 and never encodes on lanes.
+    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+    fn avx2_levels() -> Vec<Avx2> {
+        let levels: Vec<Avx2> = levels_to_test()
+            .iter()
+            .filter_map(|l| l.as_avx2())
+            .collect();
+        if levels.is_empty() {
+            eprintln!("no AVX2 on this machine: its runs are encoded with the table alone");
+        }
+        levels
     }
 
+    /// The codes and flags of eight values on AVX2's lanes.
+    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+    fn channel(avx2: Avx2, x: &[f32; 8]) -> ([i32; 8], [bool; 8]) {
+        avx2.vectorize(
+            #[inline(always)]
+            || channel_with(avx2, x),
+        )
+    }
+
+    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
     #[inline(always)]
-    fn channel_with<S: Simd>(simd: S, x: &[f32; 8]) -> ([i32; 8], [bool; 8]) {
+    fn channel_with(simd: Avx2, x: &[f32; 8]) -> ([i32; 8], [bool; 8]) {
         let (codes, near) = srgb_channel(simd, f32x8::from_slice(simd, x));
         let flags = near.select(i32x8::splat(simd, 1), i32x8::splat(simd, 0));
         let flags: [i32; 8] = flags.as_slice().try_into().unwrap();
@@ -288,10 +341,11 @@ mod tests {
 
     /// Every f32 in [0, 1]: each lane not flagged has the table's code, and few are
     /// flagged.
+    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
     #[test]
     fn unflagged_lanes_have_the_tables_code_for_every_f32_in_0_1() {
         let one = 1.0f32.to_bits();
-        for level in levels_to_test() {
+        for level in avx2_levels() {
             let blocks = (one >> 20) + 1;
             let flagged: u64 = (0..blocks)
                 .into_par_iter()
@@ -311,7 +365,7 @@ mod tests {
                                 assert_eq!(
                                     codes[i],
                                     i32::from(linear_to_srgb8(x[i])),
-                                    "at {:e} on {level:?}",
+                                    "at {:e}",
                                     x[i]
                                 );
                             }
@@ -322,15 +376,13 @@ mod tests {
                 })
                 .sum();
             // Most f32s in [0, 1] are tiny (the linear segment, far from a boundary).
-            assert!(
-                flagged < u64::from(one) / 1000,
-                "{flagged} flagged on {level:?}"
-            );
+            assert!(flagged < u64::from(one) / 1000, "{flagged} flagged");
         }
     }
 
     /// Values outside [0, 1], NaN and the infinities are clamped as the table clamps
     /// them.
+    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
     #[test]
     fn out_of_range_values_are_clamped_like_the_table() {
         let specials = [
@@ -343,7 +395,7 @@ mod tests {
             1.0,
             f32::MIN_POSITIVE,
         ];
-        for level in levels_to_test() {
+        for level in avx2_levels() {
             let (codes, near) = channel(level, &specials);
             for i in 0..8 {
                 if !near[i] {
@@ -446,14 +498,15 @@ mod tests {
 
     /// A value on the boundary between two codes is flagged, on the curve and on its
     /// linear segment: the runs above, which hold such values, take the table's road.
+    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
     #[test]
     fn values_on_a_code_boundary_are_flagged() {
-        for level in levels_to_test() {
+        for level in avx2_levels() {
             for code in 0..255 {
                 let x = srgb_to_linear((code as f32 + 0.5) / 255.0);
                 assert!(
                     channel(level, &[x; 8]).1.iter().all(|&near| near),
-                    "{x:e}, between codes {code} and {}, on {level:?}",
+                    "{x:e}, between codes {code} and {}",
                     code + 1
                 );
             }

@@ -8,7 +8,7 @@
 //! `dispatch!` compiling each kernel once per instruction set behind one run-time check.
 //!
 //! - [`math`]: `pow` by `exp2` and `log2` polynomials, with their error bounds.
-//! - [`encode`]: the 8-bit sRGB encode of a run of colours, with no table read per lane.
+//! - [`encode`]: the 8-bit sRGB encode of a run of colours, with no gather.
 //! - [`illumination`]: the illumination equation on eight points, the same names and steps
 //!   as [`crate::illumination`].
 
