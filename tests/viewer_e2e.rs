@@ -6,13 +6,24 @@
 //! Needs `xvfb-run` (package xvfb). Without it the test says it did not run; with
 //! `SHADELAB_REQUIRE_GPU=1` (set by `.ci/run`) it fails instead.
 
-use std::process::Command;
+use std::process::{Command, Output};
+use std::sync::Mutex;
 
 use shadelab::png_file::read_rgb8;
 use shading_core::image::Rgb8Image;
 
 fn has_xvfb() -> bool {
     has_program("xvfb-run", "xvfb")
+}
+
+/// Runs an `xvfb-run -a` command, one at a time in this test binary: two started together
+/// can pick the same free display, and the second program then finds no X server.
+fn output_under_xvfb(command: &mut Command) -> Output {
+    static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
+    let _only = ONE_AT_A_TIME
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    command.output().expect("run xvfb-run")
 }
 
 /// Whether `program` is installed (package `package`); without it the test says it did
@@ -57,7 +68,7 @@ fn run_viewer_scaled(screen: &str, scale: Option<&str>, args: &[&str]) -> (Strin
     if let Some(scale) = scale {
         command.env("WINIT_X11_SCALE_FACTOR", scale);
     }
-    let output = command.output().expect("run xvfb-run");
+    let output = output_under_xvfb(&mut command);
     let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
     assert!(
         output.status.success(),
@@ -444,16 +455,16 @@ fn a_panic_leaves_a_crash_report_and_says_where() {
     }
     let dir = tempfile::tempdir().unwrap();
     let data = dir.path().join("data");
-    let output = Command::new("xvfb-run")
-        .args(["-a", "-s", "-screen 0 1280x800x24"])
-        .arg(env!("CARGO_BIN_EXE_shadelab"))
-        .args(["view", "--panic-after-frames", "3"])
-        .env("XDG_RUNTIME_DIR", dir.path())
-        .env("HOME", dir.path())
-        .env("XDG_DATA_HOME", &data)
-        .env_remove("WAYLAND_DISPLAY")
-        .output()
-        .expect("run xvfb-run");
+    let output = output_under_xvfb(
+        Command::new("xvfb-run")
+            .args(["-a", "-s", "-screen 0 1280x800x24"])
+            .arg(env!("CARGO_BIN_EXE_shadelab"))
+            .args(["view", "--panic-after-frames", "3"])
+            .env("XDG_RUNTIME_DIR", dir.path())
+            .env("HOME", dir.path())
+            .env("XDG_DATA_HOME", &data)
+            .env_remove("WAYLAND_DISPLAY"),
+    );
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(
         !output.status.success(),
