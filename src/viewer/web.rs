@@ -116,7 +116,8 @@ pub fn start() {
 
 /// The name of the renderer behind the page's WebGL2, from a context of its own: the
 /// unmasked name where the browser gives it (`WEBGL_debug_renderer_info`), else the
-/// `RENDERER` string. `None` without WebGL2.
+/// `RENDERER` string. `None` without WebGL2. The context is given back at once
+/// (`WEBGL_lose_context`): a page may hold only a few, and the viewer makes its own.
 fn page_webgl_renderer() -> Option<String> {
     use eframe::web_sys::WebGl2RenderingContext as Gl;
     /// `WEBGL_debug_renderer_info`'s `UNMASKED_RENDERER_WEBGL`.
@@ -129,7 +130,22 @@ fn page_webgl_renderer() -> Option<String> {
         Ok(Some(_)) => UNMASKED_RENDERER_WEBGL,
         _ => Gl::RENDERER,
     };
-    gl.get_parameter(parameter).ok()?.as_string()
+    let name = gl.get_parameter(parameter).ok()?.as_string();
+    lose_context(&gl);
+    name
+}
+
+/// Frees `gl`'s context now rather than when the garbage collector finds it.
+fn lose_context(gl: &web_sys::WebGl2RenderingContext) {
+    use web_sys::js_sys::{Function, Reflect};
+    let Ok(Some(extension)) = gl.get_extension("WEBGL_lose_context") else {
+        return;
+    };
+    if let Ok(lose) = Reflect::get(&extension, &"loseContext".into())
+        && let Ok(lose) = lose.dyn_into::<Function>()
+    {
+        let _ = lose.call0(&extension);
+    }
 }
 
 #[cfg(test)]
