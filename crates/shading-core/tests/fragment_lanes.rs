@@ -2,7 +2,9 @@
 //! 8-bit code: every example scene, every mode, both interpolations, and variants that
 //! reach every branch of the lane equation (Blinn-Phong, no specular gate, no
 //! renormalization, directional and several lights, each term alone, the extreme
-//! exponents), each with the skips of unneeded work on and off.
+//! exponents, a close-up that fills the frame), each with the skips of unneeded work on
+//! and off; and the 8-bit target's lanes, which shade and encode a run in one pass, give
+//! the codes of the framebuffer's lanes encoded pixel by pixel.
 
 use std::path::Path;
 
@@ -57,6 +59,8 @@ fn variants(scene: &Scene) -> Vec<(String, Scene)> {
             ..Light::default()
         });
     });
+    // The mesh fills the frame: runs reach the rows' right ends.
+    change("close up", &|s| s.camera.fov_y_deg = 8.0);
     for h in [0.0, 1.0, 1000.0, 10_000.0] {
         change(&format!("shininess {h}"), &|s| s.material.shininess = h);
     }
@@ -124,6 +128,14 @@ fn the_lanes_draw_the_scalar_image_within_one_code() {
                         scene.source
                     );
                     assert_eq!(scalar_fb.triangle, lane_fb.triangle, "the same coverage");
+                    // The 8-bit target's long runs are shaded and encoded on the lanes in
+                    // one pass (`raster::run_rgb8`); the framebuffer's keep their linear
+                    // colours. Encoded with the table, those are the same codes.
+                    assert!(
+                        lane == lane_fb.to_rgb8(Gamma::Srgb, scene.image.background),
+                        "{:?} {variant} {mode:?} {interpolation:?}: the 8-bit target's lanes differ from the framebuffer's encoded",
+                        scene.source
+                    );
                     // Flat and Gouraud shade the same colours on both; Gouraud's lanes
                     // only encode them, to the scalar encode's codes exactly.
                     if mode != ShadingMode::Phong {

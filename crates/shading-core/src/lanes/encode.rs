@@ -35,6 +35,7 @@ use fearless_simd::prelude::*;
 use fearless_simd::{Level, f32x8, i32x8, mask32x8};
 
 use crate::color::{Gamma, Rgb8Encoder};
+use crate::lanes::illumination::Vec3x8;
 use crate::raster::RunColors;
 
 /// How close to an integer a lane's code plus one half may come before the lane is
@@ -257,41 +258,76 @@ fn encode_srgb_avx2(
     colors: &RunColors,
     out: &mut [u8],
 ) {
+    let [r, g, b] = &colors.channels;
+    let groups = colors.len() / 8;
+    for (group, pixels) in out.chunks_exact_mut(24).enumerate().take(groups) {
+        let at = 8 * group;
+        let color = Vec3x8 {
+            x: f32x8::from_slice(avx2, &r[at..at + 8]),
+            y: f32x8::from_slice(avx2, &g[at..at + 8]),
+            z: f32x8::from_slice(avx2, &b[at..at + 8]),
+        };
+        let (bytes, near) = srgb_group(avx2, &color);
+        pixels.copy_from_slice(&bytes.as_slice()[..24]);
+        table_where_near(avx2, encoder, &color, near, pixels);
+    }
+    encode_with_table(encoder, colors, 8 * groups, out);
+}
+
+/// The codes of eight linear colours (each channel clamped to [0, 1] first), three bytes a
+/// pixel side by side in the first 24 bytes, and the lanes too near a code boundary for
+/// them ([`table_where_near`] mends those).
+#[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+#[inline(always)]
+pub(crate) fn srgb_group(
+    avx2: Avx2,
+    color: &Vec3x8<Avx2>,
+) -> (fearless_simd::u8x32<Avx2>, mask32x8<Avx2>) {
     #[cfg(target_arch = "x86")]
     use core::arch::x86::__m256i;
     #[cfg(target_arch = "x86_64")]
     use core::arch::x86_64::__m256i;
 
     let simd = avx2;
-    let [r, g, b] = &colors.channels;
     // Within each 128-bit half: bytes 0 to 2 of each of its four lanes, then four zeros.
     let half: [i32; 4] = [0x0402_0100, 0x0908_0605, 0x0e0d_0c0a, -1];
     let compact: __m256i = i32x8::from_fn(simd, |i| half[i % 4]).into();
     // The halves' first three words side by side: 24 bytes, then 8 unused.
     let words: __m256i = i32x8::from_slice(simd, &[0, 1, 2, 4, 5, 6, 3, 7]).into();
-    let groups = colors.len() / 8;
-    for (group, pixels) in out.chunks_exact_mut(24).enumerate().take(groups) {
-        let at = 8 * group;
-        let (rc, r_near) = srgb_channel(simd, f32x8::from_slice(simd, &r[at..at + 8]));
-        let (gc, g_near) = srgb_channel(simd, f32x8::from_slice(simd, &g[at..at + 8]));
-        let (bc, b_near) = srgb_channel(simd, f32x8::from_slice(simd, &b[at..at + 8]));
-        let packed: __m256i = (rc | simd.shl_i32x8(gc, 8) | simd.shl_i32x8(bc, 16)).into();
-        let packed = avx2.avx2._mm256_shuffle_epi8(packed, compact);
-        let packed = avx2.avx2._mm256_permutevar8x32_epi32(packed, words);
-        let bytes: fearless_simd::u8x32<fearless_simd::Avx2> = packed.simd_into(simd);
-        pixels.copy_from_slice(&bytes.as_slice()[..24]);
-        let near = r_near | g_near | b_near;
-        if near.any_true() {
-            // The rare lanes near a code boundary: the table's codes.
-            let flags = near.select(i32x8::splat(simd, 1), i32x8::splat(simd, 0));
-            for (i, pixel) in pixels.chunks_exact_mut(3).enumerate() {
-                if flags.as_slice()[i] != 0 {
-                    pixel.copy_from_slice(&encoder.encode(colors.at(at + i)));
-                }
+    let (rc, r_near) = srgb_channel(simd, color.x);
+    let (gc, g_near) = srgb_channel(simd, color.y);
+    let (bc, b_near) = srgb_channel(simd, color.z);
+    let packed: __m256i = (rc | simd.shl_i32x8(gc, 8) | simd.shl_i32x8(bc, 16)).into();
+    let packed = avx2.avx2._mm256_shuffle_epi8(packed, compact);
+    let packed = avx2.avx2._mm256_permutevar8x32_epi32(packed, words);
+    (packed.simd_into(simd), r_near | g_near | b_near)
+}
+
+/// The table's codes for the rare lanes `near` a code boundary ([`srgb_group`]) among the
+/// pixels of `pixels` (three bytes each, the first of them lane 0's; lanes past its end
+/// are not stored).
+#[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+#[inline(always)]
+pub(crate) fn table_where_near(
+    simd: Avx2,
+    encoder: Rgb8Encoder,
+    color: &Vec3x8<Avx2>,
+    near: mask32x8<Avx2>,
+    pixels: &mut [u8],
+) {
+    if near.any_true() {
+        let flags = near.select(i32x8::splat(simd, 1), i32x8::splat(simd, 0));
+        for (i, pixel) in pixels.chunks_exact_mut(3).enumerate() {
+            if flags.as_slice()[i] != 0 {
+                let lane = glam::Vec3::new(
+                    color.x.as_slice()[i],
+                    color.y.as_slice()[i],
+                    color.z.as_slice()[i],
+                );
+                pixel.copy_from_slice(&encoder.encode(lane));
             }
         }
     }
-    encode_with_table(encoder, colors, 8 * groups, out);
 }
 
 #[cfg(test)]

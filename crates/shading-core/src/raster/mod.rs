@@ -16,6 +16,7 @@ pub mod framebuffer;
 pub mod pipeline;
 pub mod rasterize;
 pub mod run_colors;
+mod run_rgb8;
 pub mod run_weights;
 pub mod scanline;
 pub mod setup;

@@ -9,11 +9,12 @@
 //! with y up; pixel (x, y) has its centre at (x + 0.5, y + 0.5) with row 0 at the top; a
 //! triangle is front-facing when counter-clockwise in NDC; depth test is `less`.
 
-use fearless_simd::Level;
+use fearless_simd::{Level, Simd, f32x8};
 use glam::{Vec2, Vec3, Vec4};
 
 use super::run_colors::RunColors;
 use super::run_weights::RunWeights;
+use crate::lanes::illumination::Vec3x8;
 
 /// Values carried from the vertex stage to the fragment stage, blended by weights.
 pub trait Varying: Copy + Send + Sync {
@@ -85,6 +86,22 @@ pub trait Pipeline: Sync {
         colors: &mut RunColors,
     ) {
         fragment_run_scalar(self, corners, triangle, weights, (x, y), colors);
+    }
+
+    /// The fragment stage of eight pixels of a run on the lanes of `simd`, the instruction
+    /// set [`Pipeline::run_lanes`] gives: their linear colours (not clamped) from the
+    /// corner varyings and each pixel's varying weights, what [`Pipeline::fragment_run`]
+    /// gives for each group of eight of a run. `None` (the default) for a shader with no
+    /// version on lanes; every shader whose `run_lanes` gives an instruction set has one.
+    #[inline(always)]
+    fn fragment_lanes<S: Simd>(
+        &self,
+        simd: S,
+        corners: &[Self::Varying; 3],
+        weights: [f32x8<S>; 3],
+    ) -> Option<Vec3x8<S>> {
+        let _ = (simd, corners, weights);
+        None
     }
 }
 

@@ -129,11 +129,54 @@ pub(super) struct RunEdges {
 }
 
 /// [`RunWeights::fill`]'s weights, eight pixels at a time, into `w` (already the padded
-/// length): each pixel's `e as f32 * inv_area`, then, for perspective-correct
-/// interpolation, the operations of [`perspective_correct`]. Lanes past the run's last
-/// pixel repeat its weights.
+/// length): [`group_weights`] of each group. Lanes past the run's last pixel repeat its
+/// weights.
 #[inline(always)]
 fn fill_lanes<S: Simd>(simd: S, w: &mut [Vec<f32>; 3], edges: &RunEdges, perspective: bool) {
+    let steps = GroupSteps::new(simd, edges);
+    let [w0, w1, w2] = w;
+    for (group, ((g0, g1), g2)) in w0
+        .chunks_exact_mut(8)
+        .zip(w1.chunks_exact_mut(8))
+        .zip(w2.chunks_exact_mut(8))
+        .enumerate()
+    {
+        let [b0, b1, b2] = group_weights(simd, edges, &steps, 8 * group, perspective);
+        b0.store_slice(g0);
+        b1.store_slice(g1);
+        b2.store_slice(g2);
+    }
+}
+
+/// What [`group_weights`] needs of a run beyond its edges, made once per run: each
+/// edge's step split for [`edge_lanes`], and the lane numbers.
+pub(super) struct GroupSteps<S: Simd> {
+    step_split: [(i32, i32); 3],
+    lane: i32x8<S>,
+}
+
+impl<S: Simd> GroupSteps<S> {
+    #[inline(always)]
+    pub(super) fn new(simd: S, edges: &RunEdges) -> Self {
+        Self {
+            step_split: edges.step.map(split),
+            lane: lane_numbers(simd),
+        }
+    }
+}
+
+/// The varying weights of the eight pixels of run `edges` from pixel `first` on: each
+/// pixel's `e as f32 * inv_area`, then, for perspective-correct interpolation, the
+/// operations of [`perspective_correct`]. Lanes past the run's last pixel repeat its
+/// weights.
+#[inline(always)]
+pub(super) fn group_weights<S: Simd>(
+    simd: S,
+    edges: &RunEdges,
+    steps: &GroupSteps<S>,
+    first: usize,
+    perspective: bool,
+) -> [f32x8<S>; 3] {
     let RunEdges {
         e,
         step,
@@ -141,34 +184,19 @@ fn fill_lanes<S: Simd>(simd: S, w: &mut [Vec<f32>; 3], edges: &RunEdges, perspec
         inv_area,
         inv_w,
     } = *edges;
-    let [w0, w1, w2] = w;
-    let step_split = step.map(split);
-    let lane = lane_numbers(simd);
-    for (group, ((g0, g1), g2)) in w0
-        .chunks_exact_mut(8)
-        .zip(w1.chunks_exact_mut(8))
-        .zip(w2.chunks_exact_mut(8))
-        .enumerate()
-    {
-        let first = group * 8;
-        let last_lane = (len - first - 1).min(7) as i32;
-        let j = lane.min(i32x8::splat(simd, last_lane));
-        let at = first as i64;
-        let b0 = edge_lanes(simd, e[0] + at * step[0], step_split[0], j) * inv_area;
-        let b1 = edge_lanes(simd, e[1] + at * step[1], step_split[1], j) * inv_area;
-        let b2 = edge_lanes(simd, e[2] + at * step[2], step_split[2], j) * inv_area;
-        if perspective {
-            let pw0 = b0 * inv_w[0];
-            let pw1 = b1 * inv_w[1];
-            let pw2 = b2 * inv_w[2];
-            let inv_sum = 1.0 / (pw0 + pw1 + pw2);
-            (pw0 * inv_sum).store_slice(g0);
-            (pw1 * inv_sum).store_slice(g1);
-            (pw2 * inv_sum).store_slice(g2);
-        } else {
-            b0.store_slice(g0);
-            b1.store_slice(g1);
-            b2.store_slice(g2);
-        }
+    let last_lane = (len - first - 1).min(7) as i32;
+    let j = steps.lane.min(i32x8::splat(simd, last_lane));
+    let at = first as i64;
+    let b0 = edge_lanes(simd, e[0] + at * step[0], steps.step_split[0], j) * inv_area;
+    let b1 = edge_lanes(simd, e[1] + at * step[1], steps.step_split[1], j) * inv_area;
+    let b2 = edge_lanes(simd, e[2] + at * step[2], steps.step_split[2], j) * inv_area;
+    if perspective {
+        let pw0 = b0 * inv_w[0];
+        let pw1 = b1 * inv_w[1];
+        let pw2 = b2 * inv_w[2];
+        let inv_sum = 1.0 / (pw0 + pw1 + pw2);
+        [pw0 * inv_sum, pw1 * inv_sum, pw2 * inv_sum]
+    } else {
+        [b0, b1, b2]
     }
 }

@@ -171,6 +171,21 @@ impl TriangleSetup {
         }
     }
 
+    /// The run of `len` pixels of a row from the one whose edge functions are `e`
+    /// rightwards, for the weights on lanes: `None` where they do not convert exactly
+    /// there ([`edge_lanes::fit`]).
+    #[inline]
+    pub(super) fn run_edges(&self, e: [i64; 3], len: usize) -> Option<RunEdges> {
+        let step = self.edge_steps();
+        edge_lanes::fit(e, step, len).then_some(RunEdges {
+            e,
+            step,
+            len,
+            inv_area: self.inv_area,
+            inv_w: self.inv_w,
+        })
+    }
+
     /// Replaces `out` with the weights the varyings are blended with (as
     /// [`TriangleSetup::varying_weights`] of [`TriangleSetup::weights`]) of the `len`
     /// pixels of a row from the one whose edge functions are `e` rightwards: on lanes
@@ -185,14 +200,7 @@ impl TriangleSetup {
         out: &mut RunWeights,
     ) {
         let step = self.edge_steps();
-        if edge_lanes::fit(e, step, len) {
-            let edges = RunEdges {
-                e,
-                step,
-                len,
-                inv_area: self.inv_area,
-                inv_w: self.inv_w,
-            };
+        if let Some(edges) = self.run_edges(e, len) {
             out.fill(level, &edges, interpolation);
         } else {
             out.clear();

@@ -163,6 +163,16 @@ impl Pipeline for GouraudShader<'_> {
             None => fragment_run_scalar(self, corners, triangle, weights, start, colors),
         }
     }
+
+    #[inline(always)]
+    fn fragment_lanes<S: fearless_simd::Simd>(
+        &self,
+        _: S,
+        corners: &[Vec3; 3],
+        weights: [fearless_simd::f32x8<S>; 3],
+    ) -> Option<Vec3x8<S>> {
+        Some(blend(corners, weights))
+    }
 }
 
 /// Gouraud's run of pixels on lanes: each pixel's colour `c0 w0 + c1 w1 + c2 w2`, blended
@@ -198,6 +208,14 @@ fn blend_lanes<S: fearless_simd::Simd>(
     let w0 = f32x8::from_slice(simd, &weights.w[0][start..start + 8]);
     let w1 = f32x8::from_slice(simd, &weights.w[1][start..start + 8]);
     let w2 = f32x8::from_slice(simd, &weights.w[2][start..start + 8]);
+    blend(c, [w0, w1, w2])
+}
+
+/// The three corner vectors `c` blended with eight pixels' weights `w`: `c0 w0 + c1 w1 +
+/// c2 w2` in each lane, the products and sums of [`Varying::weighted`].
+#[inline(always)]
+fn blend<S: fearless_simd::Simd>(c: &[Vec3; 3], w: [fearless_simd::f32x8<S>; 3]) -> Vec3x8<S> {
+    let [w0, w1, w2] = w;
     Vec3x8::of_scalar(c[0], w0) + Vec3x8::of_scalar(c[1], w1) + Vec3x8::of_scalar(c[2], w2)
 }
 
@@ -316,6 +334,25 @@ impl Pipeline for PhongShader<'_> {
             ),
             _ => fragment_run_scalar(self, corners, triangle, weights, start, colors),
         }
+    }
+
+    #[inline(always)]
+    fn fragment_lanes<S: fearless_simd::Simd>(
+        &self,
+        simd: S,
+        corners: &[PhongVarying; 3],
+        weights: [fearless_simd::f32x8<S>; 3],
+    ) -> Option<Vec3x8<S>> {
+        let lighting = self.lanes.as_ref()?;
+        let position_in_world = blend(&corners.map(|c| c.position_in_world), weights);
+        let n_in_world = blend(&corners.map(|c| c.n_in_world), weights);
+        Some(phong_lanes(
+            simd,
+            position_in_world,
+            n_in_world,
+            self.renormalize,
+            lighting,
+        ))
     }
 }
 

@@ -64,6 +64,12 @@ pub(super) trait RowTarget: Send {
     );
     /// No triangle covers the pixels `xs`.
     fn uncovered(&mut self, xs: std::ops::Range<usize>);
+    /// The row's bytes (three a pixel) and their encoder, for a target of 8-bit codes,
+    /// which a long run may be shaded into straight from the lanes
+    /// ([`super::run_rgb8::shade_run_rgb8`]); `None` for any other target.
+    fn rgb8(&mut self) -> Option<(&mut [u8], Rgb8Encoder)> {
+        None
+    }
     /// The pixels from `x` on, one per colour, show `triangle` with the linear `colors`
     /// (not yet clamped: each is clamped to [0, 1] as it is written), at NDC `depths`; the
     /// colours were shaded on `level`'s lanes, which may write them too.
@@ -219,6 +225,11 @@ impl RowTarget for Rgb8Row<'_> {
         }
         let rest = pixels.into_remainder();
         rest.copy_from_slice(&self.background[..rest.len()]);
+    }
+
+    #[inline]
+    fn rgb8(&mut self) -> Option<(&mut [u8], Rgb8Encoder)> {
+        Some((self.pixels, self.encoder))
     }
 
     #[inline]

@@ -10,6 +10,7 @@ use crate::mesh::RenderMesh;
 use crate::raster::clip::{ClipVertex, clip_polygon};
 use crate::raster::pipeline::{Fragment, Pipeline, Varying};
 use crate::raster::run_colors::RunColors;
+use crate::raster::run_rgb8::{LongRun, RunScratch, shade_run_rgb8};
 use crate::raster::run_weights::RunWeights;
 use crate::raster::setup::TriangleSetup;
 use crate::raster::target::{RowTarget, Target, framebuffer_rows, rgb8_rows};
@@ -139,9 +140,10 @@ impl Visibility {
                         RunWeights::default(),
                         RunColors::default(),
                         vec![1.0f32; width],
+                        RunScratch::default(),
                     )
                 },
-                |(fragments, colors, weights, run_colors, nearest_depth),
+                |(fragments, colors, weights, run_colors, nearest_depth, scratch),
                  (y, (mut row, nearest))| {
                     if P::ONE_COLOR_PER_TRIANGLE {
                         // Each run of a triangle's pixels written at once, in the colour
@@ -185,6 +187,24 @@ impl Visibility {
                         let mut e = s.edges_at(x as u32, y as u32);
                         match run_lanes {
                             Some(level) if end - x >= LONG_RUN => {
+                                // Into 8-bit codes straight from the lanes, where it can.
+                                if let (Some(edges), Some((pixels, encoder))) =
+                                    (s.run_edges(e, end - x), row.rgb8())
+                                    && shade_run_rgb8(
+                                        level,
+                                        &LongRun {
+                                            pipeline,
+                                            corners: &corners,
+                                            edges,
+                                            perspective: !affine,
+                                        },
+                                        (&mut pixels[3 * x..], encoder),
+                                        scratch,
+                                    )
+                                {
+                                    x = end;
+                                    continue;
+                                }
                                 s.run_weights(level, e, end - x, interpolation, weights);
                                 run_colors.clear();
                                 pipeline.fragment_run(
