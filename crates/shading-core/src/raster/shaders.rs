@@ -143,6 +143,14 @@ impl Pipeline for GouraudShader<'_> {
         *color
     }
 
+    /// The interpolated colours as they are ([`GouraudShader::fragment`] of each), a
+    /// channel at a time: three copies the compiler sizes once, not three pushes a pixel.
+    fn fragment_row(&self, fragments: &[Fragment<Vec3>], _: u32, colors: &mut RunColors) {
+        for (k, channel) in colors.channels.iter_mut().enumerate() {
+            channel.extend(fragments.iter().map(|f| f.varying[k]));
+        }
+    }
+
     fn run_lanes(&self) -> Option<Level> {
         self.u.fragment_stage.level()
     }
