@@ -136,3 +136,126 @@ fn shade_run_avx2<P: Pipeline>(
     }
     true
 }
+
+#[cfg(all(test, any(target_arch = "x86", target_arch = "x86_64")))]
+mod tests {
+    //! A run shaded into the 8-bit row in one call against the road of arrays (the run's
+    //! weights, its fragment stage and its encode one after the other), for Gouraud and
+    //! Phong, both interpolations, runs of 8 to 40 pixels from every column of a row, so
+    //! that runs end in every lane, in the middle of the row and at its very end.
+
+    use glam::Vec3;
+
+    use super::*;
+    use crate::color::Rgb8Encoder;
+    use crate::lanes::FragmentStage;
+    use crate::lanes::encode::encode_rgb8_run;
+    use crate::raster::run_colors::RunColors;
+    use crate::raster::run_weights::RunWeights;
+    use crate::raster::shaders::{FrameUniforms, GouraudShader, PhongShader};
+    use crate::render::PreparedMesh;
+    use crate::scene::Scene;
+    use crate::shading::Interpolation;
+
+    /// The pixels of a row; the bytes the run must leave alone hold this.
+    const ROW: usize = 50;
+    const UNTOUCHED: u8 = 0xab;
+
+    /// A run of `len` pixels across a triangle whose corners are at different depths:
+    /// edge functions that sum to twice its area, as a row of its pixels sees them.
+    fn edges(len: usize) -> RunEdges {
+        RunEdges {
+            e: [700_000, 150_000, 198_576],
+            step: [-9_000, 6_500, 2_500],
+            len,
+            inv_area: 1.0 / 1_048_576.0,
+            inv_w: [1.3, 0.4, 2.1],
+        }
+    }
+
+    /// The run through the road of arrays: its three bytes a pixel.
+    fn through_arrays<P: Pipeline>(
+        level: Level,
+        pipeline: &P,
+        corners: &[P::Varying; 3],
+        edges: &RunEdges,
+        interpolation: Interpolation,
+    ) -> Vec<u8> {
+        let mut weights = RunWeights::default();
+        weights.fill(level, edges, interpolation);
+        let mut colors = RunColors::default();
+        pipeline.fragment_run(corners, 0, &weights, (0, 0), &mut colors);
+        let mut out = vec![0; 3 * edges.len];
+
+        encode_rgb8_run(level, Rgb8Encoder::new(Gamma::Srgb), &colors, &mut out);
+        out
+    }
+
+    fn assert_one_call_encodes_what_the_arrays_do<P: Pipeline>(
+        label: &str,
+        level: Level,
+        pipeline: &P,
+        corners: &[P::Varying; 3],
+    ) {
+        for interpolation in [Interpolation::Perspective, Interpolation::Affine] {
+            for len in 8..=40 {
+                let edges = edges(len);
+                let expected = through_arrays(level, pipeline, corners, &edges, interpolation);
+                for x in 0..=ROW - len {
+                    let mut row = [UNTOUCHED; 3 * ROW];
+                    let run = LongRun {
+                        pipeline,
+                        corners,
+                        edges,
+                        perspective: interpolation == Interpolation::Perspective,
+                    };
+                    let encoder = Rgb8Encoder::new(Gamma::Srgb);
+                    let mut scratch = RunScratch::default();
+                    assert!(
+                        shade_run_rgb8(level, &run, (&mut row[3 * x..], encoder), &mut scratch),
+                        "{label}: AVX2 and sRGB take the one call"
+                    );
+                    let at = 3 * x..3 * (x + len);
+                    assert_eq!(
+                        row[at.clone()],
+                        expected[..],
+                        "{label} {interpolation:?}: a run of {len} from column {x}"
+                    );
+                    assert!(
+                        row[..at.start].iter().all(|&b| b == UNTOUCHED),
+                        "{label}: the pixels before the run are left alone"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn one_call_encodes_the_codes_of_the_road_of_arrays() {
+        let Some(level) = FragmentStage::detect()
+            .level()
+            .filter(|l| l.as_avx2().is_some())
+        else {
+            eprintln!("no AVX2 on this machine: no run takes the one call");
+            return;
+        };
+        let scene = Scene::default().in_render_space();
+        let prepared = PreparedMesh::new(&scene).unwrap();
+        let mesh = &prepared.render_mesh;
+        let lighting = scene.lighting();
+        let u = FrameUniforms::new(&scene.camera, 1.0, &scene.material, &lighting);
+        // Colours past both ends of [0, 1] too, which the encode clamps.
+        let colors = [
+            Vec3::new(1.4, 0.1, -0.2),
+            Vec3::new(0.2, 0.8, 0.05),
+            Vec3::new(0.0031, 0.5, 1.0),
+        ];
+        let gouraud = GouraudShader::new(mesh, &u);
+        assert_one_call_encodes_what_the_arrays_do("Gouraud", level, &gouraud, &colors);
+        for renormalize in [true, false] {
+            let phong = PhongShader::new(mesh, &u, renormalize);
+            let corners = [0, 1, 2].map(|k| phong.vertex(mesh.triangles[0][k]).1);
+            assert_one_call_encodes_what_the_arrays_do("Phong", level, &phong, &corners);
+        }
+    }
+}

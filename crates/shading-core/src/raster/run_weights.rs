@@ -2,7 +2,9 @@
 //! of arrays (one array per corner), so that a shader's fragment stage can blend its
 //! varyings and shade eight of the run's pixels at a time ([`super::Pipeline::fragment_run`]).
 //! The shading pass takes this road for long runs, where a triangle covers many pixels of
-//! a row; short runs go one pixel at a time.
+//! a row, except those it shades into the 8-bit image in one call on AVX2
+//! (`raster::run_rgb8`, with `group_weights`, the same weights a group at a time);
+//! short runs go one pixel at a time.
 
 use fearless_simd::prelude::*;
 use fearless_simd::{Level, f32x8, i32x8};

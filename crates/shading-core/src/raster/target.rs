@@ -66,7 +66,9 @@ pub(super) trait RowTarget: Send {
     fn uncovered(&mut self, xs: std::ops::Range<usize>);
     /// The row's bytes (three a pixel) and their encoder, for a target of 8-bit codes,
     /// which a long run may be shaded into straight from the lanes
-    /// ([`super::run_rgb8::shade_run_rgb8`]); `None` for any other target.
+    /// ([`super::run_rgb8::shade_run_rgb8`]); `None` for any other target. That call may
+    /// write up to seven pixels past its run's end: the shading pass must go on writing
+    /// every later pixel of the row (runs left to right, the short runs' pixels last).
     fn rgb8(&mut self) -> Option<(&mut [u8], Rgb8Encoder)> {
         None
     }

@@ -188,6 +188,8 @@ impl Visibility {
                         match run_lanes {
                             Some(level) if end - x >= LONG_RUN => {
                                 // Into 8-bit codes straight from the lanes, where it can.
+                                // This may write up to seven pixels past the run: every
+                                // later pixel of the row is written after it, below.
                                 if let (Some(edges), Some((pixels, encoder))) =
                                     (s.run_edges(e, end - x), row.rgb8())
                                     && shade_run_rgb8(
@@ -281,7 +283,8 @@ fn run_end(nearest: &[u32], x: usize) -> usize {
 }
 
 /// The shortest run of one triangle's pixels in a row that the shading pass shades on
-/// lanes (with [`Pipeline::fragment_run`]) rather than one pixel at a time.
+/// lanes (into the 8-bit image in one call, `raster::run_rgb8`, where it can, else with
+/// [`Pipeline::fragment_run`]) rather than one pixel at a time.
 const LONG_RUN: usize = 8;
 
 #[cfg(test)]
