@@ -15,6 +15,7 @@ mod edge_lanes;
 pub mod framebuffer;
 pub mod pipeline;
 pub mod rasterize;
+mod row_spans;
 pub mod run_colors;
 mod run_rgb8;
 pub mod run_weights;

@@ -74,6 +74,14 @@ impl TriangleSetup {
         [-(y2 - y1) * step, -(y0 - y2) * step, -(y1 - y0) * step]
     }
 
+    /// How much each edge function grows from one row to the next.
+    #[inline]
+    pub fn edge_row_steps(&self) -> [i64; 3] {
+        let step = SUBPIXEL as i64;
+        let [x0, x1, x2] = self.x;
+        [(x2 - x1) * step, (x0 - x2) * step, (x1 - x0) * step]
+    }
+
     /// The top-left rule's bias of each edge: 0 for a top or left edge, -1 otherwise, so
     /// that `e + bias >= 0` excludes pixel centres exactly on the other edges.
     #[inline]
@@ -93,7 +101,8 @@ impl TriangleSetup {
     /// [`TriangleSetup::biases`] and [`TriangleSetup::edge_steps`]. Exact: the pixels
     /// where all three `e + bias >= 0`, found per edge by an integer division instead of a
     /// test per pixel (each edge function is linear along the row, so where it holds is
-    /// one run, and so is where all three hold).
+    /// one run, and so is where all three hold). The coverage pass steps the same spans
+    /// from row to row ([`RowSpans`](crate::raster::row_spans::RowSpans)).
     #[inline]
     pub fn row_span(&self, y: u32, bias: [i64; 3], step: [i64; 3]) -> Option<(u32, u32, [i64; 3])> {
         let e = self.edges_at(self.min_x, y);
@@ -334,6 +343,7 @@ mod tests {
 
     use super::*;
     use crate::lanes::levels_to_test;
+    use crate::raster::row_spans::RowSpans;
 
     /// The setup, without culling, of a triangle whose clip-space corners `corner` gives.
     fn set_up(
@@ -360,7 +370,9 @@ mod tests {
 
     /// The row spans are exactly the pixels the per-pixel edge test covers, on 20,000
     /// triangles of every size and shape (slivers, axis-aligned edges, triangles larger
-    /// than the frame and ones that straddle its sides), both windings.
+    /// than the frame and ones that straddle its sides), both windings; and the spans
+    /// stepped from row to row ([`RowSpans`]) are the same, stepped from the triangle's
+    /// first row and from a row part-way down (where a band of rows begins).
     #[test]
     fn row_spans_are_the_pixels_the_edge_test_covers() {
         let mut next = uniform(0x2545_f491_4f6c_dd1d);
@@ -385,7 +397,19 @@ mod tests {
                 continue;
             };
             let (bias, step) = (s.biases(), s.edge_steps());
+            let mut stepped = RowSpans::new(&s, s.min_y);
+            let part_way = s.min_y + t as u32 % (s.max_y - s.min_y + 1);
+            let mut stepped_part_way = RowSpans::new(&s, part_way);
             for y in s.min_y..=s.max_y {
+                let span = s.row_span(y, bias, step);
+                assert_eq!(stepped.next_row(), span, "triangle {t} row {y}: stepped");
+                if y >= part_way {
+                    assert_eq!(
+                        stepped_part_way.next_row(),
+                        span,
+                        "triangle {t} row {y}: stepped from row {part_way}"
+                    );
+                }
                 let by_pixel: Vec<u32> = (s.min_x..=s.max_x)
                     .filter(|&x| {
                         let e = s.edges_at(x, y);

@@ -18,6 +18,7 @@ use rayon::prelude::*;
 
 use super::clip::{ClipVertex, clip_polygon, inside_clip_volume};
 use super::framebuffer::NO_TRIANGLE;
+use super::row_spans::RowSpans;
 use super::setup::{TriangleSetup, setup};
 use crate::mesh::RenderMesh;
 
@@ -218,10 +219,9 @@ fn cover_triangle(
     if y_start > y_end {
         return;
     }
-    let bias = s.biases();
-    let dx = s.edge_steps();
+    let mut spans = RowSpans::new(s, y_start);
     for py in y_start..=y_end {
-        let Some((x0, x1, e)) = s.row_span(py, bias, dx) else {
+        let Some((x0, x1, e)) = spans.next_row() else {
             continue;
         };
         let row = ((py - band_y0) * width) as usize;
