@@ -106,6 +106,18 @@ impl Visibility {
                 ordered(mesh.triangles[s.triangle as usize], s).map(|v| varyings[v as usize])
             }
         };
+        // The corner varyings of every set-up triangle, gathered once before the pass, for
+        // a shader with a fragment per pixel: a run reads its triangle's from one place
+        // instead of following its setup to the mesh's triangle and on to the vertices'
+        // varyings, a chain of loads each run waited on (about 5% of a Gouraud frame).
+        let corners: Vec<[P::Varying; 3]> = if P::ONE_COLOR_PER_TRIANGLE {
+            Vec::new()
+        } else {
+            (0..self.setups.len() as u32)
+                .into_par_iter()
+                .map(corners_of)
+                .collect()
+        };
         // A flat shader's colour of each set-up triangle, as the rows store it, and its
         // render-mesh triangle: all a run of its pixels needs.
         let flat: Vec<(R::Stored, u32)> = if P::ONE_COLOR_PER_TRIANGLE {
@@ -182,7 +194,7 @@ impl Visibility {
                         }
                         let s = &self.setups[index as usize];
                         row_depths(y, x, end, s, nearest_depth);
-                        let corners = corners_of(index);
+                        let corners = &corners[index as usize];
                         let step = s.edge_steps();
                         let mut e = s.edges_at(x as u32, y as u32);
                         match run_lanes {
@@ -196,7 +208,7 @@ impl Visibility {
                                         level,
                                         &LongRun {
                                             pipeline,
-                                            corners: &corners,
+                                            corners,
                                             edges,
                                             perspective: !affine,
                                         },
@@ -210,7 +222,7 @@ impl Visibility {
                                 s.run_weights(level, e, end - x, interpolation, weights);
                                 run_colors.clear();
                                 pipeline.fragment_run(
-                                    &corners,
+                                    corners,
                                     s.triangle,
                                     weights,
                                     (x as u32, y as u32),
@@ -225,7 +237,7 @@ impl Visibility {
                                 );
                             }
                             _ => {
-                                let [c0, c1, c2] = &corners;
+                                let [c0, c1, c2] = corners;
                                 for px in x..end {
                                     let w = s.varying_weights(s.weights(e), interpolation);
                                     e = [0, 1, 2].map(|k| e[k] + step[k]);
