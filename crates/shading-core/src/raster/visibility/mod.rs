@@ -11,15 +11,20 @@
 //! shaded, and panels that differ only in shading (flat, Gouraud and Phong of one mesh from
 //! one camera) share one coverage pass. The shading pass is in `shade.rs`.
 
+mod depth_test;
 mod shade;
 
+use fearless_simd::Level;
 use glam::Vec4;
 use rayon::prelude::*;
+
+use depth_test::{test_columns, test_span_lanes};
 
 use super::clip::{ClipVertex, clip_polygon, inside_clip_volume};
 use super::framebuffer::NO_TRIANGLE;
 use super::row_spans::RowSpans;
 use super::setup::{TriangleSetup, setup};
+use crate::lanes::FragmentStage;
 use crate::mesh::RenderMesh;
 
 /// Rows per parallel band of the coverage pass.
@@ -171,8 +176,26 @@ fn ordered<V: Copy>(corners: [V; 3], s: &TriangleSetup) -> [V; 3] {
 
 /// The coverage pass into `nearest` (resized to the frame): triangles binned into bands
 /// of rows, bands rasterized in parallel. Within a band triangles keep their submission
-/// order, so the result does not depend on the number of threads.
+/// order, so the result does not depend on the number of threads. The depth test runs on
+/// the lanes of this machine's best instruction set (the result is the same on any).
 fn cover(setups: &[TriangleSetup], width: u32, height: u32, nearest: &mut Vec<u32>) {
+    cover_on(
+        FragmentStage::detect().level(),
+        setups,
+        width,
+        height,
+        nearest,
+    );
+}
+
+/// [`cover`], the depth test on the lanes of `level`, or with `None` one pixel at a time.
+fn cover_on(
+    level: Option<Level>,
+    setups: &[TriangleSetup],
+    width: u32,
+    height: u32,
+    nearest: &mut Vec<u32>,
+) {
     // Each band clears its own rows just before it rasterizes them, while they are in
     // its core's cache: here the buffer only takes the frame's size.
     let pixels = width as usize * height as usize;
@@ -198,22 +221,92 @@ fn cover(setups: &[TriangleSetup], width: u32, height: u32, nearest: &mut Vec<u3
             nearest.fill(NO_TRIANGLE);
             let depth = &mut depth[..nearest.len()];
             depth.fill(1.0);
-            for &i in &binned[band] {
-                cover_triangle(&setups[i as usize], i, width, [y0, y1], nearest, depth);
+            let band = Band {
+                rows: [y0, y1],
+                width,
+                triangles: &binned[band],
+            };
+            match level {
+                Some(level) => fearless_simd::dispatch!(
+                    level,
+                    simd => cover_band_lanes(simd, &band, setups, nearest, depth)
+                ),
+                None => {
+                    for &i in band.triangles {
+                        cover_triangle(&setups[i as usize], &band, nearest, depth, |span| {
+                            test_columns(
+                                span.s,
+                                span.first,
+                                i,
+                                0..span.len,
+                                span.depth,
+                                span.nearest,
+                            );
+                        });
+                    }
+                }
             }
         },
     );
 }
 
-/// Depth-tests the pixels of triangle `s` (setup index `index`) in rows `band[0]..=band[1]`.
-fn cover_triangle(
-    s: &TriangleSetup,
-    index: u32,
+/// A band of rows of the coverage pass and the triangles binned into it.
+struct Band<'a> {
+    /// Its first and last row.
+    rows: [u32; 2],
+    /// The frame's width.
     width: u32,
-    [band_y0, band_y1]: [u32; 2],
+    /// Indices into the setups of the triangles that touch it, in submission order.
+    triangles: &'a [u32],
+}
+
+/// One row's span of a triangle, to depth-test.
+struct Span<'a> {
+    /// The triangle.
+    s: &'a TriangleSetup,
+    /// The depth of its first pixel.
+    first: f32,
+    /// Its pixels.
+    len: usize,
+    /// The band's depths and triangle indices from its first pixel to the band's end.
+    depth: &'a mut [f32],
+    nearest: &'a mut [u32],
+}
+
+/// The band's triangles depth-tested on the lanes of `simd`.
+#[inline(always)]
+fn cover_band_lanes<S: fearless_simd::Simd>(
+    simd: S,
+    band: &Band<'_>,
+    setups: &[TriangleSetup],
     nearest: &mut [u32],
     depth: &mut [f32],
 ) {
+    for &i in band.triangles {
+        cover_triangle(&setups[i as usize], band, nearest, depth, |span| {
+            test_span_lanes(
+                simd,
+                span.s,
+                span.first,
+                i,
+                span.len,
+                span.depth,
+                span.nearest,
+            );
+        });
+    }
+}
+
+/// Hands `test` each row's span of triangle `s` in the band's rows.
+#[inline(always)]
+fn cover_triangle(
+    s: &TriangleSetup,
+    band: &Band<'_>,
+    nearest: &mut [u32],
+    depth: &mut [f32],
+    mut test: impl FnMut(Span<'_>),
+) {
+    let [band_y0, band_y1] = band.rows;
     let y_start = s.min_y.max(band_y0);
     let y_end = s.max_y.min(band_y1);
     if y_start > y_end {
@@ -224,25 +317,14 @@ fn cover_triangle(
         let Some((x0, x1, e)) = spans.next_row() else {
             continue;
         };
-        let row = ((py - band_y0) * width) as usize;
-        let span = row + x0 as usize..=row + x1 as usize;
-        let first = s.depth(s.weights(e));
-        // Branch-free, so that the compiler tests several pixels at once.
-        for (i, (d, n)) in depth[span.clone()]
-            .iter_mut()
-            .zip(&mut nearest[span])
-            .enumerate()
-        {
-            let z = s.depth_along_span(first, i as u32 as f32);
-            let nearer = z < *d;
-            // The depth as a minimum, not a choice between the stored depth and `z`:
-            // with the choice, the compiler dropped the store of an unchanged depth and
-            // branched per pixel (the triangle's choice it compiles to a mask). Where
-            // `z` is not nearer, the minimum is the stored depth (or a zero of the other
-            // sign).
-            *d = z.min(*d);
-            *n = if nearer { index } else { *n };
-        }
+        let start = ((py - band_y0) * band.width + x0) as usize;
+        test(Span {
+            s,
+            first: s.depth(s.weights(e)),
+            len: (x1 - x0 + 1) as usize,
+            depth: &mut depth[start..],
+            nearest: &mut nearest[start..],
+        });
     }
 }
 
@@ -537,5 +619,87 @@ mod tests {
             fb == render(mesh, &u_turned, &options, 90, 60),
             "a moved camera: new coverage"
         );
+    }
+
+    /// Triangles of every size, from under a pixel to the whole frame, overlapping at
+    /// random depths (some past the far plane, some tilted steeply in depth), in frames
+    /// whose widths are not multiples of eight and whose last band is partial, some
+    /// reaching the frame's last pixel (where a span's last group of lanes would run past
+    /// the band's buffers).
+    fn soup(seed: u64, width: u32, height: u32) -> Vec<TriangleSetup> {
+        let mut state = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 40) as f32) / (1u64 << 24) as f32
+        };
+        let mut setups = Vec::new();
+        for t in 0..120u32 {
+            let size = [0.02, 0.1, 0.5, 2.5][t as usize % 4];
+            let centre = [next() * 2.4 - 1.2, next() * 2.4 - 1.2];
+            let corners = [0, 1, 2].map(|_| {
+                let z = next() * 1.2 - 0.1;
+                ClipVertex {
+                    clip: Vec4::new(
+                        centre[0] + (next() - 0.5) * size,
+                        centre[1] + (next() - 0.5) * size,
+                        z,
+                        1.0,
+                    ),
+                    varying: (),
+                }
+            });
+            setups.extend(setup(&corners, t, 0, width, height, false));
+        }
+        // Two triangles over the frame's bottom-right corner, the nearest of all.
+        for (t, corners) in [
+            [[1.0, -1.0], [-0.2, -1.0], [1.0, 0.3]],
+            [[1.0, -1.0], [1.0, -0.1], [0.4, -1.0]],
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let corners = corners.map(|[x, y]| ClipVertex {
+                clip: Vec4::new(x, y, -0.5 + 0.1 * t as f32, 1.0),
+                varying: (),
+            });
+            setups.extend(setup(&corners, 200 + t as u32, 0, width, height, false));
+        }
+        setups
+    }
+
+    /// The coverage pass's depth test on lanes (the last group of a span under a mask)
+    /// finds the nearest triangle the one-pixel-at-a-time test finds, at every pixel, on
+    /// every instruction set this machine has.
+    #[test]
+    fn the_depth_test_on_lanes_finds_the_nearest_triangles_of_the_one_pixel_test() {
+        let mut covered = 0;
+        for (seed, [width, height]) in [[1u32, 1], [7, 5], [13, 17], [64, 33], [97, 70], [250, 40]]
+            .into_iter()
+            .enumerate()
+        {
+            let setups = soup(seed as u64, width, height);
+            let mut expected = Vec::new();
+            cover_on(None, &setups, width, height, &mut expected);
+            covered += expected.iter().filter(|&&n| n != NO_TRIANGLE).count();
+            for level in crate::lanes::levels_to_test() {
+                // A used buffer, as the next frame hands it over.
+                let mut nearest = vec![3; 11];
+                cover_on(Some(level), &setups, width, height, &mut nearest);
+                assert!(
+                    nearest == expected,
+                    "{width}x{height} on {level:?}: {} pixels differ",
+                    nearest
+                        .iter()
+                        .zip(&expected)
+                        .filter(|(a, b)| a != b)
+                        .count()
+                );
+            }
+        }
+        assert!(covered > 10_000, "the soups cover pixels: {covered}");
     }
 }
