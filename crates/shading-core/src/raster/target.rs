@@ -84,7 +84,8 @@ pub(super) trait RowTarget: Send {
         triangle: u32,
     );
     /// The pixels `xs` show `triangle` in one colour (flat shading), as stored, at NDC
-    /// `depths`.
+    /// `depths`. A target of 8-bit codes may write up to fifteen pixels past `xs` (up to
+    /// the row's end): the shading pass must go on writing every later pixel of the row.
     fn covered_run(
         &mut self,
         xs: std::ops::Range<usize>,
@@ -184,7 +185,7 @@ pub(super) struct Rgb8Row<'a> {
     encoder: Rgb8Encoder,
     /// The background's codes, sixteen pixels of them: a run of background is written
     /// sixteen pixels (48 bytes, a copy of a size known at compile time) at a time.
-    background: [u8; 48],
+    background: [u8; PATTERN_BYTES],
     /// The last colour encoded and its codes: a pixel of the colour of the one before is
     /// not encoded again.
     last: (Vec3, [u8; 3]),
@@ -221,7 +222,7 @@ impl RowTarget for Rgb8Row<'_> {
 
     #[inline]
     fn uncovered(&mut self, xs: std::ops::Range<usize>) {
-        let mut pixels = self.pixels[3 * xs.start..3 * xs.end].chunks_exact_mut(48);
+        let mut pixels = self.pixels[3 * xs.start..3 * xs.end].chunks_exact_mut(PATTERN_BYTES);
         for sixteen in &mut pixels {
             sixteen.copy_from_slice(&self.background);
         }
@@ -243,15 +244,26 @@ impl RowTarget for Rgb8Row<'_> {
 
     #[inline]
     fn covered_run(&mut self, xs: std::ops::Range<usize>, codes: [u8; 3], _: &[f32], _: u32) {
-        fill_codes(&mut self.pixels[3 * xs.start..3 * xs.end], codes);
+        let pattern: [u8; PATTERN_BYTES] = std::array::from_fn(|i| codes[i % 3]);
+        fill_past_end(self.pixels, xs, &pattern);
     }
 }
 
-/// Every pixel of `pixels` (3 bytes each) set to `codes`.
+/// The bytes of sixteen pixels: a run of one colour is written that many at a time.
+const PATTERN_BYTES: usize = 48;
+
+/// The pixels `xs` of `row` (3 bytes each) set to the codes repeated in `pattern`, sixteen
+/// pixels (a copy of a size known at compile time) at a time: the last sixteen may run
+/// past `xs`, up to the row's end, as [`RowTarget::covered_run`] allows. One copy of three
+/// bytes per pixel cost a quarter of a flat frame's shading pass.
 #[inline]
-fn fill_codes(pixels: &mut [u8], codes: [u8; 3]) {
-    for pixel in pixels.chunks_exact_mut(3) {
-        pixel.copy_from_slice(&codes);
+fn fill_past_end(row: &mut [u8], xs: std::ops::Range<usize>, pattern: &[u8; PATTERN_BYTES]) {
+    let end = 3 * xs.end;
+    let mut at = 3 * xs.start;
+    while at < end {
+        let n = PATTERN_BYTES.min(row.len() - at);
+        row[at..at + n].copy_from_slice(&pattern[..n]);
+        at += PATTERN_BYTES;
     }
 }
 
@@ -262,7 +274,7 @@ pub(super) fn rgb8_rows(
     background: Vec3,
 ) -> impl IndexedParallelIterator<Item = Rgb8Row<'_>> {
     let codes = encoder.encode(background);
-    let background: [u8; 48] = std::array::from_fn(|i| codes[i % 3]);
+    let background: [u8; PATTERN_BYTES] = std::array::from_fn(|i| codes[i % 3]);
     let row_bytes = 3 * image.width.max(1) as usize;
     image
         .pixels

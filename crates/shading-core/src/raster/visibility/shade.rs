@@ -159,7 +159,8 @@ impl Visibility {
                  (y, (mut row, nearest))| {
                     if P::ONE_COLOR_PER_TRIANGLE {
                         // Each run of a triangle's pixels written at once, in the colour
-                        // its one fragment gave.
+                        // its one fragment gave (into 8-bit codes, sixteen pixels at a
+                        // time: what spills past a run's end the runs after it overwrite).
                         let mut x = 0;
                         while x < width {
                             let index = nearest[x];
