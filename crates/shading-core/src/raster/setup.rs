@@ -417,7 +417,7 @@ mod tests {
                     })
                     .collect();
                 covered_pixels += by_pixel.len();
-                match s.row_span(y, bias, step) {
+                match span {
                     None => assert!(by_pixel.is_empty(), "triangle {t} row {y}: {by_pixel:?}"),
                     Some((x0, x1, e)) => {
                         assert_eq!(

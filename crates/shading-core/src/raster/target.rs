@@ -62,7 +62,8 @@ pub(super) trait RowTarget: Send {
         colors: &RunColors,
         depths: &[f32],
     );
-    /// No triangle covers the pixels `xs`.
+    /// No triangle covers the pixels `xs`. A target of 8-bit codes may write up to fifteen
+    /// pixels past `xs` (up to the row's end), as [`RowTarget::covered_run`] may.
     fn uncovered(&mut self, xs: std::ops::Range<usize>);
     /// The row's bytes (three a pixel) and their encoder, for a target of 8-bit codes,
     /// which a long run may be shaded into straight from the lanes
@@ -222,12 +223,7 @@ impl RowTarget for Rgb8Row<'_> {
 
     #[inline]
     fn uncovered(&mut self, xs: std::ops::Range<usize>) {
-        let mut pixels = self.pixels[3 * xs.start..3 * xs.end].chunks_exact_mut(PATTERN_BYTES);
-        for sixteen in &mut pixels {
-            sixteen.copy_from_slice(&self.background);
-        }
-        let rest = pixels.into_remainder();
-        rest.copy_from_slice(&self.background[..rest.len()]);
+        fill_past_end(self.pixels, xs, &self.background);
     }
 
     #[inline]
@@ -254,7 +250,8 @@ const PATTERN_BYTES: usize = 48;
 
 /// The pixels `xs` of `row` (3 bytes each) set to the codes repeated in `pattern`, sixteen
 /// pixels (a copy of a size known at compile time) at a time: the last sixteen may run
-/// past `xs`, up to the row's end, as [`RowTarget::covered_run`] allows. One copy of three
+/// past `xs`, up to the row's end, as [`RowTarget::covered_run`] and
+/// [`RowTarget::uncovered`] allow. One copy of three
 /// bytes per pixel cost a quarter of a flat frame's shading pass.
 #[inline]
 fn fill_past_end(row: &mut [u8], xs: std::ops::Range<usize>, pattern: &[u8; PATTERN_BYTES]) {

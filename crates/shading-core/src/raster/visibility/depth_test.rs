@@ -93,3 +93,95 @@ pub(super) fn test_span_lanes<S: Simd>(
             .store_slice(&mut nearest[lanes]);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec4;
+
+    use crate::raster::clip::ClipVertex;
+    use crate::raster::framebuffer::NO_TRIANGLE;
+    use crate::raster::setup::{TriangleSetup, setup};
+    use crate::raster::visibility::cover::cover_on;
+
+    /// Triangles of every size, from under a pixel to the whole frame, overlapping at
+    /// random depths (some past the far plane, some tilted steeply in depth), in frames
+    /// whose widths are not multiples of eight and whose last band is partial, some
+    /// reaching the frame's last pixel (where a span's last group of lanes would run past
+    /// the band's buffers).
+    fn soup(seed: u64, width: u32, height: u32) -> Vec<TriangleSetup> {
+        let mut state = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 40) as f32) / (1u64 << 24) as f32
+        };
+        let mut setups = Vec::new();
+        for t in 0..120u32 {
+            let size = [0.02, 0.1, 0.5, 2.5][t as usize % 4];
+            let centre = [next() * 2.4 - 1.2, next() * 2.4 - 1.2];
+            let corners = [0, 1, 2].map(|_| {
+                let z = next() * 1.2 - 0.1;
+                ClipVertex {
+                    clip: Vec4::new(
+                        centre[0] + (next() - 0.5) * size,
+                        centre[1] + (next() - 0.5) * size,
+                        z,
+                        1.0,
+                    ),
+                    varying: (),
+                }
+            });
+            setups.extend(setup(&corners, t, 0, width, height, false));
+        }
+        // Two triangles over the frame's bottom-right corner, the nearest of all.
+        for (t, corners) in [
+            [[1.0, -1.0], [-0.2, -1.0], [1.0, 0.3]],
+            [[1.0, -1.0], [1.0, -0.1], [0.4, -1.0]],
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let corners = corners.map(|[x, y]| ClipVertex {
+                clip: Vec4::new(x, y, -0.5 + 0.1 * t as f32, 1.0),
+                varying: (),
+            });
+            setups.extend(setup(&corners, 200 + t as u32, 0, width, height, false));
+        }
+        setups
+    }
+
+    /// The coverage pass's depth test on lanes (the last group of a span under a mask)
+    /// finds the nearest triangle the one-pixel-at-a-time test finds, at every pixel, on
+    /// every instruction set this machine has.
+    #[test]
+    fn the_depth_test_on_lanes_finds_the_nearest_triangles_of_the_one_pixel_test() {
+        let mut covered = 0;
+        for (seed, [width, height]) in [[1u32, 1], [7, 5], [13, 17], [64, 33], [97, 70], [250, 40]]
+            .into_iter()
+            .enumerate()
+        {
+            let setups = soup(seed as u64, width, height);
+            let mut expected = Vec::new();
+            cover_on(None, &setups, width, height, &mut expected);
+            covered += expected.iter().filter(|&&n| n != NO_TRIANGLE).count();
+            for level in crate::lanes::levels_to_test() {
+                // A used buffer, as the next frame hands it over.
+                let mut nearest = vec![3; 11];
+                cover_on(Some(level), &setups, width, height, &mut nearest);
+                assert!(
+                    nearest == expected,
+                    "{width}x{height} on {level:?}: {} pixels differ",
+                    nearest
+                        .iter()
+                        .zip(&expected)
+                        .filter(|(a, b)| a != b)
+                        .count()
+                );
+            }
+        }
+        assert!(covered > 10_000, "the soups cover pixels: {covered}");
+    }
+}

@@ -9,26 +9,22 @@
 //! depth-tested forward renderer draws (the same winner at every pixel: the nearest, the
 //! first submitted on a tie; the same weights), but no fragment hidden by a nearer one is
 //! shaded, and panels that differ only in shading (flat, Gouraud and Phong of one mesh from
-//! one camera) share one coverage pass. The shading pass is in `shade.rs`.
+//! one camera) share one coverage pass. The coverage pass is in `cover.rs` (its depth test in
+//! `depth_test.rs`), the shading pass in `shade.rs`.
 
+mod cover;
 mod depth_test;
 mod shade;
 
-use fearless_simd::Level;
 use glam::Vec4;
 use rayon::prelude::*;
 
-use depth_test::{test_columns, test_span_lanes};
+use cover::cover;
 
 use super::clip::{ClipVertex, clip_polygon, inside_clip_volume};
 use super::framebuffer::NO_TRIANGLE;
-use super::row_spans::RowSpans;
 use super::setup::{TriangleSetup, setup};
-use crate::lanes::FragmentStage;
 use crate::mesh::RenderMesh;
-
-/// Rows per parallel band of the coverage pass.
-const BAND_ROWS: u32 = 16;
 
 /// Coverage and depth of one frame's geometry, and what they were computed from.
 pub struct Visibility {
@@ -172,160 +168,6 @@ impl Visibility {
 fn ordered<V: Copy>(corners: [V; 3], s: &TriangleSetup) -> [V; 3] {
     let swap = usize::from(s.swapped);
     [corners[0], corners[1 + swap], corners[2 - swap]]
-}
-
-/// The coverage pass into `nearest` (resized to the frame): triangles binned into bands
-/// of rows, bands rasterized in parallel. Within a band triangles keep their submission
-/// order, so the result does not depend on the number of threads. The depth test runs on
-/// the lanes of this machine's best instruction set (the result is the same on any).
-fn cover(setups: &[TriangleSetup], width: u32, height: u32, nearest: &mut Vec<u32>) {
-    cover_on(
-        FragmentStage::detect().level(),
-        setups,
-        width,
-        height,
-        nearest,
-    );
-}
-
-/// [`cover`], the depth test on the lanes of `level`, or with `None` one pixel at a time.
-fn cover_on(
-    level: Option<Level>,
-    setups: &[TriangleSetup],
-    width: u32,
-    height: u32,
-    nearest: &mut Vec<u32>,
-) {
-    // Each band clears its own rows just before it rasterizes them, while they are in
-    // its core's cache: here the buffer only takes the frame's size.
-    let pixels = width as usize * height as usize;
-    nearest.resize(pixels, NO_TRIANGLE);
-    if pixels == 0 {
-        return;
-    }
-    let bands = height.div_ceil(BAND_ROWS) as usize;
-    let mut binned: Vec<Vec<u32>> = vec![Vec::new(); bands];
-    for (i, s) in setups.iter().enumerate() {
-        for band in (s.min_y / BAND_ROWS)..=(s.max_y / BAND_ROWS) {
-            binned[band as usize].push(i as u32);
-        }
-    }
-    let band_len = width as usize * BAND_ROWS as usize;
-    // The depth buffer is one band's, reused by the next band its thread rasterizes (it
-    // stays in the core's cache), not the frame's: no pass after this one reads it.
-    nearest.par_chunks_mut(band_len).enumerate().for_each_init(
-        || vec![1.0f32; band_len],
-        |depth, (band, nearest)| {
-            let y0 = band as u32 * BAND_ROWS;
-            let y1 = (y0 + BAND_ROWS).min(height) - 1;
-            nearest.fill(NO_TRIANGLE);
-            let depth = &mut depth[..nearest.len()];
-            depth.fill(1.0);
-            let band = Band {
-                rows: [y0, y1],
-                width,
-                triangles: &binned[band],
-            };
-            match level {
-                Some(level) => fearless_simd::dispatch!(
-                    level,
-                    simd => cover_band_lanes(simd, &band, setups, nearest, depth)
-                ),
-                None => {
-                    for &i in band.triangles {
-                        cover_triangle(&setups[i as usize], &band, nearest, depth, |span| {
-                            test_columns(
-                                span.s,
-                                span.first,
-                                i,
-                                0..span.len,
-                                span.depth,
-                                span.nearest,
-                            );
-                        });
-                    }
-                }
-            }
-        },
-    );
-}
-
-/// A band of rows of the coverage pass and the triangles binned into it.
-struct Band<'a> {
-    /// Its first and last row.
-    rows: [u32; 2],
-    /// The frame's width.
-    width: u32,
-    /// Indices into the setups of the triangles that touch it, in submission order.
-    triangles: &'a [u32],
-}
-
-/// One row's span of a triangle, to depth-test.
-struct Span<'a> {
-    /// The triangle.
-    s: &'a TriangleSetup,
-    /// The depth of its first pixel.
-    first: f32,
-    /// Its pixels.
-    len: usize,
-    /// The band's depths and triangle indices from its first pixel to the band's end.
-    depth: &'a mut [f32],
-    nearest: &'a mut [u32],
-}
-
-/// The band's triangles depth-tested on the lanes of `simd`.
-#[inline(always)]
-fn cover_band_lanes<S: fearless_simd::Simd>(
-    simd: S,
-    band: &Band<'_>,
-    setups: &[TriangleSetup],
-    nearest: &mut [u32],
-    depth: &mut [f32],
-) {
-    for &i in band.triangles {
-        cover_triangle(&setups[i as usize], band, nearest, depth, |span| {
-            test_span_lanes(
-                simd,
-                span.s,
-                span.first,
-                i,
-                span.len,
-                span.depth,
-                span.nearest,
-            );
-        });
-    }
-}
-
-/// Hands `test` each row's span of triangle `s` in the band's rows.
-#[inline(always)]
-fn cover_triangle(
-    s: &TriangleSetup,
-    band: &Band<'_>,
-    nearest: &mut [u32],
-    depth: &mut [f32],
-    mut test: impl FnMut(Span<'_>),
-) {
-    let [band_y0, band_y1] = band.rows;
-    let y_start = s.min_y.max(band_y0);
-    let y_end = s.max_y.min(band_y1);
-    if y_start > y_end {
-        return;
-    }
-    let mut spans = RowSpans::new(s, y_start);
-    for py in y_start..=y_end {
-        let Some((x0, x1, e)) = spans.next_row() else {
-            continue;
-        };
-        let start = ((py - band_y0) * band.width + x0) as usize;
-        test(Span {
-            s,
-            first: s.depth(s.weights(e)),
-            len: (x1 - x0 + 1) as usize,
-            depth: &mut depth[start..],
-            nearest: &mut nearest[start..],
-        });
-    }
 }
 
 #[cfg(test)]
@@ -619,87 +461,5 @@ mod tests {
             fb == render(mesh, &u_turned, &options, 90, 60),
             "a moved camera: new coverage"
         );
-    }
-
-    /// Triangles of every size, from under a pixel to the whole frame, overlapping at
-    /// random depths (some past the far plane, some tilted steeply in depth), in frames
-    /// whose widths are not multiples of eight and whose last band is partial, some
-    /// reaching the frame's last pixel (where a span's last group of lanes would run past
-    /// the band's buffers).
-    fn soup(seed: u64, width: u32, height: u32) -> Vec<TriangleSetup> {
-        let mut state = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        let mut next = move || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((state >> 40) as f32) / (1u64 << 24) as f32
-        };
-        let mut setups = Vec::new();
-        for t in 0..120u32 {
-            let size = [0.02, 0.1, 0.5, 2.5][t as usize % 4];
-            let centre = [next() * 2.4 - 1.2, next() * 2.4 - 1.2];
-            let corners = [0, 1, 2].map(|_| {
-                let z = next() * 1.2 - 0.1;
-                ClipVertex {
-                    clip: Vec4::new(
-                        centre[0] + (next() - 0.5) * size,
-                        centre[1] + (next() - 0.5) * size,
-                        z,
-                        1.0,
-                    ),
-                    varying: (),
-                }
-            });
-            setups.extend(setup(&corners, t, 0, width, height, false));
-        }
-        // Two triangles over the frame's bottom-right corner, the nearest of all.
-        for (t, corners) in [
-            [[1.0, -1.0], [-0.2, -1.0], [1.0, 0.3]],
-            [[1.0, -1.0], [1.0, -0.1], [0.4, -1.0]],
-        ]
-        .into_iter()
-        .enumerate()
-        {
-            let corners = corners.map(|[x, y]| ClipVertex {
-                clip: Vec4::new(x, y, -0.5 + 0.1 * t as f32, 1.0),
-                varying: (),
-            });
-            setups.extend(setup(&corners, 200 + t as u32, 0, width, height, false));
-        }
-        setups
-    }
-
-    /// The coverage pass's depth test on lanes (the last group of a span under a mask)
-    /// finds the nearest triangle the one-pixel-at-a-time test finds, at every pixel, on
-    /// every instruction set this machine has.
-    #[test]
-    fn the_depth_test_on_lanes_finds_the_nearest_triangles_of_the_one_pixel_test() {
-        let mut covered = 0;
-        for (seed, [width, height]) in [[1u32, 1], [7, 5], [13, 17], [64, 33], [97, 70], [250, 40]]
-            .into_iter()
-            .enumerate()
-        {
-            let setups = soup(seed as u64, width, height);
-            let mut expected = Vec::new();
-            cover_on(None, &setups, width, height, &mut expected);
-            covered += expected.iter().filter(|&&n| n != NO_TRIANGLE).count();
-            for level in crate::lanes::levels_to_test() {
-                // A used buffer, as the next frame hands it over.
-                let mut nearest = vec![3; 11];
-                cover_on(Some(level), &setups, width, height, &mut nearest);
-                assert!(
-                    nearest == expected,
-                    "{width}x{height} on {level:?}: {} pixels differ",
-                    nearest
-                        .iter()
-                        .zip(&expected)
-                        .filter(|(a, b)| a != b)
-                        .count()
-                );
-            }
-        }
-        assert!(covered > 10_000, "the soups cover pixels: {covered}");
     }
 }
