@@ -228,11 +228,12 @@ fn lesson_8_draws_four_weightings_with_their_own_meshes() {
     println!("{stdout}");
 }
 
-/// A mesh of 250,000 triangles: on a software adapter (lavapipe) the viewer shades the
-/// panels with the CPU rasterizer (one visibility pass for the three panels), the status
-/// line says so, and the panels show the mesh. On a hardware GPU the GPU keeps them.
+/// A mesh of 250,000 triangles: on a software adapter (lavapipe) the viewer measures at
+/// start which draws the panels faster, the CPU rasterizer (one visibility pass for the
+/// three panels) or the adapter, the status line says which won and by what frames, and
+/// the panels show the mesh. On a hardware GPU the GPU keeps them.
 #[test]
-fn a_big_mesh_on_a_software_adapter_is_shaded_by_the_cpu_and_says_so() {
+fn a_big_mesh_on_a_software_adapter_is_shaded_by_the_faster_and_says_so() {
     if !has_xvfb() {
         return;
     }
@@ -250,11 +251,20 @@ fn a_big_mesh_on_a_software_adapter_is_shaded_by_the_cpu_and_says_so() {
         .expect("the screenshot line names the renderer");
     if renderer.starts_with("GPU: ") {
         assert!(!renderer.contains("software rasterizer"), "{renderer}");
-    } else {
+    } else if renderer.starts_with("CPU rasterizer for the panels (") {
+        // "(90 ms a frame against llvmpipe's 197 ms, measured at start; ...)"
+        assert!(renderer.contains("'s "), "{renderer}");
         assert!(
-            renderer.starts_with(
-                "CPU rasterizer (the window on OpenGL: faster than wgpu on the software GPU, "
-            ),
+            renderer.contains(" ms, measured at start; --renderer gpu to use "),
+            "{renderer}"
+        );
+    } else {
+        // The adapter won: "llvmpipe for the panels (40 ms a frame against the CPU
+        // rasterizer's 90 ms, measured at start; ...)".
+        assert!(
+            renderer.contains(" for the panels (")
+                && renderer.contains(" against the CPU rasterizer's ")
+                && renderer.contains("measured at start; --renderer cpu for the CPU rasterizer)"),
             "{renderer}"
         );
     }
@@ -391,12 +401,17 @@ fn at_every_scale_factor_the_panels_equal_shadelab_render() {
     }
     let dir = tempfile::tempdir().unwrap();
     // The panels as the viewer chooses to draw them (on a software adapter: textures from
-    // the CPU rasterizer), and as GPU paint callbacks (`--renderer gpu`).
+    // the faster of the CPU rasterizer and the adapter), and as GPU paint callbacks
+    // (`--renderer gpu`); at the first scale also with the CPU rasterizer handicapped in
+    // the race at start (the hidden test hook), so that a software adapter beside the
+    // OpenGL window wins it and draws the textures.
     let scales = [("1280x800", "1"), ("1920x1200", "1.5"), ("2560x1600", "2")];
-    for (viewer_args, (screen, scale)) in [&[][..], &["--renderer", "gpu"][..]]
+    let handicap = ["--race-cpu-handicap-ms", "300"];
+    let runs = [&[][..], &["--renderer", "gpu"][..]]
         .into_iter()
         .flat_map(|a| scales.map(|s| (a, s)))
-    {
+        .chain([(&handicap[..], scales[0])]);
+    for (viewer_args, (screen, scale)) in runs {
         let (stdout, image) = run_viewer_scaled(screen, Some(scale), viewer_args);
         // `shadelab render` on the renderer that drew the panels.
         let renderer = if stdout.contains("renderer: CPU rasterizer") {
@@ -404,6 +419,16 @@ fn at_every_scale_factor_the_panels_equal_shadelab_render() {
         } else {
             "gpu"
         };
+        if viewer_args == handicap && !stdout.contains("(no usable wgpu adapter)") {
+            // A software adapter beside the window raced a CPU rasterizer 300 ms slower
+            // a frame and won; a hardware GPU draws them anyway.
+            assert_eq!(renderer, "gpu", "{stdout}");
+            assert!(
+                stdout.contains("renderer: GPU: ")
+                    || stdout.contains(" against the CPU rasterizer's "),
+                "{stdout}"
+            );
+        }
         let panels = parse(&stdout);
         for (i, mode) in ["flat", "gouraud", "phong"].into_iter().enumerate() {
             let [x, y, w, h] = panels[i].viewport;

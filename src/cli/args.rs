@@ -315,12 +315,18 @@ pub struct ViewCommandArgs {
     /// measure frames in which every panel must be redrawn).
     #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
     pub orbit_each_frame: Option<f32>,
-    /// `cpu` draws the panels with shading-core's rasterizer (on an OpenGL window).
+    /// `cpu` draws the panels with shading-core's rasterizer (on an OpenGL window); `gpu`
+    /// on the GPU, a software one too; `auto` on the GPU, or on a software adapter with the
+    /// faster of the two, measured at start.
     #[arg(long, value_enum, default_value_t = RendererChoice::Auto)]
     pub renderer: RendererChoice,
     /// For the test of the crash report: panic in the frame after N frames.
     #[arg(long, value_name = "N", hide = true)]
     pub panic_after_frames: Option<u64>,
+    /// For the test of the measurement at start on a software adapter: the CPU
+    /// rasterizer's frames in it take MS milliseconds longer, as on a slower processor.
+    #[arg(long, value_name = "MS", hide = true)]
+    pub race_cpu_handicap_ms: Option<u64>,
     /// For the tests of the GPU fallback: a GPU error after N frames.
     #[arg(long, value_name = "N", hide = true)]
     pub gpu_error_after_frames: Option<u64>,

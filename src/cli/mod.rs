@@ -82,6 +82,7 @@ pub fn main() -> ExitCode {
                 shaders: v.vertex.zip(v.fragment),
                 panic_after_frames: v.panic_after_frames,
                 gpu_error_after_frames: v.gpu_error_after_frames,
+                race_cpu_handicap_ms: v.race_cpu_handicap_ms,
                 soak: v.soak,
                 export_dir: v.export_dir,
             };

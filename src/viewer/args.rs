@@ -40,6 +40,9 @@ pub struct ViewArgs {
     pub export_dir: Option<PathBuf>,
     /// A test hook (the GPU fallback's test): a GPU error after this many frames.
     pub gpu_error_after_frames: Option<u64>,
+    /// A test hook (the race's test, `render::race`): the CPU rasterizer's frames in the
+    /// race at start take this many milliseconds longer.
+    pub race_cpu_handicap_ms: Option<u64>,
     /// Drive the viewer with the soak run's scripted input (`tests/soak.sh`).
     pub soak: bool,
 }

@@ -23,6 +23,7 @@ use super::commands::{self, Command};
 use super::frame_stats::FrameStats;
 use super::input::PanelInput;
 use super::render::PanelRenderer;
+use super::render::image::PanelKey;
 use super::render::texture::TexturePanels;
 use super::screenshot::Screenshotter;
 use super::settings::Settings;
@@ -47,6 +48,9 @@ pub struct ViewerApp {
     pub state: ViewerState,
     renderer: PanelRenderer,
     texture_panels: TexturePanels,
+    /// The shaded panels this frame drew on the CPU, while the race between the renderers
+    /// is still to run (`PanelRenderer::race_pending`).
+    race_keys: Vec<PanelKey>,
     input: PanelInput,
     layouts: Vec<PanelLayout>,
     windows: Windows,
@@ -103,6 +107,7 @@ impl ViewerApp {
             state: ViewerState::new(settings),
             renderer: PanelRenderer::new(cc.wgpu_render_state.as_ref(), &args),
             texture_panels: TexturePanels::default(),
+            race_keys: Vec::new(),
             input: PanelInput::default(),
             layouts: Vec::new(),
             windows: Windows::default(),

@@ -11,7 +11,7 @@ use super::ViewerApp;
 use crate::viewer::commands::Command;
 use crate::viewer::overlays::Projector;
 use crate::viewer::render::gpu::PanelCallback;
-use crate::viewer::render::image::PanelKey;
+use crate::viewer::render::image::{PanelKey, PanelView};
 use crate::viewer::settings::Settings;
 use crate::viewer::view::{self, aspect_of};
 use crate::viewer::{settings, teaching, ui, windows};
@@ -52,6 +52,7 @@ impl ViewerApp {
 
     /// The panels: layout, captions, input, pixels and what is drawn over them.
     pub(super) fn panels_ui(&mut self, ui: &mut egui::Ui, commands: &mut Vec<Command>) {
+        self.race_keys.clear();
         let area = ui.max_rect().shrink(view::PANEL_GAP);
         let n = view::panel_count(&self.state.settings, self.state.exact_surface());
         let label_height =
@@ -155,6 +156,26 @@ impl ViewerApp {
                 });
             }
         }
+        self.race_renderers(ui.ctx());
+    }
+
+    /// On a software adapter, the first frame that drew shaded panels on the CPU draws them
+    /// again on each renderer and keeps the faster ([`crate::viewer::render::race`]); where
+    /// the adapter won, the next frame draws them on it.
+    fn race_renderers(&mut self, ctx: &egui::Context) {
+        let keys = std::mem::take(&mut self.race_keys);
+        if keys.is_empty() || !self.renderer.race_pending() {
+            return;
+        }
+        let (prepared, generation) = (&self.state.prepared, self.state.generation);
+        if self
+            .renderer
+            .run_race(&keys, &self.state.meshes, prepared, generation)
+        {
+            self.texture_panels.clear_all();
+        }
+        // The status line names the outcome.
+        ctx.request_repaint();
     }
 
     /// Panel `i`'s pixels: a GPU paint callback for the shaded panels, the analytic
@@ -228,7 +249,15 @@ impl ViewerApp {
         // rasterizer does that too (lavapipe's draws grow memory, see `shades_on_gpu`).
         // A student's GLSL needs a GPU wherever it is drawn.
         let (prepared, generation) = (&self.state.prepared, self.state.generation);
-        let gpu = if self.renderer.shades_on_gpu() {
+        if self.renderer.race_pending()
+            && key.view == PanelView::Shaded
+            && key.lab.is_none()
+            && key.other_lab.is_none()
+        {
+            self.race_keys.push(key.clone());
+        }
+        let gpu_shades = self.renderer.shades_textures_on_gpu();
+        let gpu = if self.renderer.shades_on_gpu() || gpu_shades {
             Some(self.renderer.export_backend(prepared, generation))
         } else if key.lab.is_some() || key.other_lab.is_some() {
             self.renderer.glsl_backend(prepared, generation)
@@ -243,6 +272,7 @@ impl ViewerApp {
             key,
             &self.state.meshes,
             gpu,
+            gpu_shades,
         );
     }
 }

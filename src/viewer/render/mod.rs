@@ -3,11 +3,13 @@
 //! ([`texture`], with [`image`]: everything where there is no GPU, drawn by the CPU
 //! rasterizer; the derivative and error views, drawn by shading-gpu's compute passes where
 //! the GPU has them and is not a software adapter; the scanline view, on the CPU).
-//! A lost GPU device, or any GPU error egui's frame did not catch, switches the panels to
-//! the CPU for the rest of the run, and the status line says why.
+//! On a software adapter the faster of the two draws the shaded panels, measured at start
+//! ([`race`]). A lost GPU device, or any GPU error egui's frame did not catch, switches the
+//! panels to the CPU for the rest of the run, and the status line says why.
 
 pub mod gpu;
 pub mod image;
+pub mod race;
 pub mod texture;
 
 use std::sync::{Arc, Mutex};
@@ -17,7 +19,10 @@ use shading_core::render::PreparedMesh;
 use shading_gpu::{AdapterDescription, GpuContext};
 
 use self::gpu::ViewerGpu;
+use self::image::{PanelKey, panel_image};
+use self::race::{RaceState, race, wall_clock_ms};
 use super::args::ViewArgs;
+use super::panel_meshes::PanelMeshes;
 use crate::backend::Backend;
 
 enum Kind {
@@ -45,6 +50,13 @@ pub struct PanelRenderer {
     gpu_panels: bool,
     /// The software GPU without a window, where the window is on OpenGL because of it.
     offscreen: OffscreenGpu,
+    /// On a software adapter, with `--renderer` left to the viewer: which draws the
+    /// shaded panels faster.
+    race: RaceState,
+    /// The software GPU beside the OpenGL window (`ViewArgs::software_gpu`), by name.
+    software_gpu: Option<String>,
+    /// `ViewArgs::race_cpu_handicap_ms`, a test hook.
+    race_cpu_handicap: std::time::Duration,
 }
 
 /// With the window on OpenGL over a software GPU (`ViewArgs::software_gpu`), that GPU
@@ -100,18 +112,115 @@ impl PanelRenderer {
                 reason: cpu_reason.unwrap_or_else(|| "no usable wgpu adapter".into()),
             },
         };
+        let offscreen = if args.software_gpu.is_some() && render_state.is_none() {
+            OffscreenGpu::Pending
+        } else {
+            OffscreenGpu::Absent
+        };
+        // A software adapter the window is on, or the one beside the OpenGL window; not
+        // where `--renderer` chose, nor in the browser (whose read-backs cannot be waited
+        // for).
+        let software_window = matches!(&kind, Kind::Gpu { adapter, .. } if adapter.is_software);
+        let race = if !cfg!(target_arch = "wasm32")
+            && !args.gpu_panels
+            && (software_window || matches!(offscreen, OffscreenGpu::Pending))
+        {
+            RaceState::Pending
+        } else {
+            RaceState::NotRun
+        };
         Self {
             kind,
             triangles: 0,
             gpu_failure,
             cpu_backend: Backend::cpu().sharing_visibility(),
             gpu_panels: args.gpu_panels,
-            offscreen: if args.software_gpu.is_some() && render_state.is_none() {
-                OffscreenGpu::Pending
-            } else {
-                OffscreenGpu::Absent
-            },
+            offscreen,
+            race,
+            software_gpu: args.software_gpu.clone(),
+            race_cpu_handicap: std::time::Duration::from_millis(
+                args.race_cpu_handicap_ms.unwrap_or(0),
+            ),
         }
+    }
+
+    /// Whether the race between the CPU rasterizer and the software adapter is still to
+    /// run ([`PanelRenderer::run_race`]).
+    #[must_use]
+    pub fn race_pending(&self) -> bool {
+        self.race == RaceState::Pending
+    }
+
+    /// Runs the race on `keys`, the shaded panels one frame drew (see [`race`]), and
+    /// returns whether the adapter won, so that the panels drawn by the CPU must be drawn
+    /// again. It says the outcome on stderr too.
+    pub fn run_race(
+        &mut self,
+        keys: &[PanelKey],
+        meshes: &PanelMeshes,
+        prepared: &PreparedMesh,
+        generation: u64,
+    ) -> bool {
+        let mut cpu = Backend::cpu().sharing_visibility();
+        let handicap = self.race_cpu_handicap;
+        let outcome = {
+            let gpu = self.export_backend(prepared, generation);
+            if gpu.is_gpu() {
+                let mut frame = |on_gpu: bool| -> anyhow::Result<()> {
+                    // Every frame pays for its coverage pass, as an orbiting one does.
+                    cpu.share_visibility(true);
+                    if !on_gpu && !handicap.is_zero() {
+                        std::thread::sleep(handicap);
+                    }
+                    let backend = if on_gpu { &mut *gpu } else { &mut cpu };
+                    for key in keys {
+                        panel_image(key, meshes, backend)?;
+                    }
+                    Ok(())
+                };
+                race(&mut frame, wall_clock_ms())
+            } else {
+                Err(anyhow::anyhow!("the software GPU would not start"))
+            }
+        };
+        let name = self.adapter_name();
+        self.race = match outcome {
+            Ok(result) => {
+                let drawn = if result.gpu_wins() {
+                    name.as_str()
+                } else {
+                    "the CPU rasterizer"
+                };
+                eprintln!("shadelab: the panels on {drawn}: {}", result.summary(&name));
+                RaceState::Done(result)
+            }
+            Err(e) => {
+                eprintln!(
+                    "shadelab: {name} could not draw the panels ({e:#}); the CPU rasterizer does"
+                );
+                RaceState::Failed(format!("{e:#}"))
+            }
+        };
+        self.race.gpu_won()
+    }
+
+    /// The software adapter's short name (before its driver's details in brackets).
+    fn adapter_name(&self) -> String {
+        let full = match &self.kind {
+            Kind::Gpu { adapter, .. } => adapter.name.clone(),
+            Kind::Cpu { .. } => self
+                .software_gpu
+                .clone()
+                .unwrap_or_else(|| "the software GPU".into()),
+        };
+        full.split(" (").next().unwrap_or(&full).to_string()
+    }
+
+    /// Whether the texture panels draw the shaded views on the software GPU without a
+    /// window: it won the race beside the OpenGL window.
+    #[must_use]
+    pub fn shades_textures_on_gpu(&self) -> bool {
+        self.race.gpu_won() && matches!(self.offscreen, OffscreenGpu::Ready(_))
     }
 
     /// Whether the three shaded panels are drawn by the GPU.
@@ -150,12 +259,14 @@ impl PanelRenderer {
 
     /// Whether the shaded panels (and the reference and normal-error views) are drawn by
     /// the GPU: it is there and working, and not a software adapter (unless
-    /// `--renderer gpu`). On a software adapter the CPU rasterizer draws them: lavapipe's
+    /// `--renderer gpu`, or the adapter won the race at start, [`race`]). On a software
+    /// adapter the CPU rasterizer draws them unless the race says otherwise: lavapipe's
     /// draws of the panels grow the process's memory by megabytes a second while they are
-    /// redrawn (see docs/performance.md, "Hours of use"), and it is also the faster: for
-    /// big meshes by one visibility pass for the three panels, where lavapipe runs the
-    /// vertex stage and setup once per panel, and for small ones with the window on OpenGL
-    /// (`viewer::window_on_gl`; the wgpu window only where OpenGL does not start).
+    /// redrawn (see docs/performance.md, "Hours of use"), and on the machines measured it
+    /// is also the faster: for big meshes by one visibility pass for the three panels,
+    /// where lavapipe runs the vertex stage and setup once per panel, and for small ones
+    /// with the window on OpenGL (`viewer::window_on_gl`; the wgpu window only where
+    /// OpenGL does not start).
     #[must_use]
     pub fn shades_on_gpu(&self) -> bool {
         self.uses_gpu() && !self.software_panels_on_cpu()
@@ -166,19 +277,41 @@ impl PanelRenderer {
     /// (`#renderer=gpu`) or is what started; and wgpu's window there with the CPU panels
     /// is no faster than with the GPU's (docs/performance.md, "In the browser").
     fn software_panels_on_cpu(&self) -> bool {
-        !cfg!(target_arch = "wasm32") && self.is_software() && !self.gpu_panels
+        !cfg!(target_arch = "wasm32")
+            && self.is_software()
+            && !self.gpu_panels
+            && !self.race.gpu_won()
     }
 
     /// The status line's words: what renders, and why.
     #[must_use]
     pub fn description(&self) -> String {
-        match &self.kind {
-            Kind::Gpu { adapter, .. } if self.software_panels_on_cpu() => format!(
-                "CPU rasterizer for the panels (the software GPU, {}, grows memory drawing them; --renderer gpu to use it)",
-                adapter.name.split(" (").next().unwrap_or(&adapter.name),
+        let name = self.adapter_name();
+        let race = match &self.race {
+            RaceState::NotRun => None,
+            RaceState::Pending => Some(format!("measuring {name} against it")),
+            RaceState::Done(result) => Some(result.summary(&name)),
+            RaceState::Failed(why) => Some(format!("{name} could not draw them: {why}")),
+        };
+        match (&self.kind, race) {
+            (Kind::Gpu { .. }, None) if self.software_panels_on_cpu() => format!(
+                "CPU rasterizer for the panels (the software GPU, {name}, grows memory drawing them; --renderer gpu to use it)"
             ),
-            Kind::Gpu { adapter, .. } => format!("GPU: {adapter}"),
-            Kind::Cpu { reason } => format!("CPU rasterizer ({reason})"),
+            (Kind::Gpu { .. }, Some(race)) if self.software_panels_on_cpu() => {
+                format!("CPU rasterizer for the panels ({race}; --renderer gpu to use {name})")
+            }
+            (Kind::Gpu { adapter, .. }, Some(race)) => {
+                format!("GPU: {adapter} ({race}; --renderer cpu for the CPU rasterizer)")
+            }
+            (Kind::Gpu { adapter, .. }, None) => format!("GPU: {adapter}"),
+            (Kind::Cpu { .. }, Some(race)) if self.shades_textures_on_gpu() => {
+                format!("{name} for the panels ({race}; --renderer cpu for the CPU rasterizer)")
+            }
+            // Beside the OpenGL window (`--renderer gpu` keeps wgpu's window on the adapter).
+            (Kind::Cpu { .. }, Some(race)) => {
+                format!("CPU rasterizer for the panels ({race}; --renderer gpu to use {name})")
+            }
+            (Kind::Cpu { reason }, None) => format!("CPU rasterizer ({reason})"),
         }
     }
 
@@ -233,6 +366,8 @@ impl PanelRenderer {
         self.kind = Kind::Cpu {
             reason: reason.into(),
         };
+        // What was measured against the adapter is moot now.
+        self.race = RaceState::NotRun;
         Some(why)
     }
 

@@ -44,8 +44,9 @@ impl Default for TexturePanels {
 
 impl TexturePanels {
     /// Paints panel `i` into `viewport`, rendering it first if `key` changed: the
-    /// derivative and error views, and the panels that draw a student's GLSL, with `gpu`
-    /// where given, everything else with the CPU. A
+    /// derivative and error views, the panels that draw a student's GLSL, and with
+    /// `gpu_shades` the shaded views too (a software GPU that won the race,
+    /// [`super::race`]), with `gpu` where given, everything else with the CPU. A
     /// failure is written into the panel, never a crash.
     #[allow(clippy::too_many_arguments)]
     pub fn paint(
@@ -57,6 +58,7 @@ impl TexturePanels {
         key: PanelKey,
         meshes: &PanelMeshes,
         gpu: Option<&mut Backend>,
+        gpu_shades: bool,
     ) {
         let Some(slot) = self.slots.get_mut(i) else {
             return;
@@ -67,6 +69,7 @@ impl TexturePanels {
             let backend = match (key.view, gpu) {
                 (PanelView::Derivative | PanelView::Error, Some(gpu)) => gpu,
                 (_, Some(gpu)) if glsl => gpu,
+                (PanelView::Shaded, Some(gpu)) if gpu_shades => gpu,
                 _ => &mut self.backend,
             };
             match panel_image(&key, meshes, backend) {
@@ -127,6 +130,11 @@ impl TexturePanels {
         if let Some(slot) = self.slots.get_mut(i) {
             *slot = None;
         }
+    }
+
+    /// Forgets every panel (another renderer draws them now).
+    pub fn clear_all(&mut self) {
+        self.slots = Default::default();
     }
 }
 
