@@ -83,6 +83,8 @@ struct Panel {
     title: String,
     label: [u32; 4],
     viewport: [u32; 4],
+    /// Who drew it: `cpu-texture`, `gpu-texture` (read back) or `callback` (the GPU).
+    drawn: String,
 }
 
 fn parse(stdout: &str) -> Vec<Panel> {
@@ -100,6 +102,7 @@ fn parse(stdout: &str) -> Vec<Panel> {
                 title,
                 label: [numbers[0], numbers[1], numbers[2], numbers[3]],
                 viewport: [numbers[4], numbers[5], numbers[6], numbers[7]],
+                drawn: l.split(" drawn ").nth(1).unwrap_or_default().to_string(),
             }
         })
         .collect()
@@ -250,7 +253,11 @@ fn a_big_mesh_on_a_software_adapter_is_shaded_by_the_faster_and_says_so() {
         .find_map(|l| l.split(" renderer: ").nth(1))
         .expect("the screenshot line names the renderer");
     if renderer.starts_with("GPU: ") {
-        assert!(!renderer.contains("software rasterizer"), "{renderer}");
+        // A hardware GPU, or a software one whose window the panels raced and it won.
+        assert!(
+            !renderer.contains("software rasterizer") || renderer.contains("measured at start;"),
+            "{renderer}"
+        );
     } else if renderer.starts_with("CPU rasterizer for the panels (") {
         // "(90 ms a frame against llvmpipe's 197 ms, measured at start; ...)"
         assert!(renderer.contains("'s "), "{renderer}");
@@ -419,17 +426,25 @@ fn at_every_scale_factor_the_panels_equal_shadelab_render() {
         } else {
             "gpu"
         };
+        let panels = parse(&stdout);
         if viewer_args == handicap && !stdout.contains("(no usable wgpu adapter)") {
             // A software adapter beside the window raced a CPU rasterizer 300 ms slower
-            // a frame and won; a hardware GPU draws them anyway.
+            // a frame and won, and draws the shaded panels (read back into textures);
+            // a hardware GPU draws them anyway (paint callbacks).
             assert_eq!(renderer, "gpu", "{stdout}");
             assert!(
                 stdout.contains("renderer: GPU: ")
                     || stdout.contains(" against the CPU rasterizer's "),
                 "{stdout}"
             );
+            for panel in &panels {
+                assert_ne!(panel.drawn, "cpu-texture", "{}: {stdout}", panel.title);
+            }
+        } else if renderer == "cpu" {
+            for panel in &panels {
+                assert_eq!(panel.drawn, "cpu-texture", "{}: {stdout}", panel.title);
+            }
         }
-        let panels = parse(&stdout);
         for (i, mode) in ["flat", "gouraud", "phong"].into_iter().enumerate() {
             let [x, y, w, h] = panels[i].viewport;
             let mut scene = panel_scene(&Settings::default(), i, w as f32 / h as f32);

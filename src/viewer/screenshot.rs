@@ -58,6 +58,7 @@ impl Screenshotter {
         scene: &Scene,
         renderer_line: &str,
         layouts: &[PanelLayout],
+        drawn_by: &[&str],
     ) -> Option<Result<String>> {
         let Some(path) = self.path.clone() else {
             if let Some(n) = self.exit_after_frames {
@@ -98,12 +99,13 @@ impl Screenshotter {
                 image.size[0],
                 image.size[1],
             );
-            for layout in layouts {
+            for (i, layout) in layouts.iter().enumerate() {
                 lines.push_str(&format!(
-                    "\npanel {:?} label {} viewport {}",
+                    "\npanel {:?} label {} viewport {} drawn {}",
                     layout.caption.title,
                     r(layout.label_rect),
-                    r(layout.viewport)
+                    r(layout.viewport),
+                    drawn_by.get(i).copied().unwrap_or("callback"),
                 ));
             }
             lines

@@ -383,12 +383,25 @@ impl eframe::App for ViewerApp {
         let scene = self.state.scene_to_save();
         #[cfg(not(target_arch = "wasm32"))]
         super::crash_report::remember(&renderer_line, &scene);
+        // Who drew each panel, for the screenshot's lines (the tests read them).
+        let drawn_by: Vec<&str> = if self.script.is_scripted() {
+            (0..self.layouts.len())
+                .map(|i| match self.texture_panels.drawn_on_gpu(i) {
+                    Some(true) => "gpu-texture",
+                    Some(false) => "cpu-texture",
+                    None => "callback",
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
         if let Some(result) = self.script.update(
             &ctx,
             self.stats.count,
             &scene,
             &renderer_line,
             &self.layouts,
+            &drawn_by,
         ) {
             match result {
                 Ok(lines) => println!("{lines}"),

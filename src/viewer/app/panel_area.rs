@@ -256,7 +256,9 @@ impl ViewerApp {
         {
             self.race_keys.push(key.clone());
         }
-        let gpu_shades = self.renderer.shades_textures_on_gpu();
+        // A software GPU beside the OpenGL window that won the race draws the shaded views
+        // (only those: the rest stay as they were).
+        let gpu_shades = self.renderer.shades_textures_on_gpu() && key.view == PanelView::Shaded;
         let gpu = if self.renderer.shades_on_gpu() || gpu_shades {
             Some(self.renderer.export_backend(prepared, generation))
         } else if key.lab.is_some() || key.other_lab.is_some() {
@@ -264,7 +266,7 @@ impl ViewerApp {
         } else {
             None
         };
-        self.texture_panels.paint(
+        let gpu_failed = self.texture_panels.paint(
             ui.ctx(),
             &painter,
             i,
@@ -274,5 +276,11 @@ impl ViewerApp {
             gpu,
             gpu_shades,
         );
+        if let Some(why) = gpu_failed {
+            self.renderer.race_lost(&why);
+            self.state.status = Some(format!(
+                "the software GPU failed drawing a panel ({why}): the CPU rasterizer draws them"
+            ));
+        }
     }
 }

@@ -204,6 +204,13 @@ impl PanelRenderer {
         self.race.gpu_won()
     }
 
+    /// The software GPU that won the race failed drawing a panel (`why`): the CPU
+    /// rasterizer draws them from now on.
+    pub fn race_lost(&mut self, why: &str) {
+        eprintln!("shadelab: {why}; the panels fall back to the CPU rasterizer");
+        self.race = RaceState::Failed(why.to_string());
+    }
+
     /// The software adapter's short name (before its driver's details in brackets).
     fn adapter_name(&self) -> String {
         let full = match &self.kind {
@@ -287,30 +294,32 @@ impl PanelRenderer {
     #[must_use]
     pub fn description(&self) -> String {
         let name = self.adapter_name();
+        let on_adapter = self.shades_on_gpu() || self.shades_textures_on_gpu();
         let race = match &self.race {
             RaceState::NotRun => None,
-            RaceState::Pending => Some(format!("measuring {name} against it")),
-            RaceState::Done(result) => Some(result.summary(&name)),
+            RaceState::Pending => Some(format!(
+                "measuring it against {name}; --renderer gpu to use {name}"
+            )),
+            RaceState::Done(result) if result.gpu_wins() => Some(format!(
+                "{}; --renderer cpu for the CPU rasterizer",
+                result.summary(&name)
+            )),
+            RaceState::Done(result) => Some(format!(
+                "{}; --renderer gpu to use {name}",
+                result.summary(&name)
+            )),
             RaceState::Failed(why) => Some(format!("{name} could not draw them: {why}")),
         };
         match (&self.kind, race) {
-            (Kind::Gpu { .. }, None) if self.software_panels_on_cpu() => format!(
-                "CPU rasterizer for the panels (the software GPU, {name}, grows memory drawing them; --renderer gpu to use it)"
-            ),
-            (Kind::Gpu { .. }, Some(race)) if self.software_panels_on_cpu() => {
-                format!("CPU rasterizer for the panels ({race}; --renderer gpu to use {name})")
+            (Kind::Gpu { adapter, .. }, Some(race)) if on_adapter => {
+                format!("GPU: {adapter} ({race})")
             }
-            (Kind::Gpu { adapter, .. }, Some(race)) => {
-                format!("GPU: {adapter} ({race}; --renderer cpu for the CPU rasterizer)")
+            // Beside the OpenGL window, without a window of its own.
+            (Kind::Cpu { .. }, Some(race)) if on_adapter => {
+                format!("{name} for the panels ({race})")
             }
+            (_, Some(race)) => format!("CPU rasterizer for the panels ({race})"),
             (Kind::Gpu { adapter, .. }, None) => format!("GPU: {adapter}"),
-            (Kind::Cpu { .. }, Some(race)) if self.shades_textures_on_gpu() => {
-                format!("{name} for the panels ({race}; --renderer cpu for the CPU rasterizer)")
-            }
-            // Beside the OpenGL window (`--renderer gpu` keeps wgpu's window on the adapter).
-            (Kind::Cpu { .. }, Some(race)) => {
-                format!("CPU rasterizer for the panels ({race}; --renderer gpu to use {name})")
-            }
             (Kind::Cpu { reason }, None) => format!("CPU rasterizer ({reason})"),
         }
     }
@@ -419,6 +428,79 @@ impl PanelRenderer {
                     _ => &mut self.cpu_backend,
                 }
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::race::RaceResult;
+    use super::*;
+
+    /// The renderer beside an OpenGL window on a software GPU, as `viewer::window_on_gl`
+    /// starts it (no wgpu window; the software GPU made on first use).
+    fn beside_gl() -> PanelRenderer {
+        let args = ViewArgs {
+            cpu: true,
+            software_gpu: Some("llvmpipe".into()),
+            ..ViewArgs::default()
+        };
+        PanelRenderer::new(None, &args)
+    }
+
+    /// The status line in each state of the race beside the OpenGL window: pending, won
+    /// by the CPU rasterizer, and lost by the software GPU; and no race where `--renderer`
+    /// chose or there is no software GPU.
+    #[test]
+    fn the_status_line_says_where_the_race_stands() {
+        let mut renderer = beside_gl();
+        assert!(renderer.race_pending());
+        assert_eq!(
+            renderer.description(),
+            "CPU rasterizer for the panels (measuring it against llvmpipe; --renderer gpu to use llvmpipe)"
+        );
+        renderer.race = RaceState::Done(RaceResult {
+            cpu_ms: 7.1,
+            gpu_ms: 17.0,
+        });
+        assert!(!renderer.race_pending());
+        assert!(!renderer.shades_textures_on_gpu());
+        assert_eq!(
+            renderer.description(),
+            "CPU rasterizer for the panels (7.1 ms a frame against llvmpipe's 17 ms, measured at start; --renderer gpu to use llvmpipe)"
+        );
+        renderer.race_lost("device lost");
+        assert!(!renderer.shades_textures_on_gpu());
+        assert_eq!(
+            renderer.description(),
+            "CPU rasterizer for the panels (llvmpipe could not draw them: device lost)"
+        );
+        // A software GPU that won but is not there to draw (it would not start) draws
+        // nothing, and the line does not claim it does.
+        renderer.race = RaceState::Done(RaceResult {
+            cpu_ms: 17.0,
+            gpu_ms: 7.1,
+        });
+        renderer.offscreen = OffscreenGpu::Failed;
+        assert!(!renderer.shades_textures_on_gpu());
+        assert!(
+            renderer
+                .description()
+                .starts_with("CPU rasterizer for the panels (")
+        );
+        for args in [
+            ViewArgs {
+                cpu: true,
+                ..ViewArgs::default()
+            },
+            ViewArgs::default(),
+        ] {
+            let renderer = PanelRenderer::new(None, &args);
+            assert!(!renderer.race_pending(), "{args:?}");
+            assert!(
+                renderer.description().starts_with("CPU rasterizer ("),
+                "{args:?}"
+            );
         }
     }
 }

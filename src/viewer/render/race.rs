@@ -7,9 +7,12 @@
 //! A frame of the race is what an orbiting frame costs each: every shaded panel of the
 //! view, the CPU rasterizer's coverage pass once for them all (it is forgotten between
 //! frames, as a moving camera makes it), the adapter's panels rendered and read back into
-//! the images the window shows. Where the window itself is on the adapter (wgpu's window),
-//! the adapter's panels are paint callbacks with no read-back, so the race is the CPU's by
-//! a read-back's margin at most there.
+//! the images the window shows. Where the window itself is on the adapter (wgpu's window:
+//! WARP, SwiftShader), the adapter's panels are timed the same way, read back, though a win
+//! then draws them (and the teaching views) as paint callbacks, with no read-back and no
+//! texture upload: there the race is a proxy for the frame, not the frame itself.
+//!
+//! It runs once: a mesh opened later keeps the choice made on the start scene.
 
 use web_time::Instant;
 

@@ -22,6 +22,8 @@ struct CpuPanel {
     texture: egui::TextureHandle,
     image: Rgb8Image,
     caption: Option<String>,
+    /// Drawn by a GPU (and read back), not by the CPU rasterizer.
+    on_gpu: bool,
 }
 
 /// The CPU-drawn panels, kept between frames.
@@ -47,7 +49,9 @@ impl TexturePanels {
     /// derivative and error views, the panels that draw a student's GLSL, and with
     /// `gpu_shades` the shaded views too (a software GPU that won the race,
     /// [`super::race`]), with `gpu` where given, everything else with the CPU. A
-    /// failure is written into the panel, never a crash.
+    /// failure is written into the panel, never a crash; a shaded view the GPU failed to
+    /// draw is drawn by the CPU instead, and the GPU's error returned, so that the caller
+    /// stops giving it the shaded views.
     #[allow(clippy::too_many_arguments)]
     pub fn paint(
         &mut self,
@@ -59,20 +63,29 @@ impl TexturePanels {
         meshes: &PanelMeshes,
         gpu: Option<&mut Backend>,
         gpu_shades: bool,
-    ) {
-        let Some(slot) = self.slots.get_mut(i) else {
-            return;
-        };
+    ) -> Option<String> {
+        let slot = self.slots.get_mut(i)?;
+        let mut gpu_failed = None;
         if slot.as_ref().is_none_or(|p| p.key != key) {
             self.renders += 1;
             let glsl = key.lab.is_some() || key.other_lab.is_some();
+            let shaded_on_gpu = key.view == PanelView::Shaded && gpu_shades && !glsl;
             let backend = match (key.view, gpu) {
                 (PanelView::Derivative | PanelView::Error, Some(gpu)) => gpu,
-                (_, Some(gpu)) if glsl => gpu,
-                (PanelView::Shaded, Some(gpu)) if gpu_shades => gpu,
+                (_, Some(gpu)) if glsl || shaded_on_gpu => gpu,
                 _ => &mut self.backend,
             };
-            match panel_image(&key, meshes, backend) {
+            let mut on_gpu = backend.is_gpu();
+            let mut image = panel_image(&key, meshes, backend);
+            if shaded_on_gpu
+                && on_gpu
+                && let Err(e) = &image
+            {
+                gpu_failed = Some(format!("{e:#}"));
+                on_gpu = false;
+                image = panel_image(&key, meshes, &mut self.backend);
+            }
+            match image {
                 Ok(rendered) => {
                     let color = to_color_image(&rendered.image);
                     let texture = match slot.take() {
@@ -91,6 +104,7 @@ impl TexturePanels {
                         texture,
                         image: rendered.image,
                         caption: rendered.caption,
+                        on_gpu,
                     });
                 }
                 Err(e) => {
@@ -102,7 +116,7 @@ impl TexturePanels {
                         egui::FontId::proportional(14.0),
                         Color32::from_rgb(255, 110, 100),
                     );
-                    return;
+                    return gpu_failed;
                 }
             }
         }
@@ -110,6 +124,7 @@ impl TexturePanels {
             let uv = Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
             painter.image(panel.texture.id(), viewport, uv, Color32::WHITE);
         }
+        gpu_failed
     }
 
     /// The caption panel `i` drew (the error panel's RMSE), if any.
@@ -123,6 +138,13 @@ impl TexturePanels {
     pub fn panel(&self, i: usize) -> Option<(&PanelKey, &Rgb8Image)> {
         let p = self.slots.get(i)?.as_ref()?;
         Some((&p.key, &p.image))
+    }
+
+    /// Whether panel `i`'s texture was drawn by a GPU (read back) rather than the CPU
+    /// rasterizer; `None` where no texture shows it (a paint callback draws it, or nothing).
+    #[must_use]
+    pub fn drawn_on_gpu(&self, i: usize) -> Option<bool> {
+        Some(self.slots.get(i)?.as_ref()?.on_gpu)
     }
 
     /// Forgets panel `i` (it is drawn by the GPU now).
