@@ -249,11 +249,7 @@ impl ViewerApp {
         // rasterizer does that too (lavapipe's draws grow memory, see `shades_on_gpu`).
         // A student's GLSL needs a GPU wherever it is drawn.
         let (prepared, generation) = (&self.state.prepared, self.state.generation);
-        if self.renderer.race_pending()
-            && key.view == PanelView::Shaded
-            && key.lab.is_none()
-            && key.other_lab.is_none()
-        {
+        if self.renderer.race_pending() && key.view == PanelView::Shaded && !key.draws_glsl() {
             self.race_keys.push(key.clone());
         }
         // A software GPU beside the OpenGL window that won the race draws the shaded views
@@ -261,7 +257,7 @@ impl ViewerApp {
         let gpu_shades = self.renderer.shades_textures_on_gpu() && key.view == PanelView::Shaded;
         let gpu = if self.renderer.shades_on_gpu() || gpu_shades {
             Some(self.renderer.export_backend(prepared, generation))
-        } else if key.lab.is_some() || key.other_lab.is_some() {
+        } else if key.draws_glsl() {
             self.renderer.glsl_backend(prepared, generation)
         } else {
             None

@@ -54,6 +54,12 @@ pub struct PanelKey {
 }
 
 impl PanelKey {
+    /// Whether a student's GLSL draws this panel (which needs a GPU wherever it is drawn).
+    #[must_use]
+    pub fn draws_glsl(&self) -> bool {
+        self.lab.is_some() || self.other_lab.is_some()
+    }
+
     /// Panel `i` of the view at `size` pixels.
     #[must_use]
     pub fn new(view: &ViewContext<'_>, i: usize, size: [u32; 2]) -> Self {

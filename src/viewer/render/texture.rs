@@ -68,7 +68,7 @@ impl TexturePanels {
         let mut gpu_failed = None;
         if slot.as_ref().is_none_or(|p| p.key != key) {
             self.renders += 1;
-            let glsl = key.lab.is_some() || key.other_lab.is_some();
+            let glsl = key.draws_glsl();
             let shaded_on_gpu = key.view == PanelView::Shaded && gpu_shades && !glsl;
             let backend = match (key.view, gpu) {
                 (PanelView::Derivative | PanelView::Error, Some(gpu)) => gpu,
